@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(isocut VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ISOCUT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ISOCUT_BUILD_BENCH "Build the benchmark app and micro-benchmarks" ON)
+option(ISOCUT_BUILD_VIEWER "Build the GLFW viewer" ON)
+set(ISOCUT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+
+if(ISOCUT_SANITIZE)
+  add_compile_options(-fsanitize=${ISOCUT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${ISOCUT_SANITIZE})
+endif()
+
+include(cmake/Dependencies.cmake)
+include(cmake/Modules.cmake)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+if(ISOCUT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,44 @@
+# Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
+
+# TBB first, so OpenVDB's find module reuses the official TBB::tbb target.
+find_package(TBB CONFIG REQUIRED)
+
+# Debian ships OpenVDB with a find module only.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+
+# Debian's OpenImageIO target names /usr/include/opencv4, which does not exist
+# unless OpenCV is installed; drop paths that are not there.
+find_package(OpenImageIO CONFIG REQUIRED)
+foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  if(TARGET ${_oiio_target})
+    get_target_property(_dirs ${_oiio_target} INTERFACE_INCLUDE_DIRECTORIES)
+    if(_dirs)
+      set(_kept "")
+      foreach(_d IN LISTS _dirs)
+        if(EXISTS "${_d}" OR _d MATCHES "^\\$<")
+          list(APPEND _kept "${_d}")
+        endif()
+      endforeach()
+      set_target_properties(${_oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_kept}")
+    endif()
+  endif()
+endforeach()
+
+find_package(ZLIB REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+if(ISOCUT_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+if(ISOCUT_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+endif()
+if(ISOCUT_BUILD_VIEWER)
+  find_package(glfw3 CONFIG REQUIRED)
+  set(OpenGL_GL_PREFERENCE GLVND)
+  find_package(OpenGL REQUIRED)
+endif()

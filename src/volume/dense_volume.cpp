@@ -1,0 +1,85 @@
+#include "volume/dense_volume.h"
+
+#include "util/error.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace isocut {
+
+std::size_t checkedVoxelCount(const std::array<long long, 3>& dims, std::size_t bytesPerVoxel,
+                              const std::string& what)
+{
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] < 1) {
+            std::ostringstream os;
+            os << what << ": dimension " << "xyz"[a] << " is " << dims[a] << " (dims "
+               << dims[0] << "x" << dims[1] << "x" << dims[2] << "); every dimension must be at least 1";
+            throw Error(os.str());
+        }
+        if (dims[a] > std::numeric_limits<int>::max()) {
+            std::ostringstream os;
+            os << what << ": dimension " << "xyz"[a] << " = " << dims[a] << " is too large";
+            throw Error(os.str());
+        }
+    }
+    // Guard the product (and the byte count) against overflow; cap at 2^40 voxels.
+    const unsigned long long cap = 1ull << 40;
+    unsigned long long n = 1;
+    for (int a = 0; a < 3; ++a) {
+        n *= (unsigned long long)dims[a];
+        if (n > cap) {
+            std::ostringstream os;
+            os << what << ": dims " << dims[0] << "x" << dims[1] << "x" << dims[2]
+               << " overflow (more than 2^40 voxels)";
+            throw Error(os.str());
+        }
+    }
+    (void)bytesPerVoxel;
+    return std::size_t(n);
+}
+
+NonFiniteReport findNonFinite(const DenseVolume& v)
+{
+    NonFiniteReport r;
+    for (std::size_t n = 0; n < v.values.size(); ++n) {
+        if (!std::isfinite(v.values[n])) {
+            if (r.count == 0) {
+                const std::size_t nx = v.dims[0], ny = v.dims[1];
+                r.first = {int(n % nx), int((n / nx) % ny), int(n / (nx * ny))};
+            }
+            ++r.count;
+        }
+    }
+    return r;
+}
+
+void handleNonFinite(DenseVolume& v, const float* replacement)
+{
+    const NonFiniteReport r = findNonFinite(v);
+    if (r.count == 0) return;
+    if (!replacement) {
+        std::ostringstream os;
+        os << v.source << ": " << r.count << " NaN/Inf voxel" << (r.count > 1 ? "s" : "")
+           << ", the first at (" << r.first[0] << "," << r.first[1] << "," << r.first[2]
+           << "); pass --replace-nonfinite VALUE to replace them";
+        throw Error(os.str());
+    }
+    for (float& x : v.values)
+        if (!std::isfinite(x)) x = *replacement;
+}
+
+ValueRange valueRange(const DenseVolume& v)
+{
+    ValueRange r{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+    for (float x : v.values) {
+        if (!std::isfinite(x)) continue;
+        r.min = std::min(r.min, x);
+        r.max = std::max(r.max, x);
+    }
+    if (r.min > r.max) r = {0, 0};
+    return r;
+}
+
+}  // namespace isocut

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# Where the real datasets live; tests that need them fail under CI when absent
+# and skip with a message elsewhere.
+set(ISOCUT_SHARED_VOLUMES "${PROJECT_SOURCE_DIR}/../shared/volumes" CACHE PATH
+    "Directory holding CThead/, MRbrain/, ... (see README)")
+
+add_library(isocut_testing STATIC support/test_support.cpp)
+target_include_directories(isocut_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isocut_testing PUBLIC GTest::gtest)
+
+# One executable per src/ module (tests mirror src/).
+isocut_test(util DEPS isocut_util)
+isocut_test(volume DEPS isocut_volume)
+isocut_test(transverse DEPS isocut_transverse)
+isocut_test(camera DEPS isocut_camera)
+isocut_test(intersect DEPS isocut_intersect)
+isocut_test(traverse DEPS isocut_traverse isocut_camera)

@@ -1,0 +1,51 @@
+#include "support/test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+
+namespace isocut::testing {
+
+namespace fs = std::filesystem;
+
+bool inCI()
+{
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) != "" && std::string(ci) != "false" && std::string(ci) != "0";
+}
+
+fs::path sharedVolumes()
+{
+    const char* env = std::getenv("ISOCUT_SHARED_VOLUMES");
+    fs::path p = env && *env ? fs::path(env) : sourceDir() / ".." / "shared" / "volumes";
+    std::error_code ec;
+    if (fs::is_directory(p / "CThead", ec)) return fs::weakly_canonical(p, ec);
+    return {};
+}
+
+fs::path scratchDir()
+{
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "isocut";
+    for (char& c : name)
+        if (c == '/') c = '_';
+    std::random_device rd;
+    fs::path p = fs::temp_directory_path() / ("isocut-test-" + name + "-" + std::to_string(rd()));
+    fs::create_directories(p);
+    return p;
+}
+
+fs::path sourceDir()
+{
+    const char* env = std::getenv("ISOCUT_SOURCE_DIR");
+    return env && *env ? fs::path(env) : fs::current_path();
+}
+
+fs::path binDir()
+{
+    const char* env = std::getenv("ISOCUT_BIN_DIR");
+    return env && *env ? fs::path(env) : fs::path();
+}
+
+}  // namespace isocut::testing

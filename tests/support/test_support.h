@@ -1,0 +1,38 @@
+// Helpers every test executable shares: where the real datasets are, a scratch
+// directory, and where the project's own files are.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace isocut::testing {
+
+// ../shared/volumes (or $ISOCUT_SHARED_VOLUMES). When it is missing the calling
+// test fails under CI (CI=true) and skips with a message elsewhere; so call it
+// as: `const auto dir = sharedVolumes(); if (dir.empty()) return;`
+std::filesystem::path sharedVolumes();
+
+// A fresh empty directory under the system temp dir, unique per test.
+std::filesystem::path scratchDir();
+
+// The repository root (for volumes/, scenes, golden images).
+std::filesystem::path sourceDir();
+
+// The directory holding the built apps (isocut-convert, ...), from
+// $ISOCUT_BIN_DIR; empty when unset.
+std::filesystem::path binDir();
+
+}  // namespace isocut::testing
+
+// Fails under CI, skips elsewhere, when the shared datasets are missing.
+#define ISOCUT_REQUIRE_SHARED_VOLUMES(var)                          \
+    const std::filesystem::path var = ::isocut::testing::sharedVolumes(); \
+    if (var.empty()) {                                              \
+        if (::isocut::testing::inCI())                              \
+            FAIL() << "../shared/volumes is missing (required in CI)"; \
+        GTEST_SKIP() << "../shared/volumes not found; set ISOCUT_SHARED_VOLUMES"; \
+    }
+
+namespace isocut::testing {
+bool inCI();
+}
