@@ -11,7 +11,7 @@
 namespace isocut {
 
 class CubeBits {
-public:
+  public:
     CubeBits() = default;
     // Cubes origin .. origin + dims - 1 (index-space cube coordinates), all clear.
     CubeBits(std::array<int, 3> origin, std::array<int, 3> dims);
@@ -22,8 +22,8 @@ public:
 
     bool contains(int x, int y, int z) const
     {
-        return unsigned(x - origin_[0]) < unsigned(dims_[0]) && unsigned(y - origin_[1]) < unsigned(dims_[1]) &&
-               unsigned(z - origin_[2]) < unsigned(dims_[2]);
+        return unsigned(x - origin_[0]) < unsigned(dims_[0]) &&
+               unsigned(y - origin_[1]) < unsigned(dims_[1]) && unsigned(z - origin_[2]) < unsigned(dims_[2]);
     }
     // Precondition: contains(x, y, z).
     bool test(int x, int y, int z) const
@@ -49,7 +49,7 @@ public:
                std::uint64_t(x - origin_[0]);
     }
 
-private:
+  private:
     std::array<int, 3> origin_{0, 0, 0};
     std::array<int, 3> dims_{0, 0, 0};
     std::vector<std::uint64_t> words_;

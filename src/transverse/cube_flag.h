@@ -14,6 +14,9 @@ inline std::uint8_t cubeFlag(const float corner[8], float T)
     return f;
 }
 
-inline bool isTransverse(std::uint8_t flag) { return flag != 0x00 && flag != 0xFF; }
+inline bool isTransverse(std::uint8_t flag)
+{
+    return flag != 0x00 && flag != 0xFF;
+}
 
 }  // namespace isocut

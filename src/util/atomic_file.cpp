@@ -14,8 +14,7 @@ void writeAtomically(const fs::path& path, const std::function<void(const fs::pa
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
-        throw Error("cannot write '" + path.string() + "': directory '" + dir.string() +
-                    "' does not exist");
+        throw Error("cannot write '" + path.string() + "': directory '" + dir.string() + "' does not exist");
 
     // Keep the extension last: writers such as OpenImageIO pick the format from it.
     std::random_device rd;

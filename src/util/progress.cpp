@@ -18,7 +18,10 @@ Progress::Progress(std::string label, std::uint64_t total)
 {
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress()
+{
+    finish();
+}
 
 void Progress::advance(std::uint64_t units)
 {

@@ -11,7 +11,7 @@
 namespace isocut {
 
 class Progress {
-public:
+  public:
     // total: units of work; label: what is being done ("classify T=600").
     Progress(std::string label, std::uint64_t total);
     ~Progress();
@@ -24,7 +24,7 @@ public:
     // Whether bars are drawn at all (stderr is a tty and ISOCUT_NO_PROGRESS unset).
     static bool enabled();
 
-private:
+  private:
     void draw(std::uint64_t done);
 
     std::string label_;

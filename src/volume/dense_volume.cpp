@@ -14,13 +14,15 @@ std::size_t checkedVoxelCount(const std::array<long long, 3>& dims, std::size_t 
     for (int a = 0; a < 3; ++a) {
         if (dims[a] < 1) {
             std::ostringstream os;
-            os << what << ": dimension " << "xyz"[a] << " is " << dims[a] << " (dims "
-               << dims[0] << "x" << dims[1] << "x" << dims[2] << "); every dimension must be at least 1";
+            os << what << ": dimension "
+               << "xyz"[a] << " is " << dims[a] << " (dims " << dims[0] << "x" << dims[1] << "x" << dims[2]
+               << "); every dimension must be at least 1";
             throw Error(os.str());
         }
         if (dims[a] > std::numeric_limits<int>::max()) {
             std::ostringstream os;
-            os << what << ": dimension " << "xyz"[a] << " = " << dims[a] << " is too large";
+            os << what << ": dimension "
+               << "xyz"[a] << " = " << dims[a] << " is too large";
             throw Error(os.str());
         }
     }

@@ -22,10 +22,7 @@ struct DenseVolume {
     std::string source;         // where it came from, for metadata and messages
 
     std::size_t voxelCount() const { return std::size_t(dims[0]) * dims[1] * dims[2]; }
-    std::size_t index(int i, int j, int k) const
-    {
-        return (std::size_t(k) * dims[1] + j) * dims[0] + i;
-    }
+    std::size_t index(int i, int j, int k) const { return (std::size_t(k) * dims[1] + j) * dims[0] + i; }
     float at(int i, int j, int k) const { return values[index(i, j, k)]; }
     float& at(int i, int j, int k) { return values[index(i, j, k)]; }
 };

@@ -25,12 +25,11 @@ std::filesystem::path binDir();
 }  // namespace isocut::testing
 
 // Fails under CI, skips elsewhere, when the shared datasets are missing.
-#define ISOCUT_REQUIRE_SHARED_VOLUMES(var)                          \
-    const std::filesystem::path var = ::isocut::testing::sharedVolumes(); \
-    if (var.empty()) {                                              \
-        if (::isocut::testing::inCI())                              \
-            FAIL() << "../shared/volumes is missing (required in CI)"; \
-        GTEST_SKIP() << "../shared/volumes not found; set ISOCUT_SHARED_VOLUMES"; \
+#define ISOCUT_REQUIRE_SHARED_VOLUMES(var)                                                                   \
+    const std::filesystem::path var = ::isocut::testing::sharedVolumes();                                    \
+    if (var.empty()) {                                                                                       \
+        if (::isocut::testing::inCI()) FAIL() << "../shared/volumes is missing (required in CI)";            \
+        GTEST_SKIP() << "../shared/volumes not found; set ISOCUT_SHARED_VOLUMES";                            \
     }
 
 namespace isocut::testing {

@@ -1,0 +1,35 @@
+// Transverse cube classification (paper §3): for a threshold T, the cubes whose
+// eight corners straddle T — the only cubes a ray needs to look inside.
+//
+// The result is an openvdb::MaskGrid "transverse" whose active voxel (i,j,k)
+// marks cube (i,j,k), in the density grid's transform. Which cubes exist is the
+// density grid's domain (volume/density_grid.h, cubeDomain): every cube whose
+// corners lie in the active voxel bounding box. Inside it, a corner that is an
+// inactive voxel or lies in a tile takes the value stored there (the background
+// where nothing was written), so sparse grids classify as their values say.
+#pragma once
+
+#include "transverse/cube_bits.h"
+#include "util/progress.h"
+
+#include <openvdb/openvdb.h>
+
+#include <span>
+#include <vector>
+
+namespace isocut {
+
+// One mask per threshold, computed in one parallel pass over the density grid
+// (its values are gathered once per 8^3 block for all thresholds). Each mask is
+// named "transverse" and carries float metadata "threshold".
+std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid& density,
+                                                       std::span<const float> thresholds,
+                                                       Progress* progress = nullptr);
+
+openvdb::MaskGrid::Ptr classifyTransverse(const openvdb::FloatGrid& density, float threshold);
+
+// The same classification as a dense bit volume over `cubes` (usually
+// cubeDomain(density)): what the flat traversal reads.
+CubeBits toCubeBits(const openvdb::MaskGrid& mask, const openvdb::CoordBBox& cubes);
+
+}  // namespace isocut
