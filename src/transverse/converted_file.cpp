@@ -1,0 +1,88 @@
+#include "transverse/converted_file.h"
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "volume/density_grid.h"
+#include "volume/value_stats.h"
+
+#include <algorithm>
+
+namespace isocut {
+
+std::vector<float> ConvertedVolume::thresholds() const
+{
+    std::vector<float> t;
+    for (const auto& m : masks) t.push_back(m->metaValue<float>("threshold"));
+    return t;
+}
+
+std::string maskGridName(std::size_t i)
+{
+    return i == 0 ? "transverse" : "transverse_" + std::to_string(i);
+}
+
+void writeConverted(const std::filesystem::path& path, ConvertedVolume& volume, const std::string& source,
+                    const std::string& version)
+{
+    initOpenVDB();
+    if (!volume.density) throw Error("nothing to write to '" + path.string() + "': no density grid");
+    const ValueStats stats = valueStats(*volume.density, 1);
+    openvdb::GridPtrVec grids;
+    auto stamp = [&](openvdb::GridBase& g) {
+        g.insertMeta("isocut_version", openvdb::StringMetadata(version));
+        g.insertMeta("source", openvdb::StringMetadata(source));
+        g.insertMeta("spacing", openvdb::Vec3DMetadata(volume.density->voxelSize()));
+        g.insertMeta("value_min", openvdb::FloatMetadata(stats.min));
+        g.insertMeta("value_max", openvdb::FloatMetadata(stats.max));
+    };
+    volume.density->setName("density");
+    stamp(*volume.density);
+    grids.push_back(volume.density);
+    for (std::size_t i = 0; i < volume.masks.size(); ++i) {
+        volume.masks[i]->setName(maskGridName(i));
+        stamp(*volume.masks[i]);
+        grids.push_back(volume.masks[i]);
+    }
+    writeAtomically(path, [&](const std::filesystem::path& tmp) {
+        try {
+            openvdb::io::File file(tmp.string());
+            file.write(grids);
+            file.close();
+        } catch (const openvdb::Exception& e) {
+            throw Error("cannot write '" + path.string() + "': " + e.what());
+        }
+    });
+}
+
+ConvertedVolume readConverted(const std::filesystem::path& path)
+{
+    initOpenVDB();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw Error("'" + path.string() + "': no such file");
+    ConvertedVolume out;
+    try {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        openvdb::GridPtrVecPtr grids = file.getGrids();
+        file.close();
+        std::vector<std::pair<std::size_t, openvdb::MaskGrid::Ptr>> masks;
+        for (auto& g : *grids) {
+            const std::string name = g->getName();
+            if (name == "density") out.density = openvdb::gridPtrCast<openvdb::FloatGrid>(g);
+            if (auto m = openvdb::gridPtrCast<openvdb::MaskGrid>(g); m && name.rfind("transverse", 0) == 0) {
+                const std::size_t idx = name == "transverse" ? 0 : std::stoul(name.substr(11));
+                masks.emplace_back(idx, m);
+            }
+        }
+        std::sort(masks.begin(), masks.end(), [](auto& a, auto& b) { return a.first < b.first; });
+        for (auto& [i, m] : masks) out.masks.push_back(m);
+    } catch (const openvdb::Exception& e) {
+        throw Error("'" + path.string() + "': not a readable OpenVDB file (" + e.what() + ")");
+    } catch (const std::logic_error&) {
+        throw Error("'" + path.string() + "': malformed transverse grid name");
+    }
+    if (!out.density) throw Error("'" + path.string() + "': no float grid named 'density'");
+    return out;
+}
+
+}  // namespace isocut

@@ -1,0 +1,34 @@
+// The converter's output: one .vdb file holding the "density" grid and one
+// "transverse" MaskGrid per threshold, each with metadata saying where it came
+// from. Renderers reopen it without re-classifying.
+//
+// Grid names: "density"; "transverse" for the first threshold, "transverse_1",
+// "transverse_2", ... for the others. Metadata on every grid: isocut_version,
+// source, spacing (Vec3d), value_min, value_max; on masks also threshold.
+#pragma once
+
+#include <openvdb/openvdb.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace isocut {
+
+struct ConvertedVolume {
+    openvdb::FloatGrid::Ptr density;
+    std::vector<openvdb::MaskGrid::Ptr> masks;  // in threshold order as written
+    std::vector<float> thresholds() const;
+};
+
+// Stamps the metadata and writes atomically (temporary file, then rename).
+void writeConverted(const std::filesystem::path& path, ConvertedVolume& volume, const std::string& source,
+                    const std::string& version);
+
+// Reads a file written by writeConverted (or any .vdb with a "density" grid:
+// masks are then absent). Throws isocut::Error naming the file on failure.
+ConvertedVolume readConverted(const std::filesystem::path& path);
+
+std::string maskGridName(std::size_t surfaceIndex);
+
+}  // namespace isocut
