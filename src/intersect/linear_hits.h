@@ -1,0 +1,55 @@
+// The paper's hit test (Jones & Chen §3): F at the ray's entry point α and
+// exit point β, each the bilinear interpolation of the face the ray crosses
+// there (the trilinear interpolant on a face is that face's bilinear one). The
+// span is transverse when α and β lie on different sides of T, and the single
+// hit is γ = α + (β − α)(T − F(α)) / (F(β) − F(α)).
+//
+// Its flaw, kept on purpose because it is the paper's: a ray that enters and
+// leaves the surface inside one cube has F(α) and F(β) on the same side and
+// gets no hit; a transverse span gets one hit even when the cubic crosses
+// three times. The exact finder (exact_hits.h) is the fix.
+//
+// The paper's fast traversal carries F(β) of one cube over as F(α) of the
+// next, halving the face interpolations. LinearFinder does that per ray: when
+// a cube's tIn equals the previous cube's tOut the two are the same point on
+// the ray (adjacent cubes) and the carried value is used; any other tIn (the
+// traversal skipped non-transverse cubes) recomputes. The same span asked
+// again, for another threshold, reuses both values.
+#pragma once
+
+#include "intersect/cube_corners.h"
+#include "intersect/cube_ray.h"
+#include "intersect/hit.h"
+
+namespace isocut {
+
+// F(α), F(β) for one span; valid is false for an empty or non-finite span.
+struct LinearSpan {
+    double fIn = 0, fOut = 0;
+    bool valid = false;
+};
+
+LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r);
+
+// The paper's hit on a span whose entry and exit values are known.
+CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T);
+
+// One per ray (and per thread): beginRay() before the ray's first cube, then
+// find() for its cubes in ray order.
+class LinearFinder {
+  public:
+    void beginRay() { have_ = false; }
+    CubeHits find(const CubeCorners& c, const CubeRay& r, double T);
+
+    // How many face interpolations the carry saved on this finder so far
+    // (tests and the benchmark read it).
+    long long carried() const { return carried_; }
+
+  private:
+    bool have_ = false;
+    double tIn_ = 0, tOut_ = 0;
+    LinearSpan last_;
+    long long carried_ = 0;
+};
+
+}  // namespace isocut

@@ -1,0 +1,62 @@
+#include "intersect/ray_cubic.h"
+
+#include <cfloat>
+#include <cmath>
+
+namespace isocut {
+
+double RayCubic::tolerance() const
+{
+    return 64 * DBL_EPSILON * scale;
+}
+
+bool RayCubic::flat() const
+{
+    const double tol = tolerance();
+    return std::abs(c[1]) <= tol && std::abs(c[2]) <= tol && std::abs(c[3]) <= tol;
+}
+
+RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T)
+{
+    // Each corner's trilinear weight is a product of three factors linear in u
+    // (x or 1 - x along the segment, and so on); expanding the products gives
+    // the cubic's coefficients corner by corner (Marmitt et al. 2004). For
+    // points in the cube every factor lies in [0, 1], so no term is larger
+    // than the corner value it multiplies.
+    const openvdb::math::Vec3d D = Q - P;
+    double w0[3][2], w1[3][2];  // [axis][bit]: factor = w0 + u * w1
+    for (int a = 0; a < 3; ++a) {
+        w0[a][0] = 1 - P[a];
+        w1[a][0] = -D[a];
+        w0[a][1] = P[a];
+        w1[a][1] = D[a];
+    }
+    RayCubic g;
+    for (int b = 0; b < 8; ++b) {
+        const int bx = b & 1, by = (b >> 1) & 1, bz = (b >> 2) & 1;
+        const double v = double(corners.v[b]) - T;
+        const double a0 = w0[0][bx], a1 = w1[0][bx];
+        const double b0 = w0[1][by], b1 = w1[1][by];
+        const double c0 = w0[2][bz], c1 = w1[2][bz];
+        g.c[0] += v * (a0 * b0 * c0);
+        g.c[1] += v * (a1 * b0 * c0 + a0 * b1 * c0 + a0 * b0 * c1);
+        g.c[2] += v * (a1 * b1 * c0 + a1 * b0 * c1 + a0 * b1 * c1);
+        g.c[3] += v * (a1 * b1 * c1);
+        g.scale = std::max(g.scale, std::abs(v));
+    }
+    return g;
+}
+
+bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d& Q)
+{
+    if (!(r.tOut >= r.tIn) || !std::isfinite(r.tIn) || !std::isfinite(r.tOut)) return false;
+    P = r.clampedAt(r.tIn);
+    Q = r.clampedAt(r.tOut);
+    // A non-finite origin or direction makes the clamped points NaN-free only
+    // by accident of std::clamp; reject them explicitly.
+    for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(P[a]) || !std::isfinite(Q[a])) return false;
+    return true;
+}
+
+}  // namespace isocut

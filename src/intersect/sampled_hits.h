@@ -1,0 +1,30 @@
+// The step-and-refine hit finder of GPU ray casters and Open VKL: N + 1 evenly
+// spaced samples of the trilinear interpolant over the span (both ends
+// included), and each pair of neighbouring samples on different sides of T
+// refined by a few regula falsi steps (Illinois variant, which cannot stall at
+// one end of the bracket).
+//
+// By design it misses a pair of crossings that falls between two samples, and
+// it never reports touches; as N grows it converges toward the exact finder
+// (tests/intersect pin that). N is 1..64 (HitFinder parses it).
+#pragma once
+
+#include "intersect/cube_corners.h"
+#include "intersect/cube_ray.h"
+#include "intersect/hit.h"
+
+namespace isocut {
+
+CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int samples);
+
+struct SampledFinder {
+    int samples = 8;
+
+    void beginRay() {}
+    CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const
+    {
+        return sampledHits(c, r, T, samples);
+    }
+};
+
+}  // namespace isocut
