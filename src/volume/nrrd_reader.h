@@ -1,0 +1,47 @@
+// NRRD files (teem's "nearly raw raster data"): a text header, then the samples
+// in the same file (attached, .nrrd) or in the file its "data file:" field names
+// relative to the header (detached, .nhdr — or a .nrrd holding only a header, as
+// nucleon.nrrd does). Read here: 3-D volumes of the scalar types, raw / gzip /
+// ascii encodings, endian, byte skip, line skip, spacings or a diagonal "space
+// directions", "space origin". Everything else the format can say (other
+// dimensions, oblique or flipped axes, multi-file data) is refused by name rather
+// than read wrongly.
+#pragma once
+
+#include "volume/dense_volume.h"
+#include "volume/voxel_type.h"
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+
+namespace isocut {
+
+struct NrrdHeader {
+    enum class Encoding { Raw, Gzip, Ascii };
+
+    std::array<long long, 3> sizes{0, 0, 0};
+    VoxelType type = VoxelType::U8;
+    ByteOrder order = ByteOrder::Little;
+    Encoding encoding = Encoding::Raw;
+    std::array<double, 3> spacing{1.0, 1.0, 1.0};
+    std::array<double, 3> origin{0.0, 0.0, 0.0};
+    std::filesystem::path dataFile;  // resolved against the header's directory; empty when attached
+    std::size_t dataOffset = 0;      // attached: where the data starts in the header's file
+    long long lineSkip = 0;          // lines skipped in the data file, before decompression
+    long long byteSkip = 0;  // bytes skipped (of the decompressed stream for gzip); -1: data at the end
+};
+
+// Parses the header at the start of path. Throws isocut::Error naming the file,
+// the line and the field: no NRRD magic, a missing required field (dimension,
+// type, sizes, encoding, endian for multi-byte raw data), a number that does not
+// parse, an unsupported dimension, type or encoding.
+NrrdHeader readNrrdHeader(const std::filesystem::path& path);
+
+// Reads the volume (header and data). Errors as readNrrdHeader, plus a data file
+// that is missing or of the wrong size (both byte counts), corrupt gzip, and
+// NaN/Inf samples unless replaceNonFinite is given.
+DenseVolume readNrrd(const std::filesystem::path& path, std::optional<float> replaceNonFinite = std::nullopt);
+
+}  // namespace isocut

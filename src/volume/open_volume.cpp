@@ -1,0 +1,134 @@
+#include "volume/open_volume.h"
+
+#include "util/error.h"
+#include "volume/density_grid.h"
+#include "volume/geometry_check.h"
+#include "volume/nrrd_reader.h"
+#include "volume/tiff_reader.h"
+#include "volume/vdb_reader.h"
+
+#include <cctype>
+#include <regex>
+
+namespace isocut {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string s)
+{
+    for (char& c : s) c = char(std::tolower((unsigned char)c));
+    return s;
+}
+
+// The extension with a trailing .gz kept: "a.raw.gz" → ".raw.gz".
+std::string extensionOf(const fs::path& path)
+{
+    std::string ext = lower(path.extension().string());
+    if (ext == ".gz") ext = lower(path.stem().extension().string()) + ext;
+    return ext;
+}
+
+}  // namespace
+
+std::string volumeFormatFor(const fs::path& path)
+{
+    const std::string ext = extensionOf(path);
+    if (ext == ".raw" || ext == ".raw.gz" || ext == ".bin" || ext == ".bin.gz") return "raw";
+    if (ext == ".nrrd" || ext == ".nhdr") return "nrrd";
+    if (ext == ".vdb") return "vdb";
+    if (ext == ".tif" || ext == ".tiff") return "tiff";
+    if (stanfordPrefix(path)) return "stanford";
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+        for (const auto& e : fs::directory_iterator(path, ec)) {
+            const std::string x = lower(e.path().extension().string());
+            if (x == ".tif" || x == ".tiff") return "tiff";
+        }
+    }
+    if (!fs::exists(path, ec))
+        throw Error(path.string() + ": no such file (nor a slice set " + path.string() + ".1, .2, ...)");
+    throw Error(path.string() +
+                ": cannot tell the volume format from the name; name it (raw, stanford, nrrd, tiff, vdb)");
+}
+
+std::optional<RawLayout> rawLayoutFromName(const fs::path& path)
+{
+    static const std::regex pattern(R"(_(\d+)x(\d+)x(\d+)_([A-Za-z]+\d*)\.(raw|bin)(\.gz)?$)",
+                                    std::regex::icase);
+    std::smatch m;
+    const std::string name = path.filename().string();
+    if (!std::regex_search(name, m, pattern)) return std::nullopt;
+    RawLayout layout;
+    try {
+        layout.dims = {std::stoll(m[1]), std::stoll(m[2]), std::stoll(m[3])};
+        layout.type = parseVoxelType(m[4]);
+    } catch (const std::exception&) {
+        return std::nullopt;  // a name that only looks like the pattern
+    }
+    return layout;
+}
+
+openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
+{
+    const std::string format = req.format.empty() ? volumeFormatFor(req.path) : lower(req.format);
+    if (req.spacing) checkGeometry(*req.spacing, {0, 0, 0}, req.path.string() + " (requested spacing)");
+
+    if (format == "vdb") {
+        if (req.spacing)
+            throw Error(req.path.string() +
+                        ": a VDB file carries its own transform; --spacing does not apply");
+        return readVdb(req.path, req.gridName, req.replaceNonFinite);
+    }
+
+    DenseVolume v;
+    if (format == "raw") {
+        RawLayout layout = req.raw;
+        if (layout.dims == std::array<long long, 3>{0, 0, 0}) {
+            const std::optional<RawLayout> named = rawLayoutFromName(req.path);
+            if (!named)
+                throw Error(
+                    req.path.string() +
+                    ": a raw volume needs its dims and voxel type (e.g. --dims 256 256 113 --type u16), "
+                    "or a name like volume_256x256x113_uint16.raw");
+            layout.dims = named->dims;
+            layout.type = named->type;
+        }
+        v = readRaw(req.path, layout, req.replaceNonFinite);
+    } else if (format == "stanford") {
+        const std::optional<fs::path> prefix = stanfordPrefix(req.path);
+        v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
+    } else if (format == "nrrd") {
+        v = readNrrd(req.path, req.replaceNonFinite);
+    } else if (format == "tiff") {
+        v = readTiffStack(tiffFiles(req.path), req.spacing.value_or(std::array<double, 3>{1, 1, 1}),
+                          req.replaceNonFinite);
+    } else {
+        throw Error(req.path.string() + ": unknown volume format '" + req.format +
+                    "'; formats: raw, stanford, nrrd, tiff, vdb");
+    }
+    if (req.spacing) v.spacing = *req.spacing;
+    return makeDensityGrid(v);
+}
+
+std::string volumeFormatsHelp()
+{
+    return "Volume formats (inferred from the path unless --format names one):\n"
+           "  raw       .raw .raw.gz .bin: headerless samples, x fastest; needs --dims X Y Z and --type\n"
+           "            (" +
+           voxelTypeNames() +
+           "),\n"
+           "            --endian little|big, --header-bytes N; gzip is detected. Dims and type may come\n"
+           "            from a name like volume_256x256x113_uint16.raw\n"
+           "  stanford  dir/CThead (or dir/CThead.*): slices dir/CThead.1 .. .N, 16-bit big-endian,\n"
+           "            256x256 unless told, spacing 1 1 2 unless told\n"
+           "  nrrd      .nrrd .nhdr: attached or detached header; raw, gzip or ascii encoding\n"
+           "  tiff      .tif .tiff: multi-page TIFF, a directory of TIFFs, or a pattern dir/slice_*.tif\n"
+           "            (pages in name order); single channel 8/16/32-bit or float\n"
+           "  vdb       .vdb: an OpenVDB float or double grid (--grid NAME; default \"density\", else\n"
+           "            the first float grid), transform kept\n"
+           "NaN/Inf voxels are refused unless --replace-nonfinite VALUE is given.\n";
+}
+
+}  // namespace isocut

@@ -1,0 +1,154 @@
+#include "volume/vdb_reader.h"
+
+#include "util/error.h"
+#include "volume/density_grid.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace isocut {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool isScalarFloating(const std::string& type)
+{
+    return type == openvdb::FloatGrid::gridType() || type == openvdb::DoubleGrid::gridType();
+}
+
+std::string describe(const std::vector<VdbGridInfo>& grids)
+{
+    if (grids.empty()) return "the file holds no grids";
+    std::string s = "the file holds: ";
+    for (std::size_t n = 0; n < grids.size(); ++n) {
+        if (n) s += ", ";
+        s += "'" + grids[n].name + "' (" + grids[n].type + ")";
+    }
+    return s;
+}
+
+void requireFile(const fs::path& path)
+{
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file");
+    if (!fs::is_regular_file(path, ec)) throw Error(path.string() + ": not a regular file");
+}
+
+// Every OpenVDB call on a file goes through here, so that its exceptions reach
+// the user as isocut::Error naming the file.
+template <typename F> auto guarded(const fs::path& path, F&& f)
+{
+    try {
+        return f();
+    } catch (const Error&) {
+        throw;
+    } catch (const openvdb::Exception& e) {
+        throw Error(path.string() + ": not a readable VDB file: " + e.what());
+    } catch (const std::exception& e) {
+        throw Error(path.string() + ": not a readable VDB file: " + e.what());
+    }
+}
+
+std::vector<VdbGridInfo> gridsOf(openvdb::io::File& file)
+{
+    std::vector<VdbGridInfo> out;
+    const openvdb::GridPtrVecPtr metas = file.readAllGridMetadata();
+    for (const openvdb::GridBase::Ptr& g : *metas) out.push_back({g->getName(), g->type()});
+    return out;
+}
+
+}  // namespace
+
+std::vector<VdbGridInfo> listVdbGrids(const fs::path& path)
+{
+    requireFile(path);
+    initOpenVDB();
+    return guarded(path, [&] {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        std::vector<VdbGridInfo> grids = gridsOf(file);
+        file.close();
+        return grids;
+    });
+}
+
+openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridName,
+                                std::optional<float> replaceNonFinite)
+{
+    requireFile(path);
+    initOpenVDB();
+    openvdb::GridBase::Ptr base = guarded(path, [&] {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        const std::vector<VdbGridInfo> grids = gridsOf(file);
+        const VdbGridInfo* pick = nullptr;
+        if (!gridName.empty()) {
+            for (const VdbGridInfo& g : grids)
+                if (g.name == gridName) pick = &g;
+            if (!pick) throw Error(path.string() + ": no grid named '" + gridName + "'; " + describe(grids));
+        } else {
+            for (const VdbGridInfo& g : grids)
+                if (g.name == "density" && isScalarFloating(g.type)) pick = &g;
+            for (const VdbGridInfo& g : grids)
+                if (!pick && isScalarFloating(g.type)) pick = &g;
+            if (!pick) throw Error(path.string() + ": no float or double grid; " + describe(grids));
+        }
+        if (!isScalarFloating(pick->type))
+            throw Error(path.string() + ": grid '" + pick->name + "' is a " + pick->type +
+                        " grid; only float and double grids are volumes");
+        openvdb::GridBase::Ptr g = file.readGrid(pick->name);
+        file.close();
+        return g;
+    });
+
+    openvdb::FloatGrid::Ptr grid;
+    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) {
+        grid = f;
+    } else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base)) {
+        // Tree's converting copy keeps topology, tiles and active states.
+        auto tree = std::make_shared<openvdb::FloatTree>(d->tree());
+        grid = openvdb::FloatGrid::create(tree);
+        static_cast<openvdb::MetaMap&>(*grid) = static_cast<const openvdb::MetaMap&>(*d);
+        grid->setTransform(d->transform().copy());
+    } else {
+        throw Error(path.string() + ": grid '" + base->getName() + "' is a " + base->type() + " grid");
+    }
+    const std::string original = grid->getName();
+    grid->setName("density");
+    if (!original.empty() && original != "density")
+        grid->insertMeta("isocut_source_grid", openvdb::StringMetadata(original));
+    handleNonFinite(*grid, replaceNonFinite, path.string() + " grid '" + original + "'");
+    return grid;
+}
+
+void handleNonFinite(openvdb::FloatGrid& grid, std::optional<float> replacement, const std::string& what)
+{
+    std::uint64_t count = 0;
+    openvdb::Coord first;
+    for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
+        if (std::isfinite(*it)) continue;
+        if (count == 0) first = it.getCoord();
+        count += it.isVoxelValue() ? 1 : it.getVoxelCount();
+    }
+    const bool badBackground = !std::isfinite(grid.background());
+    if (count == 0 && !badBackground) return;
+    if (!replacement) {
+        std::ostringstream os;
+        os << what << ": ";
+        if (count) {
+            os << count << " NaN/Inf voxel" << (count > 1 ? "s" : "") << ", the first at (" << first.x()
+               << "," << first.y() << "," << first.z() << ")";
+            if (badBackground) os << ", and a NaN/Inf background";
+        } else {
+            os << "the background value is NaN/Inf";
+        }
+        os << "; pass --replace-nonfinite VALUE to replace them";
+        throw Error(os.str());
+    }
+    for (auto it = grid.tree().beginValueAll(); it; ++it)
+        if (!std::isfinite(*it)) it.setValue(*replacement);
+    if (badBackground) grid.tree().root().setBackground(*replacement, false);
+}
+
+}  // namespace isocut
