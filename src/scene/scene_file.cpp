@@ -402,6 +402,41 @@ ordered_json cutsJson(const std::vector<CutPlaneSpec>& cuts)
     return a;
 }
 
+// nlohmann's dump(2) puts every array element on its own line; a scene reads
+// better with vectors on one line ("eye": [0.0, -3.2, 2.4]), so arrays of
+// scalars stay inline and only objects and arrays of objects are broken.
+void pretty(const ordered_json& j, std::string& out, int indent)
+{
+    const auto scalarArray = [](const ordered_json& a) {
+        return std::all_of(a.begin(), a.end(), [](const ordered_json& e) { return e.is_primitive(); });
+    };
+    const std::string pad(std::size_t(indent + 2), ' ');
+    if (j.is_object() && !j.empty()) {
+        out += "{\n";
+        std::size_t i = 0;
+        for (const auto& [key, value] : j.items()) {
+            out += pad + ordered_json(key).dump() + ": ";
+            pretty(value, out, indent + 2);
+            out += ++i < j.size() ? ",\n" : "\n";
+        }
+        out += std::string(std::size_t(indent), ' ') + "}";
+    } else if (j.is_array() && !j.empty() && !scalarArray(j)) {
+        out += "[\n";
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            out += pad;
+            pretty(j[i], out, indent + 2);
+            out += i + 1 < j.size() ? ",\n" : "\n";
+        }
+        out += std::string(std::size_t(indent), ' ') + "]";
+    } else if (j.is_array()) {
+        out += "[";
+        for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + j[i].dump();
+        out += "]";
+    } else {
+        out += j.dump();
+    }
+}
+
 fs::path absoluteDir(const fs::path& dir)
 {
     return dir.empty() ? dir : fs::absolute(dir).lexically_normal();
@@ -513,7 +548,9 @@ std::string sceneToJson(const Scene& s)
                    {"depth", s.output.depth.string()},
                    {"hits", s.output.hits.string()},
                    {"buffer", s.output.buffer.string()}};
-    return j.dump(2) + "\n";
+    std::string text;
+    pretty(j, text, 0);
+    return text + "\n";
 }
 
 void saveScene(const Scene& scene, const fs::path& file)
