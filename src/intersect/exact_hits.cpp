@@ -96,7 +96,7 @@ CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T)
     for (int i = 0; i < ne; ++i) u[n++] = e[i];
     u[n++] = 1;
     for (int i = 0; i < n; ++i) {
-        gu[i] = g(u[i]);
+        gu[i] = i == 0 ? g.c[0] : i == n - 1 ? g.atExit : g(u[i]);
         inside[i] = gu[i] > 0;
     }
 

@@ -42,6 +42,7 @@ RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::m
         g.c[1] += v * (a1 * b0 * c0 + a0 * b1 * c0 + a0 * b0 * c1);
         g.c[2] += v * (a1 * b1 * c0 + a1 * b0 * c1 + a0 * b1 * c1);
         g.c[3] += v * (a1 * b1 * c1);
+        g.atExit += v * ((bx ? Q.x() : 1 - Q.x()) * (by ? Q.y() : 1 - Q.y()) * (bz ? Q.z() : 1 - Q.z()));
         g.scale = std::max(g.scale, std::abs(v));
     }
     return g;
@@ -52,6 +53,19 @@ bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d
     if (!(r.tOut >= r.tIn) || !std::isfinite(r.tIn) || !std::isfinite(r.tOut)) return false;
     P = r.clampedAt(r.tIn);
     Q = r.clampedAt(r.tOut);
+    // The traversal's tIn and tOut are where the ray meets a face, but o + t d
+    // rounds to a few ulps (times the distance travelled) off it. Put such
+    // points on the face: a face whose values all equal T must read exactly T
+    // (outside), in this cube and in its neighbour, or integer CT data would
+    // gain or lose crossings at faces by rounding. 1e-12 of a cube is far
+    // below anything visible and above the rounding of rays that travel
+    // thousands of cubes.
+    constexpr double kSnap = 1e-12;
+    for (openvdb::math::Vec3d* p : {&P, &Q})
+        for (int a = 0; a < 3; ++a) {
+            if ((*p)[a] < kSnap) (*p)[a] = 0;
+            if ((*p)[a] > 1 - kSnap) (*p)[a] = 1;
+        }
     // A non-finite origin or direction makes the clamped points NaN-free only
     // by accident of std::clamp; reject them explicitly.
     for (int a = 0; a < 3; ++a)

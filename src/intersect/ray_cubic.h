@@ -20,6 +20,10 @@ namespace isocut {
 
 struct RayCubic {
     double c[4] = {0, 0, 0, 0};  // g(u) = c[0] + c[1] u + c[2] u^2 + c[3] u^3
+    // g at u = 1 straight from the exit point's trilinear weights, not by
+    // Horner: on a face whose values equal T it is exactly 0, as the next
+    // cube's c[0] is, so the side at a shared face never depends on rounding.
+    double atExit = 0;
     // max |corner - T|: the magnitude every rounding error below is relative to.
     double scale = 0;
 
@@ -37,7 +41,8 @@ struct RayCubic {
 // g along the segment from entry point P to exit point Q (cube-local).
 RayCubic rayCubic(const CubeCorners& c, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T);
 
-// The span's segment: entry and exit points clamped into the cube. Returns
+// The span's segment: entry and exit points clamped into the cube, and
+// coordinates within 1e-12 of a face put on it (see the .cpp for why). Returns
 // false when the span is empty, reversed or not finite (no hits there).
 bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d& Q);
 

@@ -48,10 +48,10 @@ CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int sampl
     const openvdb::math::Vec3d D = Q - P;
     const double span = r.tOut - r.tIn;
     const double h = 1.0 / samples;
-    double ua = 0, ga = g(0);
+    double ua = 0, ga = g.c[0];
     for (int i = 1; i <= samples; ++i) {
         const double ub = i == samples ? 1.0 : i * h;
-        const double gb = g(ub);
+        const double gb = i == samples ? g.atExit : g(ub);
         if ((ga > 0) != (gb > 0)) {
             const double u = refine(g, ua, ga, ub, gb);
             out.push({std::clamp(r.tIn + u * span, r.tIn, r.tOut), P + u * D,
