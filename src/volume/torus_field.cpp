@@ -29,9 +29,14 @@ double TorusField::exactCrossing(Vec3d o, Vec3d d, double tMin, double tMax, dou
 {
     const double a = r - T;  // tube radius of the level set
     if (!(a > 0.0)) return kNoCrossing;
-    // With q = o - centre + t d: (|q|^2 + R^2 - a^2)^2 - 4 R^2 (qx^2 + qy^2) = 0.
-    // Squaring also admits (rho + R)^2 + z^2 = a^2 (only when a > R, the
-    // spindle's far side), so roots are checked against the real surface.
+    // With q = o - centre + t d, inside is A < 2 R rho (A = |q|^2 + R^2 - a^2,
+    // rho the distance from the axis); squaring gives the quartic
+    // A^2 - 4 R^2 rho^2 = (A - 2 R rho)(A + 2 R rho). For a < R the second
+    // factor is at least R^2 - a^2 > 0, so the quartic changes sign exactly
+    // where the ray crosses. A spindle torus (a >= R) has a second factor that
+    // vanishes on the axis, where the quartic only touches zero at real
+    // crossings: those level sets are bracketed numerically instead.
+    if (!(a < R)) return bracketedCrossing(*this, o, d, tMin, tMax, T);
     const Vec3d q = o - centre;
     const double dd = d.dot(d), qd = q.dot(d);
     const double K = q.dot(q) + R * R - a * a;
@@ -43,12 +48,8 @@ double TorusField::exactCrossing(Vec3d o, Vec3d d, double tMin, double tMax, dou
         K * K - R4 * e0, 4.0 * qd * K - R4 * 2.0 * e1, 4.0 * qd * qd + 2.0 * dd * K - R4 * e2, 4.0 * dd * qd,
         dd * dd,
     };
-    for (double t : signChangeRoots(c, tMin, tMax)) {
-        const Vec3d p = q + d * t;
-        // On the true surface |p|^2 + R^2 - a^2 = 2 R rho >= 0.
-        if (p.dot(p) + R * R - a * a >= 0.0) return t;
-    }
-    return kNoCrossing;
+    const auto ts = signChangeRoots(c, tMin, tMax);
+    return ts.empty() ? kNoCrossing : ts.front();
 }
 
 }  // namespace isocut

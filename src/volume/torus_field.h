@@ -2,8 +2,10 @@
 // circle), where the core circle has radius R in the plane z = centre.z.
 // Positive inside; threshold T gives the torus of tube radius r - T and the
 // value is the exact distance to every level set. Its ray crossings are the
-// roots of a quartic (solved by signChangeRoots), and rays see up to four hits,
-// so it exercises pairs of crossings and silhouettes a sphere cannot.
+// roots of a quartic (solved by signChangeRoots; level sets whose tube radius
+// reaches R, self-intersecting spindles, are bracketed numerically), and rays
+// see up to four hits, so it exercises pairs of crossings and silhouettes a
+// sphere cannot.
 #pragma once
 
 #include "volume/field.h"
