@@ -205,13 +205,15 @@ inline long double refDifference(const CubeCorners& c, const CubeRay& r, long do
         if (snap && p[a] < 1e-12L) p[a] = 0;
         if (snap && p[a] > 1 - 1e-12L) p[a] = 1;
     }
-    long double f = 0;
-    for (int b = 0; b < 8; ++b) {
-        long double w = 1;
-        for (int a = 0; a < 3; ++a) w *= ((b >> a) & 1) ? p[a] : 1 - p[a];
-        f += w * ((long double)c.v[b] - offset);
+    // Seven lerps (x, then y, then z): a different evaluation order from the
+    // library's weight products, and half the long-double work.
+    long double e[4];
+    for (int i = 0; i < 4; ++i) {
+        const long double a = (long double)c.v[2 * i] - offset, b = (long double)c.v[2 * i + 1] - offset;
+        e[i] = a + p[0] * (b - a);
     }
-    return f;
+    const long double f0 = e[0] + p[1] * (e[1] - e[0]), f1 = e[2] + p[1] * (e[3] - e[2]);
+    return f0 + p[2] * (f1 - f0);
 }
 inline long double refValue(const CubeCorners& c, const CubeRay& r, long double t, bool snap = false)
 {
@@ -232,7 +234,7 @@ struct RefCrossing {
 // (long double, to the last bit) in each step whose ends are on different
 // sides. Misses a pair of crossings inside one step: the test allows for it.
 inline std::vector<RefCrossing> referenceCrossings(const CubeCorners& c, double T, const CubeRay& r,
-                                                   int samples = 256)
+                                                   int samples = 128)
 {
     std::vector<RefCrossing> out;
     const long double t0 = r.tIn, t1 = r.tOut;

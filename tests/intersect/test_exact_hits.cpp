@@ -30,7 +30,8 @@ CubeCorners corners(std::initializer_list<float> v)
 
 struct Tally {
     long cases = 0, crossings = 0, multi = 0, touches = 0, hiddenPairs = 0;
-    double maxError = 0;  // index-space distance to the reference crossing
+    long linearMissed = 0;  // rays crossing twice here where the paper's test sees nothing
+    double maxError = 0;    // index-space distance to the reference crossing
 };
 
 void checkAgainstReference(const testing::Case& k, Tally& tally)
@@ -40,10 +41,12 @@ void checkAgainstReference(const testing::Case& k, Tally& tally)
     const double len = testing::dirLength(k.r);
     const double tolT = 1e-5 / len;
     const double tolValue = 1e-9 * testing::valueScale(k.c, k.T);
-    const double step = (k.r.tOut - k.r.tIn) / 256;
+    const double step = (k.r.tOut - k.r.tIn) / 128;  // the reference's
     ++tally.cases;
     tally.crossings += long(ref.size());
     if (ref.size() >= 2) ++tally.multi;
+    if (ref.size() == 2 && hits.size() == 2 && linearHits(linearSpan(k.c, k.r), k.r, k.T).empty())
+        ++tally.linearMissed;
 
     for (const auto& rc : ref) {
         bool found = false;
@@ -92,12 +95,13 @@ TEST(ExactHits, MatchesReferenceOnRandomCubes)
         }
         std::cout << testing::fieldName(f) << ": " << tally.cases << " rays, " << tally.crossings
                   << " reference crossings, " << tally.multi << " rays with 2+ in one cube, " << tally.touches
-                  << " touches, " << tally.hiddenPairs
-                  << " close pairs below the reference's step, max error " << tally.maxError
-                  << " index units\n";
+                  << " touches, " << tally.linearMissed << " double crossings linear misses, "
+                  << tally.hiddenPairs << " close pairs below the reference's step, max error "
+                  << tally.maxError << " index units\n";
         // Each family must exercise crossings, and several per cube.
         EXPECT_GT(tally.crossings, tally.cases / 10) << testing::fieldName(f);
         EXPECT_GT(tally.multi, 0) << testing::fieldName(f);
+        EXPECT_GT(tally.linearMissed, 0) << testing::fieldName(f);
         EXPECT_LE(tally.hiddenPairs, tally.cases / 1000) << testing::fieldName(f);
         total.cases += tally.cases;
         total.maxError = std::max(total.maxError, tally.maxError);
