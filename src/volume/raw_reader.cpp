@@ -6,6 +6,7 @@
 
 #include <cctype>
 #include <sstream>
+#include <utility>
 
 namespace isocut {
 
@@ -60,10 +61,25 @@ DenseVolume readRaw(const fs::path& path, const RawLayout& layout, std::optional
     const std::size_t count = checkedVoxelCount(layout.dims, bytesPerVoxel(layout.type), what);
     const std::uint64_t expected = layout.headerBytes + std::uint64_t(count) * bytesPerVoxel(layout.type);
     Bytes bytes = readFileBytes(path);
-    const bool gz =
-        endsWithGz(path) || (hasGzipMagic(bytes.data(), bytes.size()) && bytes.size() != expected);
-    if (gz) bytes = gunzip(bytes.data(), bytes.size(), what);
-    DenseVolume v = decodeRawBytes(bytes.data(), bytes.size(), layout, gz ? what + " (decompressed)" : what);
+    bool inflated = false;
+    if (endsWithGz(path)) {
+        bytes = gunzip(bytes.data(), bytes.size(), what);
+        inflated = true;
+    } else if (hasGzipMagic(bytes.data(), bytes.size())) {
+        // Compressed under a plain name, or raw samples that happen to start with
+        // 1f 8b: whichever gives the expected size is the file.
+        try {
+            Bytes out = gunzip(bytes.data(), bytes.size(), what);
+            if (out.size() == expected || bytes.size() != expected) {
+                bytes = std::move(out);
+                inflated = true;
+            }
+        } catch (const Error&) {
+            if (bytes.size() != expected) throw;
+        }
+    }
+    DenseVolume v =
+        decodeRawBytes(bytes.data(), bytes.size(), layout, inflated ? what + " (decompressed)" : what);
     v.source = what;
     handleNonFinite(v, replaceNonFinite ? &*replaceNonFinite : nullptr);
     return v;

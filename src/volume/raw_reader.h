@@ -28,7 +28,8 @@ struct RawLayout {
 };
 
 // Reads path as raw samples. It is inflated first when its name ends in .gz, or
-// when it starts with the gzip magic and is not itself exactly the expected size.
+// when it starts with the gzip magic (unless it is exactly the expected size and
+// inflating it does not give that size: raw samples that begin with 1f 8b).
 // Throws isocut::Error naming path: missing file, bad dims, size mismatch (with
 // both byte counts), corrupt gzip, NaN/Inf samples unless replaceNonFinite.
 DenseVolume readRaw(const std::filesystem::path& path, const RawLayout& layout,

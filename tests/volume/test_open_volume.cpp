@@ -1,0 +1,173 @@
+#include "support/test_support.h"
+#include "test_reader_files.h"
+#include "volume/density_grid.h"
+#include "volume/open_volume.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <utility>
+
+namespace isocut {
+namespace {
+
+using namespace isocut::testing;
+namespace fs = std::filesystem;
+
+std::pair<float, float> activeRange(const openvdb::FloatGrid& g)
+{
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (auto it = g.cbeginValueOn(); it; ++it) {
+        lo = std::min(lo, *it);
+        hi = std::max(hi, *it);
+    }
+    return {lo, hi};
+}
+
+TEST(OpenVolume, InfersFormatsFromPaths)
+{
+    const fs::path dir = scratchDir();
+    writeBytes(dir / "CT.1", ByteVec(8, 0));
+    EXPECT_EQ(volumeFormatFor(dir / "a.raw"), "raw");
+    EXPECT_EQ(volumeFormatFor(dir / "a.RAW.gz"), "raw");
+    EXPECT_EQ(volumeFormatFor(dir / "a.bin"), "raw");
+    EXPECT_EQ(volumeFormatFor(dir / "a.nrrd"), "nrrd");
+    EXPECT_EQ(volumeFormatFor(dir / "a.nhdr"), "nrrd");
+    EXPECT_EQ(volumeFormatFor(dir / "a.vdb"), "vdb");
+    EXPECT_EQ(volumeFormatFor(dir / "a.tif"), "tiff");
+    EXPECT_EQ(volumeFormatFor(dir / "s*.tiff"), "tiff");
+    EXPECT_EQ(volumeFormatFor(dir / "CT"), "stanford");
+    EXPECT_EQ(volumeFormatFor(fs::path((dir / "CT").string() + ".*")), "stanford");
+    expectError([&] { volumeFormatFor(dir / "MR"); }, {"MR", "no such file"});
+    writeText(dir / "notes.txt", "x");
+    expectError([&] { volumeFormatFor(dir / "notes.txt"); }, {"notes.txt", "format"});
+}
+
+TEST(OpenVolume, RawBecomesDensityGridWithSpacing)
+{
+    const fs::path file = scratchDir() / "v.raw";
+    std::vector<double> values(4 * 3 * 2);
+    for (std::size_t n = 0; n < values.size(); ++n) values[n] = double(n) * 10;
+    writeBytes(file, encode<std::uint16_t>(values, ByteOrder::Big));
+    VolumeRequest req;
+    req.path = file;
+    req.raw.dims = {4, 3, 2};
+    req.raw.type = VoxelType::U16;
+    req.raw.order = ByteOrder::Big;
+    req.raw.spacing = {1, 1, 2};
+    const auto g = openVolume(req);
+    EXPECT_EQ(g->getName(), "density");
+    EXPECT_EQ(g->activeVoxelCount(), openvdb::Index64(24));
+    EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));
+    EXPECT_EQ(g->tree().getValue(openvdb::Coord(3, 2, 1)), 230.0f);
+    EXPECT_EQ(cubeDomain(*g), openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(2, 1, 0)));
+
+    req.spacing = std::array<double, 3>{0.5, 0.5, 0.5};  // the request's spacing wins
+    EXPECT_EQ(spacingOf(*openVolume(req)), (std::array<double, 3>{0.5, 0.5, 0.5}));
+}
+
+TEST(OpenVolume, RawNeedsDimsUnlessTheNameSaysThem)
+{
+    const fs::path dir = scratchDir();
+    writeBytes(dir / "plain.raw", ByteVec(8, 1));
+    VolumeRequest req;
+    req.path = dir / "plain.raw";
+    expectError([&] { openVolume(req); }, {"plain.raw", "dims"});
+
+    writeBytes(dir / "blob_2x2x3_uint16.raw",
+               encode<std::uint16_t>(std::vector<double>(12, 300), ByteOrder::Little));
+    req.path = dir / "blob_2x2x3_uint16.raw";
+    const auto g = openVolume(req);
+    EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
+              openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(1, 1, 2)));
+    EXPECT_EQ(g->tree().getValue(openvdb::Coord(1, 1, 2)), 300.0f);
+
+    const auto layout = rawLayoutFromName("hydrogen_atom_128x128x128_uint8.raw");
+    ASSERT_TRUE(layout.has_value());
+    EXPECT_EQ(layout->dims, (std::array<long long, 3>{128, 128, 128}));
+    EXPECT_EQ(layout->type, VoxelType::U8);
+    EXPECT_EQ(rawLayoutFromName("x_64x64x64_float32.raw.gz")->type, VoxelType::F32);
+    EXPECT_FALSE(rawLayoutFromName("x_64x64_float32.raw").has_value());
+    EXPECT_FALSE(rawLayoutFromName("x_4x4x4_quux.raw").has_value());
+}
+
+TEST(OpenVolume, NrrdStanfordAndUnknownFormat)
+{
+    const fs::path dir = scratchDir();
+    writeText(dir / "a.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 1 1\nspacings: 3 4 5\n"
+                              "encoding: raw\n\n\x07\x09");
+    VolumeRequest req;
+    req.path = dir / "a.nrrd";
+    auto g = openVolume(req);
+    EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{3, 4, 5}));
+    EXPECT_EQ(g->tree().getValue(openvdb::Coord(1, 0, 0)), 9.0f);
+
+    for (int n = 1; n <= 3; ++n)
+        writeBytes(dir / ("S." + std::to_string(n)), encode<std::uint16_t>({1, 2, 3, 4}, ByteOrder::Big));
+    req = {};
+    req.path = dir / "S";
+    req.stanford.width = 2;
+    req.stanford.height = 2;
+    g = openVolume(req);
+    EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
+              openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(1, 1, 2)));
+    EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));
+
+    req.format = "pgm";
+    expectError([&] { openVolume(req); }, {"pgm", "raw, stanford, nrrd, tiff, vdb"});
+}
+
+TEST(OpenVolume, VdbRefusesSpacingAndKeepsItsTransform)
+{
+    const fs::path file = scratchDir() / "v.vdb";
+    initOpenVDB();
+    auto grid = openvdb::DoubleGrid::create(0.0);
+    grid->setName("rho");
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(0.25));
+    grid->tree().setValue(openvdb::Coord(1, 2, 3), 4.5);
+    openvdb::io::File(file.string()).write({grid});
+    VolumeRequest req;
+    req.path = file;
+    const auto g = openVolume(req);
+    EXPECT_EQ(g->getName(), "density");
+    EXPECT_EQ(g->tree().getValue(openvdb::Coord(1, 2, 3)), 4.5f);
+    EXPECT_DOUBLE_EQ(g->voxelSize()[0], 0.25);
+    req.spacing = std::array<double, 3>{1, 1, 1};
+    expectError([&] { openVolume(req); }, {"v.vdb", "transform"});
+}
+
+TEST(OpenVolume, HelpNamesEveryFormat)
+{
+    const std::string help = volumeFormatsHelp();
+    for (const char* word : {"raw", "stanford", "nrrd", "tiff", "vdb", ".nhdr", "--replace-nonfinite", "u16"})
+        EXPECT_NE(help.find(word), std::string::npos) << word;
+}
+
+TEST(OpenVolume, RealDatasetsThroughOneEntryPoint)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(dir);
+    VolumeRequest req;
+    req.path = dir / "CThead" / "CThead";
+    auto g = openVolume(req);
+    EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
+              openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(255, 255, 112)));
+    EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));
+    EXPECT_EQ(activeRange(*g), std::make_pair(0.0f, 3272.0f));
+
+    req = {};
+    req.path = dir / "hydrogenAtom" / "hydrogen_atom_128x128x128_uint8.raw";  // dims from the name
+    g = openVolume(req);
+    EXPECT_EQ(g->activeVoxelCount(), openvdb::Index64(128) * 128 * 128);
+    EXPECT_EQ(activeRange(*g).second, 250.0f);
+
+    req = {};
+    req.path = dir / "nucleon" / "nucleon.nrrd";
+    EXPECT_EQ(openVolume(req)->activeVoxelCount(), openvdb::Index64(41) * 41 * 41);
+
+    req = {};
+    req.path = dir / "vdb" / "sphere.vdb";
+    EXPECT_GT(openVolume(req)->activeVoxelCount(), 1000u);
+}
+
+}  // namespace
+}  // namespace isocut
