@@ -1,0 +1,14 @@
+#include "traverse/hierarchical_dda.h"
+
+namespace isocut {
+
+HierarchicalDda::HierarchicalDda(const openvdb::MaskGrid& mask) : tree_(&mask.tree()), acc_(mask.tree())
+{
+    openvdb::CoordBBox bbox;
+    if (tree_->evalActiveVoxelBoundingBox(bbox)) {
+        box_ = CubeBox{{bbox.min().x(), bbox.min().y(), bbox.min().z()},
+                       {bbox.max().x(), bbox.max().y(), bbox.max().z()}};
+    }
+}
+
+}  // namespace isocut

@@ -1,0 +1,141 @@
+// Hierarchical traversal over the transverse MaskGrid's tree: empty space is
+// skipped a whole node at a time (an absent root entry or inactive root tile:
+// 4096^3; an inactive tile of a 4096^3 internal node: 128^3; of a 128^3 node:
+// 8^3), and inside a leaf, or an active tile (every cube transverse), the
+// voxel-level DDA of ray_cells.h steps cube by cube. It reports exactly the
+// spans FlatDda reports, bit for bit.
+//
+// Why not OpenVDB's math::VolumeHDDA / tools::VolumeRayIntersector: they step
+// with math::DDA, which accumulates tNext += tDelta (the times drift from the
+// exact boundary times over long rays), breaks ties by stepping the highest
+// axis first and visits zero-length edge cells, and whose node-level times come
+// from a different formula than the voxel level's, so their spans cannot be
+// made to agree bitwise with the flat DDA. They also need a finite ray clipped
+// by math::Ray (which drops segments shorter than 1e-5) and can loop on a
+// semi-infinite ray against an empty grid (OpenVDB #1710). Here the skipping
+// is a few lines over the tree's node levels: the cell's node is found with a
+// ValueAccessor (probeConstLeaf, getValueDepth, isValueOn), the time the ray
+// leaves an empty node comes from planeTime, and the DDA re-enters at c(t)
+// through RayCells::start, the same state the flat DDA is in at that time.
+//
+// Expensive header (openvdb.h): include it from .cpp files only. An object
+// holds a ValueAccessor and so is per thread: build one per grid and copy it
+// for each thread (copying is cheap, nothing of the tree is copied). The grid
+// must outlive it and not change while it is used.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tree/ValueAccessor.h>
+
+#include "traverse/clip.h"
+#include "traverse/cube_box.h"
+#include "traverse/cube_span.h"
+#include "traverse/ray.h"
+#include "traverse/ray_cells.h"
+#include "traverse/traversal_counters.h"
+
+namespace isocut {
+
+class HierarchicalDda {
+  public:
+    using TreeT = openvdb::MaskTree;
+    using LeafT = TreeT::LeafNodeType;
+
+    // Active cubes of mask are the transverse cubes (cube coordinate = voxel
+    // coordinate). Works with leaves and active tiles at any level.
+    explicit HierarchicalDda(const openvdb::MaskGrid& mask);
+
+    // The active bounding box: rays are clipped to it, so a ray that misses
+    // every transverse cube's neighbourhood costs one clip.
+    CubeBox box() const { return box_; }
+
+    // Same contract as FlatDda::traverse.
+    template <CubeVisitor V>
+    TraversalCounters traverse(const IndexRay& ray, V&& visit, double tMin = 0.0,
+                               double tMax = std::numeric_limits<double>::infinity());
+
+  private:
+    using RootT = TreeT::RootNodeType;
+    using UpperT = RootT::ChildNodeType;   // 4096^3
+    using LowerT = UpperT::ChildNodeType;  // 128^3
+    // log2 of the edge of the region a value at getValueDepth() d stands for.
+    static int regionLog2(int depth)
+    {
+        return depth == 2   ? int(LeafT::TOTAL)    // tile in a 128^3 node: 8^3
+               : depth == 1 ? int(LowerT::TOTAL)   // tile in a 4096^3 node: 128^3
+                            : int(UpperT::TOTAL);  // root tile or no root entry: 4096^3
+    }
+
+    const TreeT* tree_;
+    openvdb::tree::ValueAccessor<const TreeT> acc_;
+    CubeBox box_;
+};
+
+template <CubeVisitor V>
+TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, double tMin, double tMax)
+{
+    TraversalCounters n;
+    const RaySegment seg = clipRay(ray, box_, tMin, tMax);
+    if (!seg.hit()) return n;
+    const RayCells rc(ray);
+    DdaCursor cur = rc.start(seg.tEnter, box_);
+    const std::uint64_t bound = rc.stepBound(seg, box_);
+    std::uint64_t moves = 0;  // steps and skips: each moves an axis >= 1 cell
+
+    for (;;) {
+        const openvdb::Coord ijk(cur.cell[0], cur.cell[1], cur.cell[2]);
+        const LeafT* leaf = acc_.probeConstLeaf(ijk);
+        int log2 = int(LeafT::TOTAL);
+        if (!leaf) {
+            log2 = regionLog2(acc_.getValueDepth(ijk));
+            if (!acc_.isValueOn(ijk)) {
+                // Empty region: leave it at the earliest of its far faces.
+                ++n.nodesSkipped;
+                if (++moves > bound) {
+                    ++n.overruns;
+                    return n;
+                }
+                const int keep = ~((1 << log2) - 1);
+                double tb = std::numeric_limits<double>::infinity();
+                for (int a = 0; a < 3; ++a) {
+                    if (rc.step(a) == 0) continue;
+                    const int lo = cur.cell[a] & keep;
+                    const double t =
+                        planeTime(rc.step(a) > 0 ? lo + (1 << log2) : lo, rc.origin(a), rc.dir(a));
+                    if (t < tb) tb = t;
+                }
+                if (!(tb < seg.tExit)) return n;
+                cur = rc.start(tb, box_);
+                continue;
+            }
+        }
+        // A leaf, or an active tile (every cube in it is transverse): step
+        // cube by cube until the ray leaves this region.
+        const int keep = ~((1 << log2) - 1);
+        const std::array<int, 3> region{cur.cell[0] & keep, cur.cell[1] & keep, cur.cell[2] & keep};
+        for (;;) {
+            const double tOut = cur.tOut();
+            const double tEnd = tOut < seg.tExit ? tOut : seg.tExit;
+            ++n.cubesStepped;
+            if (cur.t < tEnd && (!leaf || leaf->getValueMask().isOn(LeafT::coordToOffset(
+                                              openvdb::Coord(cur.cell[0], cur.cell[1], cur.cell[2]))))) {
+                ++n.cubesVisited;
+                if (!visit(CubeSpan{cur.cell, cur.t, tEnd})) return n;
+            }
+            if (tOut >= seg.tExit) return n;
+            if (++moves > bound) {
+                ++n.overruns;
+                return n;
+            }
+            rc.advance(cur, tOut);
+            if (((cur.cell[0] ^ region[0]) | (cur.cell[1] ^ region[1]) | (cur.cell[2] ^ region[2])) & keep)
+                break;
+        }
+    }
+}
+
+}  // namespace isocut

@@ -1,0 +1,145 @@
+// Where a ray is, cell by cell: the voxel-level DDA both traversals share.
+//
+// The contract (both traversals implement exactly this, and the tests hold them
+// to it bit for bit). Along an axis a with d_a != 0 the ray is in cell c during
+// [enter_a(c), leave_a(c)), the planeTime()s of the cell's two faces in the
+// order the ray crosses them; along an axis with d_a == 0 it is in cell
+// floor(o_a) all the time (cells are half-open, like OpenVDB's). The ray's cell
+// at time t, c(t), is the triple of those: piecewise constant and
+// right-continuous in t. A traversal reports each transverse cube that c(t)
+// takes for t in the clipped segment [tEnter, tExit), in order, with tIn the
+// first such t and tOut = min(the last one's end, tExit). Consequences:
+//
+// - The DDA state is a pure function of the ray and the current cell: each
+//   boundary time is computed from the integer cell index (planeTime), never
+//   accumulated, so a 4096-cube ray ends in the right cube and a traversal that
+//   skips empty space can re-enter at c(t) and agree bitwise with one that
+//   stepped through it (start() is that re-entry).
+// - Ties: when several axes cross a plane at the same t they all step at once.
+//   The ray goes diagonally through an edge or corner and never visits the
+//   zero-length cells beside it (OpenVDB's math::DDA visits them, stepping z,
+//   then y, then x). Reported spans therefore have tIn < tOut.
+// - Cells of zero duration can still occur when rounding gives two successive
+//   planes the same time (origins ~1e17 from the box); they are stepped
+//   through but never reported, so the reported sequence stays c(t)'s.
+// - A reported span's times do not depend on the box the ray was clipped to,
+//   as long as the box holds the cube: tIn = max(tMin, max_a enter_a(c)) and
+//   tOut = min(tMax, min_a leave_a(c)) (monotonicity of planeTime). That is
+//   why the flat traversal (its CubeBits box) and the hierarchical one (the
+//   mask's active bounding box) agree.
+// - For t in [tEnter, tExit) c(t) lies in the box, again by monotonicity, so
+//   the stepping loop needs no bounds check.
+// - Step bound: each step or skip moves at least one axis at least one cell,
+//   monotonically, from c(tEnter) towards c(tExit); stepBound() bounds the
+//   total from the clipped endpoints' positions (plus rounding slack, and never
+//   more than the box's size), so exceeding it is a bug, not a long ray.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "traverse/clip.h"
+#include "traverse/cube_box.h"
+#include "traverse/plane_time.h"
+#include "traverse/ray.h"
+
+namespace isocut {
+
+// The DDA's state: the current cell, the time each axis leaves it, and the
+// time the ray entered this state.
+struct DdaCursor {
+    std::array<int, 3> cell{0, 0, 0};
+    std::array<double, 3> tNext{0.0, 0.0, 0.0};
+    double t = 0.0;
+
+    double tOut() const { return std::min(tNext[0], std::min(tNext[1], tNext[2])); }
+};
+
+class RayCells {
+  public:
+    // Precondition: the ray is finite and clipRay found a hit.
+    explicit RayCells(const IndexRay& ray)
+    {
+        for (int a = 0; a < 3; ++a) {
+            o_[a] = ray.origin[a];
+            d_[a] = ray.dir[a];
+            step_[a] = d_[a] > 0.0 ? 1 : d_[a] < 0.0 ? -1 : 0;
+            up_[a] = d_[a] > 0.0 ? 1 : 0;
+        }
+    }
+
+    int step(int a) const { return step_[a]; }
+    double origin(int a) const { return o_[a]; }
+    double dir(int a) const { return d_[a]; }
+
+    // The time the ray leaves / enters cell c along axis a. Precondition: d_a != 0.
+    double leave(int a, int c) const { return planeTime(c + up_[a], o_[a], d_[a]); }
+    double enter(int a, int c) const { return planeTime(c + 1 - up_[a], o_[a], d_[a]); }
+
+    // c_a(t). Precondition: t in the segment clipRay gave for this box. The
+    // position is only a guess (it is rounded); the exact boundary times decide.
+    int cellAt(int a, double t, const CubeBox& box) const
+    {
+        if (step_[a] == 0) return int(std::floor(o_[a]));
+        const double lo = double(box.lo[a]) - 1.0;
+        const double hi = double(box.hi[a]) + 1.0;
+        int c = int(std::clamp(std::floor(o_[a] + t * d_[a]), lo, hi));
+        // The guards stop at the box's neighbours, should the precondition fail.
+        const int last = step_[a] > 0 ? box.hi[a] + 1 : box.lo[a] - 1;
+        const int first = step_[a] > 0 ? box.lo[a] - 1 : box.hi[a] + 1;
+        while (c != last && leave(a, c) <= t) c += step_[a];
+        while (c != first && enter(a, c) > t) c -= step_[a];
+        return c;
+    }
+
+    // The state at time t: c(t) and its leave times (re-entry after a skip too).
+    DdaCursor start(double t, const CubeBox& box) const
+    {
+        DdaCursor cur;
+        cur.t = t;
+        for (int a = 0; a < 3; ++a) {
+            cur.cell[a] = cellAt(a, t, box);
+            cur.tNext[a] = step_[a] != 0 ? leave(a, cur.cell[a]) : std::numeric_limits<double>::infinity();
+        }
+        return cur;
+    }
+
+    // Leaves the current state at tOut = cur.tOut(): every axis leaving at
+    // tOut steps (ties step together).
+    void advance(DdaCursor& cur, double tOut) const
+    {
+        for (int a = 0; a < 3; ++a) {
+            if (cur.tNext[a] == tOut) {
+                cur.cell[a] += step_[a];
+                cur.tNext[a] = leave(a, cur.cell[a]);
+            }
+        }
+        cur.t = tOut;
+    }
+
+    // An upper bound on the steps (and skips) a traversal of seg takes.
+    std::uint64_t stepBound(const RaySegment& seg, const CubeBox& box) const
+    {
+        std::uint64_t bound = 3;
+        for (int a = 0; a < 3; ++a) {
+            if (step_[a] == 0) continue;
+            const double lo = double(box.lo[a]);
+            const double hi = double(box.hi[a]) + 1.0;
+            const double pe = std::clamp(o_[a] + seg.tEnter * d_[a], lo, hi);
+            const double px = std::clamp(o_[a] + seg.tExit * d_[a], lo, hi);
+            const double slack = 2.0 + 4e-16 * (std::fabs(o_[a]) + std::fabs(pe) + std::fabs(px));
+            const double cells = std::fabs(std::floor(px) - std::floor(pe)) + slack;
+            bound += std::uint64_t(std::min(cells, hi - lo));
+        }
+        return bound;
+    }
+
+  private:
+    std::array<double, 3> o_{}, d_{};
+    std::array<int, 3> step_{}, up_{};
+};
+
+}  // namespace isocut
