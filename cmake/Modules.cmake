@@ -29,6 +29,7 @@ function(isocut_test name)
   add_executable(test_${name} ${_src})
   target_link_libraries(test_${name} PRIVATE ${T_DEPS} isocut_testing GTest::gtest_main)
   target_compile_options(test_${name} PRIVATE -Wall -Wextra)
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "ISOCUT_SHARED_VOLUMES=${ISOCUT_SHARED_VOLUMES};ISOCUT_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISOCUT_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
+  # Paths reach the tests as compile-time defaults of isocut_testing (a list in
+  # gtest_discover_tests' ENVIRONMENT property keeps only its first entry).
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120)
 endfunction()

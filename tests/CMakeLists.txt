@@ -8,6 +8,10 @@ set(ISOCUT_SHARED_VOLUMES "${PROJECT_SOURCE_DIR}/../shared/volumes" CACHE PATH
 add_library(isocut_testing STATIC support/test_support.cpp)
 target_include_directories(isocut_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isocut_testing PUBLIC GTest::gtest)
+target_compile_definitions(isocut_testing PRIVATE
+  ISOCUT_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ISOCUT_DEFAULT_BIN_DIR="${PROJECT_BINARY_DIR}/apps"
+  ISOCUT_DEFAULT_SHARED_VOLUMES="${ISOCUT_SHARED_VOLUMES}")
 
 # One executable per src/ module (tests mirror src/).
 isocut_test(util DEPS isocut_util)

@@ -18,7 +18,7 @@ bool inCI()
 fs::path sharedVolumes()
 {
     const char* env = std::getenv("ISOCUT_SHARED_VOLUMES");
-    fs::path p = env && *env ? fs::path(env) : sourceDir() / ".." / "shared" / "volumes";
+    fs::path p = env && *env ? fs::path(env) : fs::path(ISOCUT_DEFAULT_SHARED_VOLUMES);
     std::error_code ec;
     if (fs::is_directory(p / "CThead", ec)) return fs::weakly_canonical(p, ec);
     return {};
@@ -39,13 +39,13 @@ fs::path scratchDir()
 fs::path sourceDir()
 {
     const char* env = std::getenv("ISOCUT_SOURCE_DIR");
-    return env && *env ? fs::path(env) : fs::current_path();
+    return env && *env ? fs::path(env) : fs::path(ISOCUT_DEFAULT_SOURCE_DIR);
 }
 
 fs::path binDir()
 {
     const char* env = std::getenv("ISOCUT_BIN_DIR");
-    return env && *env ? fs::path(env) : fs::path();
+    return env && *env ? fs::path(env) : fs::path(ISOCUT_DEFAULT_BIN_DIR);
 }
 
 }  // namespace isocut::testing

@@ -7,7 +7,7 @@
 
 namespace isocut::testing {
 
-// ../shared/volumes (or $ISOCUT_SHARED_VOLUMES). When it is missing the calling
+// ../shared/volumes beside the repo (or $ISOCUT_SHARED_VOLUMES), or empty. When it is missing the calling
 // test fails under CI (CI=true) and skips with a message elsewhere; so call it
 // as: `const auto dir = sharedVolumes(); if (dir.empty()) return;`
 std::filesystem::path sharedVolumes();
@@ -18,8 +18,8 @@ std::filesystem::path scratchDir();
 // The repository root (for volumes/, scenes, golden images).
 std::filesystem::path sourceDir();
 
-// The directory holding the built apps (isocut-convert, ...), from
-// $ISOCUT_BIN_DIR; empty when unset.
+// The directory holding the built apps (isocut-convert, ...); $ISOCUT_BIN_DIR
+// overrides the build's own.
 std::filesystem::path binDir();
 
 }  // namespace isocut::testing
