@@ -9,14 +9,14 @@ using std::numbers::pi;
 
 double MarschnerLobbField::value(Vec3d p) const
 {
-    const double r = std::hypot(p.x(), p.y());
+    const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
     const double rhoR = std::cos(2.0 * pi * fM * std::cos(pi * r / 2.0));
     return (1.0 - std::sin(pi * p.z() / 2.0) + alpha * (1.0 + rhoR)) / (2.0 * (1.0 + alpha));
 }
 
 Vec3d MarschnerLobbField::gradient(Vec3d p) const
 {
-    const double r = std::hypot(p.x(), p.y());
+    const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
     const double k = 1.0 / (2.0 * (1.0 + alpha));
     // d rho_r / dr = sin(2 pi f_M cos(pi r/2)) * pi^2 f_M sin(pi r/2); the
     // x/r, y/r of dr/dx, dr/dy pair with sin(pi r/2) into the smooth

@@ -14,6 +14,31 @@ std::uint64_t splitmix64(std::uint64_t z)
     return z ^ (z >> 31);
 }
 
+// Per (seed, octave), so each octave is an independent lattice.
+std::uint64_t octaveKey(std::uint64_t seed, int octave)
+{
+    return splitmix64(seed ^ splitmix64(std::uint64_t(octave)));
+}
+
+// One strong mix of the key and the coordinates, each spread by a distinct
+// odd constant: cheap enough for 8 corners x octaves per sample, and
+// splitmix64's avalanche hides the linear combination. [0, 1), 53 bits.
+double hashedValue(std::uint64_t key, std::int64_t i, std::int64_t j, std::int64_t k)
+{
+    const std::uint64_t h =
+        splitmix64(key ^ (std::uint64_t(i) * 0x9e3779b97f4a7c15ull) ^
+                   (std::uint64_t(j) * 0xc2b2ae3d27d4eb4full) ^ (std::uint64_t(k) * 0x165667b19e3779f9ull));
+    return double(h >> 11) * 0x1.0p-53;
+}
+
+// floor without the libm call baseline x86-64 makes of std::floor (no
+// SSE4.1 roundsd); exact for |x| < 2^63, far beyond any lattice used.
+double floorFast(double x)
+{
+    const double t = double(std::int64_t(x));
+    return t > x ? t - 1.0 : t;
+}
+
 double fade(double u)
 {
     return u * u * u * (u * (u * 6.0 - 15.0) + 10.0);
@@ -36,16 +61,17 @@ struct Octave {
 Octave octaveAt(const NoiseField& f, int k, Vec3d p)
 {
     Octave o;
-    o.scale = f.frequency * std::ldexp(1.0, k);
+    o.scale = f.frequency * double(std::uint64_t(1) << k);  // exact: a power of two
     const Vec3d q = p * o.scale;
-    const double x0 = std::floor(q.x()), y0 = std::floor(q.y()), z0 = std::floor(q.z());
+    const double x0 = floorFast(q.x()), y0 = floorFast(q.y()), z0 = floorFast(q.z());
     o.fx = q.x() - x0;
     o.fy = q.y() - y0;
     o.fz = q.z() - z0;
     const auto i = std::int64_t(x0), j = std::int64_t(y0), l = std::int64_t(z0);
+    const std::uint64_t key = octaveKey(f.seed, k);
     for (int dz = 0; dz < 2; ++dz)
         for (int dy = 0; dy < 2; ++dy)
-            for (int dx = 0; dx < 2; ++dx) o.c[dz][dy][dx] = f.latticeValue(k, i + dx, j + dy, l + dz);
+            for (int dx = 0; dx < 2; ++dx) o.c[dz][dy][dx] = hashedValue(key, i + dx, j + dy, l + dz);
     return o;
 }
 
@@ -53,11 +79,7 @@ Octave octaveAt(const NoiseField& f, int k, Vec3d p)
 
 double NoiseField::latticeValue(int octave, std::int64_t i, std::int64_t j, std::int64_t k) const
 {
-    std::uint64_t h = splitmix64(seed ^ splitmix64(std::uint64_t(octave)));
-    h = splitmix64(h ^ std::uint64_t(i));
-    h = splitmix64(h ^ std::uint64_t(j));
-    h = splitmix64(h ^ std::uint64_t(k));
-    return double(h >> 11) * 0x1.0p-53;  // 53 random bits: [0, 1)
+    return hashedValue(octaveKey(seed, octave), i, j, k);
 }
 
 double NoiseField::value(Vec3d p) const
@@ -69,7 +91,7 @@ double NoiseField::value(Vec3d p) const
         double yz[2];
         for (int dz = 0; dz < 2; ++dz)
             yz[dz] = lerp(lerp(o.c[dz][0][0], o.c[dz][0][1], u), lerp(o.c[dz][1][0], o.c[dz][1][1], u), v);
-        const double wk = std::ldexp(1.0, -k);
+        const double wk = 1.0 / double(std::uint64_t(1) << k);
         sum += wk * lerp(yz[0], yz[1], w);
         weight += wk;
     }
@@ -96,7 +118,7 @@ Vec3d NoiseField::gradient(Vec3d p) const
         const Vec3d g(fadeDerivative(o.fx) * (k1 + k4 * v + k6 * w + k7 * v * w),
                       fadeDerivative(o.fy) * (k2 + k4 * u + k5 * w + k7 * u * w),
                       fadeDerivative(o.fz) * (k3 + k5 * v + k6 * u + k7 * u * v));
-        const double wk = std::ldexp(1.0, -k);
+        const double wk = 1.0 / double(std::uint64_t(1) << k);
         grad += g * (wk * o.scale);
         weight += wk;
     }
@@ -105,7 +127,7 @@ Vec3d NoiseField::gradient(Vec3d p) const
 
 double NoiseField::crossingStep() const
 {
-    return 1.0 / (frequency * std::ldexp(1.0, octaves - 1)) / 16.0;
+    return 1.0 / (frequency * double(std::uint64_t(1) << (octaves - 1))) / 16.0;
 }
 
 }  // namespace isocut

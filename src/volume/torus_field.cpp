@@ -9,18 +9,18 @@ namespace isocut {
 double TorusField::value(Vec3d p) const
 {
     const Vec3d q = p - centre;
-    const double rho = std::hypot(q.x(), q.y());
-    return r - std::hypot(rho - R, q.z());
+    const double rho = std::sqrt(q.x() * q.x() + q.y() * q.y());
+    return r - std::sqrt((rho - R) * (rho - R) + q.z() * q.z());
 }
 
 Vec3d TorusField::gradient(Vec3d p) const
 {
     const Vec3d q = p - centre;
-    const double rho = std::hypot(q.x(), q.y());
+    const double rho = std::sqrt(q.x() * q.x() + q.y() * q.y());
     // Unit vector from the nearest core point to p, negated.
     const double ex = rho > 0.0 ? q.x() / rho : 1.0, ey = rho > 0.0 ? q.y() / rho : 0.0;
     const double dr = rho - R, dz = q.z();
-    const double len = std::hypot(dr, dz);
+    const double len = std::sqrt(dr * dr + dz * dz);
     if (!(len > 0.0)) return Vec3d(0.0);
     return Vec3d(ex * dr, ey * dr, dz) * (-1.0 / len);
 }
