@@ -21,3 +21,9 @@ isocut_test(camera DEPS isocut_camera)
 isocut_test(intersect DEPS isocut_intersect)
 isocut_test(traverse DEPS isocut_traverse isocut_camera)
 isocut_test(scene DEPS isocut_scene)
+
+# The apps end to end (they run the built executables).
+isocut_test(apps DEPS isocut_transverse)
+if(TARGET test_apps)
+  add_dependencies(test_apps isocut-convert)
+endif()

@@ -3,6 +3,7 @@
 #include "transverse/classify.h"
 #include "transverse/converted_file.h"
 #include "util/error.h"
+#include "util/format.h"
 #include "util/progress.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
@@ -28,20 +29,6 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t)
 {
     return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-std::string withCommas(std::uint64_t n)
-{
-    std::string s = std::to_string(n);
-    for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(std::size_t(i), ",");
-    return s;
-}
-
-std::string megabytes(std::uintmax_t bytes)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f MB", double(bytes) / 1e6);
-    return buf;
 }
 
 void printHistogram(const ValueStats& s, const std::vector<float>& Ts)

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <random>
+#include <sys/wait.h>
 
 namespace isocut::testing {
 
@@ -46,6 +48,40 @@ fs::path binDir()
 {
     const char* env = std::getenv("ISOCUT_BIN_DIR");
     return env && *env ? fs::path(env) : fs::path(ISOCUT_DEFAULT_BIN_DIR);
+}
+
+}  // namespace isocut::testing
+
+namespace isocut::testing {
+
+static std::string readAll(const fs::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+static std::string shellQuote(const std::string& s)
+{
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+RunResult runApp(const std::string& app, const std::vector<std::string>& args)
+{
+    const fs::path dir = scratchDir();
+    std::string cmd = "ISOCUT_NO_PROGRESS=1 " + shellQuote((binDir() / app).string());
+    for (const auto& a : args) cmd += " " + shellQuote(a);
+    cmd += " >" + shellQuote((dir / "stdout").string()) + " 2>" + shellQuote((dir / "stderr").string()) +
+           " </dev/null";
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = readAll(dir / "stdout");
+    r.err = readAll(dir / "stderr");
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    return r;
 }
 
 }  // namespace isocut::testing

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace isocut::testing {
 
@@ -35,3 +36,16 @@ std::filesystem::path binDir();
 namespace isocut::testing {
 bool inCI();
 }
+
+namespace isocut::testing {
+
+struct RunResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+
+// Runs binDir()/app with the arguments (each shell-quoted), capturing stdout
+// and stderr. Progress bars are off (ISOCUT_NO_PROGRESS).
+RunResult runApp(const std::string& app, const std::vector<std::string>& args);
+
+}  // namespace isocut::testing
