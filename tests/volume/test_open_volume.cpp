@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <limits>
 #include <utility>
 
@@ -148,7 +150,11 @@ TEST(OpenVolume, RealDatasetsThroughOneEntryPoint)
     ISOCUT_REQUIRE_SHARED_VOLUMES(dir);
     VolumeRequest req;
     req.path = dir / "CThead" / "CThead";
+    const auto t0 = std::chrono::steady_clock::now();
     auto g = openVolume(req);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[ timing ] CThead opened as a density grid (read + makeDensityGrid) in %.1f ms\n", ms);
     EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
               openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(255, 255, 112)));
     EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));

@@ -13,9 +13,11 @@ namespace {
 using namespace isocut::testing;
 namespace fs = std::filesystem;
 
+// The 0.1 steps are not representable in half precision, so a half-float file
+// cannot give these values back exactly.
 float valueAt(const openvdb::Coord& c)
 {
-    return float(c.x() * 1.5 - c.y() * 0.25 + c.z() * 3 + 0.125);
+    return float(c.x() * 1.5 - c.y() * 0.25 + c.z() * 3 + 0.1 * (c.x() % 3));
 }
 
 template <typename GridT> typename GridT::Ptr makeGrid(const std::string& name)
@@ -90,7 +92,10 @@ TEST(VdbReader, HalfFloatFile)
     write(file, {g});
     const auto names = listVdbGrids(file);
     ASSERT_EQ(names.size(), 1u);
-    expectSameValues(*readVdb(file), 0.02f);  // |v| < 40: half keeps ~3 decimal digits
+    const auto h = readVdb(file);
+    expectSameValues(*h, 0.02f);  // |v| < 40: half's step there is 1/32
+    // ... and it really went through half precision.
+    EXPECT_NE(h->tree().getValue(openvdb::Coord(4, 0, 0)), valueAt({4, 0, 0}));
 }
 
 TEST(VdbReader, NamedGridAbsentListsTheGrids)
