@@ -1,6 +1,7 @@
 #include "volume/noise_field.h"
 
 #include <cmath>
+#include <cstring>
 
 namespace isocut {
 
@@ -68,10 +69,33 @@ Octave octaveAt(const NoiseField& f, int k, Vec3d p)
     o.fy = q.y() - y0;
     o.fz = q.z() - z0;
     const auto i = std::int64_t(x0), j = std::int64_t(y0), l = std::int64_t(z0);
-    const std::uint64_t key = octaveKey(f.seed, k);
-    for (int dz = 0; dz < 2; ++dz)
-        for (int dy = 0; dy < 2; ++dy)
-            for (int dx = 0; dx < 2; ++dx) o.c[dz][dy][dx] = hashedValue(key, i + dx, j + dy, l + dz);
+    // Neighbouring samples (a generator's row, a ray's march) mostly fall in
+    // the cell of the previous one: remember its corners, per thread and
+    // octave. The values are the same hashes, so results do not change.
+    // Trivially constructible, so the thread_local needs no init guard.
+    struct Cell {
+        std::uint64_t seed;
+        std::int64_t i, j, l;
+        int octave;
+        bool valid;
+        double c[2][2][2];
+    };
+    thread_local Cell cache[16];
+    Cell& cell = cache[k & 15];
+    if (!(cell.valid && cell.octave == k && cell.seed == f.seed && cell.i == i && cell.j == j &&
+          cell.l == l)) {
+        const std::uint64_t key = octaveKey(f.seed, k);
+        for (int dz = 0; dz < 2; ++dz)
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx) cell.c[dz][dy][dx] = hashedValue(key, i + dx, j + dy, l + dz);
+        cell.seed = f.seed;
+        cell.i = i;
+        cell.j = j;
+        cell.l = l;
+        cell.octave = k;
+        cell.valid = true;
+    }
+    std::memcpy(o.c, cell.c, sizeof o.c);
     return o;
 }
 

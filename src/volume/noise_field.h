@@ -21,7 +21,7 @@ namespace isocut {
 struct NoiseField {
     std::uint64_t seed = 1;
     double frequency = 4.0;  // lattice cells per world unit in the first octave
-    int octaves = 3;
+    int octaves = 3;         // 1 to 16
 
     std::string_view name() const { return "noise"; }
     double value(Vec3d p) const;
