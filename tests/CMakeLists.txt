@@ -21,9 +21,12 @@ isocut_test(camera DEPS isocut_camera)
 isocut_test(intersect DEPS isocut_intersect)
 isocut_test(traverse DEPS isocut_traverse isocut_camera)
 isocut_test(scene DEPS isocut_scene)
+isocut_test(shade DEPS isocut_shade)
+isocut_test(image DEPS isocut_image)
 
 # The apps end to end (they run the built executables).
 isocut_test(apps DEPS isocut_transverse)
 if(TARGET test_apps)
   add_dependencies(test_apps isocut-convert)
 endif()
+isocut_test(render DEPS isocut_render)

@@ -1,0 +1,21 @@
+// The gradient at a hit, by the method the scene asks for, in index space:
+// the paper's (central differences at the eight corners, interpolated) or the
+// analytic gradient of the trilinear interpolant. Computed only for hits that
+// are shaded or whose normals are stored.
+#pragma once
+
+#include "intersect/normals.h"
+#include "render/dense_samples.h"
+#include "render/render_settings.h"
+#include "render/surface_hit.h"
+
+namespace isocut {
+
+inline openvdb::math::Vec3d indexGradient(const DenseSamples& samples, NormalMethod method,
+                                          const SurfaceHit& hit)
+{
+    if (method == NormalMethod::Paper) return paperGradient(samples.neighbourhood(hit.cube), hit.local);
+    return trilinearGradient(samples.corners(hit.cube), hit.local);
+}
+
+}  // namespace isocut

@@ -1,0 +1,85 @@
+// The per-ray core every renderer shares: walk the union of the surfaces'
+// transverse cubes with one of the two traversals, run the hit finder of each
+// surface whose cube it is, and hand the hits to a sink in depth order. The
+// sink returns false to stop (first-hit images) or true to go on (the
+// intersection buffer, hit counts, probes).
+//
+// A template over the finder type (withFinder picks it once per tile) and the
+// sink; one RayTracer per thread (finders keep per-ray state, the
+// hierarchical traversal a ValueAccessor). Include from .cpp files only: it
+// pulls in OpenVDB through the hierarchical traversal.
+#pragma once
+
+#include "intersect/cube_ray.h"
+#include "render/render_settings.h"
+#include "render/render_volume.h"
+#include "render/surface_hit.h"
+#include "traverse/flat_dda.h"
+#include "traverse/hierarchical_dda.h"
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace isocut {
+
+template <class Finder> class RayTracer {
+  public:
+    // traversal must be Flat or Hierarchical (resolve Auto before).
+    RayTracer(const RenderVolume& volume, TraversalKind traversal, const Finder& finder)
+        : volume_(&volume), finders_(volume.surfaceCount(), finder)
+    {
+        if (traversal == TraversalKind::Hierarchical)
+            hierarchical_.emplace(volume.hierarchical());
+        else
+            flat_.emplace(volume.unionBits());
+    }
+
+    template <class Sink>
+    TraversalCounters trace(const IndexRay& ray, Sink&& sink, double tMin = 0.0,
+                            double tMax = std::numeric_limits<double>::infinity())
+    {
+        for (auto& f : finders_) f.beginRay();
+        auto visit = [&](const CubeSpan& span) { return visitCube(ray, span, sink); };
+        if (flat_) return flat_->traverse(ray, visit, tMin, tMax);
+        return hierarchical_->traverse(ray, visit, tMin, tMax);
+    }
+
+  private:
+    template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
+    {
+        const auto& surfaces = volume_->surfaces();
+        const CubeCorners corners = volume_->samples().corners(span.cube);
+        const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
+                         span.tIn, span.tOut};
+        const int n = int(surfaces.size());
+        if (n == 1) {
+            for (const Hit& h : finders_[0].find(corners, cr, double(surfaces[0].threshold)))
+                if (!sink(SurfaceHit{h.t, 0, h.kind, span.cube, h.point})) return false;
+            return true;
+        }
+        // Several surfaces: gather this cube's hits of each, then emit by t.
+        hits_.clear();
+        for (int s = 0; s < n; ++s) {
+            if (!surfaces[std::size_t(s)].bits.test(span.cube[0], span.cube[1], span.cube[2])) continue;
+            for (const Hit& h :
+                 finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold)))
+                hits_.push_back(SurfaceHit{h.t, s, h.kind, span.cube, h.point});
+        }
+        std::sort(hits_.begin(), hits_.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+            return a.t < b.t || (a.t == b.t && a.surface < b.surface);
+        });
+        for (const SurfaceHit& h : hits_)
+            if (!sink(h)) return false;
+        return true;
+    }
+
+    const RenderVolume* volume_;
+    std::optional<FlatDda> flat_;
+    std::optional<HierarchicalDda> hierarchical_;
+    std::vector<Finder> finders_;
+    std::vector<SurfaceHit> hits_;
+};
+
+}  // namespace isocut

@@ -1,0 +1,23 @@
+// How a render is done, independent of what is in the volume: traversal, hit
+// finder, normals. The effects (shading, texture, cuts, ...) live with the
+// renderers that use them.
+#pragma once
+
+#include "intersect/hit_finder.h"
+
+#include <string>
+#include <string_view>
+
+namespace isocut {
+
+enum class TraversalKind { Flat, Hierarchical, Auto };
+enum class NormalMethod { Paper, Analytic };
+
+// "flat" | "hdda" | "auto"; throws isocut::Error listing them otherwise.
+TraversalKind parseTraversal(std::string_view s);
+std::string traversalName(TraversalKind k);
+// "paper" | "analytic".
+NormalMethod parseNormalMethod(std::string_view s);
+std::string normalMethodName(NormalMethod m);
+
+}  // namespace isocut

@@ -1,0 +1,131 @@
+#include "render/render_volume.h"
+
+#include "camera/framing.h"
+#include "transverse/classify.h"
+#include "transverse/converted_file.h"
+#include "traverse/hierarchical_dda.h"
+#include "util/error.h"
+#include "volume/density_grid.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <openvdb/tools/Dense.h>
+#include <tbb/parallel_for.h>
+
+#include <limits>
+
+namespace isocut {
+
+namespace {
+
+// Dense copies above this many voxels would rather use a tree sampler, which
+// isocut does not have yet: say so instead of exhausting memory.
+constexpr std::uint64_t kMaxDenseVoxels = std::uint64_t(1) << 31;
+
+DenseSamples denseSamples(const openvdb::FloatGrid& grid)
+{
+    DenseSamples s;
+    const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+    if (box.empty()) return s;
+    if (box.volume() > kMaxDenseVoxels)
+        throw Error("volume domain of " + std::to_string(box.volume()) +
+                    " voxels is too large for the renderer's dense samples (limit 2^31)");
+    s.origin = {box.min().x(), box.min().y(), box.min().z()};
+    s.dims = {box.dim().x(), box.dim().y(), box.dim().z()};
+    s.values.resize(std::size_t(box.volume()));
+    // Dense<..., LayoutXYZ> is z fastest; isocut is x fastest (LayoutZYX).
+    openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(box, s.values.data());
+    openvdb::tools::copyToDense(grid, dense);
+    return s;
+}
+
+glm::dmat4 toGlm(const openvdb::Mat4d& m)
+{
+    // OpenVDB multiplies row vectors (v * M, translation in the last row); GLM
+    // column vectors (G * v) stored column-major: G[c][r] = M[c][r].
+    glm::dmat4 g;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) g[c][r] = m(c, r);
+    return g;
+}
+
+}  // namespace
+
+RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<float>& thresholds)
+    : density_(std::move(density))
+{
+    if (thresholds.empty()) throw Error("no surface to render: give at least one threshold");
+    const auto masks = classifyTransverse(*density_, thresholds);
+    for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s], {}});
+    finish();
+}
+
+RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<float>& thresholds)
+    : density_(converted.density)
+{
+    const std::vector<float> have = converted.thresholds();
+    const std::vector<float> want = thresholds.empty() ? have : thresholds;
+    if (want.empty())
+        throw Error("no surface to render: the file has no transverse masks and no threshold was given");
+    std::vector<float> missing;
+    for (float T : want)
+        if (std::find(have.begin(), have.end(), T) == have.end()) missing.push_back(T);
+    const auto computed =
+        missing.empty() ? std::vector<openvdb::MaskGrid::Ptr>{} : classifyTransverse(*density_, missing);
+    for (float T : want) {
+        openvdb::MaskGrid::Ptr mask;
+        if (auto it = std::find(have.begin(), have.end(), T); it != have.end())
+            mask = converted.masks[std::size_t(it - have.begin())];
+        else
+            mask = computed[std::size_t(std::find(missing.begin(), missing.end(), T) - missing.begin())];
+        surfaces_.push_back({T, mask, {}});
+    }
+    finish();
+}
+
+void RenderVolume::finish()
+{
+    initOpenVDB();
+    if (!density_->transform().isLinear())
+        throw Error("the density grid has a non-linear (frustum) transform, which isocut does not render");
+    samples_ = denseSamples(*density_);
+    const openvdb::CoordBBox cubes = cubeDomain(*density_);
+    unionMask_ = openvdb::MaskGrid::create();
+    unionMask_->setTransform(density_->transform().copy());
+    for (auto& s : surfaces_) {
+        s.bits = toCubeBits(*s.mask, cubes);
+        unionMask_->tree().topologyUnion(s.mask->tree());
+    }
+    unionBits_ = surfaces_.size() == 1 ? surfaces_[0].bits : toCubeBits(*unionMask_, cubes);
+    hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_);
+
+    const openvdb::Mat4d m = density_->transform().baseMap()->getAffineMap()->getMat4();
+    indexToWorld_ = toGlm(m);
+    worldToIndex_ = glm::inverse(indexToWorld_);
+    gradientToWorld_ = glm::transpose(glm::dmat3(worldToIndex_));
+}
+
+WorldBox RenderVolume::worldBox() const
+{
+    WorldBox b;
+    if (samples_.values.empty()) return b;
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (int c = 0; c < 8; ++c) {
+        glm::dvec3 p;
+        for (int a = 0; a < 3; ++a) p[a] = samples_.origin[a] + ((c >> a) & 1 ? samples_.dims[a] - 1 : 0);
+        const glm::dvec3 w(indexToWorld_ * glm::dvec4(p, 1.0));
+        lo = glm::min(lo, w);
+        hi = glm::max(hi, w);
+    }
+    b.lo = lo;
+    b.hi = hi;
+    return b;
+}
+
+std::size_t RenderVolume::bytes() const
+{
+    std::size_t n = samples_.values.size() * sizeof(float) + unionBits_.bytes() + unionMask_->memUsage();
+    for (const auto& s : surfaces_) n += s.bits.bytes() + s.mask->memUsage();
+    return n;
+}
+
+}  // namespace isocut
