@@ -72,9 +72,9 @@ void handleNonFinite(DenseVolume& v, const float* replacement)
         if (!std::isfinite(x)) x = *replacement;
 }
 
-ValueRange valueRange(const DenseVolume& v)
+MinMax valueRange(const DenseVolume& v)
 {
-    ValueRange r{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+    MinMax r{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
     for (float x : v.values) {
         if (!std::isfinite(x)) continue;
         r.min = std::min(r.min, x);

@@ -44,9 +44,9 @@ NonFiniteReport findNonFinite(const DenseVolume& v);
 void handleNonFinite(DenseVolume& v, const float* replacement);
 
 // Value range of the finite voxels.
-struct ValueRange {
+struct MinMax {
     float min = 0, max = 0;
 };
-ValueRange valueRange(const DenseVolume& v);
+MinMax valueRange(const DenseVolume& v);
 
 }  // namespace isocut

@@ -17,7 +17,7 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v)
 {
     initOpenVDB();
     using LeafT = openvdb::FloatTree::LeafNodeType;
-    const ValueRange range = valueRange(v);
+    const auto range = valueRange(v);
     auto grid = openvdb::FloatGrid::create(range.min);
     grid->setName("density");
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);

@@ -232,7 +232,7 @@ TEST(Fields, HydrogenHasTwoLobesAndARing)
     // Range [0, 1] and, at the default threshold, exactly three solids.
     const GeneratorSpec spec = parseGeneratorSpec("hydrogen:res=64");
     const DenseVolume v = generate(spec);
-    const ValueRange range = valueRange(v);
+    const auto range = valueRange(v);
     EXPECT_GE(range.min, 0.0f);
     EXPECT_LE(range.max, 1.0f);
     EXPECT_EQ(insideComponents(v, float(spec.threshold)), 3);

@@ -201,7 +201,7 @@ TEST(NrrdReader, RealNucleonDetachedHeader)
     const DenseVolume v = readNrrd(dir / "nucleon" / "nucleon.nrrd");
     EXPECT_EQ(v.dims, (std::array<int, 3>{41, 41, 41}));
     EXPECT_EQ(v.spacing, (std::array<double, 3>{1, 1, 1}));
-    const ValueRange r = valueRange(v);
+    const auto r = valueRange(v);
     EXPECT_EQ(r.min, 0.0f);
     EXPECT_EQ(r.max, 249.0f);
 }

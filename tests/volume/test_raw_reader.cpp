@@ -141,6 +141,16 @@ TEST(RawReader, GzipWithHeaderSkipsDecompressedBytes)
     EXPECT_EQ(v.values, (std::vector<float>{10, 20, 30, 40}));
 }
 
+TEST(RawReader, ConcatenatedGzipMembersAreJoined)
+{
+    // What `cat a.gz b.gz > v.raw.gz` makes; gzip -d gives the joined bytes.
+    const fs::path file = scratchDir() / "cat.raw.gz";
+    writeBytes(file, concat(gzipBytes(ByteVec{1, 2, 3}), gzipBytes(ByteVec{4, 5, 6, 7, 8})));
+    RawLayout layout;
+    layout.dims = {2, 2, 2};
+    EXPECT_EQ(readRaw(file, layout).values, (std::vector<float>{1, 2, 3, 4, 5, 6, 7, 8}));
+}
+
 TEST(RawReader, UncompressedFileThatStartsWithGzipMagicIsReadAsIs)
 {
     // Exactly the expected size: the magic is a coincidence, not compression.
@@ -270,7 +280,7 @@ TEST(RawReader, RealHydrogenAtom)
     layout.dims = {128, 128, 128};
     const DenseVolume v = readRaw(dir / "hydrogenAtom" / "hydrogen_atom_128x128x128_uint8.raw", layout);
     EXPECT_EQ(v.dims, (std::array<int, 3>{128, 128, 128}));
-    const ValueRange r = valueRange(v);
+    const auto r = valueRange(v);
     EXPECT_EQ(r.min, 0.0f);
     EXPECT_EQ(r.max, 250.0f);
 }
@@ -282,7 +292,7 @@ TEST(RawReader, RealHydrogen64Float)
     layout.dims = {64, 64, 64};
     layout.type = VoxelType::F32;
     const DenseVolume v = readRaw(dir / "hydrogen64" / "hydrogen_64x64x64_float32.raw", layout);
-    const ValueRange r = valueRange(v);
+    const auto r = valueRange(v);
     EXPECT_EQ(r.min, 0.0f);
     EXPECT_EQ(r.max, 1.0f);
     // The README: mirror-symmetric about the mid-planes.

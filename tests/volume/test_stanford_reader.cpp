@@ -106,7 +106,7 @@ TEST(StanfordReader, RealCTheadAndItsReadTime)
     std::printf("[ timing ] CThead 256x256x113 read in %.1f ms\n", seconds * 1e3);
     EXPECT_EQ(v.dims, (std::array<int, 3>{256, 256, 113}));
     EXPECT_EQ(v.spacing, (std::array<double, 3>{1, 1, 2}));
-    const ValueRange r = valueRange(v);
+    const auto r = valueRange(v);
     EXPECT_EQ(r.min, 0.0f);
     EXPECT_EQ(r.max, 3272.0f);
 }
@@ -116,7 +116,7 @@ TEST(StanfordReader, RealMRbrain)
     ISOCUT_REQUIRE_SHARED_VOLUMES(dir);
     const DenseVolume v = readStanford(dir / "MRbrain" / "MRbrain");
     EXPECT_EQ(v.dims, (std::array<int, 3>{256, 256, 109}));
-    const ValueRange r = valueRange(v);
+    const auto r = valueRange(v);
     EXPECT_EQ(r.min, 1026.0f);
     EXPECT_EQ(r.max, 5119.0f);
 }
