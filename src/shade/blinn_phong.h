@@ -55,7 +55,7 @@ class BlinnPhong {
             const float hlen2 = glm::dot(hv, hv);
             const float nh = glm::dot(n, hv);
             // n·h > 0 also rejects NaN; |l + v| ≈ 0 leaves h undefined.
-            if (nh > 0.0f && hlen2 > kTinyLength2)
+            if (nh > 0.0f && hlen2 > kTinyLength2 && light.specular > 0.0f)
                 sum += light.specular * std::pow(nh / std::sqrt(hlen2), shininess_);
         }
         if (!(sum > 0.0f)) return 0.0f;

@@ -14,8 +14,12 @@ TEST(ColourMap, ViridisEndpointsArePublishedValues)
 {
     EXPECT_EQ(toRgb8(colourMap(ColourMapId::Viridis, 0.0f)), (Rgb8{0x44, 0x01, 0x54}));
     EXPECT_EQ(toRgb8(colourMap(ColourMapId::Viridis, 1.0f)), (Rgb8{0xfd, 0xe7, 0x25}));
-    // Mid-point of matplotlib's table (#21918c is viridis(0.5)).
-    EXPECT_EQ(toRgb8(colourTable(ColourMapId::Viridis)[128]), (Rgb8{0x21, 0x91, 0x8c}));
+    // The classic five-class viridis (#3b528b #21918c #5ec962 between the ends)
+    // sits at matplotlib's lookup indices for 0.25, 0.5, 0.75 (int(t * 256)).
+    const ColourTable& t = colourTable(ColourMapId::Viridis);
+    EXPECT_EQ(toRgb8(t[64]), (Rgb8{0x3b, 0x52, 0x8b}));
+    EXPECT_EQ(toRgb8(t[128]), (Rgb8{0x21, 0x91, 0x8c}));
+    EXPECT_EQ(toRgb8(t[192]), (Rgb8{0x5e, 0xc9, 0x62}));
 }
 
 TEST(ColourMap, ViridisLuminanceIncreasesMonotonically)
