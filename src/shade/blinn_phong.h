@@ -1,5 +1,6 @@
 // Blinn–Phong shading to one scalar intensity in [0, 1]: the paper's
-// "intensity" that the intersection buffer stores per hit in one byte (§5).
+// "intensity" I(i,j) that the intersection buffer stores per hit (its Fig. 5),
+// here in one byte.
 //
 //   I = clamp(ambient + Σ_l w_l (kd max(0, n·l) + ks max(0, n·h)^shininess), 0, 1)
 //
