@@ -1,0 +1,74 @@
+#include "hitbuffer/hit_buffer.h"
+
+#include "util/error.h"
+
+#include <cmath>
+#include <string>
+
+namespace isocut {
+
+namespace {
+
+void requireLength(std::size_t actual, bool present, std::size_t hits, const char* name)
+{
+    const std::size_t want = present ? hits : 0;
+    if (actual != want)
+        throw Error(std::string("hit buffer: channel ") + name + " has " + std::to_string(actual) +
+                    " entries, expected " + std::to_string(want));
+}
+
+}  // namespace
+
+HitBuffer::HitBuffer(int width, int height, HitLayout layout, HitChannels channels, std::uint64_t droppedHits,
+                     int maxHitsPerRay)
+    : width_(width), height_(height), layout_(layout), c_(std::move(channels)), dropped_(droppedHits),
+      maxHitsPerRay_(maxHitsPerRay)
+{
+    if (width < 0 || height < 0)
+        throw Error("hit buffer: size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is negative");
+    if ((layout.channels & ~kAllChannels) != 0)
+        throw Error("hit buffer: unknown channel bits " + std::to_string(layout.channels & ~kAllChannels));
+    if (maxHitsPerRay < 0) throw Error("hit buffer: negative per-ray hit cap");
+    const std::size_t pixels = pixelCount();
+    if (c_.offsets.size() != pixels + 1)
+        throw Error("hit buffer: " + std::to_string(c_.offsets.size()) + " offsets for " +
+                    std::to_string(pixels) + " pixels, expected " + std::to_string(pixels + 1));
+    const std::size_t hits = c_.depth.size();
+    requireLength(c_.intensity.size(), layout.has(Channel::Intensity), hits, "intensity");
+    requireLength(c_.normal.size(), layout.has(Channel::Normal), hits, "normal");
+    requireLength(c_.surfaceKind.size(), layout.has(Channel::SurfaceKind), hits, "surfaceKind");
+    requireLength(c_.texture.size(), layout.has(Channel::Texture), hits, "texture");
+    if (c_.offsets[0] != 0 || c_.offsets[pixels] != hits)
+        throw Error("hit buffer: offsets run from " + std::to_string(c_.offsets[0]) + " to " +
+                    std::to_string(c_.offsets[pixels]) + ", expected 0 to " + std::to_string(hits));
+    for (std::size_t p = 0; p < pixels; ++p) {
+        const std::uint32_t b = c_.offsets[p], e = c_.offsets[p + 1];
+        if (e < b) throw Error("hit buffer: offsets decrease at pixel " + std::to_string(p));
+        for (std::uint32_t i = b; i < e; ++i) {
+            if (std::isnan(c_.depth[i]))
+                throw Error("hit buffer: hit " + std::to_string(i) + " has a NaN depth");
+            if (i > b && c_.depth[i] < c_.depth[i - 1])
+                throw Error("hit buffer: hits of pixel " + std::to_string(p) + " are not in depth order");
+        }
+    }
+    for (std::size_t i = 0; i < c_.surfaceKind.size(); ++i)
+        if (unsigned(crossingOf(c_.surfaceKind[i])) > unsigned(Crossing::Touch))
+            throw Error("hit buffer: hit " + std::to_string(i) + " has an invalid crossing");
+}
+
+HitSample HitBuffer::hit(std::size_t i) const
+{
+    HitSample h;
+    h.depth = c_.depth[i];
+    if (!c_.intensity.empty()) h.intensity = c_.intensity[i];
+    if (!c_.normal.empty()) h.normal = c_.normal[i];
+    if (!c_.surfaceKind.empty()) {
+        h.surface = surfaceOf(c_.surfaceKind[i]);
+        h.crossing = crossingOf(c_.surfaceKind[i]);
+    }
+    if (!c_.texture.empty()) h.texture = c_.texture[i];
+    return h;
+}
+
+}  // namespace isocut
