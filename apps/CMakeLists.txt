@@ -7,3 +7,4 @@ function(isocut_app name dir)
 endfunction()
 
 isocut_app(isocut-convert convert isocut_transverse)
+isocut_app(isocut-render render isocut_render)

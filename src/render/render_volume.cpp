@@ -21,6 +21,8 @@ namespace {
 // isocut does not have yet: say so instead of exhausting memory.
 constexpr std::uint64_t kMaxDenseVoxels = std::uint64_t(1) << 31;
 
+}  // namespace
+
 DenseSamples denseSamples(const openvdb::FloatGrid& grid)
 {
     DenseSamples s;
@@ -32,14 +34,19 @@ DenseSamples denseSamples(const openvdb::FloatGrid& grid)
     s.origin = {box.min().x(), box.min().y(), box.min().z()};
     s.dims = {box.dim().x(), box.dim().y(), box.dim().z()};
     s.values.resize(std::size_t(box.volume()));
-    // Dense<..., LayoutXYZ> is z fastest; isocut is x fastest (LayoutZYX).
-    openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(box, s.values.data());
+    // OpenVDB's LayoutXYZ keeps strides for y and z: x varies fastest, as in
+    // isocut. (Its default, LayoutZYX, is z fastest like its leaf nodes.)
+    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, s.values.data());
     openvdb::tools::copyToDense(grid, dense);
     return s;
 }
 
-glm::dmat4 toGlm(const openvdb::Mat4d& m)
+glm::dmat4 indexToWorldMatrix(const openvdb::GridBase& grid)
 {
+    if (!grid.transform().isLinear())
+        throw Error("grid '" + grid.getName() +
+                    "' has a non-linear (frustum) transform, which isocut does not render");
+    const openvdb::Mat4d m = grid.transform().baseMap()->getAffineMap()->getMat4();
     // OpenVDB multiplies row vectors (v * M, translation in the last row); GLM
     // column vectors (G * v) stored column-major: G[c][r] = M[c][r].
     glm::dmat4 g;
@@ -47,8 +54,6 @@ glm::dmat4 toGlm(const openvdb::Mat4d& m)
         for (int r = 0; r < 4; ++r) g[c][r] = m(c, r);
     return g;
 }
-
-}  // namespace
 
 RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<float>& thresholds)
     : density_(std::move(density))
@@ -85,8 +90,6 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
 void RenderVolume::finish()
 {
     initOpenVDB();
-    if (!density_->transform().isLinear())
-        throw Error("the density grid has a non-linear (frustum) transform, which isocut does not render");
     samples_ = denseSamples(*density_);
     const openvdb::CoordBBox cubes = cubeDomain(*density_);
     unionMask_ = openvdb::MaskGrid::create();
@@ -98,8 +101,7 @@ void RenderVolume::finish()
     unionBits_ = surfaces_.size() == 1 ? surfaces_[0].bits : toCubeBits(*unionMask_, cubes);
     hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_);
 
-    const openvdb::Mat4d m = density_->transform().baseMap()->getAffineMap()->getMat4();
-    indexToWorld_ = toGlm(m);
+    indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);
     gradientToWorld_ = glm::transpose(glm::dmat3(worldToIndex_));
 }

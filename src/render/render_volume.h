@@ -29,6 +29,13 @@ struct RenderSurface {
     CubeBits bits;
 };
 
+// The grid's active voxel box as dense samples (throws isocut::Error when it
+// is too large to hold densely).
+DenseSamples denseSamples(const openvdb::FloatGrid& grid);
+
+// The grid's linear transform as a GLM matrix: world = M * index.
+glm::dmat4 indexToWorldMatrix(const openvdb::GridBase& grid);
+
 class RenderVolume {
   public:
     // Classifies the density for each threshold (in parallel, one pass).

@@ -1,0 +1,180 @@
+// isocut-render: the offline renderer. A scene file (or flags) in; a PNG image,
+// EXR depth and hit-count images out; or, in probe mode, every hit of given
+// index-space rays as CSV.
+#include "image/image_file.h"
+#include "render/cast_image.h"
+#include "render/probe.h"
+#include "render/render_volume.h"
+#include "render/scene_setup.h"
+#include "scene/scene_file.h"
+#include "util/error.h"
+#include "util/format.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using namespace isocut;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t)
+{
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"isocut-render: render the isosurfaces of a volume directly from its transverse cubes.\n\n"
+                 "Give a scene file (docs/SCENE.md) or flags; flags override the scene. With neither,\n"
+                 "the embedded default volume (nested spheres) is rendered.\n\n"
+                 "Examples:\n"
+                 "  isocut-render volumes/scenes/torus.json -o torus.png\n"
+                 "  isocut-render -g torus:res=128 --size 512x512 -o torus.png --depth torus-depth.exr\n"
+                 "  isocut-render --volume cthead.vdb -T 600 --finder linear --traversal flat -o skin.png\n"
+                 "  isocut-render --volume cthead.vdb --rays rays.txt --csv hits.csv   # probe mode\n"};
+    app.get_formatter()->column_width(34);
+    std::string sceneFile, volume, generateSpec, finder, traversal, normals, size, output, depth, hits,
+        raysFile, csv;
+    std::vector<double> thresholds;
+    bool noShading = false, quiet = false;
+    app.add_option("scene", sceneFile, "Scene file (JSON, docs/SCENE.md)");
+    app.add_option("--volume", volume,
+                   "Volume file instead of the scene's (any format isocut-convert reads)");
+    app.add_option("-g,--generate", generateSpec, "Generated volume instead, e.g. torus:res=128");
+    app.add_option("-T,--threshold", thresholds, "Surface threshold(s); replace the scene's surfaces");
+    app.add_option("--finder", finder, "Hit finder: linear (the paper), exact (cubic roots), sampled:N");
+    app.add_option("--traversal", traversal,
+                   "flat (Amanatides-Woo over bits), hdda (over the VDB tree), auto");
+    app.add_option("--normals", normals, "paper (central differences) or analytic (trilinear gradient)");
+    app.add_option("--size", size, "Image size WxH, e.g. 300x300");
+    app.add_flag("--no-shading", noShading, "Depth and hit counts only: no normals, flat colour");
+    app.add_option("-o,--output", output, "PNG colour image (default: the scene's output.image)");
+    app.add_option("--depth", depth, "EXR depth image: t of the first hit, +inf where none");
+    app.add_option("--hits", hits, "EXR hit-count image: hits along each ray");
+    app.add_option("--rays", raysFile, "Probe mode: rays in index space, one 'ox oy oz dx dy dz' per line");
+    app.add_option("--csv", csv, "Probe mode output: ray,t,x,y,z,nx,ny,nz,surface (default: stdout)");
+    app.add_flag("-q,--quiet", quiet, "Print only errors");
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        auto t0 = Clock::now();
+        Scene scene = sceneFile.empty() ? Scene{} : loadScene(sceneFile, fs::current_path());
+        if (!volume.empty() && !generateSpec.empty()) throw Error("give --volume or --generate, not both");
+        if (!volume.empty()) {
+            scene.volume = VolumeSpec{};
+            scene.volume.path = volume;
+        }
+        if (!generateSpec.empty()) {
+            scene.volume = VolumeSpec{};
+            scene.volume.generate = generateSpec;
+        }
+        if (!thresholds.empty()) {
+            std::vector<SurfaceSpec> surfaces;
+            for (std::size_t s = 0; s < thresholds.size(); ++s) {
+                SurfaceSpec spec = s < scene.surfaces.size() ? scene.surfaces[s] : SurfaceSpec{};
+                spec.threshold = thresholds[s];
+                surfaces.push_back(spec);
+            }
+            scene.surfaces = surfaces;
+        }
+        if (!finder.empty()) scene.hitFinder = parseHitFinderSpec(finder);
+        if (!traversal.empty()) {
+            const TraversalKind k = parseTraversal(traversal);
+            scene.traversal = k == TraversalKind::Flat           ? Scene::Traversal::Flat
+                              : k == TraversalKind::Hierarchical ? Scene::Traversal::Hdda
+                                                                 : Scene::Traversal::Auto;
+        }
+        if (!normals.empty())
+            scene.normals = parseNormalMethod(normals) == NormalMethod::Paper ? Scene::Normals::Paper
+                                                                              : Scene::Normals::Analytic;
+        if (!size.empty()) {
+            int w = 0, h = 0;
+            char x = 0;
+            if (std::sscanf(size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 ||
+                h < 1 || w > 16384 || h > 16384)
+                throw Error("--size '" + size + "': expected WxH with 1 <= W, H <= 16384, e.g. 300x300");
+            scene.camera.width = w;
+            scene.camera.height = h;
+        }
+        if (noShading) scene.effects.shading = false;
+
+        const PreparedScene prepared = prepareScene(scene);
+        const RenderVolume& vol = *prepared.volume;
+        const double tLoad = secondsSince(t0);
+
+        if (!raysFile.empty()) {
+            const auto rays = readRayFile(raysFile);
+            ProbeOptions po;
+            po.finder = prepared.cast.finder;
+            po.traversal = resolveTraversal(vol, prepared.cast.traversal);
+            po.normals = prepared.cast.normals;
+            t0 = Clock::now();
+            const auto found = probeRays(vol, rays, po);
+            const double tProbe = secondsSince(t0);
+            if (csv.empty()) {
+                std::printf("ray,t,x,y,z,nx,ny,nz,surface\n");
+                for (const ProbeHit& h : found)
+                    std::printf("%zu,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%.9g,%d\n", h.ray, h.t, h.point.x(),
+                                h.point.y(), h.point.z(), h.normal.x(), h.normal.y(), h.normal.z(),
+                                h.surface);
+            } else {
+                writeProbeCsv(csv, found);
+                if (!quiet)
+                    std::printf("probe      %zu rays, %zu hits in %.3f s -> %s\n", rays.size(), found.size(),
+                                tProbe, csv.c_str());
+            }
+            return 0;
+        }
+
+        CastOptions opts = prepared.cast;
+        opts.depth = !depth.empty() || !scene.output.depth.empty();
+        opts.hitCount = !hits.empty() || !scene.output.hits.empty();
+        t0 = Clock::now();
+        const CastImage img = castImage(vol, prepared.camera, opts);
+        const double tCast = secondsSince(t0);
+
+        t0 = Clock::now();
+        const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
+        writePng(imagePath, img.colour);
+        const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
+        if (opts.depth) writeExr(depthPath, img.depth);
+        const fs::path hitsPath = !hits.empty() ? fs::path(hits) : scene.output.hits;
+        if (opts.hitCount) writeExr(hitsPath, img.hitCount);
+        const double tWrite = secondsSince(t0);
+
+        if (!quiet) {
+            const CastStats& s = img.stats;
+            const double rays = double(s.rays);
+            std::printf("volume     %s, %zu surface%s (T =", prepared.source.c_str(), vol.surfaceCount(),
+                        vol.surfaceCount() > 1 ? "s" : "");
+            for (float T : prepared.thresholds) std::printf(" %g", T);
+            std::printf(")\n");
+            std::printf("render     %dx%d, finder %s, traversal %s, normals %s%s\n", prepared.camera.width,
+                        prepared.camera.height, opts.finder.name().c_str(),
+                        traversalName(s.traversalUsed).c_str(), normalMethodName(opts.normals).c_str(),
+                        opts.shading ? "" : ", no shading");
+            std::printf(
+                "cast       %.4f s: %.2f M rays/s, %.1f cubes stepped/ray, %.2f transverse cubes/ray, "
+                "%.2f nodes skipped/ray, %s hits\n",
+                tCast, rays / tCast / 1e6, double(s.traversal.cubesStepped) / rays,
+                double(s.traversal.cubesVisited) / rays, double(s.traversal.nodesSkipped) / rays,
+                withCommas(s.hits).c_str());
+            std::printf("times      load+classify %.3f s, cast %.4f s, write %.3f s\n", tLoad, tCast, tWrite);
+            std::printf("output     %s", imagePath.string().c_str());
+            if (opts.depth) std::printf(", %s", depthPath.string().c_str());
+            if (opts.hitCount) std::printf(", %s", hitsPath.string().c_str());
+            std::printf("\n");
+        }
+        return 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "isocut-render: error: %s\n", e.what());
+    }
+    return 1;
+}

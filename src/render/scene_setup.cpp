@@ -1,0 +1,227 @@
+#include "render/scene_setup.h"
+
+#include "camera/framing.h"
+#include "render/render_volume.h"
+#include "transverse/converted_file.h"
+#include "util/error.h"
+#include "volume/density_grid.h"
+#include "volume/generate_spec.h"
+#include "volume/open_volume.h"
+#include "volume/value_stats.h"
+#include "volume/voxel_type.h"
+
+#include <glm/geometric.hpp>
+
+namespace isocut {
+
+namespace {
+
+struct OpenedVolume {
+    openvdb::FloatGrid::Ptr density;
+    std::vector<openvdb::MaskGrid::Ptr> masks;  // from a converted file
+    std::optional<double> defaultThreshold;
+    std::string source;
+};
+
+OpenedVolume openSceneVolume(const VolumeSpec& v)
+{
+    OpenedVolume out;
+    if (!v.generate.empty()) {
+        const GeneratorSpec g = parseGeneratorSpec(v.generate);
+        out.density = makeDensityGrid(generate(g));
+        out.defaultThreshold = g.threshold;
+        out.source = g.source;
+        return out;
+    }
+    if (v.path.empty()) {
+        // The embedded default volume: the paper's nested spheres.
+        const GeneratorSpec g = parseGeneratorSpec("nested:res=128");
+        out.density = makeDensityGrid(generate(g));
+        out.defaultThreshold = g.threshold;
+        out.source = g.source;
+        return out;
+    }
+    VolumeRequest req;
+    req.path = v.path;
+    req.format = v.format;
+    req.gridName = v.grid;
+    if (v.replaceNonfinite) req.replaceNonFinite = float(*v.replaceNonfinite);
+    const std::string format = v.format.empty() ? volumeFormatFor(v.path) : v.format;
+    if (format == "raw") {
+        if (v.raw.dims != std::array<int, 3>{0, 0, 0}) {
+            req.raw.dims = {v.raw.dims[0], v.raw.dims[1], v.raw.dims[2]};
+        } else if (auto named = rawLayoutFromName(v.path)) {
+            req.raw = *named;
+        }
+        req.raw.type = parseVoxelType(v.raw.type);
+        req.raw.order = parseByteOrder(v.raw.endian);
+        req.raw.headerBytes = v.raw.offset;
+        req.raw.spacing = v.raw.spacing;
+    } else if (format == "stanford") {
+        req.stanford.width = v.stanford.dims[0];
+        req.stanford.height = v.stanford.dims[1];
+        req.stanford.spacing = v.stanford.spacing;
+    }
+    if (format == "vdb" && v.grid.empty()) {
+        // A converted file brings its masks along; any other .vdb is read as a volume.
+        ConvertedVolume cv = readConverted(v.path);
+        out.density = cv.density;
+        out.masks = cv.masks;
+        const auto Ts = cv.thresholds();
+        if (!Ts.empty()) out.defaultThreshold = Ts.front();
+    } else {
+        out.density = openVolume(req);
+    }
+    out.source = v.path.filename().string();
+    return out;
+}
+
+glm::vec3 toVec3(const glm::dvec3& v)
+{
+    return glm::vec3(v);
+}
+
+}  // namespace
+
+Camera sceneCamera(const CameraSpec& spec, const RenderVolume& volume)
+{
+    Camera cam;
+    cam.projection =
+        spec.type == CameraSpec::Type::Orthographic ? Projection::Orthographic : Projection::Perspective;
+    cam.up = spec.up;
+    cam.fovYDegrees = spec.fov;
+    cam.width = spec.width;
+    cam.height = spec.height;
+    const WorldBox box = volume.worldBox();
+    cam.target = spec.target ? *spec.target : box.centre();
+    if (spec.eye) {
+        cam.eye = *spec.eye;
+        if (spec.viewWidth) {
+            cam.viewWidth = *spec.viewWidth;
+        } else {
+            // Frame the box from where the eye is, keeping the eye's direction.
+            const Camera framed = frameBox(cam, box, cam.eye - cam.target);
+            cam.viewWidth = framed.viewWidth;
+        }
+    } else {
+        cam.eye = cam.target + glm::dvec3(0, 0, 1);
+        cam = frameBox(cam, box, glm::dvec3(0, 0, 1));
+        if (spec.target) {
+            const glm::dvec3 shift = *spec.target - cam.target;
+            cam.eye += shift;
+            cam.target += shift;
+        }
+        if (spec.viewWidth) cam.viewWidth = *spec.viewWidth;
+    }
+    validate(cam);
+    return cam;
+}
+
+Lighting sceneLighting(const Scene& scene)
+{
+    Lighting l;
+    l.ambient = float(scene.ambient);
+    l.lights.clear();
+    for (const LightSpec& s : scene.lights) {
+        Light light;
+        light.colour = Rgb{float(s.color.x), float(s.color.y), float(s.color.z)};
+        light.intensity = float(s.intensity);
+        if (s.type == LightSpec::Type::Point) {
+            light.type = Light::Type::Point;
+            // "At the eye" is resolved by the caller when it knows the camera.
+            light.position = s.position ? toVec3(*s.position) : glm::vec3(0.f);
+        } else if (s.direction) {
+            light.direction = -toVec3(*s.direction);  // the scene says where the light travels
+        }
+        l.lights.push_back(light);
+    }
+    return l;
+}
+
+Material sceneMaterial(const MaterialSpec& s)
+{
+    Material m;
+    m.diffuse = float(s.diffuse);
+    m.specular = float(s.specular);
+    m.shininess = float(s.shininess);
+    m.twoSided = s.twoSided;
+    return m;
+}
+
+PreparedScene prepareScene(const Scene& scene)
+{
+    initOpenVDB();
+    OpenedVolume opened = openSceneVolume(scene.volume);
+    PreparedScene p;
+    p.source = opened.source;
+    for (std::size_t s = 0; s < scene.surfaces.size(); ++s) {
+        const auto& t = scene.surfaces[s].threshold;
+        if (t) {
+            p.thresholds.push_back(float(*t));
+        } else if (opened.defaultThreshold) {
+            p.thresholds.push_back(float(*opened.defaultThreshold));
+        } else {
+            throw Error("surface " + std::to_string(s) + " has no threshold and the volume '" +
+                        opened.source + "' has no default: set surfaces[" + std::to_string(s) +
+                        "].threshold");
+        }
+    }
+    if (!opened.masks.empty()) {
+        ConvertedVolume cv{opened.density, opened.masks};
+        p.volume = std::make_shared<const RenderVolume>(cv, p.thresholds);
+    } else {
+        p.volume = std::make_shared<const RenderVolume>(opened.density, p.thresholds);
+    }
+    p.camera = sceneCamera(scene.camera, *p.volume);
+
+    CastOptions& o = p.cast;
+    o.finder = HitFinder::parse(toString(scene.hitFinder));
+    o.traversal = scene.traversal == Scene::Traversal::Flat   ? TraversalKind::Flat
+                  : scene.traversal == Scene::Traversal::Hdda ? TraversalKind::Hierarchical
+                                                              : TraversalKind::Auto;
+    o.normals = scene.normals == Scene::Normals::Paper ? NormalMethod::Paper : NormalMethod::Analytic;
+    o.shading = scene.effects.shading;
+    o.lighting = sceneLighting(scene);
+    for (std::size_t i = 0; i < o.lighting.lights.size(); ++i)
+        if (scene.lights[i].type == LightSpec::Type::Point && !scene.lights[i].position)
+            o.lighting.lights[i].position = glm::vec3(p.camera.eye);
+    o.material = sceneMaterial(scene.material);
+    for (const SurfaceSpec& s : scene.surfaces)
+        o.looks.push_back({Rgb{float(s.color.x), float(s.color.y), float(s.color.z)}, float(s.opacity)});
+
+    if (scene.effects.texture) {
+        const TextureSpec& t = *scene.effects.texture;
+        openvdb::FloatGrid::Ptr grid;
+        if (!t.grid.empty()) {
+            VolumeRequest req;
+            req.path = scene.volume.path;
+            req.format = "vdb";
+            req.gridName = t.grid;
+            grid = openVolume(req);
+        } else {
+            VolumeSpec spec = scene.volume;
+            spec.path = t.path;
+            spec.generate.clear();
+            spec.format.clear();
+            grid = openSceneVolume(spec).density;
+        }
+        auto samples = std::make_shared<const DenseSamples>(denseSamples(*grid));
+        TextureMap map;
+        map.samples = samples.get();
+        map.worldToIndex = glm::inverse(indexToWorldMatrix(*grid));
+        map.map = parseColourMap(t.colormap);
+        if (t.range) {
+            map.lo = float((*t.range)[0]);
+            map.hi = float((*t.range)[1]);
+        } else {
+            const ValueStats st = valueStats(*grid, 1);
+            map.lo = st.min;
+            map.hi = st.max;
+        }
+        o.texture = map;
+        p.textureSamples = samples;
+    }
+    return p;
+}
+
+}  // namespace isocut

@@ -1,0 +1,40 @@
+// From a scene file's plain specs to what the renderers run on: the volume
+// opened (or generated) and classified for the scene's thresholds, the camera
+// (framed on the volume where the scene leaves eye/target open), lights and
+// material, the cast options. The one place the scene vocabulary meets the
+// render vocabulary; the apps and the viewer all go through it.
+#pragma once
+
+#include "camera/camera.h"
+#include "render/cast_image.h"
+#include "render/dense_samples.h"
+#include "scene/scene.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace isocut {
+
+class RenderVolume;
+
+struct PreparedScene {
+    std::shared_ptr<const RenderVolume> volume;
+    std::vector<float> thresholds;  // per surface, resolved
+    Camera camera;
+    CastOptions cast;  // cast.texture points into textureSamples
+    std::shared_ptr<const DenseSamples> textureSamples;
+    std::string source;  // where the volume came from, for summaries
+};
+
+// Opens the scene's volume (file, converted .vdb or generator) and prepares
+// everything. Throws isocut::Error naming the problem.
+PreparedScene prepareScene(const Scene& scene);
+
+// The camera the scene asks for, framed on box where eye or target are open.
+Camera sceneCamera(const CameraSpec& spec, const RenderVolume& volume);
+
+Lighting sceneLighting(const Scene& scene);
+Material sceneMaterial(const MaterialSpec& spec);
+
+}  // namespace isocut

@@ -1,0 +1,72 @@
+#include "camera/framing.h"
+#include "render/render_volume.h"
+#include "volume/density_grid.h"
+
+#include <gtest/gtest.h>
+
+using namespace isocut;
+
+namespace {
+
+openvdb::FloatGrid::Ptr rampGrid(std::array<int, 3> dims, std::array<double, 3> spacing)
+{
+    DenseVolume v;
+    v.dims = dims;
+    v.spacing = spacing;
+    v.origin = {-3.0, 1.0, 7.0};
+    v.values.resize(v.voxelCount());
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) v.at(i, j, k) = float(i + 100 * j + 10000 * k);
+    return makeDensityGrid(v);
+}
+
+}  // namespace
+
+TEST(RenderVolume, DenseSamplesAreTheGridValuesXFastest)
+{
+    const auto grid = rampGrid({11, 7, 5}, {1, 1, 1});
+    const RenderVolume vol(grid, {50.f});
+    const DenseSamples& s = vol.samples();
+    EXPECT_EQ(s.dims, (std::array<int, 3>{11, 7, 5}));
+    auto acc = grid->getConstAccessor();
+    for (int k = 0; k < 5; ++k)
+        for (int j = 0; j < 7; ++j)
+            for (int i = 0; i < 11; ++i) ASSERT_EQ(s.at(i, j, k), acc.getValue(openvdb::Coord(i, j, k)));
+    const CubeCorners c = s.corners({3, 2, 1});
+    for (int b = 0; b < 8; ++b)
+        EXPECT_EQ(c.v[b], acc.getValue(openvdb::Coord(3 + (b & 1), 2 + ((b >> 1) & 1), 1 + ((b >> 2) & 1))));
+    EXPECT_FLOAT_EQ(s.trilinear(3.5, 2.25, 1.0), 3.5f + 225.f + 10000.f);
+}
+
+TEST(RenderVolume, TransformsFollowTheSpacingAndOrigin)
+{
+    const RenderVolume vol(rampGrid({9, 9, 9}, {1, 1, 2}), {300.f});
+    const glm::dvec3 w(vol.indexToWorld() * glm::dvec4(2, 3, 4, 1));
+    EXPECT_EQ(w, glm::dvec3(2 - 3.0, 3 + 1.0, 8 + 7.0));
+    const glm::dvec3 back(vol.worldToIndex() * glm::dvec4(w, 1));
+    EXPECT_NEAR(glm::length(back - glm::dvec3(2, 3, 4)), 0.0, 1e-12);
+    // ∂F/∂z_world = ∂F/∂k / 2 for spacing 2.
+    const glm::dvec3 g = vol.gradientToWorld() * glm::dvec3(0, 0, 1);
+    EXPECT_DOUBLE_EQ(g.z, 0.5);
+    const WorldBox box = vol.worldBox();
+    EXPECT_EQ(box.lo, glm::dvec3(-3, 1, 7));
+    EXPECT_EQ(box.hi, glm::dvec3(5, 9, 23));
+}
+
+TEST(RenderVolume, UnionCoversEverySurface)
+{
+    const RenderVolume vol(rampGrid({20, 6, 4}, {1, 1, 1}), {5.5f, 12.5f, 30000.f});
+    ASSERT_EQ(vol.surfaceCount(), 3u);
+    std::uint64_t sum = 0;
+    for (const auto& s : vol.surfaces()) sum += s.bits.count();
+    EXPECT_GT(sum, 0u);
+    const auto dims = vol.unionBits().dims();
+    for (int z = 0; z < dims[2]; ++z)
+        for (int y = 0; y < dims[1]; ++y)
+            for (int x = 0; x < dims[0]; ++x) {
+                bool any = false;
+                for (const auto& s : vol.surfaces()) any |= s.bits.test(x, y, z);
+                ASSERT_EQ(vol.unionBits().test(x, y, z), any);
+            }
+}
