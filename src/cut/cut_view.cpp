@@ -8,7 +8,7 @@
 #include <limits>
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 namespace isocut {
@@ -66,13 +66,89 @@ inline Bounds carveBounds(float num, float den, float len)
             par ? (below ? kInf : -kInf) : (den > 0.0f ? t : kInf)};
 }
 
-// The row loops: four pixels at a time with SSE2, then the same operations one
-// pixel at a time. GCC does not vectorise these itself (sqrt may set errno,
-// and the selects defeat if-conversion), so the 4-wide path is spelled out;
-// each lane performs exactly the scalar expression, so results are identical.
+// The row loops, 8 pixels at a time with AVX2 where the CPU has it, else 4
+// with SSE2, then the same operations one pixel at a time. GCC does not
+// vectorise these itself (sqrt may set errno, the selects defeat
+// if-conversion), so the wide paths are spelled out. Each lane performs
+// exactly the scalar expression, so every path gives the same bits. Blocks
+// where no plane is parallel to any lane's ray (almost all) skip the
+// parallel-plane selects.
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ISOCUT_CUT_AVX2 1
+#endif
+
+#if defined(ISOCUT_CUT_AVX2)
+__attribute__((target("avx2"))) std::size_t rowLengthAvx2(float* len, std::size_t W, float bx, float by,
+                                                          float bz, float ax, float ay, float az)
+{
+    std::size_t x = 0;
+    const __m256 lanes = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    for (; x + 8 <= W; x += 8) {
+        const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(int(x))), lanes);
+        const __m256 cx = _mm256_add_ps(_mm256_set1_ps(bx), _mm256_mul_ps(_mm256_set1_ps(ax), fx));
+        const __m256 cy = _mm256_add_ps(_mm256_set1_ps(by), _mm256_mul_ps(_mm256_set1_ps(ay), fx));
+        const __m256 cz = _mm256_add_ps(_mm256_set1_ps(bz), _mm256_mul_ps(_mm256_set1_ps(az), fx));
+        const __m256 sum =
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(cx, cx), _mm256_mul_ps(cy, cy)), _mm256_mul_ps(cz, cz));
+        _mm256_storeu_ps(len + x, _mm256_sqrt_ps(sum));
+    }
+    return x;
+}
+
+template <bool kKeep>
+__attribute__((target("avx2"))) std::size_t foldRowAvx2(float* lowerAcc, float* upperAcc, const float* len,
+                                                        std::size_t W, float rn, float rd, float bn, float bd)
+{
+    std::size_t x = 0;
+    const __m256 lanes = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    const __m256 zero = _mm256_setzero_ps(), inf = _mm256_set1_ps(kInf), ninf = _mm256_set1_ps(-kInf);
+    const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    const __m256 tol = _mm256_set1_ps(CutView::kParallelTolerance);
+    for (; x + 8 <= W; x += 8) {
+        const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(int(x))), lanes);
+        const __m256 num = _mm256_add_ps(_mm256_set1_ps(rn), _mm256_mul_ps(_mm256_set1_ps(bn), fx));
+        const __m256 den = _mm256_add_ps(_mm256_set1_ps(rd), _mm256_mul_ps(_mm256_set1_ps(bd), fx));
+        const __m256 l = _mm256_loadu_ps(len + x);
+        const __m256 par = _mm256_cmp_ps(_mm256_and_ps(den, absMask), _mm256_mul_ps(tol, l), _CMP_LE_OQ);
+        const __m256 pos = _mm256_cmp_ps(den, zero, _CMP_GT_OQ);
+        __m256 lower, upper;
+        if (_mm256_movemask_ps(par) == 0) {
+            const __m256 t = _mm256_div_ps(_mm256_mul_ps(num, l), den);
+            lower = kKeep ? _mm256_blendv_ps(ninf, t, pos) : _mm256_blendv_ps(t, ninf, pos);
+            upper = kKeep ? _mm256_blendv_ps(t, inf, pos) : _mm256_blendv_ps(inf, t, pos);
+        } else {
+            const __m256 t =
+                _mm256_div_ps(_mm256_mul_ps(num, l), _mm256_blendv_ps(den, _mm256_set1_ps(1.0f), par));
+            const __m256 below = _mm256_cmp_ps(num, zero, _CMP_GT_OQ);
+            const __m256 neg = _mm256_cmp_ps(den, zero, _CMP_LT_OQ);
+            if (kKeep) {
+                lower =
+                    _mm256_blendv_ps(_mm256_blendv_ps(ninf, t, pos), _mm256_blendv_ps(ninf, inf, below), par);
+                upper =
+                    _mm256_blendv_ps(_mm256_blendv_ps(inf, t, neg), _mm256_blendv_ps(inf, ninf, below), par);
+            } else {
+                lower =
+                    _mm256_blendv_ps(_mm256_blendv_ps(ninf, t, neg), _mm256_blendv_ps(inf, ninf, below), par);
+                upper =
+                    _mm256_blendv_ps(_mm256_blendv_ps(inf, t, pos), _mm256_blendv_ps(ninf, inf, below), par);
+            }
+        }
+        _mm256_storeu_ps(lowerAcc + x, _mm256_max_ps(_mm256_loadu_ps(lowerAcc + x), lower));
+        _mm256_storeu_ps(upperAcc + x, _mm256_min_ps(_mm256_loadu_ps(upperAcc + x), upper));
+    }
+    return x;
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
 void rowLength(float* len, std::size_t W, float bx, float by, float bz, float ax, float ay, float az)
 {
     std::size_t x = 0;
+#if defined(ISOCUT_CUT_AVX2)
+    if (kHasAvx2) x = rowLengthAvx2(len, W, bx, by, bz, ax, ay, az);
+#endif
 #if defined(__SSE2__)
     const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
     for (; x + 4 <= W; x += 4) {
@@ -96,23 +172,6 @@ inline __m128 select(__m128 mask, __m128 a, __m128 b)
 {
     return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
-
-template <bool kKeep> inline void bounds4(__m128 num, __m128 den, __m128 len, __m128& lower, __m128& upper)
-{
-    const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
-    const __m128 absDen = _mm_and_ps(den, _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff)));
-    const __m128 par = _mm_cmple_ps(absDen, _mm_mul_ps(_mm_set1_ps(CutView::kParallelTolerance), len));
-    const __m128 t = _mm_div_ps(_mm_mul_ps(num, len), select(par, _mm_set1_ps(1.0f), den));
-    const __m128 below = _mm_cmpgt_ps(num, zero);
-    const __m128 pos = _mm_cmpgt_ps(den, zero), neg = _mm_cmplt_ps(den, zero);
-    if (kKeep) {
-        lower = select(par, select(below, inf, ninf), select(pos, t, ninf));
-        upper = select(par, select(below, ninf, inf), select(neg, t, inf));
-    } else {
-        lower = select(par, select(below, ninf, inf), select(neg, t, ninf));
-        upper = select(par, select(below, inf, ninf), select(pos, t, inf));
-    }
-}
 #endif
 
 // lowerAcc = max(lowerAcc, lower), upperAcc = min(upperAcc, upper) of one
@@ -122,14 +181,38 @@ void foldRow(float* lowerAcc, float* upperAcc, const float* len, std::size_t W, 
              float bd)
 {
     std::size_t x = 0;
+#if defined(ISOCUT_CUT_AVX2)
+    if (kHasAvx2) x = foldRowAvx2<kKeep>(lowerAcc, upperAcc, len, W, rn, rd, bn, bd);
+#endif
 #if defined(__SSE2__)
     const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+    const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
+    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128 tol = _mm_set1_ps(CutView::kParallelTolerance);
     for (; x + 4 <= W; x += 4) {
         const __m128 fx = _mm_add_ps(_mm_set1_ps(float(int(x))), lanes);
         const __m128 num = _mm_add_ps(_mm_set1_ps(rn), _mm_mul_ps(_mm_set1_ps(bn), fx));
         const __m128 den = _mm_add_ps(_mm_set1_ps(rd), _mm_mul_ps(_mm_set1_ps(bd), fx));
+        const __m128 l = _mm_loadu_ps(len + x);
+        const __m128 par = _mm_cmple_ps(_mm_and_ps(den, absMask), _mm_mul_ps(tol, l));
+        const __m128 pos = _mm_cmpgt_ps(den, zero);
         __m128 lower, upper;
-        bounds4<kKeep>(num, den, _mm_loadu_ps(len + x), lower, upper);
+        if (_mm_movemask_ps(par) == 0) {
+            const __m128 t = _mm_div_ps(_mm_mul_ps(num, l), den);
+            lower = kKeep ? select(pos, t, ninf) : select(pos, ninf, t);
+            upper = kKeep ? select(pos, inf, t) : select(pos, t, inf);
+        } else {
+            const __m128 t = _mm_div_ps(_mm_mul_ps(num, l), select(par, _mm_set1_ps(1.0f), den));
+            const __m128 below = _mm_cmpgt_ps(num, zero);
+            const __m128 neg = _mm_cmplt_ps(den, zero);
+            if (kKeep) {
+                lower = select(par, select(below, inf, ninf), select(pos, t, ninf));
+                upper = select(par, select(below, ninf, inf), select(neg, t, inf));
+            } else {
+                lower = select(par, select(below, ninf, inf), select(neg, t, ninf));
+                upper = select(par, select(below, inf, ninf), select(pos, t, inf));
+            }
+        }
         _mm_storeu_ps(lowerAcc + x, _mm_max_ps(_mm_loadu_ps(lowerAcc + x), lower));
         _mm_storeu_ps(upperAcc + x, _mm_min_ps(_mm_loadu_ps(upperAcc + x), upper));
     }
@@ -267,6 +350,13 @@ void CutView::evaluateRow(int y, Row& row) const
     const float fy = float(y);
 
     float* len = row.slot(0);
+    if (cuts_.empty()) {
+        for (int g = 0; g < G; ++g) {
+            std::fill_n(row.slot(1 + g), W, 0.0f);
+            std::fill_n(row.slot(1 + G + g), W, kInf);
+        }
+        return;  // no plane needs the ray lengths
+    }
     if (perspective_)
         rowLength(len, W, d0_[0] + dy_[0] * fy, d0_[1] + dy_[1] * fy, d0_[2] + dy_[2] * fy, dx_[0], dx_[1],
                   dx_[2]);

@@ -40,6 +40,13 @@ struct Context {
     // shade at world points along it).
     Ray pixelRay(int x, int y) const { return view.rays().pixelRay(x, y); }
 
+    // The paper's case, small enough to inline into the pixel loop.
+    bool plainColour() const { return !style.relight && !style.texture; }
+    Rgb8 plainHitColour(std::uint32_t h) const
+    {
+        return shadePixel(colour[std::size_t(surface(h))], intensity[h]);
+    }
+
     Rgb8 hitColour(std::uint32_t h, int x, int y) const
     {
         const int s = surface(h);
@@ -64,12 +71,20 @@ struct Context {
 
 // The cut applies to all surfaces alike and carves nothing: the paper's loop,
 // on the near/far row.
+template <bool kPlain>
 void firstHitRow(const Context& c, const CutView::Row& row, int y, std::uint8_t* rgb, float* z)
 {
     const float* nearT = row.near(0);
     const float* farT = row.far(0);
     const std::uint32_t* off = c.offsets + std::size_t(y) * std::size_t(c.width);
     for (int x = 0; x < c.width; ++x) {
+        // Pixels' hits lie in order in memory; asking early for those a few
+        // pixels on hides the misses that the hit loop's branches would
+        // otherwise serialise.
+        if (x + 32 < c.width) {
+            __builtin_prefetch(c.depth + off[x + 32]);
+            if (kPlain) __builtin_prefetch(c.intensity + off[x + 32]);
+        }
         const float n = nearT[x], f = farT[x];
         std::uint32_t shown = kNone;
         for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
@@ -83,7 +98,7 @@ void firstHitRow(const Context& c, const CutView::Row& row, int y, std::uint8_t*
         if (shown == kNone)
             c.write(rgb, z, x, c.style.background, kInf);
         else
-            c.write(rgb, z, x, c.hitColour(shown, x, y), c.depth[shown]);
+            c.write(rgb, z, x, kPlain ? c.plainHitColour(shown) : c.hitColour(shown, x, y), c.depth[shown]);
     }
 }
 
@@ -282,8 +297,10 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
             view.evaluateRow(y, row);
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
-            if (simple)
-                firstHitRow(c, row, y, rgb, z);
+            if (simple && c.plainColour())
+                firstHitRow<true>(c, row, y, rgb, z);
+            else if (simple)
+                firstHitRow<false>(c, row, y, rgb, z);
             else if (!composite)
                 firstVisibleRow(c, row, y, rgb, z);
             else

@@ -50,6 +50,7 @@ class RayCut {
 
   private:
     friend class CutView;
+    friend class CutDepthBuffers;
 
     const std::uint8_t* groupOf_ = nullptr;  // the CutSet's table; valid while the CutView lives
     int groupCount_ = 0;
