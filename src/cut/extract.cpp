@@ -9,7 +9,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
 #include <limits>
 #include <string>
 
@@ -20,110 +19,40 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-// Everything a row needs, read once per image.
-struct Context {
-    const CutView& view;
-    const ExtractStyle& style;
-    const std::uint32_t* offsets;
-    const float* depth;
-    const std::uint8_t* intensity;
-    const std::uint32_t* normal;
-    const std::uint8_t* surfaceKind;  // null without several surfaces / caps
-    const std::uint16_t* texture;
-    std::array<Rgb8, 64> colour{};
-    std::array<float, 64> opacity{};
-    int width;
+// One pixel's hits in the buffer.
+struct BufferHits {
+    const HitBuffer& buffer;
+    std::uint32_t begin, count;
 
-    int surface(std::uint32_t h) const { return surfaceKind ? surfaceOf(surfaceKind[h]) : 0; }
-
-    // The ray of pixel (x, y) as the renderer casts it (relighting and caps
-    // shade at world points along it).
-    Ray pixelRay(int x, int y) const { return view.rays().pixelRay(x, y); }
-
-    // The paper's case, small enough to inline into the pixel loop.
-    bool plainColour() const { return !style.relight && !style.texture; }
-    Rgb8 plainHitColour(std::uint32_t h) const
+    int size() const { return int(count); }
+    float depth(int i) const { return buffer.depth()[begin + std::uint32_t(i)]; }
+    int surface(int i) const
     {
-        return shadePixel(colour[std::size_t(surface(h))], intensity[h]);
+        return buffer.surfaceKind().empty() ? 0 : surfaceOf(buffer.surfaceKind()[begin + std::uint32_t(i)]);
     }
-
-    Rgb8 hitColour(std::uint32_t h, int x, int y) const
+    Crossing crossing(int i) const
     {
-        const int s = surface(h);
-        const Rgb8 base =
-            texture ? toRgb8(colourMap(*style.texture, dequantizeUnit16(texture[h]))) : colour[s];
-        if (!style.relight) return shadePixel(base, intensity[h]);
-        const Ray r = pixelRay(x, y);
-        const glm::dvec3 p = r.at(double(depth[h]));
-        const float i =
-            style.lighting->intensity(glm::vec3(p), decodeOctNormal(normal[h]), glm::vec3(-r.dir));
-        return shadePixel(base, quantizeIntensity(i));
+        return buffer.surfaceKind().empty() ? Crossing::Enter
+                                            : crossingOf(buffer.surfaceKind()[begin + std::uint32_t(i)]);
     }
-
-    void write(std::uint8_t* rgb, float* z, int x, Rgb8 c, float t) const
-    {
-        rgb[3 * x] = c.r;
-        rgb[3 * x + 1] = c.g;
-        rgb[3 * x + 2] = c.b;
-        if (z) z[x] = t;
-    }
+    std::uint8_t intensity(int i) const { return buffer.intensity()[begin + std::uint32_t(i)]; }
+    std::uint32_t normal(int i) const { return buffer.normal()[begin + std::uint32_t(i)]; }
+    std::uint16_t texture(int i) const { return buffer.texture()[begin + std::uint32_t(i)]; }
 };
 
-// The cut applies to all surfaces alike and carves nothing: the paper's loop,
-// on the near/far row.
-template <bool kPlain>
-void firstHitRow(const Context& c, const CutView::Row& row, int y, std::uint8_t* rgb, float* z)
-{
-    const float* nearT = row.near(0);
-    const float* farT = row.far(0);
-    const std::uint32_t* off = c.offsets + std::size_t(y) * std::size_t(c.width);
-    for (int x = 0; x < c.width; ++x) {
-        // Pixels' hits lie in order in memory; asking early for those a few
-        // pixels on hides the misses that the hit loop's branches would
-        // otherwise serialise.
-        if (x + 32 < c.width) {
-            __builtin_prefetch(c.depth + off[x + 32]);
-            if (kPlain) __builtin_prefetch(c.intensity + off[x + 32]);
-        }
-        const float n = nearT[x], f = farT[x];
-        std::uint32_t shown = kNone;
-        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
-            const float t = c.depth[h];
-            if (t > f) break;
-            if (t >= n) {
-                shown = h;
-                break;
-            }
-        }
-        if (shown == kNone)
-            c.write(rgb, z, x, c.style.background, kInf);
-        else
-            c.write(rgb, z, x, kPlain ? c.plainHitColour(shown) : c.hitColour(shown, x, y), c.depth[shown]);
-    }
-}
+// A renderer's hits, read as a buffer of that layout would return them.
+struct SampleHits {
+    std::span<const HitSample> hits;
+    bool surfaceKind;
 
-// Per-surface cuts or carved regions, first kept hit only.
-void firstVisibleRow(const Context& c, const CutView::Row& row, int y, std::uint8_t* rgb, float* z)
-{
-    const std::uint32_t* off = c.offsets + std::size_t(y) * std::size_t(c.width);
-    for (int x = 0; x < c.width; ++x) {
-        const RayCut rc = row.at(x);
-        const float end = rc.end();
-        std::uint32_t shown = kNone;
-        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
-            const float t = c.depth[h];
-            if (t > end) break;
-            if (rc.visible(t, c.surface(h))) {
-                shown = h;
-                break;
-            }
-        }
-        if (shown == kNone)
-            c.write(rgb, z, x, c.style.background, kInf);
-        else
-            c.write(rgb, z, x, c.hitColour(shown, x, y), c.depth[shown]);
-    }
-}
+    int size() const { return int(hits.size()); }
+    float depth(int i) const { return hits[std::size_t(i)].depth; }
+    int surface(int i) const { return surfaceKind ? hits[std::size_t(i)].surface & 63 : 0; }
+    Crossing crossing(int i) const { return surfaceKind ? hits[std::size_t(i)].crossing : Crossing::Enter; }
+    std::uint8_t intensity(int i) const { return hits[std::size_t(i)].intensity; }
+    std::uint32_t normal(int i) const { return hits[std::size_t(i)].normal; }
+    std::uint16_t texture(int i) const { return hits[std::size_t(i)].texture; }
+};
 
 // A cut face that may carry a cap: its depth, the groups it bounds and the
 // planes that may have made it.
@@ -154,91 +83,190 @@ struct InsideStack {
     }
 };
 
-// Translucency and/or caps: walk hits and cut faces in depth order.
-void compositeRow(const Context& c, const CutView::Row& row, int y, std::uint8_t* rgb, float* z)
+void write(std::uint8_t* rgb, float* z, int x, Rgb8 c, float t)
 {
-    const CutSet& cuts = c.view.cuts();
-    const std::uint32_t* off = c.offsets + std::size_t(y) * std::size_t(c.width);
-    const bool caps = c.style.caps, translucent = c.style.translucency;
-    for (int x = 0; x < c.width; ++x) {
-        const RayCut rc = row.at(x);
-        const std::uint32_t b = off[x], e = off[x + 1];
-        FrontToBack acc;
-        float shownDepth = kInf;
-        auto add = [&](Rgb8 colour, int surface, float t) {
-            acc.add(colour, translucent ? c.opacity[std::size_t(surface)] : 1.0f);
-            if (shownDepth == kInf) shownDepth = t;
-        };
+    rgb[3 * x] = c.r;
+    rgb[3 * x + 1] = c.g;
+    rgb[3 * x + 2] = c.b;
+    if (z) z[x] = t;
+}
 
-        std::array<Face, CutSet::kMaxGroups + CutSet::kMaxIntervals> faces;
-        int faceCount = 0, next = 0;
-        InsideStack inside;
-        if (caps) {
-            for (int g = 0; g < rc.groupCount(); ++g) {
-                const float n = rc.near(g);
-                if (n > 0.0f && n < kInf && n <= rc.far(g))
-                    faces[std::size_t(faceCount++)] = {n, std::uint8_t(1u << g), &cuts.keepPlanes(g)};
-            }
-            for (int i = 0; i < rc.removedCount(); ++i) {
-                const RayCut::Removed& r = rc.removed(i);
-                if (r.t0 < r.t1 && r.t1 > 0.0f && r.t1 < kInf)
-                    faces[std::size_t(faceCount++)] = {r.t1, r.groups,
-                                                       &cuts.intervals()[std::size_t(i)].planes};
-            }
-            std::sort(faces.begin(), faces.begin() + faceCount,
-                      [](const Face& a, const Face& f) { return a.t < f.t; });
-            // Solids the eye is in: a surface whose first crossing is an Exit.
-            std::uint64_t seen = 0;
-            for (std::uint32_t h = b; h < e; ++h) {
-                const Crossing k = crossingOf(c.surfaceKind[h]);
-                const int s = surfaceOf(c.surfaceKind[h]);
-                if (k == Crossing::Touch || ((seen >> s) & 1u)) continue;
-                seen |= std::uint64_t(1) << s;
-                if (k == Crossing::Exit) inside.push(s);
-            }
+}  // namespace
+
+CutShader::CutShader(const CutView& view, const ExtractStyle& style, HitLayout layout)
+    : view_(view), style_(style), layout_(layout), plain_(!style.relight && !style.texture),
+      composite_(style.caps || style.translucency)
+{
+    if (style.caps && !layout.has(Channel::SurfaceKind))
+        throw Error("extract: caps need hit crossings (the buffer's surfaceKind channel)");
+    if (style.caps && !style.lighting) throw Error("extract: caps need lighting to shade the cut face");
+    if (style.relight && !layout.has(Channel::Normal))
+        throw Error("extract: relighting needs the buffer's normal channel");
+    if (style.relight && !style.lighting) throw Error("extract: relighting needs lighting");
+    if (!style.relight && !layout.has(Channel::Intensity))
+        throw Error("extract: the buffer has no intensity channel (cast with shading, or relight)");
+    if (style.texture && !layout.has(Channel::Texture))
+        throw Error("extract: texture colours need the buffer's texture channel");
+    for (std::size_t s = 0; s < 64; ++s) {
+        const SurfaceLook look = s < style.surfaces.size() ? style.surfaces[s] : SurfaceLook{};
+        colour_[s] = toRgb8(look.colour);
+        opacity_[s] = std::clamp(look.opacity, 0.0f, 1.0f);
+    }
+}
+
+template <class Hits> Rgb8 CutShader::colourOf(const Hits& hits, int i, int x, int y) const
+{
+    const int s = hits.surface(i);
+    const Rgb8 base = style_.texture ? toRgb8(colourMap(*style_.texture, dequantizeUnit16(hits.texture(i))))
+                                     : colour_[std::size_t(s)];
+    if (!style_.relight) return shadePixel(base, hits.intensity(i));
+    // Shaded along the ray the renderer casts, at the stored depth.
+    const Ray r = view_.rays().pixelRay(x, y);
+    const glm::dvec3 p = r.at(double(hits.depth(i)));
+    const float q =
+        style_.lighting->intensity(glm::vec3(p), decodeOctNormal(hits.normal(i)), glm::vec3(-r.dir));
+    return shadePixel(base, quantizeIntensity(q));
+}
+
+template <class Hits>
+CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x, int y) const
+{
+    const int count = hits.size();
+    if (!composite_) {
+        const float end = rc.end();
+        for (int i = 0; i < count; ++i) {
+            const float t = hits.depth(i);
+            if (t > end) break;
+            if (rc.visible(t, hits.surface(i))) return {colourOf(hits, i, x, y), t};
         }
+        return {style_.background, kInf};
+    }
 
-        auto drawCap = [&](const Face& f) {
-            for (int j = inside.n - 1; j >= 0; --j) {
-                const int s = inside.s[std::size_t(j)];
-                if (!((f.groups >> rc.groupOf(s)) & 1u) || !rc.visible(f.t, s)) continue;
-                // The face's plane: the one that crosses this ray exactly there.
-                glm::dvec3 n = cuts.planes()[std::size_t(f.planes->front())].normal;
-                for (int k : *f.planes) {
-                    const CutView::Crossing cr = c.view.crossing(k, x, y);
-                    if (cr.facing && cr.t == f.t) {
-                        n = cuts.planes()[std::size_t(k)].normal;
-                        break;
-                    }
+    // Translucency and/or caps: hits and cut faces in depth order.
+    const CutSet& cuts = view_.cuts();
+    const bool caps = style_.caps, translucent = style_.translucency;
+    FrontToBack acc;
+    float shownDepth = kInf;
+    auto add = [&](Rgb8 colour, int surface, float t) {
+        acc.add(colour, translucent ? opacity_[std::size_t(surface)] : 1.0f);
+        if (shownDepth == kInf) shownDepth = t;
+    };
+
+    std::array<Face, CutSet::kMaxGroups + CutSet::kMaxIntervals> faces;
+    int faceCount = 0, next = 0;
+    InsideStack inside;
+    if (caps) {
+        for (int g = 0; g < rc.groupCount(); ++g) {
+            const float n = rc.near(g);
+            if (n > 0.0f && n < kInf && n <= rc.far(g))
+                faces[std::size_t(faceCount++)] = {n, std::uint8_t(1u << g), &cuts.keepPlanes(g)};
+        }
+        for (int i = 0; i < rc.removedCount(); ++i) {
+            const RayCut::Removed& r = rc.removed(i);
+            if (r.t0 < r.t1 && r.t1 > 0.0f && r.t1 < kInf)
+                faces[std::size_t(faceCount++)] = {r.t1, r.groups, &cuts.intervals()[std::size_t(i)].planes};
+        }
+        std::sort(faces.begin(), faces.begin() + faceCount,
+                  [](const Face& a, const Face& b) { return a.t < b.t; });
+        // Solids the eye is in: those whose first crossing is an Exit.
+        std::uint64_t seen = 0;
+        for (int i = 0; i < count; ++i) {
+            const Crossing k = hits.crossing(i);
+            const int s = hits.surface(i);
+            if (k == Crossing::Touch || ((seen >> s) & 1u)) continue;
+            seen |= std::uint64_t(1) << s;
+            if (k == Crossing::Exit) inside.push(s);
+        }
+    }
+
+    auto drawCap = [&](const Face& f) {
+        for (int j = inside.n - 1; j >= 0; --j) {
+            const int s = inside.s[std::size_t(j)];
+            if (!((f.groups >> rc.groupOf(s)) & 1u) || !rc.visible(f.t, s)) continue;
+            // The face's plane: the one that crosses this ray exactly there.
+            glm::dvec3 n = cuts.planes()[std::size_t(f.planes->front())].normal;
+            for (int k : *f.planes) {
+                const CutView::Crossing cr = view_.crossing(k, x, y);
+                if (cr.facing && cr.t == f.t) {
+                    n = cuts.planes()[std::size_t(k)].normal;
+                    break;
                 }
-                const Ray r = c.pixelRay(x, y);
-                const glm::dvec3 p = r.at(double(f.t));
-                const Rgb8 base =
-                    c.style.capColour ? toRgb8(c.style.capColour(p, s)) : c.colour[std::size_t(s)];
-                const float i = c.style.lighting->intensity(glm::vec3(p), glm::vec3(-n), glm::vec3(-r.dir));
-                add(shadePixel(base, quantizeIntensity(i)), s, f.t);
-                return;
             }
-        };
+            const Ray r = view_.rays().pixelRay(x, y);
+            const glm::dvec3 p = r.at(double(f.t));
+            const Rgb8 base = style_.capColour ? toRgb8(style_.capColour(p, s)) : colour_[std::size_t(s)];
+            // The face looks back along the ray: -N, as D·N > 0 for a face the ray enters.
+            const float q = style_.lighting->intensity(glm::vec3(p), glm::vec3(-n), glm::vec3(-r.dir));
+            add(shadePixel(base, quantizeIntensity(q)), s, f.t);
+            return;
+        }
+    };
 
-        for (std::uint32_t h = b; h < e && !acc.opaque(); ++h) {
-            const float t = c.depth[h];
-            while (next < faceCount && faces[std::size_t(next)].t <= t && !acc.opaque())
-                drawCap(faces[std::size_t(next++)]);
-            if (acc.opaque()) break;
-            if (next >= faceCount && t > rc.end()) break;
-            const int s = c.surface(h);
-            if (rc.visible(t, s)) add(c.hitColour(h, x, y), s, t);
-            if (caps) {
-                const Crossing k = crossingOf(c.surfaceKind[h]);
-                if (k == Crossing::Enter)
-                    inside.push(s);
-                else if (k == Crossing::Exit)
-                    inside.remove(s);
+    for (int i = 0; i < count && !acc.opaque(); ++i) {
+        const float t = hits.depth(i);
+        while (next < faceCount && faces[std::size_t(next)].t <= t && !acc.opaque())
+            drawCap(faces[std::size_t(next++)]);
+        if (acc.opaque()) break;
+        if (next >= faceCount && t > rc.end()) break;
+        const int s = hits.surface(i);
+        if (rc.visible(t, s)) add(colourOf(hits, i, x, y), s, t);
+        if (caps) {
+            const Crossing k = hits.crossing(i);
+            if (k == Crossing::Enter)
+                inside.push(s);
+            else if (k == Crossing::Exit)
+                inside.remove(s);
+        }
+    }
+    while (next < faceCount && !acc.opaque()) drawCap(faces[std::size_t(next++)]);
+    return {acc.over(style_.background), shownDepth};
+}
+
+CutShader::Pixel CutShader::shade(std::span<const HitSample> hits, const RayCut& cut, int x, int y) const
+{
+    return shadeHits(SampleHits{hits, layout_.has(Channel::SurfaceKind)}, cut, x, y);
+}
+
+namespace {
+
+// The paper's case: a cut that applies to all surfaces alike and carves
+// nothing, coloured by surface colour and stored intensity; the loop runs on
+// the near/far row. Decides exactly as CutShader::shadeHits does (near <=
+// t <= far is visible() for one group without intervals).
+void firstHitRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
+                 Rgb8 background, const std::array<Rgb8, 64>& colour)
+{
+    const float* nearT = row.near(0);
+    const float* farT = row.far(0);
+    const int width = buf.width();
+    const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
+    const float* depth = buf.depth().data();
+    const std::uint8_t* intensity = buf.intensity().data();
+    const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data();
+    for (int x = 0; x < width; ++x) {
+        // A pixel's hits follow the previous pixel's in memory; asking early
+        // for those a few pixels on hides the misses that the hit loop's
+        // branches would otherwise serialise.
+        if (x + 32 < width) {
+            __builtin_prefetch(depth + off[x + 32]);
+            __builtin_prefetch(intensity + off[x + 32]);
+        }
+        const float n = nearT[x], f = farT[x];
+        std::uint32_t shown = kNone;
+        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
+            const float t = depth[h];
+            if (t > f) break;
+            if (t >= n) {
+                shown = h;
+                break;
             }
         }
-        while (next < faceCount && !acc.opaque()) drawCap(faces[std::size_t(next++)]);
-        c.write(rgb, z, x, acc.over(c.style.background), shownDepth);
+        if (shown == kNone) {
+            write(rgb, z, x, background, kInf);
+        } else {
+            const int s = surfaceKind ? surfaceOf(surfaceKind[shown]) : 0;
+            write(rgb, z, x, shadePixel(colour[std::size_t(s)], intensity[shown]), depth[shown]);
+        }
     }
 }
 
@@ -250,34 +278,10 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
         throw Error("extract: buffer is " + std::to_string(buffer.width()) + "x" +
                     std::to_string(buffer.height()) + " but the view " + std::to_string(view.width()) + "x" +
                     std::to_string(view.height()));
-    const HitLayout layout = buffer.layout();
-    if (style.caps && !layout.has(Channel::SurfaceKind))
-        throw Error("extract: caps need hit crossings (the buffer's surfaceKind channel)");
-    if (style.caps && !style.lighting) throw Error("extract: caps need lighting to shade the cut face");
-    if (style.relight && !layout.has(Channel::Normal))
-        throw Error("extract: relighting needs the buffer's normal channel");
-    if (style.relight && !style.lighting) throw Error("extract: relighting needs lighting");
-    if (!style.relight && !layout.has(Channel::Intensity) && buffer.hitCount() > 0)
-        throw Error("extract: the buffer has no intensity channel (cast with shading, or relight)");
-    if (style.texture && !layout.has(Channel::Texture))
-        throw Error("extract: texture colours need the buffer's texture channel");
-
-    Context c{view,
-              style,
-              buffer.offsets().data(),
-              buffer.depth().data(),
-              buffer.intensity().data(),
-              buffer.normal().data(),
-              layout.has(Channel::SurfaceKind) ? buffer.surfaceKind().data() : nullptr,
-              layout.has(Channel::Texture) ? buffer.texture().data() : nullptr,
-              {},
-              {},
-              view.width()};
-    for (std::size_t s = 0; s < 64; ++s) {
-        const SurfaceLook look = s < style.surfaces.size() ? style.surfaces[s] : SurfaceLook{};
-        c.colour[s] = toRgb8(look.colour);
-        c.opacity[s] = std::clamp(look.opacity, 0.0f, 1.0f);
-    }
+    HitLayout layout = buffer.layout();
+    // An empty buffer needs no intensities.
+    if (buffer.hitCount() == 0) layout.channels |= std::uint32_t(Channel::Intensity);
+    const CutShader shader(view, style, layout);
 
     const int w = view.width(), h = view.height();
     if (out.colour.width != w || out.colour.height != h) out.colour = Rgb8Image(w, h);
@@ -289,22 +293,23 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
     }
 
     const CutSet& cuts = view.cuts();
-    const bool composite = style.caps || style.translucency;
-    const bool simple = !composite && cuts.groupCount() == 1 && !cuts.hasCarve();
+    const bool simple = !shader.composite_ && cuts.groupCount() == 1 && !cuts.hasCarve();
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         CutView::Row row;
         for (int y = rows.begin(); y < rows.end(); ++y) {
             view.evaluateRow(y, row);
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
-            if (simple && c.plainColour())
-                firstHitRow<true>(c, row, y, rgb, z);
-            else if (simple)
-                firstHitRow<false>(c, row, y, rgb, z);
-            else if (!composite)
-                firstVisibleRow(c, row, y, rgb, z);
-            else
-                compositeRow(c, row, y, rgb, z);
+            if (simple && shader.plain_) {
+                firstHitRow(buffer, row, y, rgb, z, style.background, shader.colour_);
+                continue;
+            }
+            const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
+            for (int x = 0; x < w; ++x) {
+                const BufferHits hits{buffer, off[x], off[x + 1] - off[x]};
+                const CutShader::Pixel p = shader.shadeHits(hits, row.at(x), x, y);
+                write(rgb, z, x, p.colour, p.depth);
+            }
         }
     });
 }

@@ -35,8 +35,10 @@
 
 #include <glm/vec3.hpp>
 
+#include <array>
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace isocut {
@@ -64,6 +66,50 @@ struct ExtractStyle {
 struct CutImage {
     Rgb8Image colour;
     FloatImage depth;  // empty unless ExtractStyle::depth
+};
+
+// One pixel as extract() makes it, from that pixel's hits in depth order. A
+// renderer casting a cut directly hands each ray's hits to shade(), so casting
+// and extracting run the same code on the same stored values and agree pixel
+// for pixel. The hits are read as the buffer of `layout` would return them:
+// surface and crossing only with the surfaceKind channel (else surface 0,
+// Enter), and so on. It keeps references to view and style, which must
+// outlive it. Immutable; share it between threads.
+class CutShader {
+  public:
+    // Throws isocut::Error as extract() does when the style asks for what the
+    // layout lacks.
+    CutShader(const CutView& view, const ExtractStyle& style, HitLayout layout);
+
+    struct Pixel {
+        Rgb8 colour;
+        float depth;  // of the shown hit or cap; +inf = background
+    };
+    Pixel shade(std::span<const HitSample> hits, int x, int y) const
+    {
+        return shade(hits, view_.ray(x, y), x, y);
+    }
+    Pixel shade(std::span<const HitSample> hits, const RayCut& cut, int x, int y) const;
+
+    // Without caps or translucency a pixel is decided by its first kept hit,
+    // so a renderer may stop tracing a ray there.
+    bool stopsAtFirstKeptHit() const { return !composite_; }
+
+    const CutView& view() const { return view_; }
+    const ExtractStyle& style() const { return style_; }
+
+  private:
+    friend void extract(const HitBuffer&, const CutView&, const ExtractStyle&, CutImage&);
+    template <class Hits> Pixel shadeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
+    template <class Hits> Rgb8 colourOf(const Hits& hits, int i, int x, int y) const;
+
+    const CutView& view_;
+    const ExtractStyle& style_;
+    HitLayout layout_;
+    std::array<Rgb8, 64> colour_{};
+    std::array<float, 64> opacity_{};
+    bool plain_;      // colour = surface colour x stored intensity
+    bool composite_;  // caps or translucency
 };
 
 // Throws isocut::Error when the buffer and the view differ in size, or the

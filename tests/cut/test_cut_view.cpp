@@ -1,4 +1,5 @@
 #include "cut/cut_view.h"
+#include "cut/depth_buffers.h"
 #include "cut_testing.h"
 
 #include "util/error.h"
@@ -314,6 +315,38 @@ TEST(CutView, RowsEqualSinglePixelEvaluationBitwise)
                 ASSERT_TRUE(sameBits(a.end(), b.end()));
             }
         }
+    }
+}
+
+}  // namespace
+}  // namespace isocut
+
+namespace isocut {
+namespace {
+
+TEST(CutDepthBuffers, EqualSinglePixelEvaluationBitwise)
+{
+    std::mt19937 rng(23);
+    for (int trial = 0; trial < 30; ++trial) {
+        const CutSet cuts = testing::randomCutSet(rng, 6);
+        const int w = 21, h = 9 + trial % 4;
+        const CutView view(testing::perspectiveCamera(w, h, testing::randomUnit(rng) * 8.0), cuts);
+        const CutDepthBuffers buffers(view);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const RayCut a = buffers.at(x, y), b = view.ray(x, y);
+                for (int g = 0; g < a.groupCount(); ++g) {
+                    ASSERT_TRUE(sameBits(a.near(g), b.near(g)));
+                    ASSERT_TRUE(sameBits(a.far(g), b.far(g)));
+                    ASSERT_TRUE(sameBits(buffers.near(g, x, y), b.near(g)));
+                }
+                ASSERT_EQ(a.removedCount(), b.removedCount());
+                for (int i = 0; i < a.removedCount(); ++i) {
+                    ASSERT_TRUE(sameBits(a.removed(i).t0, b.removed(i).t0));
+                    ASSERT_TRUE(sameBits(a.removed(i).t1, b.removed(i).t1));
+                    ASSERT_EQ(a.removed(i).groups, b.removed(i).groups);
+                }
+            }
     }
 }
 

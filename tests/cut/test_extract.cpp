@@ -361,3 +361,56 @@ TEST(Extract, ReusesTheOutputImage)
 
 }  // namespace
 }  // namespace isocut
+
+namespace isocut {
+namespace {
+
+// What a renderer casting a cut directly does: hand each ray's hits to the
+// shader (stopping at the first kept one when the shader says it may). It must
+// equal the extraction for every effect.
+TEST(Extract, EqualsTheDirectCastPathForEveryEffect)
+{
+    std::mt19937 rng(77);
+    const BlinnPhong lighting(Lighting{}, Material{});
+    for (int trial = 0; trial < 48; ++trial) {
+        const int w = 15, h = 9;
+        ExtractStyle st = lookStyle();
+        st.lighting = &lighting;
+        st.caps = trial % 4 == 1 || trial % 4 == 3;
+        st.translucency = trial % 4 >= 2;
+        st.relight = trial % 3 == 1;
+        if (trial % 5 == 2) st.texture = ColourMapId::Hot;
+        HitLayout layout{std::uint32_t(st.relight ? kN : kI) | kS | (st.texture ? kT : 0u)};
+        PixelHits px = randomDepthHits(w, h, rng, 4);
+        std::uniform_int_distribution<int> crossing(0, 2);
+        std::uniform_int_distribution<std::uint32_t> word;
+        for (auto& hits : px)
+            for (auto& s : hits) {
+                s.crossing = Crossing(crossing(rng));
+                s.normal = encodeOctNormal(glm::vec3(testing::randomUnit(rng)));
+                s.texture = std::uint16_t(word(rng));
+            }
+        const HitBuffer buf = bufferOf(w, h, layout, px);
+        const CutSet cuts = testing::randomCutSet(rng, 6);
+        const CutView view(perspectiveCamera(w, h, testing::randomUnit(rng) * 10.0), cuts);
+        const CutImage img = extract(buf, view, st);
+        const CutShader shader(view, st, layout);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                std::vector<HitSample> ray = px[std::size_t(y * w + x)];
+                if (shader.stopsAtFirstKeptHit()) {
+                    const RayCut rc = view.ray(x, y);
+                    auto kept = std::find_if(ray.begin(), ray.end(), [&](const HitSample& s) {
+                        return rc.visible(s.depth, s.surface);
+                    });
+                    if (kept != ray.end()) ray.erase(kept + 1, ray.end());
+                }
+                const CutShader::Pixel p = shader.shade(ray, x, y);
+                ASSERT_EQ(pixelOf(img, x, y), p.colour) << "trial " << trial << " pixel " << x << "," << y;
+                ASSERT_EQ(img.depth.at(x, y), p.depth) << "trial " << trial;
+            }
+    }
+}
+
+}  // namespace
+}  // namespace isocut
