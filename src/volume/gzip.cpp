@@ -20,7 +20,19 @@ Bytes gunzip(const unsigned char* data, std::size_t size, const std::string& wha
     // 15 + 32: accept both gzip and zlib headers.
     if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(what + ": zlib initialisation failed");
     Bytes out;
-    out.resize(std::max<std::size_t>(size * 4, 1 << 16));
+    // A gzip stream ends with its uncompressed size mod 2^32: size the output
+    // once from it; doubling below covers larger or concatenated streams.
+    std::size_t guess = std::max<std::size_t>(size * 4, 1 << 16);
+    if (hasGzipMagic(data, size) && size >= 18) {
+        const unsigned char* t = data + size - 4;
+        const std::size_t isize =
+            std::size_t(t[0]) | std::size_t(t[1]) << 8 | std::size_t(t[2]) << 16 | std::size_t(t[3]) << 24;
+        // Trust it only within deflate's maximum ratio (about 1032:1) and 1 GiB:
+        // a truncated or corrupt file ends in arbitrary bytes.
+        if (isize >= size / 2 && isize / 1032 <= size && isize <= (std::size_t(1) << 30))
+            guess = std::max<std::size_t>(isize, 1);
+    }
+    out.resize(guess);
     std::size_t inPos = 0, outPos = 0;
     constexpr std::size_t kChunk = std::numeric_limits<uInt>::max() / 2;
     int rc = Z_OK;

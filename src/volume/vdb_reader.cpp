@@ -3,7 +3,11 @@
 #include "util/error.h"
 #include "volume/density_grid.h"
 
+#include <openvdb/io/GridDescriptor.h>
+
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <sstream>
 
 namespace isocut {
@@ -58,6 +62,43 @@ std::vector<VdbGridInfo> gridsOf(openvdb::io::File& file)
     return out;
 }
 
+// A truncated file makes OpenVDB read garbage block sizes and try to allocate
+// them (bad_alloc at best). The grid table at the front says where each grid
+// ends, so check that against the file size before reading any grid.
+void checkGridExtents(const fs::path& path)
+{
+    std::ifstream is(path, std::ios::binary);
+    std::int64_t magic = 0;
+    std::uint32_t fileVersion = 0, major = 0, minor = 0;
+    char hasOffsets = 0;
+    is.read(reinterpret_cast<char*>(&magic), sizeof magic);
+    is.read(reinterpret_cast<char*>(&fileVersion), sizeof fileVersion);
+    is.read(reinterpret_cast<char*>(&major), sizeof major);
+    is.read(reinterpret_cast<char*>(&minor), sizeof minor);
+    is.read(&hasOffsets, 1);
+    // Older layouts (compression flag, binary UUID) are left to OpenVDB itself.
+    if (!is || fileVersion < 222 || !hasOffsets) return;
+    char uuid[36];
+    is.read(uuid, sizeof uuid);
+    openvdb::io::setVersion(is, openvdb::VersionId(major, minor), fileVersion);
+    openvdb::MetaMap fileMeta;
+    fileMeta.readMeta(is);
+    std::int32_t count = 0;
+    is.read(reinterpret_cast<char*>(&count), sizeof count);
+    if (!is) throw Error(path.string() + ": truncated VDB header");
+    const std::uint64_t size = fs::file_size(path);
+    for (std::int32_t n = 0; n < count; ++n) {
+        openvdb::io::GridDescriptor gd;
+        gd.read(is);
+        if (!is) throw Error(path.string() + ": truncated VDB grid table");
+        if (gd.getEndPos() < 0 || std::uint64_t(gd.getEndPos()) > size)
+            throw Error(path.string() + ": truncated: grid '" + gd.gridName() + "' ends at byte " +
+                        std::to_string(gd.getEndPos()) + " but the file holds " + std::to_string(size) +
+                        " bytes");
+        gd.seekToEnd(is);
+    }
+}
+
 }  // namespace
 
 std::vector<VdbGridInfo> listVdbGrids(const fs::path& path)
@@ -97,6 +138,7 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
         if (!isScalarFloating(pick->type))
             throw Error(path.string() + ": grid '" + pick->name + "' is a " + pick->type +
                         " grid; only float and double grids are volumes");
+        checkGridExtents(path);
         openvdb::GridBase::Ptr g = file.readGrid(pick->name);
         file.close();
         return g;

@@ -130,7 +130,8 @@ TEST(VdbReader, NotAVdbTruncatedOrMissing)
         return ByteVec(std::istreambuf_iterator<char>(in), {});
     }();
     writeBytes(dir / "cut.vdb", ByteVec(all.begin(), all.begin() + all.size() * 2 / 3));
-    expectError([&] { readVdb(dir / "cut.vdb"); }, {"cut.vdb"});
+    expectError([&] { readVdb(dir / "cut.vdb"); },
+                {"cut.vdb", "truncated", std::to_string(all.size() * 2 / 3)});
     expectError([&] { readVdb(dir / "gone.vdb"); }, {"gone.vdb", "no such file"});
 }
 
