@@ -51,7 +51,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     if (o.hitCount) img.hitCount = FloatImage::hitCounts(width, height);
 
     struct Tally {
-        std::uint64_t hits = 0;
+        std::uint64_t hits = 0, normals = 0, textureLookups = 0;
         TraversalCounters counters;
     };
     tbb::enumerable_thread_specific<Tally> tallies;
@@ -87,10 +87,13 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
                     if (o.depth) img.depth.at(x, y) = float(first.t);
                     const glm::dvec3 pos = worldPoint(volume, first);
                     const Rgb colour = hitColour(o, first, pos);
-                    const std::uint8_t q =
-                        o.shading ? hitIntensity(shader, pos,
-                                                 worldNormal(volume, o.normals, first, world.dir), world.dir)
-                                  : std::uint8_t(255);
+                    tally.textureLookups += o.texture ? 1 : 0;
+                    std::uint8_t q = 255;
+                    if (o.shading) {
+                        q = hitIntensity(shader, pos, worldNormal(volume, o.normals, first, world.dir),
+                                         world.dir);
+                        ++tally.normals;
+                    }
                     setPixel(img.colour, x, y, shadePixel(colour, q));
                 }
         });
@@ -100,6 +103,8 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     img.stats.traversalUsed = kind;
     for (const Tally& t : tallies) {
         img.stats.hits += t.hits;
+        img.stats.normals += t.normals;
+        img.stats.textureLookups += t.textureLookups;
         img.stats.traversal += t.counters;
     }
     img.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

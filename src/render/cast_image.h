@@ -59,6 +59,10 @@ struct CastOptions {
 struct CastStats {
     std::uint64_t rays = 0;
     std::uint64_t hits = 0;  // hits found (all of them when counting, else the shown ones)
+    // Work done for effects, so a test can see that an effect not asked for
+    // costs nothing: normals evaluated, texture samples taken.
+    std::uint64_t normals = 0;
+    std::uint64_t textureLookups = 0;
     TraversalCounters traversal;
     TraversalKind traversalUsed = TraversalKind::Flat;
     double seconds = 0;

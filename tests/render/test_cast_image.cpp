@@ -1,0 +1,216 @@
+#include "render/cast_image.h"
+#include "render/probe.h"
+#include "render/render_volume.h"
+#include "volume/density_grid.h"
+#include "volume/generate_spec.h"
+
+#include "support/test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace isocut;
+
+namespace {
+
+struct Generated {
+    GeneratorSpec spec;
+    std::shared_ptr<RenderVolume> volume;
+};
+
+Generated generated(const std::string& text, std::vector<float> Ts = {})
+{
+    Generated g{parseGeneratorSpec(text), nullptr};
+    if (Ts.empty()) Ts.push_back(float(g.spec.threshold));
+    g.volume = std::make_shared<RenderVolume>(makeDensityGrid(generate(g.spec)), Ts);
+    return g;
+}
+
+Camera lookingDownZ(int size, double distance = 3.0)
+{
+    Camera c;
+    c.eye = {0.1, -0.05, distance};
+    c.target = {0, 0, 0};
+    c.up = {0, 1, 0};
+    c.fovYDegrees = 45;
+    c.width = c.height = size;
+    return c;
+}
+
+}  // namespace
+
+// The depth image of the sampled sphere against the analytic sphere: the
+// trilinear surface is within O(h^2) of it; the paper's linear span test adds
+// its own error. Reports both; bounds them.
+TEST(CastImage, SphereDepthAgreesWithTheAnalyticSphere)
+{
+    const Generated g = generated("sphere:res=64");
+    const Camera cam = lookingDownZ(96);
+    const RayGenerator rays(cam);
+    for (const char* finder : {"exact", "linear", "sampled:4"}) {
+        CastOptions o;
+        o.finder = HitFinder::parse(finder);
+        o.depth = true;
+        o.shading = false;
+        const CastImage img = castImage(*g.volume, cam, o);
+        double maxErr = 0, sumSq = 0, maxRadial = 0;
+        int both = 0, mismatch = 0;
+        for (int y = 0; y < cam.height; ++y)
+            for (int x = 0; x < cam.width; ++x) {
+                const Ray r = rays.pixelRay(x, y);
+                const Vec3d o3(r.origin.x, r.origin.y, r.origin.z), d3(r.dir.x, r.dir.y, r.dir.z);
+                const double truth = firstCrossing(g.spec.field, o3, d3, 0.0, 10.0, g.spec.threshold);
+                const float got = img.depth.at(x, y);
+                if (std::isinf(truth) != std::isinf(got)) {
+                    ++mismatch;  // only at the silhouette
+                    continue;
+                }
+                if (std::isinf(truth)) continue;
+                ++both;
+                const double e = std::abs(double(got) - truth);
+                maxErr = std::max(maxErr, e);
+                sumSq += e * e;
+                // Off the sphere, measured along its normal (depth errors grow
+                // as 1/cos towards the silhouette; this does not).
+                const Vec3d p = o3 + d3 * double(got);
+                maxRadial = std::max(maxRadial, std::abs(p.length() - 0.75));
+            }
+        const double rms = std::sqrt(sumSq / both);
+        std::printf(
+            "[ sphere depth, %-9s ] depth rms %.2e max %.2e, off-sphere max %.2e world units (voxel %.3f) "
+            "over %d pixels; %d silhouette pixels differ\n",
+            finder, rms, maxErr, maxRadial, 2.0 / 63, both, mismatch);
+        EXPECT_GT(both, 2000);
+        EXPECT_LT(mismatch, 40) << finder;
+        EXPECT_LT(maxErr, 1e-2) << finder;
+        EXPECT_LT(maxRadial, std::string(finder) == "linear" ? 1e-3 : 5e-4) << finder;
+        EXPECT_LT(rms, 1e-3) << finder;
+    }
+}
+
+TEST(CastImage, BothTraversalsRenderTheSameImage)
+{
+    const Generated g = generated("noise:res=40,seed=4", {0.45f, 0.6f});
+    const Camera cam = lookingDownZ(64, 2.0);
+    CastOptions o;
+    o.depth = o.hitCount = true;
+    o.looks = {{Rgb{1, 0.5f, 0.2f}, 1}, {Rgb{0.2f, 0.6f, 1}, 1}};
+    for (const char* finder : {"exact", "linear"}) {
+        o.finder = HitFinder::parse(finder);
+        o.traversal = TraversalKind::Flat;
+        const CastImage a = castImage(*g.volume, cam, o);
+        o.traversal = TraversalKind::Hierarchical;
+        const CastImage b = castImage(*g.volume, cam, o);
+        EXPECT_EQ(a.colour, b.colour) << finder;
+        EXPECT_EQ(a.depth.data, b.depth.data) << finder;
+        EXPECT_EQ(a.hitCount.data, b.hitCount.data) << finder;
+        EXPECT_GT(a.stats.hits, 1000u);
+        EXPECT_EQ(a.stats.traversal.overruns + b.stats.traversal.overruns, 0u);
+    }
+}
+
+TEST(CastImage, HitCountsEqualProbeHitsAlongTheSameRays)
+{
+    const Generated g = generated("torus:res=48");
+    Camera cam = lookingDownZ(32, 2.5);
+    cam.eye = {2.5, 0.05, 0.1};  // from the side: through both sides of the ring
+    cam.up = {0, 0, 1};
+    CastOptions o;
+    o.hitCount = true;
+    const CastImage img = castImage(*g.volume, cam, o);
+    const RayGenerator gen(cam);
+    std::vector<IndexRay> rays;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            const Ray r = toIndexSpace(gen.pixelRay(x, y), g.volume->worldToIndex());
+            rays.push_back({{r.origin.x, r.origin.y, r.origin.z}, {r.dir.x, r.dir.y, r.dir.z}});
+        }
+    const auto hits = probeRays(*g.volume, rays, {});
+    std::vector<float> counts(rays.size(), 0.f);
+    for (const auto& h : hits) counts[h.ray] += 1;
+    EXPECT_EQ(img.hitCount.data, counts);
+    int four = 0;  // a ray down through both sides of the ring's tube
+    for (float c : counts) four += c == 4;
+    EXPECT_GT(four, 0);
+}
+
+TEST(CastImage, EffectsNotAskedForCostNothing)
+{
+    const Generated g = generated("sphere:res=32");
+    const Camera cam = lookingDownZ(48);
+    CastOptions o;
+    o.shading = false;
+    o.looks = {{Rgb{0.2f, 0.4f, 0.6f}, 1}};
+    const CastImage flat = castImage(*g.volume, cam, o);
+    EXPECT_EQ(flat.stats.normals, 0u);
+    EXPECT_EQ(flat.stats.textureLookups, 0u);
+    EXPECT_GT(flat.stats.hits, 0u);
+    // Unshaded pixels are exactly the surface colour.
+    const std::uint8_t* centre = flat.colour.pixel(24, 24);
+    EXPECT_EQ(centre[0], 51);
+    EXPECT_EQ(centre[1], 102);
+    EXPECT_EQ(centre[2], 153);
+    // The first hit stops the ray when no hit count is asked for.
+    CastOptions counting = o;
+    counting.hitCount = true;
+    const CastImage all = castImage(*g.volume, cam, counting);
+    EXPECT_EQ(all.stats.hits, 2 * flat.stats.hits);  // in and out of the sphere
+    EXPECT_LT(flat.stats.traversal.cubesVisited, all.stats.traversal.cubesVisited);
+
+    o.shading = true;
+    const CastImage shaded = castImage(*g.volume, cam, o);
+    EXPECT_EQ(shaded.stats.normals, shaded.stats.hits);
+    EXPECT_NE(shaded.colour, flat.colour);
+}
+
+TEST(CastImage, TextureColoursTheSurface)
+{
+    const Generated g = generated("sphere:res=32");
+    // Texture: the density itself through a colour map.
+    CastOptions o;
+    o.shading = false;
+    TextureMap t;
+    t.samples = &g.volume->samples();
+    t.worldToIndex = g.volume->worldToIndex();
+    t.map = ColourMapId::Gray;
+    t.lo = -1;
+    t.hi = 1;
+    o.texture = t;
+    const CastImage img = castImage(*g.volume, lookingDownZ(32), o);
+    EXPECT_EQ(img.stats.textureLookups, img.stats.hits);
+    // On the surface the density is T = 0: mid-grey.
+    const std::uint8_t* p = img.colour.pixel(16, 16);
+    EXPECT_NEAR(p[0], 128, 2);
+    EXPECT_EQ(p[0], p[1]);
+}
+
+TEST(CastImage, AnisotropicSpacingRendersUndistorted)
+{
+    // The same sphere sampled with spacing (1,1,2) and half the z resolution
+    // must give (nearly) the same depth image as the isotropic one.
+    const Generated iso = generated("sphere:res=65");
+    const Generated aniso = generated("sphere:res=65x65x33");
+    const Camera cam = lookingDownZ(48);
+    CastOptions o;
+    o.depth = true;
+    o.shading = false;
+    Camera side = cam;
+    side.eye = {3.0, 0.1, 0.05};
+    side.up = {0, 0, 1};
+    for (const Camera& c : {cam, side}) {
+        const CastImage a = castImage(*iso.volume, c, o), b = castImage(*aniso.volume, c, o);
+        double maxErr = 0;
+        int differ = 0;
+        for (std::size_t i = 0; i < a.depth.data.size(); ++i) {
+            if (std::isinf(a.depth.data[i]) != std::isinf(b.depth.data[i])) {
+                ++differ;
+                continue;
+            }
+            if (!std::isinf(a.depth.data[i]))
+                maxErr = std::max(maxErr, double(std::abs(a.depth.data[i] - b.depth.data[i])));
+        }
+        EXPECT_LT(differ, 30);
+        EXPECT_LT(maxErr, 0.01);
+    }
+}
