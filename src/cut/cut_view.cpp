@@ -386,23 +386,4 @@ void CutView::evaluateRow(int y, Row& row) const
     }
 }
 
-RayCut CutView::Row::at(int x) const
-{
-    RayCut r;
-    r.groupOf_ = view_->cuts_.groupTable().data();
-    r.groupCount_ = groups_;
-    r.end_ = -kInf;
-    const std::size_t i = std::size_t(x);
-    for (int g = 0; g < groups_; ++g) {
-        r.near_[std::size_t(g)] = near(g)[i];
-        r.far_[std::size_t(g)] = far(g)[i];
-        r.end_ = std::max(r.end_, r.far_[std::size_t(g)]);
-    }
-    const auto& intervals = view_->cuts_.intervals();
-    r.removedCount_ = intervals_;
-    for (int k = 0; k < intervals_; ++k)
-        r.removed_[std::size_t(k)] = {t0(k)[i], t1(k)[i], intervals[std::size_t(k)].groups};
-    return r;
-}
-
 }  // namespace isocut

@@ -22,6 +22,8 @@
 #include "cut/cut_set.h"
 #include "cut/ray_cut.h"
 
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 namespace isocut {
@@ -60,7 +62,7 @@ class CutView {
         {
             return &data_[std::size_t(1 + 2 * groups_ + intervals_ + i) * width_];
         }
-        RayCut at(int x) const;  // equals CutView::ray(x, y) of the row's y
+        RayCut at(int x) const;  // equals CutView::ray(x, y) of the row's y (inline: made per pixel)
 
       private:
         friend class CutView;
@@ -87,5 +89,24 @@ class CutView {
     float d0_[3], dx_[3], dy_[3];  // perspective: unnormalised direction = (d0 + dy*y) + dx*x
     std::vector<Coefficients> coef_;
 };
+
+inline RayCut CutView::Row::at(int x) const
+{
+    RayCut r;
+    r.groupOf_ = view_->cuts_.groupTable().data();
+    r.groupCount_ = groups_;
+    r.end_ = -std::numeric_limits<float>::infinity();
+    const std::size_t i = std::size_t(x);
+    for (int g = 0; g < groups_; ++g) {
+        r.near_[std::size_t(g)] = near(g)[i];
+        r.far_[std::size_t(g)] = far(g)[i];
+        r.end_ = std::max(r.end_, r.far_[std::size_t(g)]);
+    }
+    const auto& intervals = view_->cuts_.intervals();
+    r.removedCount_ = intervals_;
+    for (int k = 0; k < intervals_; ++k)
+        r.removed_[std::size_t(k)] = {t0(k)[i], t1(k)[i], intervals[std::size_t(k)].groups};
+    return r;
+}
 
 }  // namespace isocut

@@ -83,6 +83,14 @@ struct InsideStack {
     }
 };
 
+// As in firstHitRow below: ask early for the hits of a pixel further on.
+void prefetchHits(const HitBuffer& b, std::uint32_t h)
+{
+    __builtin_prefetch(b.depth().data() + h);
+    if (!b.intensity().empty()) __builtin_prefetch(b.intensity().data() + h);
+    if (!b.surfaceKind().empty()) __builtin_prefetch(b.surfaceKind().data() + h);
+}
+
 void write(std::uint8_t* rgb, float* z, int x, Rgb8 c, float t)
 {
     rgb[3 * x] = c.r;
@@ -115,6 +123,12 @@ CutShader::CutShader(const CutView& view, const ExtractStyle& style, HitLayout l
 }
 
 template <class Hits> Rgb8 CutShader::colourOf(const Hits& hits, int i, int x, int y) const
+{
+    if (plain_) return shadePixel(colour_[std::size_t(hits.surface(i))], hits.intensity(i));
+    return effectColourOf(hits, i, x, y);
+}
+
+template <class Hits> Rgb8 CutShader::effectColourOf(const Hits& hits, int i, int x, int y) const
 {
     const int s = hits.surface(i);
     const Rgb8 base = style_.texture ? toRgb8(colourMap(*style_.texture, dequantizeUnit16(hits.texture(i))))
@@ -270,6 +284,48 @@ void firstHitRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint
     }
 }
 
+// One surface group with carved intervals (the classic cut-away), plain
+// colours: visible() for group 0 on the row arrays, without a RayCut per pixel.
+void carvedRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
+               float* z, Rgb8 background, const std::array<Rgb8, 64>& colour)
+{
+    const float* nearT = row.near(0);
+    const float* farT = row.far(0);
+    std::array<const float*, CutSet::kMaxIntervals> t0, t1;
+    for (int i = 0; i < intervals; ++i) {
+        t0[std::size_t(i)] = row.t0(i);
+        t1[std::size_t(i)] = row.t1(i);
+    }
+    const int width = buf.width();
+    const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
+    const float* depth = buf.depth().data();
+    const std::uint8_t* intensity = buf.intensity().data();
+    const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data();
+    for (int x = 0; x < width; ++x) {
+        if (x + 32 < width) prefetchHits(buf, off[x + 32]);
+        const float n = nearT[x], f = farT[x];
+        std::uint32_t shown = kNone;
+        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
+            const float t = depth[h];
+            if (t > f) break;
+            if (!(t >= n)) continue;
+            bool removed = false;
+            for (int i = 0; i < intervals; ++i)
+                removed = removed || (t0[std::size_t(i)][x] < t && t < t1[std::size_t(i)][x]);
+            if (!removed) {
+                shown = h;
+                break;
+            }
+        }
+        if (shown == kNone) {
+            write(rgb, z, x, background, kInf);
+        } else {
+            const int s = surfaceKind ? surfaceOf(surfaceKind[shown]) : 0;
+            write(rgb, z, x, shadePixel(colour[std::size_t(s)], intensity[shown]), depth[shown]);
+        }
+    }
+}
+
 }  // namespace
 
 void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& style, CutImage& out)
@@ -293,19 +349,25 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
     }
 
     const CutSet& cuts = view.cuts();
-    const bool simple = !shader.composite_ && cuts.groupCount() == 1 && !cuts.hasCarve();
+    const bool oneGroup = !shader.composite_ && shader.plain_ && cuts.groupCount() == 1;
+    const int intervals = int(cuts.intervals().size());
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         CutView::Row row;
         for (int y = rows.begin(); y < rows.end(); ++y) {
             view.evaluateRow(y, row);
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
-            if (simple && shader.plain_) {
+            if (oneGroup && intervals == 0) {
                 firstHitRow(buffer, row, y, rgb, z, style.background, shader.colour_);
+                continue;
+            }
+            if (oneGroup) {
+                carvedRow(buffer, row, intervals, y, rgb, z, style.background, shader.colour_);
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
             for (int x = 0; x < w; ++x) {
+                if (x + 32 < w) prefetchHits(buffer, off[x + 32]);
                 const BufferHits hits{buffer, off[x], off[x + 1] - off[x]};
                 const CutShader::Pixel p = shader.shadeHits(hits, row.at(x), x, y);
                 write(rgb, z, x, p.colour, p.depth);

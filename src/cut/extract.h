@@ -102,6 +102,7 @@ class CutShader {
     friend void extract(const HitBuffer&, const CutView&, const ExtractStyle&, CutImage&);
     template <class Hits> Pixel shadeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
     template <class Hits> Rgb8 colourOf(const Hits& hits, int i, int x, int y) const;
+    template <class Hits> [[gnu::noinline]] Rgb8 effectColourOf(const Hits& hits, int i, int x, int y) const;
 
     const CutView& view_;
     const ExtractStyle& style_;

@@ -56,9 +56,11 @@ class RayCut {
     int groupCount_ = 0;
     int removedCount_ = 0;
     float end_ = 0.0f;
-    std::array<float, CutSet::kMaxGroups> near_{};
-    std::array<float, CutSet::kMaxGroups> far_{};
-    std::array<Removed, CutSet::kMaxIntervals> removed_{};
+    // Only the first groupCount_ / removedCount_ entries are set: a RayCut is
+    // made per pixel, and clearing the rest would cost more than the cut.
+    std::array<float, CutSet::kMaxGroups> near_;
+    std::array<float, CutSet::kMaxGroups> far_;
+    std::array<Removed, CutSet::kMaxIntervals> removed_;
 };
 
 }  // namespace isocut
