@@ -1,6 +1,7 @@
 #include "render/cast_image.h"
 
-#include "render/hit_shading.h"
+#include "cut/cut_view.h"
+#include "render/hit_samples.h"
 #include "render/ray_tracer.h"
 
 #include <tbb/blocked_range2d.h>
@@ -11,18 +12,6 @@
 #include <limits>
 
 namespace isocut {
-
-namespace {
-
-void setPixel(Rgb8Image& img, int x, int y, Rgb8 c)
-{
-    std::uint8_t* p = img.pixel(x, y);
-    p[0] = c.r;
-    p[1] = c.g;
-    p[2] = c.b;
-}
-
-}  // namespace
 
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested)
 {
@@ -38,21 +27,22 @@ TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind request
 CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& o)
 {
     const auto start = std::chrono::steady_clock::now();
-    const RayGenerator rays(camera);
-    const BlinnPhong shader(o.lighting, o.material);
     const TraversalKind kind = resolveTraversal(volume, o.traversal);
+    const CutView view(camera, o.cuts);
+    const ShadingSetup setup(volume, o);
+    const CutShader shader(view, setup.style, setup.layout);
+    const bool firstOnly = shader.stopsAtFirstKeptHit();
 
     const int width = camera.width, height = camera.height;
     CastImage img;
     img.colour = Rgb8Image(width, height);
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) setPixel(img.colour, x, y, o.background);
     if (o.depth) img.depth = FloatImage::depth(width, height);
     if (o.hitCount) img.hitCount = FloatImage::hitCounts(width, height);
 
     struct Tally {
         std::uint64_t hits = 0, normals = 0, textureLookups = 0;
         TraversalCounters counters;
+        std::vector<HitSample> samples;
     };
     tbb::enumerable_thread_specific<Tally> tallies;
 
@@ -63,39 +53,42 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
         tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 16, 0, width, 16), [&](const auto& r) {
             auto& tracer = tracers.local();
             Tally& tally = tallies.local();
+            SampleMaker maker(volume, o, setup);
             for (int y = r.rows().begin(); y != r.rows().end(); ++y)
                 for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
-                    const Ray world = rays.pixelRay(x, y);
+                    const Ray world = view.rays().pixelRay(x, y);
                     const Ray index = toIndexSpace(world, volume.worldToIndex());
                     const IndexRay ray{{index.origin.x, index.origin.y, index.origin.z},
                                        {index.dir.x, index.dir.y, index.dir.z}};
-                    SurfaceHit first;
-                    bool found = false;
+                    const RayCut cut = view.ray(x, y);
+                    tally.samples.clear();
                     std::uint32_t count = 0;
+                    bool found = false;
                     tally.counters += tracer.trace(ray, [&](const SurfaceHit& h) {
                         if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
                         ++count;
-                        if (!found) {
-                            first = h;
+                        if (!firstOnly) {
+                            tally.samples.push_back(maker.make(h, world.dir));
+                            return true;
+                        }
+                        if (!found && cut.visible(float(h.t), h.surface)) {
+                            tally.samples.push_back(maker.make(h, world.dir));
                             found = true;
                         }
-                        return o.hitCount;
+                        // Past the last depth any cut keeps, nothing more can show.
+                        return o.hitCount || (!found && !(float(h.t) > cut.end()));
                     });
+                    const CutShader::Pixel px = shader.shade(tally.samples, cut, x, y);
+                    std::uint8_t* p = img.colour.pixel(x, y);
+                    p[0] = px.colour.r;
+                    p[1] = px.colour.g;
+                    p[2] = px.colour.b;
+                    if (o.depth) img.depth.at(x, y) = px.depth;
                     if (o.hitCount) img.hitCount.at(x, y) = float(count);
-                    if (!found) continue;
-                    tally.hits += o.hitCount ? count : 1;
-                    if (o.depth) img.depth.at(x, y) = float(first.t);
-                    const glm::dvec3 pos = worldPoint(volume, first);
-                    const Rgb colour = hitColour(o, first, pos);
-                    tally.textureLookups += o.texture ? 1 : 0;
-                    std::uint8_t q = 255;
-                    if (o.shading) {
-                        q = hitIntensity(shader, pos, worldNormal(volume, o.normals, first, world.dir),
-                                         world.dir);
-                        ++tally.normals;
-                    }
-                    setPixel(img.colour, x, y, shadePixel(colour, q));
+                    tally.hits += o.hitCount ? count : tally.samples.size();
                 }
+            tally.normals += maker.normals;
+            tally.textureLookups += maker.textureLookups;
         });
     });
 

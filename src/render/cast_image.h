@@ -1,22 +1,27 @@
-// The paper's "cast image": one ray per pixel, stopped at the first visible
-// hit, shaded there. Cut planes given here are applied while casting (the
-// first hit that the cut keeps is shown), which is what extraction from the
-// intersection buffer must reproduce exactly.
+// The paper's "cast image": one ray per pixel, stopped at the first hit the
+// cut keeps, shaded there. Cut planes given here are applied while casting,
+// which is what extraction from the intersection buffer (cast_buffer.h) must
+// reproduce exactly — and does, because both hand each pixel's hits to the
+// same CutShader (cut/extract.h) built from the same options.
 //
 // Only the effects asked for are computed: without shading no normal is ever
-// evaluated; without a texture no texture sample is taken; without a hit-count
-// output the ray stops at its first visible hit.
+// evaluated; without a texture no texture sample is taken; without caps or
+// translucency the ray stops at its first kept hit (unless hit counts are
+// asked for).
 #pragma once
 
 #include "camera/camera.h"
+#include "cut/cut_set.h"
+#include "cut/extract.h"
 #include "image/float_image.h"
 #include "image/rgb8_image.h"
 #include "render/render_settings.h"
-#include "shade/blinn_phong.h"
 #include "shade/colour_map.h"
 #include "shade/light.h"
 #include "shade/rgb.h"
 #include "traverse/traversal_counters.h"
+
+#include <glm/mat4x4.hpp>
 
 #include <cstdint>
 #include <optional>
@@ -27,14 +32,9 @@ namespace isocut {
 class RenderVolume;
 struct DenseSamples;
 
-struct SurfaceLook {
-    Rgb colour{0.9f, 0.85f, 0.8f};
-    float opacity = 1.0f;
-};
-
 // A second field mapped onto the surfaces through a colour map (the paper's
 // temperature on a pressure surface): sampled trilinearly at the hit's world
-// point. The samples' index space is the density's unless worldToIndex says.
+// point, in the texture grid's own index space.
 struct TextureMap {
     const DenseSamples* samples = nullptr;
     glm::dmat4 worldToIndex{1.0};
@@ -42,23 +42,31 @@ struct TextureMap {
     float lo = 0, hi = 1;
 };
 
+enum class CapColour { Surface, Density };
+
 struct CastOptions {
     HitFinder finder;
     TraversalKind traversal = TraversalKind::Auto;
     NormalMethod normals = NormalMethod::Paper;
-    bool shading = true;
+    bool shading = true;  // false: no normals, pixels in the flat surface colour
     Lighting lighting;
     Material material;
-    std::vector<SurfaceLook> looks;  // per surface; missing entries use the default look
+    std::vector<SurfaceLook> looks;  // per surface; missing entries use SurfaceLook{}
     Rgb8 background{0, 0, 0};
     std::optional<TextureMap> texture;
+    CutSet cuts;  // applied while casting (cast image); a buffer keeps every hit
+    bool caps = false;
+    CapColour capColour = CapColour::Surface;
+    bool translucency = false;
+    bool relight = false;   // buffers store normals; images are shaded from them
+    int maxHitsPerRay = 0;  // buffers: 0 = unlimited
     bool depth = false;     // fill CastImage::depth
     bool hitCount = false;  // fill CastImage::hitCount (traces every hit)
 };
 
 struct CastStats {
     std::uint64_t rays = 0;
-    std::uint64_t hits = 0;  // hits found (all of them when counting, else the shown ones)
+    std::uint64_t hits = 0;  // hits recorded (every hit when counting or buffering, else those shaded)
     // Work done for effects, so a test can see that an effect not asked for
     // costs nothing: normals evaluated, texture samples taken.
     std::uint64_t normals = 0;
@@ -70,7 +78,7 @@ struct CastStats {
 
 struct CastImage {
     Rgb8Image colour;     // y = 0 the top row
-    FloatImage depth;     // t of the shown hit, +inf for none (empty unless asked)
+    FloatImage depth;     // depth of what each pixel shows (hit or cap), +inf for none (empty unless asked)
     FloatImage hitCount;  // hits along each ray, before cuts (empty unless asked)
     CastStats stats;
 };

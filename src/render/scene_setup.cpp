@@ -138,6 +138,21 @@ Lighting sceneLighting(const Scene& scene)
     return l;
 }
 
+CutSet sceneCuts(const std::vector<CutPlaneSpec>& specs)
+{
+    std::vector<CutPlane> planes;
+    for (const CutPlaneSpec& c : specs) {
+        CutPlane p;
+        p.point = c.point;
+        p.normal = c.normal;
+        p.mode = c.mode == CutPlaneSpec::Mode::Carve ? CutMode::Carve : CutMode::Keep;
+        p.region = c.region;
+        if (c.surfaces) p.surfaces = surfaceMask(*c.surfaces);
+        planes.push_back(p);
+    }
+    return CutSet(std::move(planes));
+}
+
 Material sceneMaterial(const MaterialSpec& s)
 {
     Material m;
@@ -188,6 +203,13 @@ PreparedScene prepareScene(const Scene& scene)
     o.material = sceneMaterial(scene.material);
     for (const SurfaceSpec& s : scene.surfaces)
         o.looks.push_back({Rgb{float(s.color.x), float(s.color.y), float(s.color.z)}, float(s.opacity)});
+    o.cuts = sceneCuts(scene.cuts);
+    o.caps = scene.effects.caps;
+    o.capColour =
+        scene.effects.capColor == EffectsSpec::CapColor::Density ? CapColour::Density : CapColour::Surface;
+    o.translucency = scene.effects.translucency;
+    o.relight = scene.effects.relight;
+    o.maxHitsPerRay = scene.effects.maxHitsPerRay;
 
     if (scene.effects.texture) {
         const TextureSpec& t = *scene.effects.texture;

@@ -35,6 +35,8 @@ PreparedScene prepareScene(const Scene& scene);
 Camera sceneCamera(const CameraSpec& spec, const RenderVolume& volume);
 
 Lighting sceneLighting(const Scene& scene);
+// Throws isocut::Error naming the plane when a normal is zero or not finite.
+CutSet sceneCuts(const std::vector<CutPlaneSpec>& cuts);
 Material sceneMaterial(const MaterialSpec& spec);
 
 }  // namespace isocut

@@ -1,0 +1,42 @@
+// The paper's "cast buffer" (§4): one ray per pixel traced to the end of the
+// volume, every hit kept in the intersection buffer with the channels the
+// effects need (hitbuffer/hit_layout.h). After that, any cut is an image made
+// by comparisons alone (extractImage), with no retracing until the camera
+// moves; and extracting a cut equals casting that cut directly (castImage)
+// pixel for pixel, because both go through the same CutShader.
+#pragma once
+
+#include "hitbuffer/hit_buffer.h"
+#include "render/cast_image.h"
+
+#include <atomic>
+#include <functional>
+
+namespace isocut {
+
+struct BufferStats {
+    CastStats cast;
+    std::uint64_t droppedHits = 0;  // beyond maxHitsPerRay
+};
+
+// Cancel and progress for long casts (the viewer's background worker): cancel
+// is polled once per tile; progress gets the fraction of tiles done.
+struct CastControl {
+    const std::atomic<bool>* cancel = nullptr;
+    std::function<void(double)> progress;
+};
+
+// Every hit of every pixel's ray. options.cuts are ignored (the buffer is
+// uncut); the layout follows options (relight → normals, several surfaces or
+// caps → surface and crossing, texture → texture coordinate). Returns an
+// empty buffer (0x0) when cancelled.
+HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const CastOptions& options,
+                     BufferStats* stats = nullptr, const CastControl& control = {});
+
+// The image of cut set `cuts` from a buffer cast with `camera` and `options`
+// (looks, background, lights for relighting and caps, effects), by depth
+// comparisons only.
+CutImage extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
+                      const CutSet& cuts, const CastOptions& options);
+
+}  // namespace isocut
