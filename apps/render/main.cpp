@@ -1,7 +1,9 @@
 // isocut-render: the offline renderer. A scene file (or flags) in; a PNG image,
 // EXR depth and hit-count images out; or, in probe mode, every hit of given
 // index-space rays as CSV.
+#include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
+#include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/probe.h"
 #include "render/render_volume.h"
@@ -27,6 +29,80 @@ double secondsSince(Clock::time_point t)
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// With cut sets (or a buffer to save or reopen): one cast into the
+// intersection buffer, then every image — the scene's own cuts, then each cut
+// set — extracted from it by comparisons alone.
+int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const std::string& output,
+                     const std::string& depth, const std::string& saveBuffer, const std::string& loadBuffer,
+                     double tLoad, bool quiet)
+{
+    const RenderVolume& vol = *prepared.volume;
+    const std::uint64_t fp = bufferFingerprint(scene, prepared.camera);
+    CastOptions opts = prepared.cast;
+    opts.depth = !depth.empty() || !scene.output.depth.empty();
+
+    auto t0 = Clock::now();
+    HitBuffer buffer;
+    BufferStats stats;
+    if (!loadBuffer.empty()) {
+        buffer = loadHitBuffer(loadBuffer, fp);
+    } else {
+        buffer = castBuffer(vol, prepared.camera, opts, &stats);
+    }
+    const double tBuffer = secondsSince(t0);
+    if (!saveBuffer.empty()) saveHitBuffer(saveBuffer, buffer, fp);
+
+    const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
+    const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
+    auto named = [](const fs::path& p, const std::string& name) {
+        return p.parent_path() / (p.stem().string() + "-" + name + p.extension().string());
+    };
+    struct Job {
+        std::string name;
+        CutSet cuts;
+    };
+    std::vector<Job> jobs{{"", opts.cuts}};
+    for (std::size_t i = 0; i < scene.cutSets.size(); ++i) {
+        const std::string name =
+            scene.cutSets[i].name.empty() ? "cut" + std::to_string(i + 1) : scene.cutSets[i].name;
+        jobs.push_back({name, sceneCuts(scene.cutSets[i].cuts)});
+    }
+
+    if (!quiet) {
+        std::printf("volume     %s, %zu surface%s (T =", prepared.source.c_str(), vol.surfaceCount(),
+                    vol.surfaceCount() > 1 ? "s" : "");
+        for (float T : prepared.thresholds) std::printf(" %g", T);
+        std::printf(")\n");
+        const double pixels = double(buffer.pixelCount());
+        if (loadBuffer.empty())
+            std::printf(
+                "buffer     cast %dx%d in %.4f s (finder %s, traversal %s): %s hits, %.2f hits/pixel, "
+                "%s (%d bytes/hit)%s\n",
+                buffer.width(), buffer.height(), tBuffer, opts.finder.name().c_str(),
+                traversalName(stats.cast.traversalUsed).c_str(), withCommas(buffer.hitCount()).c_str(),
+                double(buffer.hitCount()) / pixels, megabytes(buffer.size()).c_str(), buffer.bytesPerHit(),
+                stats.droppedHits ? (", " + withCommas(stats.droppedHits) + " dropped").c_str() : "");
+        else
+            std::printf("buffer     loaded %s in %.4f s: %s hits, %s\n", loadBuffer.c_str(), tBuffer,
+                        withCommas(buffer.hitCount()).c_str(), megabytes(buffer.size()).c_str());
+        if (!saveBuffer.empty()) std::printf("saved      %s\n", saveBuffer.c_str());
+    }
+    for (const Job& job : jobs) {
+        t0 = Clock::now();
+        const CutImage img = extractImage(vol, buffer, prepared.camera, job.cuts, opts);
+        const double tExtract = secondsSince(t0);
+        const fs::path out = job.name.empty() ? imagePath : named(imagePath, job.name);
+        writePng(out, img.colour);
+        if (opts.depth) writeExr(job.name.empty() ? depthPath : named(depthPath, job.name), img.depth);
+        if (!quiet)
+            std::printf("extract    %-14s %3zu plane%s %8.3f ms  -> %s\n",
+                        job.name.empty() ? "(scene cuts)" : job.name.c_str(), job.cuts.planes().size(),
+                        job.cuts.planes().size() == 1 ? " " : "s", tExtract * 1e3, out.string().c_str());
+    }
+    if (!quiet) std::printf("times      load+classify %.3f s, buffer %.4f s\n", tLoad, tBuffer);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -43,7 +119,8 @@ int main(int argc, char** argv)
     std::string sceneFile, volume, generateSpec, finder, traversal, normals, size, output, depth, hits,
         raysFile, csv;
     std::vector<double> thresholds;
-    bool noShading = false, quiet = false;
+    bool noShading = false, quiet = false, direct = false;
+    std::string saveBuffer, loadBuffer;
     app.add_option("scene", sceneFile, "Scene file (JSON, docs/SCENE.md)");
     app.add_option("--volume", volume,
                    "Volume file instead of the scene's (any format isocut-convert reads)");
@@ -60,6 +137,12 @@ int main(int argc, char** argv)
     app.add_option("--hits", hits, "EXR hit-count image: hits along each ray");
     app.add_option("--rays", raysFile, "Probe mode: rays in index space, one 'ox oy oz dx dy dz' per line");
     app.add_option("--csv", csv, "Probe mode output: ray,t,x,y,z,nx,ny,nz,surface (default: stdout)");
+    app.add_option("--buffer", saveBuffer,
+                   "Cast the intersection buffer (every hit of every ray) and save it as .ibuf");
+    app.add_option("--load-buffer", loadBuffer,
+                   "Reopen a saved .ibuf instead of casting (it must match the scene and camera)");
+    app.add_flag("--direct", direct,
+                 "Cast each image directly (the paper's 'cast image'), even when the scene has cut sets");
     app.add_flag("-q,--quiet", quiet, "Print only errors");
     CLI11_PARSE(app, argc, argv);
 
@@ -132,6 +215,13 @@ int main(int argc, char** argv)
             }
             return 0;
         }
+
+        if (saveBuffer.empty() && !scene.output.buffer.empty() && loadBuffer.empty())
+            saveBuffer = scene.output.buffer;
+        const bool bufferMode =
+            !direct && (!scene.cutSets.empty() || !saveBuffer.empty() || !loadBuffer.empty());
+        if (bufferMode)
+            return renderFromBuffer(scene, prepared, output, depth, saveBuffer, loadBuffer, tLoad, quiet);
 
         CastOptions opts = prepared.cast;
         opts.depth = !depth.empty() || !scene.output.depth.empty();

@@ -1,6 +1,8 @@
 #include "render/scene_setup.h"
 
+#include "camera/fingerprint.h"
 #include "camera/framing.h"
+#include "scene/scene_file.h"
 #include "render/render_volume.h"
 #include "transverse/converted_file.h"
 #include "util/error.h"
@@ -136,6 +138,18 @@ Lighting sceneLighting(const Scene& scene)
         l.lights.push_back(light);
     }
     return l;
+}
+
+std::uint64_t bufferFingerprint(const Scene& scene, const Camera& camera)
+{
+    Scene s = scene;
+    s.cuts.clear();
+    s.cutSets.clear();
+    s.output = OutputSpec{};
+    const std::string text = sceneToJson(s);
+    std::uint64_t h = 1469598103934665603ull ^ fingerprint(camera);
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    return h;
 }
 
 CutSet sceneCuts(const std::vector<CutPlaneSpec>& specs)

@@ -34,6 +34,11 @@ PreparedScene prepareScene(const Scene& scene);
 // The camera the scene asks for, framed on box where eye or target are open.
 Camera sceneCamera(const CameraSpec& spec, const RenderVolume& volume);
 
+// What a saved intersection buffer depends on: the camera and everything of
+// the scene that changes the hits or their channels (not the cuts, not the
+// outputs). A buffer whose fingerprint differs is refused on load.
+std::uint64_t bufferFingerprint(const Scene& scene, const Camera& camera);
+
 Lighting sceneLighting(const Scene& scene);
 // Throws isocut::Error naming the plane when a normal is zero or not finite.
 CutSet sceneCuts(const std::vector<CutPlaneSpec>& cuts);
