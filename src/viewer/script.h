@@ -1,0 +1,76 @@
+// A recorded viewer session: the input events `isocut-view --script FILE`
+// replays, one per line, so that a session runs the same way on any machine.
+// Nothing here depends on time: waits are counted in frames, and "wait-cast"
+// blocks until the background cast of the current view is complete, so a
+// screenshot always shows the same image however fast the machine is.
+//
+//   # comment                     blank lines and comments are skipped
+//   move X Y                      mouse to window pixel (X, Y), y = 0 the top
+//   press left|right|middle [MOD...]    MOD: shift ctrl alt
+//   release left|right|middle
+//   drag BUTTON X0 Y0 X1 Y1 STEPS [MOD...]  press at 0, STEPS moves, release at 1
+//   scroll DY                     wheel (positive = away from the user)
+//   key NAME [MOD...]             press and release: a..z 0..9 f1..f12 escape
+//                                 enter tab backspace delete insert left right
+//                                 up down pageup pagedown home end space
+//                                 minus equal comma period
+//   wait N                        render N frames
+//   wait-cast                     until the cast of the current view is done
+//   screenshot NAME               NAME.png (the image region) + NAME.json (the scene shown)
+//   save-scene NAME               NAME.json only
+//   bench-drag N                  N cut drags, each timed from event to frame on screen
+//   quit
+//
+// Key codes are GLFW's (printable keys are their upper-case ASCII), so the
+// library stays free of GLFW and the viewer checks the table at compile time.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace isocut {
+
+enum class MouseButton { Left = 0, Right = 1, Middle = 2 };
+
+// Bits as GLFW's GLFW_MOD_* values.
+inline constexpr int kModShift = 0x1;
+inline constexpr int kModCtrl = 0x2;
+inline constexpr int kModAlt = 0x4;
+
+struct ScriptEvent {
+    enum class Kind {
+        Move,
+        Press,
+        Release,
+        Scroll,
+        Key,
+        Wait,
+        WaitCast,
+        Screenshot,
+        SaveScene,
+        BenchDrag,
+        Quit
+    };
+    Kind kind = Kind::Wait;
+    double x = 0, y = 0;  // Move: window pixels; Scroll: y = wheel steps
+    MouseButton button = MouseButton::Left;
+    int mods = 0;
+    int key = 0;       // GLFW key code
+    int count = 0;     // Wait: frames; BenchDrag: drags
+    std::string name;  // Screenshot / SaveScene: file stem
+    int line = 0;      // 1-based line in the script, for messages
+};
+
+// Parses script text; name starts every message ("session.txt:3: ..."). Throws
+// isocut::Error for an unknown command, key, button or modifier, a wrong
+// number of arguments, a non-number, a negative count or a file name with a
+// directory in it. drag expands into press, moves and release.
+std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& name);
+std::vector<ScriptEvent> loadScript(const std::filesystem::path& file);
+
+// The GLFW key code of a script key name (case-insensitive), or -1.
+int keyCode(std::string_view name);
+
+}  // namespace isocut

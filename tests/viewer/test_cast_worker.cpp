@@ -1,0 +1,159 @@
+#include "viewer/cast_worker.h"
+
+#include "util/error.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <thread>
+
+using namespace isocut;
+
+namespace {
+
+Camera cameraOf(int w, int h)
+{
+    Camera c;
+    c.width = w;
+    c.height = h;
+    return c;
+}
+
+// A cast that reports the size it was asked for.
+int sizeCast(const Camera& c)
+{
+    return c.width * 10000 + c.height;
+}
+
+}  // namespace
+
+TEST(CastWorker, PreviewThenFullResolution)
+{
+    CastWorker<int> worker(4);
+    const auto g =
+        worker.submit(cameraOf(256, 128), [](const Camera& c, const CastControl&) { return sizeCast(c); });
+    worker.waitIdle();
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    // The full image replaced the untaken preview.
+    EXPECT_FALSE(f->preview);
+    EXPECT_EQ(f->generation, g);
+    EXPECT_EQ(*f->result, 256 * 10000 + 128);
+    EXPECT_FALSE(worker.take());
+    EXPECT_FALSE(worker.status().busy);
+}
+
+TEST(CastWorker, PreviewComesFirstAtAQuarterOfTheSize)
+{
+    CastWorker<int> worker(4);
+    std::promise<void> release;
+    std::shared_future<void> gate = release.get_future().share();
+    std::atomic<int> calls{0};
+    worker.submit(cameraOf(256, 128), [&](const Camera& c, const CastControl&) {
+        if (calls++ == 1) gate.wait();  // hold the full cast
+        return sizeCast(c);
+    });
+    std::optional<CastWorker<int>::Frame> f;
+    for (int i = 0; i < 2000 && !f; ++i) {
+        f = worker.take();
+        if (!f) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_TRUE(f);
+    EXPECT_TRUE(f->preview);
+    EXPECT_EQ(*f->result, 64 * 10000 + 32);
+    EXPECT_EQ(f->camera.width, 64);
+    EXPECT_TRUE(worker.status().busy);
+    release.set_value();
+    worker.waitIdle();
+    f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_FALSE(f->preview);
+    EXPECT_EQ(*f->result, 256 * 10000 + 128);
+    EXPECT_EQ(calls.load(), 2);
+}
+
+TEST(CastWorker, ANewerViewDiscardsTheOutdatedCast)
+{
+    CastWorker<int> worker(1);  // no preview
+    std::promise<void> release;
+    std::shared_future<void> gate = release.get_future().share();
+    std::atomic<int> started{0};
+    worker.submit(cameraOf(100, 100), [&](const Camera& c, const CastControl&) {
+        ++started;
+        gate.wait();
+        return sizeCast(c);
+    });
+    while (started.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto g2 =
+        worker.submit(cameraOf(50, 40), [](const Camera& c, const CastControl&) { return sizeCast(c); });
+    const auto g3 = worker.submit(cameraOf(30, 20), [](const Camera& c, const CastControl&) {
+        return sizeCast(c);
+    });  // g2 never starts
+    release.set_value();
+    worker.waitIdle();
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->generation, g3);
+    EXPECT_GT(g3, g2);
+    EXPECT_EQ(*f->result, 30 * 10000 + 20);
+    EXPECT_FALSE(worker.take());
+}
+
+TEST(CastWorker, ANewerViewCancelsTheCastInFlight)
+{
+    CastWorker<int> worker(1);
+    std::atomic<int> started{0};
+    std::atomic<bool> sawCancel{false};
+    worker.submit(cameraOf(100, 100), [&](const Camera& c, const CastControl& control) {
+        ++started;
+        control.progress(0.5);
+        // A cast that ends only when told to, as a cast polling per tile.
+        while (!control.cancel->load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        sawCancel = true;
+        return sizeCast(c);
+    });
+    while (worker.status().progress != 0.5) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto g =
+        worker.submit(cameraOf(20, 10), [](const Camera& c, const CastControl&) { return sizeCast(c); });
+    worker.waitIdle();
+    EXPECT_TRUE(sawCancel.load());
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->generation, g);
+    EXPECT_EQ(*f->result, 20 * 10000 + 10);
+}
+
+TEST(CastWorker, ACastErrorIsReportedAndTheWorkerGoesOn)
+{
+    CastWorker<int> worker(4);
+    worker.submit(cameraOf(256, 256), [](const Camera&, const CastControl&) -> int {
+        throw Error("threshold 1e9 is above the data");
+    });
+    worker.waitIdle();
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_FALSE(f->result);
+    EXPECT_EQ(f->error, "threshold 1e9 is above the data");
+    worker.submit(cameraOf(8, 8), [](const Camera& c, const CastControl&) {
+        return sizeCast(c);
+    });  // too small for a preview
+    worker.waitIdle();
+    f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_FALSE(f->preview);
+    EXPECT_EQ(*f->result, 8 * 10000 + 8);
+}
+
+TEST(CastWorker, PreviewCameraKeepsTheView)
+{
+    Camera c = cameraOf(1024, 768);
+    c.fovYDegrees = 42;
+    const Camera p = previewCamera(c, 4);
+    EXPECT_EQ(p.width, 256);
+    EXPECT_EQ(p.height, 192);
+    EXPECT_EQ(p.fovYDegrees, 42);
+    EXPECT_EQ(p.eye, c.eye);
+    EXPECT_EQ(previewCamera(cameraOf(3, 2), 4).width, 1);
+}

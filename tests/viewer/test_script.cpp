@@ -1,0 +1,123 @@
+#include "viewer/script.h"
+
+#include "util/error.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace isocut;
+using Kind = ScriptEvent::Kind;
+
+namespace {
+
+std::string errorOf(const std::string& text)
+{
+    try {
+        parseScript(text, "s.txt");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(Script, ParsesEveryCommand)
+{
+    const auto ev = parseScript("# a session\n"
+                                "move 10 20.5\n"
+                                "\n"
+                                "press right shift ctrl  # trailing comment\n"
+                                "release right\n"
+                                "scroll -2\n"
+                                "key F1\n"
+                                "key delete alt\n"
+                                "wait 3\n"
+                                "wait-cast\n"
+                                "screenshot orbit\n"
+                                "save-scene cut\n"
+                                "bench-drag 50\n"
+                                "quit\n",
+                                "s.txt");
+    ASSERT_EQ(ev.size(), 12u);
+    EXPECT_EQ(ev[0].kind, Kind::Move);
+    EXPECT_EQ(ev[0].x, 10);
+    EXPECT_EQ(ev[0].y, 20.5);
+    EXPECT_EQ(ev[0].line, 2);
+    EXPECT_EQ(ev[1].kind, Kind::Press);
+    EXPECT_EQ(ev[1].button, MouseButton::Right);
+    EXPECT_EQ(ev[1].mods, kModShift | kModCtrl);
+    EXPECT_EQ(ev[1].line, 4);
+    EXPECT_EQ(ev[2].kind, Kind::Release);
+    EXPECT_EQ(ev[2].mods, 0);
+    EXPECT_EQ(ev[3].kind, Kind::Scroll);
+    EXPECT_EQ(ev[3].y, -2);
+    EXPECT_EQ(ev[4].kind, Kind::Key);
+    EXPECT_EQ(ev[4].key, 290);
+    EXPECT_EQ(ev[5].key, 261);
+    EXPECT_EQ(ev[5].mods, kModAlt);
+    EXPECT_EQ(ev[6].kind, Kind::Wait);
+    EXPECT_EQ(ev[6].count, 3);
+    EXPECT_EQ(ev[7].kind, Kind::WaitCast);
+    EXPECT_EQ(ev[8].kind, Kind::Screenshot);
+    EXPECT_EQ(ev[8].name, "orbit");
+    EXPECT_EQ(ev[9].kind, Kind::SaveScene);
+    EXPECT_EQ(ev[9].name, "cut");
+    EXPECT_EQ(ev[10].kind, Kind::BenchDrag);
+    EXPECT_EQ(ev[10].count, 50);
+    EXPECT_EQ(ev[11].kind, Kind::Quit);
+}
+
+TEST(Script, DragExpandsIntoPressMovesAndRelease)
+{
+    const auto ev = parseScript("drag middle 0 0 30 -60 3 shift", "s.txt");
+    // move, press, 3 x (move, wait 1), release
+    ASSERT_EQ(ev.size(), 9u);
+    EXPECT_EQ(ev[0].kind, Kind::Move);
+    EXPECT_EQ(ev[1].kind, Kind::Press);
+    EXPECT_EQ(ev[1].button, MouseButton::Middle);
+    EXPECT_EQ(ev[1].mods, kModShift);
+    for (int s = 1; s <= 3; ++s) {
+        const ScriptEvent& m = ev[std::size_t(2 * s)];
+        EXPECT_EQ(m.kind, Kind::Move);
+        EXPECT_DOUBLE_EQ(m.x, 10.0 * s);
+        EXPECT_DOUBLE_EQ(m.y, -20.0 * s);
+        EXPECT_EQ(ev[std::size_t(2 * s + 1)].kind, Kind::Wait);
+        EXPECT_EQ(ev[std::size_t(2 * s + 1)].count, 1);
+    }
+    EXPECT_EQ(ev[8].kind, Kind::Release);
+    EXPECT_EQ(ev[8].button, MouseButton::Middle);
+}
+
+TEST(Script, KeyCodesAreGlfws)
+{
+    EXPECT_EQ(keyCode("a"), 'A');
+    EXPECT_EQ(keyCode("Z"), 'Z');
+    EXPECT_EQ(keyCode("7"), '7');
+    EXPECT_EQ(keyCode("f12"), 301);
+    EXPECT_EQ(keyCode("escape"), 256);
+    EXPECT_EQ(keyCode("space"), 32);
+    EXPECT_EQ(keyCode("f13"), -1);
+    EXPECT_EQ(keyCode("f"), 'F');
+    EXPECT_EQ(keyCode("ff"), -1);
+    EXPECT_EQ(keyCode("shift"), -1);
+}
+
+TEST(Script, ErrorsNameTheLineAndTheProblem)
+{
+    EXPECT_EQ(errorOf("wait 1\njump 3"), "s.txt:2: unknown command 'jump'");
+    EXPECT_EQ(errorOf("move 1"), "s.txt:1: expected 'move X Y'");
+    EXPECT_EQ(errorOf("move 1 x"), "s.txt:1: 'x' is not a number");
+    EXPECT_EQ(errorOf("move 1 2e99"), "s.txt:1: '2e99' is not a number");
+    EXPECT_EQ(errorOf("wait -1"), "s.txt:1: '-1' is not a count (a whole number >= 0)");
+    EXPECT_EQ(errorOf("wait 1.5"), "s.txt:1: '1.5' is not a count (a whole number >= 0)");
+    EXPECT_EQ(errorOf("press thumb"), "s.txt:1: unknown mouse button 'thumb' (left, right, middle)");
+    EXPECT_EQ(errorOf("press left meta"), "s.txt:1: unknown modifier 'meta' (shift, ctrl, alt)");
+    EXPECT_EQ(errorOf("key hyper"), "s.txt:1: unknown key 'hyper'");
+    EXPECT_EQ(errorOf("drag left 0 0 1 1 0"), "s.txt:1: a drag needs at least 1 step");
+    EXPECT_EQ(errorOf("screenshot ../x"), "s.txt:1: '../x': a file name without directories is expected");
+    EXPECT_EQ(errorOf("bench-drag 0"), "s.txt:1: bench-drag needs at least 1 drag");
+    EXPECT_EQ(errorOf("wait-cast now"), "s.txt:1: expected 'wait-cast'");
+    EXPECT_THROW(loadScript("/nonexistent/session.txt"), Error);
+}
