@@ -1,27 +1,41 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: install what is missing, build,
-# and run isocut on the embedded default volume (nested spheres, the paper's
-# Fig. 4), writing into out/. Where ../shared/volumes is present, the paper's
-# datasets are converted too.
+# and render the paper's figures into out/ — each dataset uncut and with three
+# cuts, all from one cast into the intersection buffer:
+#   Fig. 4  nested spheres (the embedded default volume, generated)
+#   Fig. 6  CThead, Fig. 7 MRbrain, Fig. 8 hydrogen (from ../shared/volumes, when present)
+# then print a Table 1-style table beside the paper's figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$(nproc)" --target isocut-convert
+targets=(isocut-convert isocut-render)
+if cmake --build build --target help | grep -q '^isocut-bench:'; then targets+=(isocut-bench); fi
+cmake --build build -j "$(nproc)" --target "${targets[@]}"
 mkdir -p out
+root=$(pwd)
+shared=${ISOCUT_SHARED_VOLUMES:-$root/../shared/volumes}
 
-echo "== default volume (embedded: nested spheres)"
+echo "== the embedded default volume: nested spheres, converted"
 ./build/apps/isocut-convert -o out/default.vdb
 
-shared=${ISOCUT_SHARED_VOLUMES:-../shared/volumes}
+render() {  # scene → out/<scene>.png and out/<scene>-<cut>.png
+  echo "== $1"
+  (cd out && "$root/build/apps/isocut-render" "$root/volumes/scenes/$1.json")
+}
+render nested
+render torus
 if [ -d "$shared/CThead" ]; then
-  echo "== CThead (skin 600, bone 1250)"
-  ./build/apps/isocut-convert "$shared/CThead/CThead" --spacing 1,1,2 -T 600 -T 1250 -o out/cthead.vdb
-  echo "== MRbrain (skin 1400)"
-  ./build/apps/isocut-convert "$shared/MRbrain/MRbrain" --spacing 1,1,2 -T 1400 -o out/mrbrain.vdb
-  echo "== hydrogenAtom (lobes 20)"
-  ./build/apps/isocut-convert "$shared/hydrogenAtom/hydrogen_atom_128x128x128_uint8.raw" \
-    --dims 128,128,128 --type u8 -T 20 -o out/hydrogen.vdb
+  render cthead
+  render mrbrain
+  render hydrogen
 else
-  echo "(../shared/volumes not found: skipping CThead, MRbrain, hydrogen; see README)"
+  echo "(../shared/volumes not found: CThead, MRbrain and hydrogen skipped; see README, Data)"
 fi
+
+if [ -x build/apps/isocut-bench ]; then
+  echo "== Table 1, measured beside the paper's"
+  ./build/apps/isocut-bench table1 --quick
+fi
+echo "== images in out/:"
+ls out/*.png
