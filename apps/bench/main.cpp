@@ -1,0 +1,95 @@
+// isocut-bench: the traversal benchmark and the paper's Table 1. Each
+// subcommand runs one suite of src/bench, prints its tables as Markdown on
+// stdout, and writes CSV (per table) and JSON (per suite) to the results
+// directory; scripts/bench_plots.py draws the figures from the CSV.
+#include "bench/datasets.h"
+#include "bench/suite.h"
+#include "bench/table.h"
+#include "util/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <unistd.h>
+
+using namespace isocut;
+
+int main(int argc, char** argv)
+{
+    CLI::App app{
+        "isocut-bench: how fast direct surface rendering is today, what each traversal, hit finder and\n"
+        "effect costs, and how cost grows. Markdown tables on stdout; CSV and JSON in the results\n"
+        "directory (scripts/bench_plots.py turns them into docs/figures/*.png).\n\n"
+        "Examples:\n"
+        "  isocut-bench --quick all          # smoke test, well under a minute, no data needed\n"
+        "  isocut-bench table1               # the paper's Table 1 on CThead, MRbrain, hydrogen\n"
+        "  isocut-bench traversal --repeats 9\n"};
+    app.require_subcommand(1);
+    BenchOptions opt;
+    std::string volumes = defaultVolumesDir().string(), results = "bench/results";
+    bool quiet = false;
+    app.add_flag("--quick", opt.quick, "Small images and volumes, 3 repeats: a smoke test");
+    app.add_option("--repeats", opt.repeats, "Timed runs per figure (median and min-max reported)")
+        ->check(CLI::Range(1, 1000));
+    app.add_option("--volumes", volumes, "Directory of the real datasets (CThead/, MRbrain/, hydrogenAtom/)");
+    app.add_option("--results", results, "Where CSV and JSON go");
+    app.add_option("--max-volume", opt.maxVolume, "Largest generated volume edge in the sweeps (64..1024)")
+        ->check(CLI::Range(64, 1024));
+    app.add_flag("-q,--quiet", quiet, "No progress lines on stderr");
+
+    struct Suite {
+        const char* name;
+        const char* help;
+        std::vector<Table> (*run)(const BenchOptions&);
+    };
+    const std::vector<Suite> suites{
+        {"table1", "The paper's Table 1: cast, buffer, extract, mesh on the three datasets", runTable1},
+        {"traversal", "Flat DDA against hierarchical DDA: datasets, sparsity and size sweeps", runTraversal},
+        {"accuracy", "Hit finders and normals against trilinear and analytic surfaces", runAccuracy},
+        {"effects", "Time and bytes of each effect against the bare cast", runEffects},
+        {"scaling", "Time against image and volume size, fitted exponents", runScaling},
+    };
+    std::vector<CLI::App*> subs;
+    for (const Suite& s : suites) subs.push_back(app.add_subcommand(s.name, s.help));
+    CLI::App* all = app.add_subcommand("all", "Every suite in turn");
+    CLI11_PARSE(app, argc, argv);
+
+    const bool tty = isatty(STDERR_FILENO);
+    opt.volumesDir = volumes;
+    if (!quiet)
+        opt.status = [tty, t0 = std::chrono::steady_clock::now()](const std::string& s) {
+            const double e = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::fprintf(stderr, tty ? "\r\033[K[%6.1f s] %s" : "[%6.1f s] %s\n", e, s.c_str());
+            std::fflush(stderr);
+        };
+    std::string command = "isocut-bench";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+
+    try {
+        std::printf("# isocut-bench\n\nMachine: %s. Command: `%s`.\n\n", machineDescription().c_str(),
+                    command.c_str());
+        if (loadAverage1() > 1.5)
+            std::printf("Note: load average %.2f > 1.5 at the start: the machine is busy, expect noise.\n\n",
+                        loadAverage1());
+        for (std::size_t i = 0; i < suites.size(); ++i) {
+            if (!subs[i]->parsed() && !all->parsed()) continue;
+            const auto t0 = std::chrono::steady_clock::now();
+            const std::vector<Table> tables = suites[i].run(opt);
+            if (opt.status && tty) std::fputs("\r\033[K", stderr);
+            for (const Table& t : tables) std::printf("%s\n", t.markdown().c_str());
+            writeResults(results, suites[i].name, command, tables);
+            std::fprintf(stderr, "%s: %.1f s, results in %s/\n", suites[i].name,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                         results.c_str());
+            std::fflush(stdout);
+        }
+    } catch (const Error& e) {
+        std::fprintf(stderr, "isocut-bench: %s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "isocut-bench: internal error: %s\n", e.what());
+        return 2;
+    }
+    return 0;
+}

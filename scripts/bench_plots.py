@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Draws the figures of BENCHMARKS.md from isocut-bench's CSV results.
+
+    isocut-bench all            # writes bench/results/*.csv
+    scripts/bench_plots.py      # writes docs/figures/*.png
+
+Only Debian's python3-matplotlib is needed. A figure whose CSV is missing is
+skipped with a message, so a partial run still plots what it has.
+"""
+import argparse
+import csv
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(results, name):
+    path = os.path.join(results, name + ".csv")
+    if not os.path.exists(path):
+        print(f"bench_plots: {path} missing, skipping", file=sys.stderr)
+        return None
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(row, key):
+    try:
+        return float(row[key])
+    except (KeyError, ValueError, TypeError):
+        return float("nan")
+
+
+def err(rows, key):
+    """Asymmetric error bars (median to min, max to median) where the CSV has them."""
+    lo = [num(r, key) - num(r, key + "_min") for r in rows]
+    hi = [num(r, key + "_max") - num(r, key) for r in rows]
+    return [lo, hi]
+
+
+def save(fig, out, name):
+    path = os.path.join(out, name + ".png")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    print("wrote", path)
+
+
+def traversal_sparsity(results, out):
+    rows = read(results, "traversal_sparsity")
+    if not rows:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, mode in zip(axes, ["first hit", "all hits"]):
+        rs = sorted([r for r in rows if r["mode"] == mode], key=lambda r: num(r, "transverse %"))
+        x = [num(r, "transverse %") for r in rs]
+        for key, label in [("flat ms", "flat DDA"), ("hdda ms", "hierarchical DDA")]:
+            ax.errorbar(x, [num(r, key) for r in rs], yerr=err(rs, key), marker="o", capsize=2, label=label)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("transverse cubes, % of the domain")
+        ax.set_ylabel("ms per frame")
+        ax.set_title(mode)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    save(fig, out, "traversal_sparsity")
+
+
+def traversal_size(results, out):
+    rows = read(results, "traversal_size")
+    if not rows:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, mode in zip(axes, ["first hit", "all hits"]):
+        for shape, style in [("torus", "-"), ("noise", "--")]:
+            rs = [r for r in rows if r["mode"] == mode and r["volume"].startswith(shape)]
+            x = [int(re.search(r"res=(\d+)", r["volume"]).group(1)) for r in rs]
+            for key, label in [("flat ms", "flat"), ("hdda ms", "hdda")]:
+                ax.errorbar(x, [num(r, key) for r in rs], yerr=err(rs, key), marker="o", linestyle=style,
+                            capsize=2, label=f"{shape}, {label}")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_xlabel("volume edge n (n³ voxels)")
+        ax.set_ylabel("ms per frame")
+        ax.set_title(mode)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    save(fig, out, "traversal_size")
+
+
+def accuracy(results, out):
+    rows = read(results, "accuracy")
+    pareto = read(results, "accuracy_pareto")
+    if not rows or not pareto:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    ax = axes[0]
+    for r in pareto:
+        x, y = num(r, "total ms"), max(num(r, "rms vs trilinear"), 1e-9)
+        ax.scatter([x], [y], s=40)
+        ax.annotate(r["finder"], (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("ms per frame, summed over the fields")
+    ax.set_ylabel("RMS depth error vs trilinear (voxels)")
+    ax.set_title("error against time (pooled)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax = axes[1]
+    fields = sorted({r["field"] for r in rows})
+    for f in fields:
+        rs = [r for r in rows if r["field"] == f]
+        ax.plot([num(r, "ms (paper n)") for r in rs], [max(num(r, "rms vs analytic"), 1e-9) for r in rs],
+                marker="o", label=f)
+        for r in rs:
+            ax.annotate(r["finder"], (num(r, "ms (paper n)"), max(num(r, "rms vs analytic"), 1e-9)), fontsize=6)
+    ax.set_yscale("log")
+    ax.set_xlabel("ms per frame")
+    ax.set_ylabel("RMS depth error vs analytic (voxels)")
+    ax.set_title("per field, against the analytic surface")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out, "accuracy_pareto")
+
+
+def effects(results, out):
+    rows = read(results, "effects")
+    if not rows:
+        return
+    rs = [r for r in rows if num(r, "× bare") == num(r, "× bare")]
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(rs) + 1))
+    ax.barh([r["effect"] for r in rs], [num(r, "× bare") for r in rs])
+    ax.invert_yaxis()
+    ax.axvline(1.0, color="k", linewidth=0.8)
+    ax.set_xlabel("time relative to the bare cast")
+    ax.grid(True, axis="x", alpha=0.3)
+    save(fig, out, "effects")
+
+
+def scaling(results, out):
+    img = read(results, "scaling_image")
+    vol = read(results, "scaling_volume")
+    if not img or not vol:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    ax = axes[0]
+    ax.errorbar([num(r, "pixels") for r in img], [num(r, "ms") for r in img], yerr=err(img, "ms"), marker="o",
+                capsize=2)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("pixels")
+    ax.set_ylabel("ms per frame")
+    ax.set_title("image size (CThead)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax = axes[1]
+    rs = [r for r in vol if r["volume"].startswith("torus")]
+    for key, label in [("flat ms", "flat"), ("hdda ms", "hdda"), ("auto ms", "auto")]:
+        ax.errorbar([num(r, "voxels") for r in rs], [num(r, key) for r in rs], yerr=err(rs, key), marker="o",
+                    capsize=2, label="torus, " + label)
+    ct = [r for r in vol if not r["volume"].startswith("torus")]
+    ax.scatter([num(r, "voxels") for r in ct], [num(r, "flat ms") for r in ct], marker="s", color="k",
+               label="CThead, x1 and x2 (flat)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("voxels")
+    ax.set_ylabel("ms per frame")
+    ax.set_title("volume size")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out, "scaling")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--results", default="bench/results")
+    p.add_argument("--out", default="docs/figures")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling):
+        fn(a.results, a.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,19 @@
+#include "bench/mask_stats.h"
+
+#include "render/render_volume.h"
+
+namespace isocut {
+
+MaskStats maskStats(const RenderVolume& volume)
+{
+    MaskStats m;
+    const auto d = volume.unionBits().dims();
+    m.cubes = std::uint64_t(d[0]) * std::uint64_t(d[1]) * std::uint64_t(d[2]);
+    m.transverse = volume.unionBits().count();
+    m.leaves = volume.unionMask().tree().leafCount();
+    auto blocks = [](int n) { return std::uint64_t((n + 7) / 8); };
+    m.blocks = blocks(d[0]) * blocks(d[1]) * blocks(d[2]);
+    return m;
+}
+
+}  // namespace isocut

@@ -1,0 +1,43 @@
+// The benchmark suites isocut-bench runs, one function each, every one
+// returning the tables it measured (the app prints and stores them). Each
+// suite reads the same options: quick mode (small images and volumes, few
+// repeats, generated volumes where the real ones are absent: a smoke test
+// that finishes in seconds), the repeat count, where the real datasets are.
+//
+//   table1     the paper's Table 1, today
+//   traversal  flat DDA against hierarchical DDA, per dataset and on sweeps
+//   accuracy   every hit finder and normal method against known surfaces
+//   effects    what each rendering effect costs over the bare cast
+//   scaling    time against image size and volume size, fitted exponents
+#pragma once
+
+#include "bench/table.h"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace isocut {
+
+struct BenchOptions {
+    bool quick = false;
+    int repeats = 7;  // timed runs per figure (quick: 3)
+    std::filesystem::path volumesDir;
+    int maxVolume = 512;  // largest generated volume edge in the sweeps
+    // A line of what is being measured now, for the terminal (may be empty).
+    std::function<void(const std::string&)> status;
+
+    void say(const std::string& s) const
+    {
+        if (status) status(s);
+    }
+};
+
+std::vector<Table> runTable1(const BenchOptions& options);
+std::vector<Table> runTraversal(const BenchOptions& options);
+std::vector<Table> runAccuracy(const BenchOptions& options);
+std::vector<Table> runEffects(const BenchOptions& options);
+std::vector<Table> runScaling(const BenchOptions& options);
+
+}  // namespace isocut
