@@ -8,3 +8,4 @@ endfunction()
 
 isocut_app(isocut-convert convert isocut_transverse)
 isocut_app(isocut-render render isocut_render)
+isocut_app(isocut-bench bench isocut_bench)
