@@ -18,8 +18,11 @@ void writeAtomically(const fs::path& path, const std::function<void(const fs::pa
 
     // Keep the extension last: writers such as OpenImageIO pick the format from it.
     std::random_device rd;
-    const fs::path tmp = dir / ("." + path.stem().string() + ".tmp" + std::to_string(rd() % 1000000) +
-                                path.extension().string());
+    std::string name = path.stem().string();
+    name.insert(0, 1, '.');
+    name += ".tmp" + std::to_string(rd() % 1000000);
+    name += path.extension().string();
+    const fs::path tmp = dir / name;
     try {
         write(tmp);
     } catch (...) {
