@@ -22,9 +22,10 @@ std::vector<Table> runTable1(const BenchOptions& opt)
     ours.name = "table1";
     ours.title = "Table 1 today: cast, buffer, extract, mesh (times in ms, median (min–max) of " +
                  std::to_string(repeats) + " runs)";
-    ours.columns = {"dataset",     "image",         "cast image",    "cast exact",    "exact/linear",
-                    "cast buffer", "extract uncut", "extract cut 1", "extract cut 2", "extract cut 3",
-                    "buffer MB",   "hits/pixel",    "mesh ms",       "mesh MB",       "triangles"};
+    ours.columns = {"dataset",       "image",         "cast image",    "cast exact",
+                    "exact/linear",  "cast buffer",   "extract uncut", "extract cut 1",
+                    "extract cut 2", "extract cut 3", "buffer MB",     "hits/pixel",
+                    "cast/extract",  "mesh ms",       "mesh MB",       "triangles"};
     Table paper;
     paper.name = "table1_paper";
     paper.title = "Against the paper (DEC Alpha 3000/400, 300², 1995): speed-up = paper time / ours, at 300²";
@@ -57,6 +58,7 @@ std::vector<Table> runTable1(const BenchOptions& opt)
             std::vector<Cell> row{label, std::to_string(size) + "²", Cell::ms(t[0]), Cell::ms(t[1]),
                                   Cell::number(medianRatio(t[1], t[0]), 3)};
             for (const Cell& c : b.cells) row.push_back(c);
+            row.push_back(b.castOverExtract ? Cell::number(*b.castOverExtract, 4) : Cell::missing("pending"));
             row.push_back(Cell::number(double(mesh.seconds) * 1e3, 3));
             row.push_back(Cell::number(double(mesh.bytes()) / 1e6, 3));
             row.push_back(Cell::integer((long long)mesh.triangleCount()));

@@ -19,6 +19,8 @@ struct BufferColumns {
     // cast buffer, extract uncut, cut 1..3, buffer MB, hits/pixel
     std::vector<Cell> cells;
     std::optional<double> castBufferMs, bufferMB;
+    std::optional<double> castOverExtract;  // smallest cast-the-cut / extract-the-cut ratio
+    int bytesPerHit = 0;
     std::string extractText;  // "a / b / c / d" ms
 };
 
