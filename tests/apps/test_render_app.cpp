@@ -1,0 +1,178 @@
+// isocut-render end to end, one test per class of bad input, as a user meets
+// it: the message names the problem, the exit code is non-zero, no output file
+// is left behind, and an output that already exists is not clobbered. A good
+// run of the same command line comes first, so a refusal cannot pass by the
+// app failing for some unrelated reason.
+#include "support/test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using isocut::testing::runApp;
+using isocut::testing::scratchDir;
+
+namespace {
+
+const std::string kSmallVolume = "sphere:res=12";
+
+std::size_t fileCount(const fs::path& dir)
+{
+    return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+void writeText(const fs::path& p, const std::string& text)
+{
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+}
+
+std::string readText(const fs::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A scene that renders fast: a generated 12^3 sphere into an 8x6 image.
+std::string smallScene(const std::string& extraTopLevel = "", const std::string& cuts = "[]")
+{
+    return "{\n  \"volume\": { \"generate\": \"" + kSmallVolume +
+           "\" },\n"
+           "  \"camera\": { \"width\": 8, \"height\": 6 },\n"
+           "  \"cuts\": " +
+           cuts + extraTopLevel + "\n}\n";
+}
+
+// Runs isocut-render expecting a refusal: non-zero exit, needle in stderr, no
+// new file in dir, and every file listed keeps its bytes.
+void expectRefused(const std::vector<std::string>& args, const fs::path& dir, const std::string& needle,
+                   const std::vector<fs::path>& untouched = {})
+{
+    std::vector<std::string> before;
+    for (const auto& p : untouched) before.push_back(readText(p));
+    const std::size_t count = fileCount(dir);
+    const auto r = runApp("isocut-render", args);
+    EXPECT_NE(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in stderr: " << r.err;
+    EXPECT_EQ(fileCount(dir), count) << "a file was left behind";
+    for (std::size_t i = 0; i < untouched.size(); ++i)
+        EXPECT_EQ(readText(untouched[i]), before[i]) << untouched[i] << " was clobbered";
+}
+
+// An existing output with known bytes, for the no-clobber checks.
+fs::path existingOutput(const fs::path& dir, const std::string& name)
+{
+    const fs::path p = dir / name;
+    writeText(p, "previous contents of " + name);
+    return p;
+}
+
+}  // namespace
+
+TEST(RenderApp, SmallSceneRenders)
+{
+    // The baseline every refusal below is a variation of.
+    const fs::path dir = scratchDir();
+    writeText(dir / "scene.json", smallScene());
+    const auto r = runApp("isocut-render", {(dir / "scene.json").string(), "-o", (dir / "out.png").string(),
+                                            "--depth", (dir / "d.exr").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_GT(fs::file_size(dir / "out.png"), 0u);
+    EXPECT_GT(fs::file_size(dir / "d.exr"), 0u);
+
+    writeText(dir / "rays.txt", "# a ray along x through the centre\n-5 5.5 5.5 1 0 0\n");
+    const auto p = runApp("isocut-render", {"-g", kSmallVolume, "--rays", (dir / "rays.txt").string(),
+                                            "--csv", (dir / "hits.csv").string()});
+    ASSERT_EQ(p.exitCode, 0) << p.err;
+    EXPECT_EQ(readText(dir / "hits.csv").rfind("ray,t,x,y,z,nx,ny,nz,surface\n", 0), 0u);
+}
+
+TEST(RenderApp, MissingSceneFile)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = existingOutput(dir, "out.png");
+    expectRefused({(dir / "no-such-scene.json").string(), "-o", out.string()}, dir, "cannot open scene file",
+                  {out});
+    expectRefused({(dir / "no-such-scene.json").string(), "-o", out.string()}, dir, "no-such-scene.json");
+}
+
+TEST(RenderApp, BrokenJson)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = existingOutput(dir, "out.png");
+    std::string text = smallScene();
+    text.erase(text.rfind('}'));  // unterminated object
+    writeText(dir / "broken.json", text);
+    expectRefused({(dir / "broken.json").string(), "-o", out.string()}, dir, "JSON syntax error", {out});
+    writeText(dir / "garbage.json", "\x01\xff not json at all");
+    expectRefused({(dir / "garbage.json").string(), "-o", out.string()}, dir, "garbage.json", {out});
+}
+
+TEST(RenderApp, UnknownKey)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = existingOutput(dir, "out.png");
+    writeText(dir / "scene.json", smallScene(",\n  \"camara\": { \"width\": 8 }"));
+    expectRefused({(dir / "scene.json").string(), "-o", out.string()}, dir, "unknown key", {out});
+    expectRefused({(dir / "scene.json").string(), "-o", out.string()}, dir, "/camara", {out});
+}
+
+TEST(RenderApp, ZeroNormalCutPlane)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = existingOutput(dir, "out.png");
+    const fs::path depth = existingOutput(dir, "depth.exr");
+    writeText(dir / "scene.json", smallScene("", "[ { \"point\": [0, 0, 0], \"normal\": [0, 0, 0] } ]"));
+    expectRefused({(dir / "scene.json").string(), "-o", out.string(), "--depth", depth.string()}, dir,
+                  "zero-length normal", {out, depth});
+    expectRefused({(dir / "scene.json").string(), "-o", out.string()}, dir, "/cuts/0", {out});
+}
+
+TEST(RenderApp, BadSize)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = existingOutput(dir, "out.png");
+    for (const char* size : {"0x10", "10", "10x", "axb", "-4x4", "20000x20", "10*10"})
+        expectRefused({"-g", kSmallVolume, "--size", size, "-o", out.string()}, dir,
+                      std::string("--size '") + size + "'", {out});
+}
+
+TEST(RenderApp, MissingVolume)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = existingOutput(dir, "out.png");
+    const fs::path missing = dir / "no-such-volume.vdb";
+    expectRefused({"--volume", missing.string(), "-o", out.string()}, dir, "no-such-volume.vdb", {out});
+    // The same through a scene file that names it.
+    writeText(dir / "scene.json", "{ \"volume\": { \"path\": \"no-such-volume.raw\" } }\n");
+    expectRefused({(dir / "scene.json").string(), "-o", out.string()}, dir, "no-such-volume.raw", {out});
+    // A file that exists but is not a volume.
+    writeText(dir / "junk.vdb", "this is not a VDB file");
+    expectRefused({"--volume", (dir / "junk.vdb").string(), "-o", out.string()}, dir, "junk.vdb", {out});
+}
+
+TEST(RenderApp, BadRayFile)
+{
+    const fs::path dir = scratchDir();
+    const fs::path csv = existingOutput(dir, "hits.csv");
+    const auto probe = [&](const std::string& name) {
+        return std::vector<std::string>{"-g",    kSmallVolume, "--rays", (dir / name).string(),
+                                        "--csv", csv.string()};
+    };
+    expectRefused(probe("no-such-rays.txt"), dir, "cannot open ray file", {csv});
+
+    writeText(dir / "short.txt", "0 0 0 1 0 0\n1 2 3 4 5\n");
+    expectRefused(probe("short.txt"), dir, "short.txt:2: expected six numbers", {csv});
+    writeText(dir / "extra.txt", "0 0 0 1 0 0 7\n");
+    expectRefused(probe("extra.txt"), dir, "extra.txt:1: expected six numbers", {csv});
+    writeText(dir / "words.txt", "# header\n\n0 0 zero 1 0 0\n");
+    expectRefused(probe("words.txt"), dir, "words.txt:3:", {csv});
+    writeText(dir / "zero.txt", "1 2 3 0 0 -0\n");
+    expectRefused(probe("zero.txt"), dir, "zero.txt:1: the direction is zero", {csv});
+    writeText(dir / "inf.txt", "1 2 3 1e999 0 0\n");
+    expectRefused(probe("inf.txt"), dir, "inf.txt:1:", {csv});
+}

@@ -1,0 +1,423 @@
+#include "ray_properties.h"
+
+#include "replay.h"
+
+#include "intersect/hit_finder.h"
+#include "render/hit_normal.h"
+#include "render/probe.h"
+#include "render/ray_tracer.h"
+#include "render/render_volume.h"
+#include "volume/density_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace isocut::robustness {
+namespace {
+
+using openvdb::math::Vec3d;
+constexpr double kEps = 0x1p-52;
+
+bool finite3(const Vec3d& v)
+{
+    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+bool sameSpan(const CubeSpan& a, const CubeSpan& b)
+{
+    return a.cube == b.cube && a.tIn == b.tIn && a.tOut == b.tOut;
+}
+
+bool sameHit(const SurfaceHit& a, const SurfaceHit& b)
+{
+    return a.t == b.t && a.surface == b.surface && a.kind == b.kind && a.cube == b.cube && a.local == b.local;
+}
+
+const char* kindName(HitKind k)
+{
+    return k == HitKind::Enter ? "enter" : k == HitKind::Exit ? "exit" : "touch";
+}
+
+std::string describeHit(const SurfaceHit& h)
+{
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "{t=%a s=%d %s cube=(%d,%d,%d) local=(%a,%a,%a)}", h.t, h.surface,
+                  kindName(h.kind), h.cube[0], h.cube[1], h.cube[2], h.local[0], h.local[1], h.local[2]);
+    return buf;
+}
+
+// The trilinear interpolant minus T, in long double with T subtracted first.
+long double refValue(const CubeCorners& c, long double x, long double y, long double z, double T)
+{
+    long double v[8];
+    for (int b = 0; b < 8; ++b) v[b] = (long double)c.v[b] - (long double)T;
+    const long double e00 = v[0] + x * (v[1] - v[0]), e10 = v[2] + x * (v[3] - v[2]);
+    const long double e01 = v[4] + x * (v[5] - v[4]), e11 = v[6] + x * (v[7] - v[6]);
+    const long double f0 = e00 + y * (e10 - e00), f1 = e01 + y * (e11 - e01);
+    return f0 + z * (f1 - f0);
+}
+
+double cornerScale(const CubeCorners& c, double T)
+{
+    double s = 0;
+    for (int b = 0; b < 8; ++b) s = std::max(s, std::fabs(double(c.v[b]) - T));
+    return s;
+}
+
+// The tolerance of property 3 for a point o + t d in cube-local coordinates.
+double valueTolerance(double scale, const Vec3d& localOrigin, const Vec3d& dir, double t)
+{
+    double m = 0;
+    for (int a = 0; a < 3; ++a) m = std::max(m, std::fabs(localOrigin[a]) + std::fabs(t * dir[a]));
+    return scale * (kValueTolerance + 24 * kEps * m);
+}
+
+struct RefPoint {
+    double t;
+    bool inside;
+};
+
+}  // namespace
+
+struct RayChecker::Impl {
+    HardField field;
+    RenderVolume volume;
+    FlatDda flat;
+    HierarchicalDda hier;
+    RayTracer<ExactFinder> exactFlat, exactHier;
+    RayTracer<LinearFinder> linearFlat, linearHier;
+    RayTracer<SampledFinder> sampledFlat, sampledHier;
+    bool closed;
+    PropertyStats stats;
+    std::uint64_t stepLimit;
+
+    std::vector<CubeSpan> spansFlat, spansHier;
+    std::vector<SurfaceHit> hitsA, hitsB;
+    std::vector<RefPoint> refPoints;
+
+    explicit Impl(const HardField& f)
+        : field(f), volume(makeDensityGrid(f.volume), f.thresholds), flat(volume.unionBits()),
+          hier(volume.hierarchical()), exactFlat(volume, TraversalKind::Flat, ExactFinder{}),
+          exactHier(volume, TraversalKind::Hierarchical, ExactFinder{}),
+          linearFlat(volume, TraversalKind::Flat, LinearFinder{}),
+          linearHier(volume, TraversalKind::Hierarchical, LinearFinder{}),
+          sampledFlat(volume, TraversalKind::Flat, SampledFinder{4}),
+          sampledHier(volume, TraversalKind::Hierarchical, SampledFinder{4}), closed(f.closed())
+    {
+        const auto& d = f.volume.dims;
+        stepLimit = std::uint64_t(d[0] + d[1] + d[2]) + 3;
+    }
+
+    std::string fail(const std::string& what, const HardRay& r) const
+    {
+        return what + "\n" + replayText(field, r);
+    }
+
+    bool parityApplies(const HardRay& r) const
+    {
+        if (!closed || r.tMax != std::numeric_limits<double>::infinity()) return false;
+        if (r.tMin == -std::numeric_limits<double>::infinity()) return true;
+        if (r.tMin > 0) return false;
+        const auto& d = field.volume.dims;
+        for (int a = 0; a < 3; ++a)
+            if (!(0.0 < r.ray.origin[a] && r.ray.origin[a] < double(d[a] - 1))) return true;
+        return false;  // starts strictly inside the domain
+    }
+
+    std::string checkSpans(const HardRay& r)
+    {
+        spansFlat.clear();
+        spansHier.clear();
+        const TraversalCounters a = flat.traverse(
+            r.ray,
+            [&](const CubeSpan& s) {
+                spansFlat.push_back(s);
+                return true;
+            },
+            r.tMin, r.tMax);
+        const TraversalCounters b = hier.traverse(
+            r.ray,
+            [&](const CubeSpan& s) {
+                spansHier.push_back(s);
+                return true;
+            },
+            r.tMin, r.tMax);
+        std::ostringstream e;
+        if (a.overruns || b.overruns)
+            e << "traversal overran its step bound (flat " << a.overruns << ", hierarchical " << b.overruns
+              << ")";
+        else if (a.cubesStepped > stepLimit || b.cubesStepped > stepLimit)
+            e << "cubes stepped " << a.cubesStepped << " / " << b.cubesStepped << " exceed the box bound "
+              << stepLimit;
+        else if (spansFlat.size() != spansHier.size() || a.cubesVisited != b.cubesVisited)
+            e << "flat visits " << spansFlat.size() << " cubes, hierarchical " << spansHier.size();
+        else
+            for (std::size_t i = 0; i < spansFlat.size(); ++i)
+                if (!sameSpan(spansFlat[i], spansHier[i])) {
+                    e << "cube " << i << " differs between the traversals";
+                    break;
+                }
+        if (!e.str().empty()) return e.str();
+        const auto& d = field.volume.dims;
+        const CubeBox domain{{0, 0, 0}, {d[0] - 2, d[1] - 2, d[2] - 2}};
+        double last = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < spansFlat.size(); ++i) {
+            const CubeSpan& s = spansFlat[i];
+            if (!std::isfinite(s.tIn) || !std::isfinite(s.tOut) || !(s.tIn < s.tOut) || s.tIn < last ||
+                s.tIn < r.tMin || s.tOut > r.tMax || !domain.contains(s.cube)) {
+                char buf[200];
+                std::snprintf(buf, sizeof buf, "bad span %zu: cube (%d,%d,%d) [%a, %a), previous end %a", i,
+                              s.cube[0], s.cube[1], s.cube[2], s.tIn, s.tOut, last);
+                return buf;
+            }
+            last = s.tOut;
+        }
+        stats.cubes += spansFlat.size();
+        return "";
+    }
+
+    // Property 2 (and 3 for the exact finder) on one finder's hits.
+    std::string checkHits(const std::vector<SurfaceHit>& hits, const char* name, bool exact, const HardRay& r)
+    {
+        const int nS = int(field.thresholds.size());
+        std::size_t span = 0;
+        double lastT = -std::numeric_limits<double>::infinity();
+        std::vector<int> crossings(std::size_t(nS), 0);
+        std::vector<HitKind> lastKind(std::size_t(nS), HitKind::Touch);
+        const bool parity = parityApplies(r);
+        for (const SurfaceHit& h : hits) {
+            const std::string where = std::string(name) + " hit " + describeHit(h) + ": ";
+            if (!std::isfinite(h.t) || !finite3(h.local)) return where + "not finite";
+            if (h.t < lastT) return where + "not sorted by t";
+            lastT = h.t;
+            for (int a = 0; a < 3; ++a)
+                if (!(h.local[a] >= 0.0 && h.local[a] <= 1.0)) return where + "local point outside [0,1]^3";
+            while (span < spansFlat.size() && spansFlat[span].cube != h.cube) ++span;
+            if (span == spansFlat.size()) return where + "its cube is not on the ray (or out of order)";
+            const CubeSpan& s = spansFlat[span];
+            // hit.h attributes an Enter to [tIn, tOut) and an Exit to
+            // (tIn, tOut]; a root a few ulps of u inside the span can round
+            // onto the wrong end in t, which is harmless as long as no
+            // crossing is reported twice (the alternation check below).
+            // Those are counted, not failed; the closed span is required.
+            if ((h.kind == HitKind::Enter && h.t == s.tOut) || (h.kind == HitKind::Exit && h.t == s.tIn))
+                ++stats.endAttributions;
+            if (!(s.tIn <= h.t && h.t <= s.tOut)) {
+                char buf[120];
+                std::snprintf(buf, sizeof buf, "outside its cube's span [%a, %a]", s.tIn, s.tOut);
+                return where + buf;
+            }
+            const double T = field.thresholds[std::size_t(h.surface)];
+            const CubeCorners c = volume.samples().corners(h.cube);
+            if (exact) {
+                const Vec3d lo = r.ray.origin - Vec3d(h.cube[0], h.cube[1], h.cube[2]);
+                const double tol = valueTolerance(cornerScale(c, T), lo, r.ray.dir, h.t);
+                const long double g = refValue(c, h.local[0], h.local[1], h.local[2], T);
+                if (!(std::fabs(double(g)) <= tol)) {
+                    char buf[160];
+                    std::snprintf(buf, sizeof buf, "off the surface: F - T = %a, tolerance %a", double(g),
+                                  tol);
+                    return where + buf;
+                }
+                for (NormalMethod m : {NormalMethod::Paper, NormalMethod::Analytic})
+                    if (!finite3(indexGradient(volume.samples(), m, h))) return where + "non-finite normal";
+                if (h.kind == HitKind::Touch) ++stats.touches;
+            }
+            if (h.kind == HitKind::Touch) continue;
+            HitKind& prev = lastKind[std::size_t(h.surface)];
+            if (prev != HitKind::Touch && prev == h.kind) {
+                std::string e = where + "Enter/Exit do not alternate; the ray's hits:";
+                for (const SurfaceHit& x : hits) e += "\n  " + describeHit(x);
+                return e;
+            }
+            if (prev == HitKind::Touch && parity && h.kind != HitKind::Enter)
+                return where + "the first crossing of a ray from outside a closed surface is not an Enter";
+            prev = h.kind;
+            ++crossings[std::size_t(h.surface)];
+        }
+        if (parity) {
+            ++stats.parityRays;
+            for (int s = 0; s < nS; ++s)
+                if (crossings[std::size_t(s)] % 2 != 0)
+                    return std::string(name) + ": odd number of crossings (" +
+                           std::to_string(crossings[std::size_t(s)]) + ") of closed surface " +
+                           std::to_string(s);
+        }
+        return "";
+    }
+
+    // Property 4: no root the long-double reference is sure of goes missing.
+    std::string checkReference(const std::vector<SurfaceHit>& hits, const HardRay& r)
+    {
+        const int nS = int(field.thresholds.size());
+        for (int s = 0; s < nS; ++s) {
+            const double T = field.thresholds[std::size_t(s)];
+            refPoints.clear();
+            for (const CubeSpan& span : spansFlat) {
+                const CubeCorners c = volume.samples().corners(span.cube);
+                const Vec3d lo = r.ray.origin - Vec3d(span.cube[0], span.cube[1], span.cube[2]);
+                long double P[3], Q[3];
+                for (int a = 0; a < 3; ++a) {
+                    P[a] = std::clamp((long double)lo[a] + (long double)span.tIn * r.ray.dir[a], 0.0L, 1.0L);
+                    Q[a] = std::clamp((long double)lo[a] + (long double)span.tOut * r.ray.dir[a], 0.0L, 1.0L);
+                }
+                auto g = [&](long double u) {
+                    return refValue(c, P[0] + u * (Q[0] - P[0]), P[1] + u * (Q[1] - P[1]),
+                                    P[2] + u * (Q[2] - P[2]), T);
+                };
+                // The cubic's coefficients from four samples, its extrema
+                // from the derivative's roots.
+                const long double g0 = g(0), g1 = g(1.0L / 3), g2 = g(2.0L / 3), g3 = g(1);
+                const long double c1 = (-11 * g0 + 18 * g1 - 9 * g2 + 2 * g3) / 2;
+                const long double c2 = (18 * g0 - 45 * g1 + 36 * g2 - 9 * g3) / 2;
+                const long double c3 = (-9 * g0 + 27 * g1 - 27 * g2 + 9 * g3) / 2;
+                long double us[4] = {0, 1, 2, 2};  // 2 = unused
+                const long double A = 3 * c3, B = 2 * c2, C = c1;
+                if (std::fabs(A) > 1e-30L * (std::fabs(B) + std::fabs(C))) {
+                    const long double disc = B * B - 4 * A * C;
+                    if (disc >= 0) {
+                        const long double q = -0.5L * (B + std::copysign(std::sqrt(disc), B));
+                        us[2] = q / A;
+                        us[3] = q != 0 ? C / q : 2;
+                    }
+                } else if (B != 0) {
+                    us[2] = -C / B;
+                }
+                std::sort(us, us + 4);
+                const double tol = 10 * valueTolerance(cornerScale(c, T), lo, r.ray.dir, span.tOut);
+                for (long double u : us) {
+                    if (!(u >= 0 && u <= 1)) continue;
+                    const long double v = g(u);
+                    if (std::fabs(double(v)) <= tol) continue;
+                    refPoints.push_back({double(span.tIn + u * (span.tOut - span.tIn)), v > 0});
+                }
+            }
+            for (std::size_t i = 1; i < refPoints.size(); ++i) {
+                const RefPoint a = refPoints[i - 1], b = refPoints[i];
+                int n = 0;
+                for (const SurfaceHit& h : hits)
+                    if (h.surface == s && h.kind != HitKind::Touch && a.t < h.t && h.t <= b.t) ++n;
+                ++stats.referencePairs;
+                if ((n % 2 == 1) != (a.inside != b.inside)) {
+                    char buf[220];
+                    std::snprintf(
+                        buf, sizeof buf,
+                        "exact finder: %d crossings of surface %d in (%a, %a], the reference goes from "
+                        "%s to %s",
+                        n, s, a.t, b.t, a.inside ? "inside" : "outside", b.inside ? "inside" : "outside");
+                    std::string e = buf;
+                    for (const SurfaceHit& h : hits)
+                        if (h.surface == s && a.t <= h.t && h.t <= b.t) e += "\n  " + describeHit(h);
+                    return e;
+                }
+            }
+        }
+        return "";
+    }
+
+    template <class F>
+    std::string traceBoth(RayTracer<F>& a, RayTracer<F>& b, const HardRay& r, const char* name, bool exact,
+                          int slot)
+    {
+        hitsA.clear();
+        hitsB.clear();
+        const TraversalCounters ca = a.trace(
+            r.ray,
+            [&](const SurfaceHit& h) {
+                hitsA.push_back(h);
+                return true;
+            },
+            r.tMin, r.tMax);
+        const TraversalCounters cb = b.trace(
+            r.ray,
+            [&](const SurfaceHit& h) {
+                hitsB.push_back(h);
+                return true;
+            },
+            r.tMin, r.tMax);
+        if (ca.overruns || cb.overruns) return std::string(name) + ": RayTracer overran the step bound";
+        if (hitsA.size() != hitsB.size())
+            return std::string(name) + ": RayTracer flat finds " + std::to_string(hitsA.size()) +
+                   " hits, hierarchical " + std::to_string(hitsB.size());
+        for (std::size_t i = 0; i < hitsA.size(); ++i)
+            if (!sameHit(hitsA[i], hitsB[i]))
+                return std::string(name) + ": hit " + std::to_string(i) +
+                       " differs between traversals: " + describeHit(hitsA[i]) + " vs " +
+                       describeHit(hitsB[i]);
+        stats.hits[slot] += hitsA.size();
+        if (std::string e = checkHits(hitsA, name, exact, r); !e.empty()) return e;
+        return exact ? checkReference(hitsA, r) : "";
+    }
+
+    std::string check(const HardRay& r)
+    {
+        ++stats.rays;
+        ++stats.kinds[int(r.kind)];
+        if (std::string e = checkSpans(r); !e.empty()) return fail(e, r);
+        if (std::string e = traceBoth(exactFlat, exactHier, r, "exact", true, 0); !e.empty())
+            return fail(e, r);
+        if (std::string e = traceBoth(linearFlat, linearHier, r, "linear", false, 1); !e.empty())
+            return fail(e, r);
+        if (std::string e = traceBoth(sampledFlat, sampledHier, r, "sampled:4", false, 2); !e.empty())
+            return fail(e, r);
+        return "";
+    }
+};
+
+RayChecker::RayChecker(const HardField& field) : impl_(std::make_unique<Impl>(field)) {}
+RayChecker::~RayChecker() = default;
+
+std::string RayChecker::check(const HardRay& ray)
+{
+    return impl_->check(ray);
+}
+
+std::string RayChecker::checkProbe(std::span<const HardRay> rays)
+{
+    std::vector<IndexRay> index;
+    for (const HardRay& r : rays) index.push_back(r.ray);
+    for (const char* name : {"exact", "linear", "sampled:3"}) {
+        for (NormalMethod m : {NormalMethod::Paper, NormalMethod::Analytic}) {
+            ProbeOptions a, b;
+            a.finder = b.finder = HitFinder::parse(name);
+            a.normals = b.normals = m;
+            a.traversal = TraversalKind::Flat;
+            b.traversal = TraversalKind::Hierarchical;
+            const auto ha = probeRays(impl_->volume, index, a), hb = probeRays(impl_->volume, index, b);
+            if (ha.size() != hb.size())
+                return std::string("probeRays ") + name + ": flat " + std::to_string(ha.size()) +
+                       " hits, hierarchical " + std::to_string(hb.size());
+            for (std::size_t i = 0; i < ha.size(); ++i) {
+                const ProbeHit &x = ha[i], &y = hb[i];
+                if (!std::isfinite(x.t) || !finite3(x.point) || !finite3(x.normal))
+                    return std::string("probeRays ") + name + ": non-finite output\n" +
+                           impl_->fail("", rays[x.ray]);
+                if (x.ray != y.ray || x.t != y.t || x.point != y.point || x.normal != y.normal ||
+                    x.surface != y.surface)
+                    return std::string("probeRays ") + name + ": traversals differ\n" +
+                           impl_->fail("", rays[x.ray]);
+            }
+        }
+    }
+    return "";
+}
+
+const PropertyStats& RayChecker::stats() const
+{
+    return impl_->stats;
+}
+const HardField& RayChecker::field() const
+{
+    return impl_->field;
+}
+
+std::string checkReplay(std::string_view replay)
+{
+    const ReplayCase c = parseReplay(replay);
+    RayChecker checker(c.field);
+    return checker.check(c.ray);
+}
+
+}  // namespace isocut::robustness

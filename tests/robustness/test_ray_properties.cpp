@@ -1,0 +1,136 @@
+// The robustness properties (ray_properties.h) over the hard fields and the
+// hard rays, through RenderVolume and RayTracer with both traversals and all
+// three finders, and through probeRays. Each failure prints a replay text.
+#include "hard_fields.h"
+#include "hard_rays.h"
+#include "ray_budget.h"
+#include "ray_properties.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace isocut::robustness {
+namespace {
+
+constexpr std::uint64_t kSeed = 20240607;
+
+std::string summary(const RayChecker& c)
+{
+    const PropertyStats& s = c.stats();
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "%-22s %8llu rays, %9llu cubes, hits exact/linear/sampled %llu/%llu/%llu, %llu touches, "
+                  "%llu reference pairs, %llu parity rays, %llu end attributions",
+                  c.field().name.c_str(), (unsigned long long)s.rays, (unsigned long long)s.cubes,
+                  (unsigned long long)s.hits[0], (unsigned long long)s.hits[1], (unsigned long long)s.hits[2],
+                  (unsigned long long)s.touches, (unsigned long long)s.referencePairs,
+                  (unsigned long long)s.parityRays, (unsigned long long)s.endAttributions);
+    return buf;
+}
+
+// Runs n rays of every kind in turn; stops after a few failures.
+void runRays(RayChecker& checker, std::uint64_t n, std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    const auto dims = checker.field().volume.dims;
+    int failures = 0;
+    for (std::uint64_t i = 0; i < n && failures < 3; ++i) {
+        const HardRay r = hardRay(rng, dims, RayKind(i % std::uint64_t(RayKind::Count)));
+        const std::string e = checker.check(r);
+        if (!e.empty()) {
+            ADD_FAILURE() << "field " << checker.field().name << ", ray " << i << ": " << e;
+            ++failures;
+        }
+    }
+}
+
+class HardFieldRays : public ::testing::TestWithParam<int> {};
+
+TEST_P(HardFieldRays, EveryPropertyOnEveryRay)
+{
+    const auto fields = hardFields(kSeed);
+    ASSERT_LT(GetParam(), int(fields.size()));
+    const HardField& f = fields[std::size_t(GetParam())];
+    const bool isLong = f.name == "long";
+    RayChecker checker(f);
+    runRays(checker, isLong ? 1500 / kRayDivisor : kRaysPerField, kSeed + std::uint64_t(GetParam()));
+    std::printf("%s\n", summary(checker).c_str());
+    const PropertyStats& s = checker.stats();
+    // The generators reach what they are for: every kind ran, rays met
+    // surfaces, closed fields saw parity rays.
+    for (int k = 0; k < int(RayKind::Count); ++k) EXPECT_GT(s.kinds[k], 0u) << rayKindName(RayKind(k));
+    EXPECT_GT(s.hits[0], 0u);
+    EXPECT_GT(s.referencePairs, 0u);
+    EXPECT_EQ(s.parityRays > 0, f.closed()) << "closed: " << f.closed();
+    if (f.name.find("closed") != std::string::npos) {
+        EXPECT_TRUE(f.closed());
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robustness, HardFieldRays, ::testing::Range(0, int(hardFields(kSeed).size())),
+                         [](const auto& info) {
+                             std::string n = hardFields(kSeed)[std::size_t(info.param)].name;
+                             for (char& c : n)
+                                 if (!std::isalnum((unsigned char)c)) c = '_';
+                             return n;
+                         });
+
+TEST(RayProperties, LongRayEndsInTheLastCube)
+{
+    // 4097 cubes along x, slabs at x % 3 != 0 (hard_fields.cpp): a ray along
+    // the axis crosses at 3m + 0.5 and 3m + 2.5 up to 4095.5, 2731 times, in
+    // the 2731 cubes i % 3 != 1 (the others lie inside a slab). A drifting
+    // tMax or a skipped cube changes either count.
+    for (const HardField& f : hardFields(kSeed)) {
+        if (f.name != "long") continue;
+        RayChecker checker(f);
+        for (double dy : {0.0, -0.0, 1e-30, 1e-12}) {
+            const HardRay r{IndexRay{{-0.5, 1.25, 1.5}, {1.0, dy, 0.0}}, 0.0, INFINITY,
+                            RayKind::AxisParallel};
+            EXPECT_EQ(checker.check(r), "");
+        }
+        EXPECT_EQ(checker.stats().hits[0], 4u * 2731u);
+        EXPECT_EQ(checker.stats().hits[1], 4u * 2731u);
+        EXPECT_EQ(checker.stats().cubes, 4u * 2731u);
+        return;
+    }
+    FAIL() << "no long field";
+}
+
+TEST(RayProperties, ExactFinderFindsEveryReferenceRootInSmallRandomVolumes)
+{
+    // Many small random volumes (4^3 .. 7^3), rays of every kind.
+    std::uint64_t pairs = 0, rays = 0;
+    const int volumes = int(400 / kRayDivisor) + 4;
+    for (int v = 0; v < volumes; ++v) {
+        HardField f = randomSmallField(kSeed + std::uint64_t(v), 4 + v % 4);
+        if (v % 3 == 0) closeBoundary(f);
+        RayChecker checker(f);
+        runRays(checker, 400, kSeed * 3 + std::uint64_t(v));
+        pairs += checker.stats().referencePairs;
+        rays += checker.stats().rays;
+        if (HasFailure()) return;
+    }
+    std::printf("%llu rays through %d random volumes, %llu reference pairs\n", (unsigned long long)rays,
+                volumes, (unsigned long long)pairs);
+    EXPECT_GT(pairs, rays);
+}
+
+TEST(RayProperties, ProbeRaysAgreeAndStayFinite)
+{
+    for (const HardField& f : hardFields(kSeed)) {
+        if (f.name == "long") continue;
+        RayChecker checker(f);
+        std::mt19937_64 rng(kSeed + 99);
+        std::vector<HardRay> batch;
+        for (std::uint64_t i = 0; i < 3000 / kRayDivisor; ++i) {
+            HardRay r = hardRay(rng, f.volume.dims, RayKind(i % std::uint64_t(RayKind::Count)));
+            batch.push_back(r);
+        }
+        EXPECT_EQ(checker.checkProbe(batch), "") << f.name;
+    }
+}
+
+}  // namespace
+}  // namespace isocut::robustness
