@@ -1,5 +1,6 @@
 #include "intersect/ray_cubic.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 
@@ -59,8 +60,14 @@ bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d
     // (outside), in this cube and in its neighbour, or integer CT data would
     // gain or lose crossings at faces by rounding. 1e-12 of a cube is far
     // below anything visible and above the rounding of rays that travel
-    // thousands of cubes.
-    constexpr double kSnap = 1e-12;
+    // thousands of cubes. Rays from far away (origins 1e6 cubes off) round by
+    // more, a few ulps of |o| + |t d|: the snap grows with that, or the two
+    // cubes sharing a face read it on different sides (robustness suite).
+    double reach = 0;
+    for (int a = 0; a < 3; ++a)
+        reach = std::max(reach, std::abs(r.origin[a]) +
+                                    std::max(std::abs(r.tIn * r.dir[a]), std::abs(r.tOut * r.dir[a])));
+    const double kSnap = std::max(1e-12, 16 * DBL_EPSILON * reach);
     for (openvdb::math::Vec3d* p : {&P, &Q})
         for (int a = 0; a < 3; ++a) {
             if ((*p)[a] < kSnap) (*p)[a] = 0;

@@ -42,7 +42,8 @@ struct RayCubic {
 RayCubic rayCubic(const CubeCorners& c, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T);
 
 // The span's segment: entry and exit points clamped into the cube, and
-// coordinates within 1e-12 of a face put on it (see the .cpp for why). Returns
+// coordinates within 1e-12 of a face (more for far-off origins: the rounding
+// of o + t d) put on it (see the .cpp for why). Returns
 // false when the span is empty, reversed or not finite (no hits there).
 bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d& Q);
 
