@@ -57,9 +57,11 @@ CutPlaneSpec axisPlane(const Camera& camera, const WorldBox& box, int axis)
     CutPlaneSpec c;
     c.point = box.centre();
     c.normal = glm::dvec3(0.0);
-    // Normal away from the eye: the kept positive side is the far half.
-    const double forward = basisOf(camera).forward[axis];
-    c.normal[axis] = forward >= 0 ? 1.0 : -1.0;
+    // Normal away from the eye, so the eye's half is the one cut away; an eye
+    // level with the centre goes by the view direction.
+    double away = c.point[axis] - camera.eye[axis];
+    if (away == 0) away = basisOf(camera).forward[axis];
+    c.normal[axis] = away >= 0 ? 1.0 : -1.0;
     return c;
 }
 

@@ -181,12 +181,14 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
         } else if (cmd == "wait-cast") {
             line.expectCount(1, 1, "wait-cast");
             push(ScriptEvent::Kind::WaitCast);
-        } else if (cmd == "screenshot" || cmd == "save-scene") {
-            line.expectCount(2, 2, cmd == "screenshot" ? "screenshot NAME" : "save-scene NAME");
+        } else if (cmd == "screenshot" || cmd == "window-shot" || cmd == "save-scene") {
+            line.expectCount(2, 2, (cmd + " NAME").c_str());
             e.name = words[1];
             if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
                 line.fail("'" + e.name + "': a file name without directories is expected");
-            push(cmd == "screenshot" ? ScriptEvent::Kind::Screenshot : ScriptEvent::Kind::SaveScene);
+            push(cmd == "screenshot"    ? ScriptEvent::Kind::Screenshot
+                 : cmd == "window-shot" ? ScriptEvent::Kind::WindowShot
+                                        : ScriptEvent::Kind::SaveScene);
         } else if (cmd == "bench-drag") {
             line.expectCount(2, 2, "bench-drag N");
             e.count = line.count(1);

@@ -18,6 +18,7 @@
 //   wait-cast                     until the cast of the current view is done
 //   screenshot NAME               NAME.png (the image region) + NAME.json (the scene shown)
 //   save-scene NAME               NAME.json only
+//   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
 //   quit
 //
@@ -49,6 +50,7 @@ struct ScriptEvent {
         Wait,
         WaitCast,
         Screenshot,
+        WindowShot,
         SaveScene,
         BenchDrag,
         Quit
@@ -59,7 +61,7 @@ struct ScriptEvent {
     int mods = 0;
     int key = 0;       // GLFW key code
     int count = 0;     // Wait: frames; BenchDrag: drags
-    std::string name;  // Screenshot / SaveScene: file stem
+    std::string name;  // Screenshot / WindowShot / SaveScene: file stem
     int line = 0;      // 1-based line in the script, for messages
 };
 

@@ -37,10 +37,11 @@ TEST(Script, ParsesEveryCommand)
                                 "wait-cast\n"
                                 "screenshot orbit\n"
                                 "save-scene cut\n"
+                                "window-shot panel\n"
                                 "bench-drag 50\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 12u);
+    ASSERT_EQ(ev.size(), 13u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -64,9 +65,11 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[8].name, "orbit");
     EXPECT_EQ(ev[9].kind, Kind::SaveScene);
     EXPECT_EQ(ev[9].name, "cut");
-    EXPECT_EQ(ev[10].kind, Kind::BenchDrag);
-    EXPECT_EQ(ev[10].count, 50);
-    EXPECT_EQ(ev[11].kind, Kind::Quit);
+    EXPECT_EQ(ev[10].kind, Kind::WindowShot);
+    EXPECT_EQ(ev[10].name, "panel");
+    EXPECT_EQ(ev[11].kind, Kind::BenchDrag);
+    EXPECT_EQ(ev[11].count, 50);
+    EXPECT_EQ(ev[12].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)

@@ -1,0 +1,28 @@
+// The viewer's keys and mouse, one table for `--help` and the F1/H overlay.
+#pragma once
+
+namespace isocut::view {
+
+inline constexpr const char* kHelp = R"(Mouse (over the image)
+  left drag            orbit about the target
+  middle / shift+left  pan
+  right drag, wheel    zoom
+  ctrl+left drag       move the selected cut along its normal
+  ctrl+right drag      turn the selected cut (arcball)
+  alt+left drag        move the light (relights from stored normals)
+Keys
+  c        add a cut facing you through the point under the mouse
+  x y z    add an axis-aligned cut through the volume centre
+  b        carve a box corner at the point under the mouse
+  w        carve a wedge at the point under the mouse
+  tab      select the next cut          delete  delete the selected cut
+  m        keep <-> carve (selected)    1..9    toggle surface N for the selected cut
+  k        caps on/off                  t       translucency on/off
+  r        reset the view               p       panel on/off
+  s        screenshot (PNG + the scene it shows, in --out)
+  ctrl+s   save the scene (--save)
+  F1, h    this help                    esc, q  quit
+Views recast in the background (quarter resolution first); cuts, colours,
+opacity and lights are extractions from the hit buffer, shown the same frame.)";
+
+}  // namespace isocut::view

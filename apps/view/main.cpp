@@ -1,0 +1,96 @@
+// isocut-view: open a volume, turn it, cut into it with the mouse. Every cut,
+// colour, opacity and light change is an extraction from the intersection
+// buffer (the paper's §4), shown the same frame; a new view recasts in the
+// background. `--script FILE` replays a recorded session for the tests.
+#include "help.h"
+#include "viewer.h"
+
+#include "scene/scene_file.h"
+#include "util/error.h"
+#include "viewer/script.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+namespace fs = std::filesystem;
+using namespace isocut;
+
+// The script's key table is GLFW's.
+static_assert(GLFW_KEY_F1 == 290 && GLFW_KEY_DELETE == 261 && GLFW_KEY_ESCAPE == 256 && GLFW_KEY_A == 'A' &&
+              GLFW_KEY_SPACE == 32 && GLFW_KEY_PAGE_DOWN == 267 && GLFW_KEY_END == 269 &&
+              GLFW_KEY_EQUAL == 61);
+static_assert(GLFW_MOD_SHIFT == kModShift && GLFW_MOD_CONTROL == kModCtrl && GLFW_MOD_ALT == kModAlt);
+
+int main(int argc, char** argv)
+{
+    CLI::App app{
+        std::string(
+            "isocut-view: render isosurfaces and cut into them in real time.\n\n"
+            "Give a scene file (docs/SCENE.md), a volume file with thresholds, or nothing\n"
+            "(the embedded default volume).\n\n"
+            "Examples:\n"
+            "  isocut-view volumes/scenes/cthead.json\n"
+            "  isocut-view cthead.vdb -T 600 -T 1250\n"
+            "  xvfb-run -a isocut-view scene.json --script volumes/scripts/session.txt --out shots\n\n") +
+        view::kHelp + "\n"};
+    app.get_formatter()->column_width(30);
+    std::string input, generateSpec, size, scriptFile, outDir = ".", saveFile = "isocut-view-scene.json";
+    std::vector<double> thresholds;
+    app.add_option("input", input, "Scene file (.json) or volume file");
+    app.add_option("-g,--generate", generateSpec, "Generated volume instead, e.g. torus:res=128");
+    app.add_option("-T,--threshold", thresholds, "Surface threshold(s); replace the scene's surfaces");
+    app.add_option("--size", size, "Image size WxH (the window adds the panel)");
+    app.add_option("--script", scriptFile, "Replay input events from FILE, write its screenshots, exit");
+    app.add_option("--out", outDir, "Directory for screenshots and script scenes (default .)");
+    app.add_option("--save", saveFile, "Scene file ctrl+s writes");
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        view::ViewerOptions o;
+        Scene& scene = o.scene;
+        if (!input.empty()) {
+            if (fs::path(input).extension() == ".json") {
+                scene = loadScene(input, fs::current_path());
+            } else {
+                scene.volume.path = fs::absolute(input);
+            }
+        }
+        if (!generateSpec.empty()) {
+            scene.volume = VolumeSpec{};
+            scene.volume.generate = generateSpec;
+        }
+        if (!thresholds.empty()) {
+            std::vector<SurfaceSpec> surfaces;
+            for (std::size_t s = 0; s < thresholds.size(); ++s) {
+                SurfaceSpec spec = s < scene.surfaces.size() ? scene.surfaces[s] : SurfaceSpec{};
+                spec.threshold = thresholds[s];
+                surfaces.push_back(spec);
+            }
+            scene.surfaces = surfaces;
+        }
+        if (!size.empty()) {
+            int w = 0, h = 0;
+            char x = 0;
+            if (std::sscanf(size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+                h < 16 || w > 4096 || h > 4096)
+                throw Error("--size '" + size + "': expected WxH with 16 <= W, H <= 4096, e.g. 512x512");
+            scene.camera.width = w;
+            scene.camera.height = h;
+        }
+        o.outDir = outDir;
+        o.saveFile = saveFile;
+        if (!scriptFile.empty()) {
+            o.script = loadScript(scriptFile);
+            o.scripted = true;
+            fs::create_directories(o.outDir);
+        }
+        return view::runViewer(std::move(o));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "isocut-view: error: %s\n", e.what());
+    }
+    return 1;
+}

@@ -1,0 +1,785 @@
+#include "viewer.h"
+
+#include "help.h"
+#include "image_quad.h"
+
+#include "camera/framing.h"
+#include "image/image_file.h"
+#include "render/cast_buffer.h"
+#include "render/render_volume.h"
+#include "render/scene_setup.h"
+#include "scene/scene_file.h"
+#include "util/error.h"
+#include "viewer/cast_worker.h"
+#include "viewer/cut_editing.h"
+
+#define GLFW_INCLUDE_GLEXT
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace isocut::view {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// What the worker hands back: the buffer and the prepared scene it was cast
+// from (a new threshold re-prepares the volume in the worker too).
+struct Cast {
+    std::shared_ptr<const PreparedScene> prepared;
+    HitBuffer buffer;
+    BufferStats stats;
+};
+
+// The cast options for the scene as it is now, over a prepared scene: the
+// looks, lights, cuts and effects the person edited, with point lights "at
+// the eye" at this camera's eye (as prepareScene resolves them).
+CastOptions optionsFor(const Scene& scene, const PreparedScene& prepared, const Camera& camera)
+{
+    CastOptions o = prepared.cast;
+    o.lighting = sceneLighting(scene);
+    for (std::size_t i = 0; i < o.lighting.lights.size(); ++i)
+        if (scene.lights[i].type == LightSpec::Type::Point && !scene.lights[i].position)
+            o.lighting.lights[i].position = glm::vec3(camera.eye);
+    o.material = sceneMaterial(scene.material);
+    o.lighting.ambient = float(scene.ambient);
+    o.looks.clear();
+    for (const SurfaceSpec& s : scene.surfaces)
+        o.looks.push_back({Rgb{float(s.color.x), float(s.color.y), float(s.color.z)}, float(s.opacity)});
+    o.cuts = sceneCuts(scene.cuts);
+    o.caps = scene.effects.caps;
+    o.translucency = scene.effects.translucency;
+    o.relight = scene.effects.relight;
+    o.depth = true;  // picking reads the depth of what is shown
+    return o;
+}
+
+enum class Drag { None, Orbit, Pan, Zoom, MoveCut, TurnCut, Light };
+
+class Viewer {
+  public:
+    explicit Viewer(ViewerOptions o) : opt_(std::move(o)), scene_(opt_.scene) {}
+    int run();
+
+    // Input, from GLFW callbacks or the script alike.
+    void mouseMove(double x, double y);
+    void mouseButton(MouseButton b, bool press, int mods);
+    void scroll(double dy);
+    void key(int key, int mods);
+
+  private:
+    void openWindow();
+    void closeWindow();
+    void frame();
+    void drawPanel();
+    bool stepScript();  // false once the script has ended
+    void takeCast();
+    void extractNow();
+    void recast(bool reprepare = false);
+    CastOptions options() const;  // the scene's current looks, lights and cuts over the prepared cast
+    Scene sceneShown() const;     // the scene with the camera as shown: what is saved
+    void screenshot(const std::string& stem);
+    void saveSceneAs(const std::filesystem::path& file);
+    void benchDrag(int count);
+    glm::dvec3 pointUnderMouse() const;
+    bool overImage(double x, double y) const
+    {
+        return x >= 0 && y >= 0 && x < camera_.width && y < camera_.height;
+    }
+    void selectNewCut() { selected_ = int(scene_.cuts.size()) - 1; }
+    void cutsChanged() { dirty_ = true; }
+
+    ViewerOptions opt_;
+    Scene scene_;
+    std::shared_ptr<const PreparedScene> prepared_;
+    Camera camera_, home_;
+    CastWorker<Cast> worker_{4};
+    std::optional<Cast> cast_;  // what is shown
+    Camera castCamera_;         // its camera (a preview's is smaller)
+    bool preview_ = false;
+    CutImage image_;
+    bool dirty_ = false;
+    std::string status_;
+
+    GLFWwindow* window_ = nullptr;
+    std::unique_ptr<ImageQuad> quad_;
+    int winW_ = 0, winH_ = 0;
+    bool help_ = false, panel_ = true, quit_ = false;
+    int glErrors_ = 0;
+    int scriptFailures_ = 0;
+
+    Drag drag_ = Drag::None;
+    glm::dvec2 mouse_{0, 0}, dragStart_{0, 0};
+    Camera dragCamera_;
+    int selected_ = -1;
+
+    std::size_t scriptPos_ = 0;
+    int scriptWait_ = 0;
+    std::string pendingShot_;
+    bool windowShot_ = false;  // the pending shot is of the whole window
+    int shotCount_ = 0;
+
+    double castSeconds_ = 0, extractMs_ = 0, fps_ = 0;
+    Clock::time_point lastFrame_ = Clock::now();
+};
+
+CastOptions Viewer::options() const
+{
+    CastOptions o = optionsFor(scene_, *prepared_, camera_);
+    // Effects the buffer cannot give yet (a recast with their channels is on
+    // its way) are left out rather than failing the extraction.
+    if (cast_) {
+        const HitLayout l = cast_->buffer.layout();
+        o.relight = o.relight && l.has(Channel::Normal);
+        o.caps = o.caps && l.has(Channel::SurfaceKind);
+    }
+    return o;
+}
+
+Scene Viewer::sceneShown() const
+{
+    Scene s = scene_;
+    CameraSpec& c = s.camera;
+    c.type = camera_.projection == Projection::Perspective ? CameraSpec::Type::Perspective
+                                                           : CameraSpec::Type::Orthographic;
+    c.eye = camera_.eye;
+    c.target = camera_.target;
+    c.up = camera_.up;
+    c.fov = camera_.fovYDegrees;
+    if (camera_.projection == Projection::Orthographic) c.viewWidth = camera_.viewWidth;
+    c.width = camera_.width;
+    c.height = camera_.height;
+    // The viewer shows the main cut only; a saved scene renders just that image.
+    s.cutSets.clear();
+    s.output.depth.clear();
+    s.output.hits.clear();
+    s.output.buffer.clear();
+    return s;
+}
+
+void Viewer::recast(bool reprepare)
+{
+    std::shared_ptr<const PreparedScene> prepared = reprepare ? nullptr : prepared_;
+    const Scene scene = sceneShown();
+    worker_.submit(camera_, [prepared, scene](const Camera& camera, const CastControl& control) {
+        Cast c;
+        c.prepared = prepared ? prepared : std::make_shared<const PreparedScene>(prepareScene(scene));
+        const CastOptions o = optionsFor(scene, *c.prepared, camera);
+        c.buffer = castBuffer(*c.prepared->volume, camera, o, &c.stats, control);
+        return c;
+    });
+}
+
+void Viewer::takeCast()
+{
+    auto f = worker_.take();
+    if (!f) return;
+    if (!f->error.empty()) {
+        status_ = "cast failed: " + f->error;
+        std::fprintf(stderr, "isocut-view: %s\n", status_.c_str());
+        if (opt_.scripted) ++scriptFailures_;
+        return;
+    }
+    if (f->result->buffer.width() == 0) return;  // cancelled
+    cast_ = std::move(*f->result);
+    prepared_ = cast_->prepared;
+    castCamera_ = f->camera;
+    preview_ = f->preview;
+    castSeconds_ = f->seconds;
+    status_.clear();
+    dirty_ = true;
+}
+
+void Viewer::extractNow()
+{
+    if (!cast_) return;
+    dirty_ = false;
+    const auto t0 = Clock::now();
+    try {
+        CastOptions o = options();
+        image_ = extractImage(*cast_->prepared->volume, cast_->buffer, castCamera_, o.cuts, o);
+    } catch (const Error& e) {
+        status_ = e.what();
+        return;
+    }
+    quad_->upload(image_.colour);
+    extractMs_ = msSince(t0);
+}
+
+glm::dvec3 Viewer::pointUnderMouse() const
+{
+    const glm::dvec2 p = glm::clamp(mouse_, glm::dvec2(0), glm::dvec2(camera_.width - 1, camera_.height - 1));
+    double t = camera_.distance();
+    if (cast_ && !image_.depth.data.empty()) {
+        const int x = std::clamp(int(p.x * castCamera_.width / camera_.width), 0, castCamera_.width - 1);
+        const int y = std::clamp(int(p.y * castCamera_.height / camera_.height), 0, castCamera_.height - 1);
+        const float d = image_.depth.at(x, y, 0);
+        if (std::isfinite(d)) t = d;
+    }
+    return pointOnRay(camera_, p, t);
+}
+
+void Viewer::mouseMove(double x, double y)
+{
+    const glm::dvec2 m(x, y), d = m - mouse_;
+    mouse_ = m;
+    if (drag_ == Drag::None) return;
+    const glm::dvec2 total = m - dragStart_;
+    switch (drag_) {
+    case Drag::Orbit:
+        camera_ = orbit(dragCamera_, -total.x * 0.4, total.y * 0.4);
+        break;
+    case Drag::Pan:
+        camera_ = pan(dragCamera_, total.x, total.y);
+        break;
+    case Drag::Zoom:
+        camera_ = zoom(dragCamera_, std::exp(total.y * 0.005));
+        break;
+    case Drag::MoveCut:
+        if (selected_ >= 0) {
+            auto& c = scene_.cuts[std::size_t(selected_)];
+            c = moved(c, dragAlongNormal(camera_, c, m - d, m));
+            cutsChanged();
+        }
+        break;
+    case Drag::TurnCut:
+        if (selected_ >= 0) {
+            auto& c = scene_.cuts[std::size_t(selected_)];
+            c = arcballRotate(camera_, c, m - d, m);
+            cutsChanged();
+        }
+        break;
+    case Drag::Light:
+        if (!scene_.lights.empty()) {
+            scene_.lights[0] = draggedLight(camera_, scene_.lights[0], d.x, d.y);
+            dirty_ = true;
+        }
+        break;
+    case Drag::None:
+        break;
+    }
+}
+
+void Viewer::mouseButton(MouseButton b, bool press, int mods)
+{
+    if (!press) {
+        const Drag was = drag_;
+        drag_ = Drag::None;
+        if (was == Drag::Orbit || was == Drag::Pan || was == Drag::Zoom) recast();
+        return;
+    }
+    if (!overImage(mouse_.x, mouse_.y) || drag_ != Drag::None) return;
+    const bool ctrl = mods & kModCtrl, shift = mods & kModShift, alt = mods & kModAlt;
+    if (b == MouseButton::Left)
+        drag_ = ctrl ? Drag::MoveCut : alt ? Drag::Light : shift ? Drag::Pan : Drag::Orbit;
+    else if (b == MouseButton::Middle)
+        drag_ = Drag::Pan;
+    else
+        drag_ = ctrl ? Drag::TurnCut : Drag::Zoom;
+    if ((drag_ == Drag::MoveCut || drag_ == Drag::TurnCut) && selected_ < 0) drag_ = Drag::None;
+    if (drag_ == Drag::Light && !scene_.effects.relight) {
+        // Relighting needs normals in the buffer: one recast, then lights are free.
+        scene_.effects.relight = true;
+        recast();
+    }
+    dragStart_ = mouse_;
+    dragCamera_ = camera_;
+}
+
+void Viewer::scroll(double dy)
+{
+    camera_ = zoom(camera_, std::pow(0.9, dy));
+    recast();
+}
+
+void Viewer::key(int key, int mods)
+{
+    const auto addCuts = [&](std::vector<CutPlaneSpec> planes) {
+        for (auto& p : planes) scene_.cuts.push_back(p);
+        selectNewCut();
+        cutsChanged();
+    };
+    const bool haveSel = selected_ >= 0 && selected_ < int(scene_.cuts.size());
+    switch (key) {
+    case GLFW_KEY_ESCAPE:
+    case GLFW_KEY_Q:
+        quit_ = true;
+        break;
+    case GLFW_KEY_F1:
+    case GLFW_KEY_H:
+        help_ = !help_;
+        break;
+    case GLFW_KEY_P:
+        panel_ = !panel_;
+        break;
+    case GLFW_KEY_C:
+        addCuts({planeFacingViewer(camera_, pointUnderMouse())});
+        break;
+    case GLFW_KEY_X:
+    case GLFW_KEY_Y:
+    case GLFW_KEY_Z: {
+        WorldBox box;
+        box.lo = box.hi = prepared_ ? home_.target : camera_.target;
+        addCuts({axisPlane(camera_, box, key - GLFW_KEY_X)});
+        break;
+    }
+    case GLFW_KEY_B:
+        addCuts(carvedCorner(camera_, pointUnderMouse(), scene_.cuts));
+        break;
+    case GLFW_KEY_W:
+        addCuts(carvedWedge(camera_, pointUnderMouse(), scene_.cuts));
+        break;
+    case GLFW_KEY_TAB:
+        if (!scene_.cuts.empty()) selected_ = (selected_ + 1) % int(scene_.cuts.size());
+        break;
+    case GLFW_KEY_DELETE:
+    case GLFW_KEY_BACKSPACE:
+        if (haveSel) {
+            scene_.cuts.erase(scene_.cuts.begin() + selected_);
+            selected_ = std::min(selected_, int(scene_.cuts.size()) - 1);
+            cutsChanged();
+        }
+        break;
+    case GLFW_KEY_M:
+        if (haveSel) {
+            scene_.cuts[std::size_t(selected_)] =
+                toggledMode(scene_.cuts[std::size_t(selected_)], scene_.cuts);
+            cutsChanged();
+        }
+        break;
+    case GLFW_KEY_K:
+        scene_.effects.caps = !scene_.effects.caps;
+        // Caps need each hit's surface and crossing: recast when the buffer lacks them.
+        if (cast_ && !cast_->buffer.layout().has(Channel::SurfaceKind)) recast();
+        dirty_ = true;
+        break;
+    case GLFW_KEY_T:
+        scene_.effects.translucency = !scene_.effects.translucency;
+        dirty_ = true;
+        break;
+    case GLFW_KEY_R:
+        camera_ = home_;
+        recast();
+        break;
+    case GLFW_KEY_S:
+        if (mods & kModCtrl)
+            saveSceneAs(opt_.saveFile);
+        else
+            pendingShot_ = "isocut-view-" + std::to_string(++shotCount_);
+        break;
+    default:
+        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && haveSel) {
+            const int s = key - GLFW_KEY_1;
+            if (s >= int(scene_.surfaces.size())) break;
+            auto& c = scene_.cuts[std::size_t(selected_)];
+            std::vector<int> list;
+            if (c.surfaces)
+                list = *c.surfaces;
+            else
+                for (int i = 0; i < int(scene_.surfaces.size()); ++i) list.push_back(i);
+            const auto it = std::find(list.begin(), list.end(), s);
+            if (it != list.end())
+                list.erase(it);
+            else
+                list.insert(std::upper_bound(list.begin(), list.end(), s), s);
+            if (list.empty()) break;  // a cut applies to some surface
+            // A carved region is one cut: its planes change together.
+            const CutPlaneSpec sel = c;
+            for (auto& other : scene_.cuts) {
+                const bool same =
+                    &other == &c || (sel.mode == CutPlaneSpec::Mode::Carve &&
+                                     other.mode == CutPlaneSpec::Mode::Carve && other.region == sel.region);
+                if (!same) continue;
+                if (int(list.size()) == int(scene_.surfaces.size()))
+                    other.surfaces.reset();
+                else
+                    other.surfaces = list;
+            }
+            cutsChanged();
+        }
+    }
+}
+
+void Viewer::saveSceneAs(const std::filesystem::path& file)
+{
+    Scene s = sceneShown();
+    saveScene(s, file);
+    status_ = "saved " + file.string();
+}
+
+void Viewer::screenshot(const std::string& stem)
+{
+    // What is on screen: the image region of the back buffer just drawn.
+    const bool window = windowShot_;
+    windowShot_ = false;
+    const int w = window ? winW_ : camera_.width, h = window ? winH_ : camera_.height;
+    Rgb8Image shot(w, h);
+    std::vector<std::uint8_t> rows(std::size_t(w) * std::size_t(h) * 3);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, winH_ - h, w, h, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+    for (int y = 0; y < h; ++y)  // GL's rows go bottom up
+        std::copy_n(rows.data() + std::size_t(h - 1 - y) * std::size_t(w) * 3, std::size_t(w) * 3,
+                    shot.pixel(0, y));
+    const auto png = opt_.outDir / (stem + ".png");
+    writePng(png, shot);
+    if (!window) saveSceneAs(opt_.outDir / (stem + ".json"));
+    status_ = "wrote " + png.string();
+    std::printf("screenshot %s%s\n", png.string().c_str(), preview_ ? " (preview)" : "");
+}
+
+void Viewer::benchDrag(int count)
+{
+    worker_.waitIdle();
+    takeCast();
+    if (!cast_) return;
+    if (selected_ < 0) {
+        scene_.cuts.push_back(planeFacingViewer(camera_, camera_.target));
+        selectNewCut();
+    }
+    std::vector<double> total, extract;
+    const double step = camera_.distance() * 0.002;
+    for (int i = 0; i < count; ++i) {
+        const auto t0 = Clock::now();
+        auto& c = scene_.cuts[std::size_t(selected_)];
+        c = moved(c, (i / 20) % 2 ? -step : step);  // back and forth through the volume
+        dirty_ = true;
+        extractNow();
+        extract.push_back(extractMs_);
+        quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
+        glfwSwapBuffers(window_);
+        glFinish();
+        total.push_back(msSince(t0));
+    }
+    auto stats = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return std::array<double, 3>{v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 95 / 100)],
+                                     v.back()};
+    };
+    const auto t = stats(total), e = stats(extract);
+    std::printf(
+        "bench-drag %dx%d, %d drags, %s, %zu hits (%.2f/pixel): drag-to-frame median %.2f ms, p95 %.2f, "
+        "max %.2f; extraction+upload median %.2f ms, p95 %.2f\n",
+        camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), cast_->buffer.hitCount(),
+        double(cast_->buffer.hitCount()) / double(cast_->buffer.pixelCount()), t[0], t[1], t[2], e[0], e[1]);
+}
+
+bool Viewer::stepScript()
+{
+    if (scriptWait_ > 0) {
+        --scriptWait_;
+        return true;
+    }
+    while (scriptPos_ < opt_.script.size()) {
+        const ScriptEvent& e = opt_.script[scriptPos_++];
+        using K = ScriptEvent::Kind;
+        switch (e.kind) {
+        case K::Move:
+            mouseMove(e.x, e.y);
+            break;
+        case K::Press:
+            mouseButton(e.button, true, e.mods);
+            break;
+        case K::Release:
+            mouseButton(e.button, false, e.mods);
+            break;
+        case K::Scroll:
+            scroll(e.y);
+            break;
+        case K::Key:
+            key(e.key, e.mods);
+            break;
+        case K::Wait:
+            scriptWait_ = std::max(0, e.count - 1);
+            return true;
+        case K::WaitCast:
+            worker_.waitIdle();
+            takeCast();
+            break;
+        case K::Screenshot:
+            // The image the scene gives, at full resolution: wait for it.
+            worker_.waitIdle();
+            takeCast();
+            pendingShot_ = e.name;
+            return true;
+        case K::WindowShot:
+            worker_.waitIdle();
+            takeCast();
+            pendingShot_ = e.name;
+            windowShot_ = true;
+            return true;
+        case K::SaveScene:
+            saveSceneAs(opt_.outDir / (e.name + ".json"));
+            break;
+        case K::BenchDrag:
+            benchDrag(e.count);
+            break;
+        case K::Quit:
+            return false;
+        }
+    }
+    return false;
+}
+
+void Viewer::drawPanel()
+{
+    if (panel_) {
+        ImGui::SetNextWindowPos(ImVec2(float(camera_.width), 0));
+        ImGui::SetNextWindowSize(ImVec2(float(opt_.panelWidth), float(winH_)));
+        ImGui::Begin("isocut", nullptr,
+                     ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+        const auto st = worker_.status();
+        if (st.busy)
+            ImGui::ProgressBar(float(st.progress), ImVec2(-1, 0), st.preview ? "preview cast" : "casting");
+        else
+            ImGui::Text(preview_ ? "preview" : "full resolution");
+        ImGui::Text("cast %.3f s   extract %.2f ms   %.0f fps", castSeconds_, extractMs_, fps_);
+        if (cast_) {
+            const HitBuffer& b = cast_->buffer;
+            ImGui::Text("%dx%d, %.2f hits/pixel, buffer %.1f MB (%d B/hit)", b.width(), b.height(),
+                        double(b.hitCount()) / double(b.pixelCount()), double(b.size()) / 1e6,
+                        b.bytesPerHit());
+        }
+        if (prepared_)
+            ImGui::Text("finder %s, traversal %s", prepared_->cast.finder.name().c_str(),
+                        traversalName(prepared_->cast.traversal).c_str());
+        if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
+
+        if (ImGui::CollapsingHeader("Surfaces", ImGuiTreeNodeFlags_DefaultOpen)) {
+            for (std::size_t s = 0; s < scene_.surfaces.size(); ++s) {
+                SurfaceSpec& sp = scene_.surfaces[s];
+                ImGui::PushID(int(s));
+                float T = float(sp.threshold.value_or(
+                    prepared_ && s < prepared_->thresholds.size() ? prepared_->thresholds[s] : 0.0));
+                if (ImGui::InputFloat("threshold", &T, 0, 0, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue)) {
+                    sp.threshold = T;
+                    recast(true);
+                }
+                float col[3] = {float(sp.color.x), float(sp.color.y), float(sp.color.z)};
+                if (ImGui::ColorEdit3("colour", col)) {
+                    sp.color = glm::dvec3(col[0], col[1], col[2]);
+                    dirty_ = true;
+                }
+                float op = float(sp.opacity);
+                if (ImGui::SliderFloat("opacity", &op, 0, 1)) {
+                    sp.opacity = op;
+                    dirty_ = true;
+                }
+                ImGui::PopID();
+            }
+            bool tr = scene_.effects.translucency;
+            if (ImGui::Checkbox("translucency", &tr)) {
+                scene_.effects.translucency = tr;
+                dirty_ = true;
+            }
+        }
+        if (ImGui::CollapsingHeader("Cuts", ImGuiTreeNodeFlags_DefaultOpen)) {
+            bool caps = scene_.effects.caps;
+            if (ImGui::Checkbox("caps", &caps)) key(GLFW_KEY_K, 0);
+            for (int i = 0; i < int(scene_.cuts.size()); ++i) {
+                const CutPlaneSpec& c = scene_.cuts[std::size_t(i)];
+                char label[160];
+                std::snprintf(label, sizeof label, "%d %s%s n=(%.2f %.2f %.2f)", i,
+                              c.mode == CutPlaneSpec::Mode::Keep ? "keep" : "carve",
+                              c.surfaces ? " (some)" : "", c.normal.x, c.normal.y, c.normal.z);
+                if (ImGui::Selectable(label, i == selected_)) selected_ = i;
+            }
+            if (ImGui::Button("facing")) key(GLFW_KEY_C, 0);
+            ImGui::SameLine();
+            if (ImGui::Button("x")) key(GLFW_KEY_X, 0);
+            ImGui::SameLine();
+            if (ImGui::Button("y")) key(GLFW_KEY_Y, 0);
+            ImGui::SameLine();
+            if (ImGui::Button("z")) key(GLFW_KEY_Z, 0);
+            ImGui::SameLine();
+            if (ImGui::Button("box")) key(GLFW_KEY_B, 0);
+            ImGui::SameLine();
+            if (ImGui::Button("wedge")) key(GLFW_KEY_W, 0);
+            if (selected_ >= 0) {
+                if (ImGui::Button("keep/carve")) key(GLFW_KEY_M, 0);
+                ImGui::SameLine();
+                if (ImGui::Button("delete")) key(GLFW_KEY_DELETE, 0);
+            }
+        }
+        if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
+            float amb = float(scene_.ambient);
+            if (ImGui::SliderFloat("ambient", &amb, 0, 1)) {
+                scene_.ambient = amb;
+                dirty_ = true;
+            }
+            for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
+                ImGui::PushID(int(100 + i));
+                float in = float(scene_.lights[i].intensity);
+                if (ImGui::SliderFloat("intensity", &in, 0, 2)) {
+                    scene_.lights[i].intensity = in;
+                    dirty_ = true;
+                }
+                ImGui::PopID();
+            }
+            ImGui::TextWrapped("alt+drag moves light 0%s",
+                               scene_.effects.relight ? "" : " (first drag recasts with normals)");
+        }
+        ImGui::End();
+    }
+    if (help_) {
+        ImGui::SetNextWindowPos(ImVec2(10, 10));
+        ImGui::Begin("help", &help_, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+        ImGui::TextUnformatted(kHelp);
+        ImGui::End();
+    }
+}
+
+void Viewer::frame()
+{
+    takeCast();
+    if (dirty_) extractNow();
+    glViewport(0, 0, winW_, winH_);
+    glClearColor(0.12f, 0.12f, 0.14f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    drawPanel();
+    ImGui::Render();
+    glViewport(0, 0, winW_, winH_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!pendingShot_.empty()) {
+        try {
+            screenshot(pendingShot_);
+        } catch (const Error& e) {
+            std::fprintf(stderr, "isocut-view: %s\n", e.what());
+            ++scriptFailures_;
+        }
+        pendingShot_.clear();
+    }
+    glfwSwapBuffers(window_);
+    for (GLenum err; (err = glGetError()) != GL_NO_ERROR;) {
+        std::fprintf(stderr, "isocut-view: GL error 0x%x\n", err);
+        ++glErrors_;
+    }
+    const double ms = msSince(lastFrame_);
+    lastFrame_ = Clock::now();
+    fps_ = fps_ * 0.9 + 0.1 * (ms > 0 ? 1000.0 / ms : 0.0);
+}
+
+Viewer* g_viewer = nullptr;
+
+MouseButton toButton(int b)
+{
+    return b == GLFW_MOUSE_BUTTON_RIGHT    ? MouseButton::Right
+           : b == GLFW_MOUSE_BUTTON_MIDDLE ? MouseButton::Middle
+                                           : MouseButton::Left;
+}
+
+void openGlfw()
+{
+    glfwSetErrorCallback(
+        [](int code, const char* what) { std::fprintf(stderr, "isocut-view: GLFW %d: %s\n", code, what); });
+    if (!glfwInit()) throw Error("cannot initialise GLFW (no display? under CI run it with xvfb-run -a)");
+}
+
+void Viewer::openWindow()
+{
+    openGlfw();
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the image is shown 1:1
+    winW_ = camera_.width + opt_.panelWidth;
+    winH_ = std::max(camera_.height, 480);
+    window_ = glfwCreateWindow(winW_, winH_, "isocut-view", nullptr, nullptr);
+    if (!window_) {
+        glfwTerminate();
+        throw Error("cannot open a " + std::to_string(winW_) + "x" + std::to_string(winH_) +
+                    " OpenGL 3.3 window");
+    }
+    glfwMakeContextCurrent(window_);
+    glfwSwapInterval(opt_.scripted ? 0 : 1);
+    glfwGetFramebufferSize(window_, &winW_, &winH_);
+    quad_ = std::make_unique<ImageQuad>();
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left behind
+    g_viewer = this;
+    if (!opt_.scripted) {
+        // Ours first: ImGui's backend chains to them after its own handling.
+        glfwSetCursorPosCallback(window_, [](GLFWwindow*, double x, double y) { g_viewer->mouseMove(x, y); });
+        glfwSetMouseButtonCallback(window_, [](GLFWwindow*, int b, int action, int mods) {
+            if (ImGui::GetIO().WantCaptureMouse && action == GLFW_PRESS) return;
+            g_viewer->mouseButton(toButton(b), action == GLFW_PRESS, mods);
+        });
+        glfwSetScrollCallback(window_, [](GLFWwindow*, double, double dy) {
+            if (!ImGui::GetIO().WantCaptureMouse) g_viewer->scroll(dy);
+        });
+        glfwSetKeyCallback(window_, [](GLFWwindow*, int k, int, int action, int mods) {
+            if (action == GLFW_PRESS && !ImGui::GetIO().WantCaptureKeyboard) g_viewer->key(k, mods);
+        });
+    }
+    ImGui_ImplGlfw_InitForOpenGL(window_, !opt_.scripted);
+    ImGui_ImplOpenGL3_Init("#version 330");
+}
+
+void Viewer::closeWindow()
+{
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    quad_.reset();
+    for (GLenum err; (err = glGetError()) != GL_NO_ERROR;) {
+        std::fprintf(stderr, "isocut-view: GL error 0x%x at shutdown\n", err);
+        ++glErrors_;
+    }
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+}
+
+int Viewer::run()
+{
+    // The volume first (errors before any window), framed as the scene says.
+    prepared_ = std::make_shared<const PreparedScene>(prepareScene(scene_));
+    camera_ = home_ = prepared_->camera;
+    openWindow();
+    recast();
+    const double frameMs = 1000.0 / 60.0;  // no vsync under Xvfb: cap the loop
+    while (!quit_ && !glfwWindowShouldClose(window_)) {
+        const auto t0 = Clock::now();
+        glfwPollEvents();
+        if (opt_.scripted && !stepScript()) quit_ = true;
+        frame();
+        if (!opt_.scripted) {
+            const double left = frameMs - msSince(t0);
+            if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
+        }
+    }
+    closeWindow();
+    if (glErrors_) std::fprintf(stderr, "isocut-view: %d GL error(s)\n", glErrors_);
+    if (opt_.scripted)
+        std::printf("script done: %d GL error(s), %d failure(s)\n", glErrors_, scriptFailures_);
+    return glErrors_ || scriptFailures_ ? 1 : 0;
+}
+
+}  // namespace
+
+int runViewer(ViewerOptions options)
+{
+    Viewer v(std::move(options));
+    return v.run();
+}
+
+}  // namespace isocut::view

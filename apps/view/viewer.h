@@ -1,0 +1,30 @@
+// isocut-view's window: the scene shown through the library's cast buffer and
+// extraction, mouse and keys mapped to camera moves (camera/framing.h) and cut
+// edits (viewer/cut_editing.h), a Dear ImGui panel beside the image, and the
+// script replay that drives all of it deterministically for the tests.
+#pragma once
+
+#include "scene/scene.h"
+#include "viewer/script.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace isocut::view {
+
+struct ViewerOptions {
+    Scene scene;
+    std::filesystem::path outDir = ".";                         // screenshots
+    std::filesystem::path saveFile = "isocut-view-scene.json";  // ctrl+s
+    std::vector<ScriptEvent> script;                            // replayed when scripted
+    bool scripted = false;
+    int panelWidth = 340;
+};
+
+// Opens the window, runs until closed (or the script ends) and returns the
+// exit status: non-zero when a GL error was seen or the script failed.
+int runViewer(ViewerOptions options);
+
+}  // namespace isocut::view
