@@ -35,3 +35,10 @@ isocut_test(hitbuffer DEPS isocut_hitbuffer)
 isocut_test(cut DEPS isocut_cut)
 isocut_test(robustness DEPS isocut_render isocut_cut isocut_hitbuffer isocut_scene)
 isocut_test(viewer DEPS isocut_viewer)
+
+# The viewer's scripted session under Xvfb (tests/view), when the viewer is built.
+if(TARGET isocut-view)
+  isocut_test(view DEPS isocut_image)
+  add_dependencies(test_view isocut-view isocut-render)
+endif()
+isocut_test(bench DEPS isocut_bench)

@@ -13,8 +13,8 @@ inline constexpr const char* kHelp = R"(Mouse (over the image)
 Keys
   c        add a cut facing you through the point under the mouse
   x y z    add an axis-aligned cut through the volume centre
-  b        carve a box corner at the point under the mouse
-  w        carve a wedge at the point under the mouse
+  b        carve a box corner under the mouse, at the depth of the target
+  w        carve a wedge under the mouse, at the depth of the target
   tab      select the next cut          delete  delete the selected cut
   m        keep <-> carve (selected)    1..9    toggle surface N for the selected cut
   k        caps on/off                  t       translucency on/off

@@ -60,8 +60,9 @@ int main(int argc, char** argv)
             }
         }
         if (!generateSpec.empty()) {
-            scene.volume = VolumeSpec{};
-            scene.volume.generate = generateSpec;
+            VolumeSpec generated;
+            generated.generate = generateSpec;
+            scene.volume = std::move(generated);
         }
         if (!thresholds.empty()) {
             std::vector<SurfaceSpec> surfaces;

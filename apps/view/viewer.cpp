@@ -96,6 +96,7 @@ class Viewer {
     void saveSceneAs(const std::filesystem::path& file);
     void benchDrag(int count);
     glm::dvec3 pointUnderMouse() const;
+    glm::dvec3 pointAtTargetDepth() const;
     bool overImage(double x, double y) const
     {
         return x >= 0 && y >= 0 && x < camera_.width && y < camera_.height;
@@ -233,6 +234,16 @@ glm::dvec3 Viewer::pointUnderMouse() const
     return pointOnRay(camera_, p, t);
 }
 
+// Under the mouse, in the plane through the target facing the viewer: a
+// carved corner there cuts into the middle of the volume, not its skin.
+glm::dvec3 Viewer::pointAtTargetDepth() const
+{
+    const RayGenerator rays(camera_);
+    const Ray r = rays.imageRay(mouse_.x, mouse_.y);
+    const glm::dvec3 f = rays.basis().forward;
+    return r.at(glm::dot(camera_.target - r.origin, f) / glm::dot(r.dir, f));
+}
+
 void Viewer::mouseMove(double x, double y)
 {
     const glm::dvec2 m(x, y), d = m - mouse_;
@@ -338,10 +349,10 @@ void Viewer::key(int key, int mods)
         break;
     }
     case GLFW_KEY_B:
-        addCuts(carvedCorner(camera_, pointUnderMouse(), scene_.cuts));
+        addCuts(carvedCorner(camera_, pointAtTargetDepth(), scene_.cuts));
         break;
     case GLFW_KEY_W:
-        addCuts(carvedWedge(camera_, pointUnderMouse(), scene_.cuts));
+        addCuts(carvedWedge(camera_, pointAtTargetDepth(), scene_.cuts));
         break;
     case GLFW_KEY_TAB:
         if (!scene_.cuts.empty()) selected_ = (selected_ + 1) % int(scene_.cuts.size());
@@ -550,7 +561,7 @@ void Viewer::drawPanel()
         ImGui::Text("cast %.3f s   extract %.2f ms   %.0f fps", castSeconds_, extractMs_, fps_);
         if (cast_) {
             const HitBuffer& b = cast_->buffer;
-            ImGui::Text("%dx%d, %.2f hits/pixel, buffer %.1f MB (%d B/hit)", b.width(), b.height(),
+            ImGui::Text("%dx%d, %.2f hits/pixel\nbuffer %.1f MB, %d B/hit", b.width(), b.height(),
                         double(b.hitCount()) / double(b.pixelCount()), double(b.size()) / 1e6,
                         b.bytesPerHit());
         }
