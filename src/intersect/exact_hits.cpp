@@ -84,7 +84,18 @@ CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T)
     openvdb::math::Vec3d P, Q;
     if (!spanSegment(r, P, Q)) return out;
     const RayCubic g = rayCubic(c, P, Q, T);
-    if (g.flat()) return out;
+    if (g.flat()) {
+        // Flat to within rounding, yet the sides at the ends (which the
+        // neighbouring cubes read bitwise the same at the shared faces) can
+        // still differ, by rounding of values at T: a sliver span past an
+        // edge or corner where F = T. Report that one crossing, mid-span, or
+        // the next cube would repeat the previous one's Enter or Exit (found
+        // by the robustness suite's alternation property).
+        if ((g.c[0] > 0) != (g.atExit > 0))
+            out.push({std::clamp(r.tIn + 0.5 * (r.tOut - r.tIn), r.tIn, r.tOut), P + 0.5 * (Q - P),
+                      g.atExit > 0 ? HitKind::Enter : HitKind::Exit});
+        return out;
+    }
 
     // Breaks: the span's ends and g's extrema between them.
     double u[4], gu[4];

@@ -11,7 +11,9 @@
 //
 // Degenerate cases and what they give:
 // - flat span (g constant to within rounding, e.g. the cube equal to T
-//   everywhere, or a ray along a level line): no hits;
+//   everywhere, or a ray along a level line): no hits, unless rounding put
+//   its two ends on different sides (a sliver past an edge where F = T): then
+//   one crossing mid-span, so the sides stay consistent from cube to cube;
 // - a near-zero leading coefficient: the derivative's roots come from the
 //   stable quadratic formula, whose large root lands outside [0, 1] instead of
 //   dividing by ~0, so the cubic degenerates to a quadratic or line smoothly;

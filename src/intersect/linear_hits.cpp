@@ -5,14 +5,32 @@
 #include <algorithm>
 
 namespace isocut {
+namespace {
+
+// trilinear() with each interpolation step exact at 1 as well as at 0
+// (a + 1 * (b - a) can round off b). Entry and exit points lie on faces
+// (spanSegment snaps them there), so the cube on either side of a face then
+// computes the same bilinear formula from the same four corners and reads the
+// face bitwise the same: the sides F > T that the next cube starts from agree
+// with the ones this cube ended on, even for values at T (robustness suite).
+double faceExactTrilinear(const CubeCorners& c, const openvdb::math::Vec3d& p)
+{
+    const auto lerp = [](double a, double b, double x) { return x == 1.0 ? b : a + x * (b - a); };
+    const double x = p.x(), y = p.y(), z = p.z();
+    const double e00 = lerp(c.v[0], c.v[1], x), e10 = lerp(c.v[2], c.v[3], x);
+    const double e01 = lerp(c.v[4], c.v[5], x), e11 = lerp(c.v[6], c.v[7], x);
+    return lerp(lerp(e00, e10, y), lerp(e01, e11, y), z);
+}
+
+}  // namespace
 
 LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r)
 {
     LinearSpan s;
     openvdb::math::Vec3d P, Q;
     if (!spanSegment(r, P, Q)) return s;
-    s.fIn = trilinear(c, P);
-    s.fOut = trilinear(c, Q);
+    s.fIn = faceExactTrilinear(c, P);
+    s.fOut = faceExactTrilinear(c, Q);
     s.valid = true;
     return s;
 }
@@ -42,7 +60,7 @@ CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
         LinearSpan s;
         if (spanSegment(r, P, Q)) {
             s.fIn = last_.fOut;
-            s.fOut = trilinear(c, Q);
+            s.fOut = faceExactTrilinear(c, Q);
             s.valid = true;
             ++carried_;
         }
