@@ -77,6 +77,8 @@ double valueTolerance(double scale, const Vec3d& localOrigin, const Vec3d& dir, 
 struct RefPoint {
     double t;
     bool inside;
+    std::size_t span;  // index of its span along the ray
+    bool atStart;      // u = 0: hits of its own span at the same t come after it
 };
 
 }  // namespace
@@ -96,6 +98,7 @@ struct RayChecker::Impl {
     std::vector<CubeSpan> spansFlat, spansHier;
     std::vector<SurfaceHit> hitsA, hitsB;
     std::vector<RefPoint> refPoints;
+    std::vector<std::size_t> hitSpans;
 
     explicit Impl(const HardField& f)
         : field(f), volume(makeDensityGrid(f.volume), f.thresholds), flat(volume.unionBits()),
@@ -255,7 +258,8 @@ struct RayChecker::Impl {
         for (int s = 0; s < nS; ++s) {
             const double T = field.thresholds[std::size_t(s)];
             refPoints.clear();
-            for (const CubeSpan& span : spansFlat) {
+            for (std::size_t k = 0; k < spansFlat.size(); ++k) {
+                const CubeSpan& span = spansFlat[k];
                 const CubeCorners c = volume.samples().corners(span.cube);
                 const Vec3d lo = r.ray.origin - Vec3d(span.cube[0], span.cube[1], span.cube[2]);
                 long double P[3], Q[3];
@@ -291,14 +295,31 @@ struct RayChecker::Impl {
                     if (!(u >= 0 && u <= 1)) continue;
                     const long double v = g(u);
                     if (std::fabs(double(v)) <= tol) continue;
-                    refPoints.push_back({double(span.tIn + u * (span.tOut - span.tIn)), v > 0});
+                    const double t = u == 0   ? span.tIn
+                                     : u == 1 ? span.tOut
+                                              : double(span.tIn + u * (span.tOut - span.tIn));
+                    refPoints.push_back({t, v > 0, k, u == 0});
                 }
             }
+            // Each hit's span (hits come in span order): a root just past a
+            // face can round onto the face's t, so order by (t, span).
+            hitSpans.clear();
+            std::size_t k = 0;
+            for (const SurfaceHit& h : hits) {
+                while (k < spansFlat.size() && spansFlat[k].cube != h.cube) ++k;
+                hitSpans.push_back(k);
+            }
+            const auto after = [&](std::size_t i, const RefPoint& p) {
+                const double t = hits[i].t;
+                return t > p.t ||
+                       (t == p.t && (hitSpans[i] > p.span || (hitSpans[i] == p.span && p.atStart)));
+            };
             for (std::size_t i = 1; i < refPoints.size(); ++i) {
                 const RefPoint a = refPoints[i - 1], b = refPoints[i];
                 int n = 0;
-                for (const SurfaceHit& h : hits)
-                    if (h.surface == s && h.kind != HitKind::Touch && a.t < h.t && h.t <= b.t) ++n;
+                for (std::size_t j = 0; j < hits.size(); ++j)
+                    if (hits[j].surface == s && hits[j].kind != HitKind::Touch && after(j, a) && !after(j, b))
+                        ++n;
                 ++stats.referencePairs;
                 if ((n % 2 == 1) != (a.inside != b.inside)) {
                     char buf[220];
