@@ -7,6 +7,7 @@
 #include "render/cast_image.h"
 #include "render/probe.h"
 #include "render/render_volume.h"
+#include "render/scene_overrides.h"
 #include "render/scene_setup.h"
 #include "scene/scene_file.h"
 #include "util/error.h"
@@ -116,22 +117,24 @@ int main(int argc, char** argv)
                  "  isocut-render --volume cthead.vdb -T 600 --finder linear --traversal flat -o skin.png\n"
                  "  isocut-render --volume cthead.vdb --rays rays.txt --csv hits.csv   # probe mode\n"};
     app.get_formatter()->column_width(34);
-    std::string sceneFile, volume, generateSpec, finder, traversal, normals, size, output, depth, hits,
-        raysFile, csv;
-    std::vector<double> thresholds;
-    bool noShading = false, quiet = false, direct = false;
+    std::string sceneFile, output, depth, hits, raysFile, csv;
+    SceneOverrides overrides;
+    bool quiet = false, direct = false;
     std::string saveBuffer, loadBuffer;
     app.add_option("scene", sceneFile, "Scene file (JSON, docs/SCENE.md)");
-    app.add_option("--volume", volume,
+    app.add_option("--volume", overrides.volume,
                    "Volume file instead of the scene's (any format isocut-convert reads)");
-    app.add_option("-g,--generate", generateSpec, "Generated volume instead, e.g. torus:res=128");
-    app.add_option("-T,--threshold", thresholds, "Surface threshold(s); replace the scene's surfaces");
-    app.add_option("--finder", finder, "Hit finder: linear (the paper), exact (cubic roots), sampled:N");
-    app.add_option("--traversal", traversal,
+    app.add_option("-g,--generate", overrides.generate, "Generated volume instead, e.g. torus:res=128");
+    app.add_option("-T,--threshold", overrides.thresholds,
+                   "Surface threshold(s); replace the scene's surfaces");
+    app.add_option("--finder", overrides.finder,
+                   "Hit finder: linear (the paper), exact (cubic roots), sampled:N");
+    app.add_option("--traversal", overrides.traversal,
                    "flat (Amanatides-Woo over bits), hdda (over the VDB tree), auto");
-    app.add_option("--normals", normals, "paper (central differences) or analytic (trilinear gradient)");
-    app.add_option("--size", size, "Image size WxH, e.g. 300x300");
-    app.add_flag("--no-shading", noShading, "Depth and hit counts only: no normals, flat colour");
+    app.add_option("--normals", overrides.normals,
+                   "paper (central differences) or analytic (trilinear gradient)");
+    app.add_option("--size", overrides.size, "Image size WxH, e.g. 300x300");
+    app.add_flag("--no-shading", overrides.noShading, "Depth and hit counts only: no normals, flat colour");
     app.add_option("-o,--output", output, "PNG colour image (default: the scene's output.image)");
     app.add_option("--depth", depth, "EXR depth image: t of the first hit, +inf where none");
     app.add_option("--hits", hits, "EXR hit-count image: hits along each ray");
@@ -148,45 +151,9 @@ int main(int argc, char** argv)
 
     try {
         auto t0 = Clock::now();
-        Scene scene = sceneFile.empty() ? Scene{} : loadScene(sceneFile, fs::current_path());
-        if (!volume.empty() && !generateSpec.empty()) throw Error("give --volume or --generate, not both");
-        if (!volume.empty()) {
-            scene.volume = VolumeSpec{};
-            scene.volume.path = volume;
-        }
-        if (!generateSpec.empty()) {
-            scene.volume = VolumeSpec{};
-            scene.volume.generate = generateSpec;
-        }
-        if (!thresholds.empty()) {
-            std::vector<SurfaceSpec> surfaces;
-            for (std::size_t s = 0; s < thresholds.size(); ++s) {
-                SurfaceSpec spec = s < scene.surfaces.size() ? scene.surfaces[s] : SurfaceSpec{};
-                spec.threshold = thresholds[s];
-                surfaces.push_back(spec);
-            }
-            scene.surfaces = surfaces;
-        }
-        if (!finder.empty()) scene.hitFinder = parseHitFinderSpec(finder);
-        if (!traversal.empty()) {
-            const TraversalKind k = parseTraversal(traversal);
-            scene.traversal = k == TraversalKind::Flat           ? Scene::Traversal::Flat
-                              : k == TraversalKind::Hierarchical ? Scene::Traversal::Hdda
-                                                                 : Scene::Traversal::Auto;
-        }
-        if (!normals.empty())
-            scene.normals = parseNormalMethod(normals) == NormalMethod::Paper ? Scene::Normals::Paper
-                                                                              : Scene::Normals::Analytic;
-        if (!size.empty()) {
-            int w = 0, h = 0;
-            char x = 0;
-            if (std::sscanf(size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 ||
-                h < 1 || w > 16384 || h > 16384)
-                throw Error("--size '" + size + "': expected WxH with 1 <= W, H <= 16384, e.g. 300x300");
-            scene.camera.width = w;
-            scene.camera.height = h;
-        }
-        if (noShading) scene.effects.shading = false;
+        Scene scene;
+        if (!sceneFile.empty()) scene = loadScene(sceneFile, fs::current_path());
+        applyOverrides(scene, overrides);
 
         const PreparedScene prepared = prepareScene(scene);
         const RenderVolume& vol = *prepared.volume;

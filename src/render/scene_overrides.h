@@ -1,0 +1,31 @@
+// What the apps' command lines may change in a scene: the volume, the
+// thresholds, the hit finder, traversal and normals, the image size, shading.
+// One function so isocut-render and isocut-view read the same flags the same
+// way.
+#pragma once
+
+#include "scene/scene.h"
+
+#include <string>
+#include <vector>
+
+namespace isocut {
+
+struct SceneOverrides {
+    std::string volume;              // a volume file instead of the scene's
+    std::string generate;            // a generator spec instead
+    std::vector<double> thresholds;  // replace the surfaces' thresholds (keeping their looks)
+    std::string finder;              // linear | exact | sampled:N
+    std::string traversal;           // flat | hdda | auto
+    std::string normals;             // paper | analytic
+    std::string size;                // WxH
+    bool noShading = false;
+};
+
+// Throws isocut::Error naming the flag and the accepted forms.
+void applyOverrides(Scene& scene, const SceneOverrides& o);
+
+// "300x200" → {300, 200}; throws isocut::Error unless 1 <= W, H <= 16384.
+std::array<int, 2> parseImageSize(const std::string& text);
+
+}  // namespace isocut
