@@ -64,7 +64,6 @@ CastOptions optionsFor(const Scene& scene, const PreparedScene& prepared, const 
     o.caps = scene.effects.caps;
     o.translucency = scene.effects.translucency;
     o.relight = scene.effects.relight;
-    o.depth = true;  // picking reads the depth of what is shown
     return o;
 }
 
@@ -134,7 +133,7 @@ class Viewer {
     bool windowShot_ = false;  // the pending shot is of the whole window
     int shotCount_ = 0;
 
-    double castSeconds_ = 0, extractMs_ = 0, fps_ = 0;
+    double castSeconds_ = 0, extractMs_ = 0, uploadMs_ = 0, fps_ = 0;
     Clock::time_point lastFrame_ = Clock::now();
 };
 
@@ -217,18 +216,25 @@ void Viewer::extractNow()
         status_ = e.what();
         return;
     }
-    quad_->upload(image_.colour);
     extractMs_ = msSince(t0);
+    const auto t1 = Clock::now();
+    quad_->upload(image_.colour);
+    uploadMs_ = msSince(t1);
 }
 
 glm::dvec3 Viewer::pointUnderMouse() const
 {
     const glm::dvec2 p = glm::clamp(mouse_, glm::dvec2(0), glm::dvec2(camera_.width - 1, camera_.height - 1));
     double t = camera_.distance();
-    if (cast_ && !image_.depth.data.empty()) {
+    if (cast_) {
+        // Frames skip the depth image (4 bytes a pixel written every frame for a
+        // rare pick): a pick extracts it once.
+        CastOptions o = options();
+        o.depth = true;
+        const CutImage shown = extractImage(*cast_->prepared->volume, cast_->buffer, castCamera_, o.cuts, o);
         const int x = std::clamp(int(p.x * castCamera_.width / camera_.width), 0, castCamera_.width - 1);
         const int y = std::clamp(int(p.y * castCamera_.height / camera_.height), 0, castCamera_.height - 1);
-        const float d = image_.depth.at(x, y, 0);
+        const float d = shown.depth.at(x, y, 0);
         if (std::isfinite(d)) t = d;
     }
     return pointOnRay(camera_, p, t);
@@ -462,7 +468,7 @@ void Viewer::benchDrag(int count)
         scene_.cuts.push_back(planeFacingViewer(camera_, camera_.target));
         selectNewCut();
     }
-    std::vector<double> total, extract;
+    std::vector<double> total, extract, upload, draw;
     const double step = camera_.distance() * 0.002;
     for (int i = 0; i < count; ++i) {
         const auto t0 = Clock::now();
@@ -471,9 +477,12 @@ void Viewer::benchDrag(int count)
         dirty_ = true;
         extractNow();
         extract.push_back(extractMs_);
+        upload.push_back(uploadMs_);
+        const auto t1 = Clock::now();
         quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
         glfwSwapBuffers(window_);
         glFinish();
+        draw.push_back(msSince(t1));
         total.push_back(msSince(t0));
     }
     auto stats = [](std::vector<double> v) {
@@ -481,12 +490,16 @@ void Viewer::benchDrag(int count)
         return std::array<double, 3>{v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 95 / 100)],
                                      v.back()};
     };
-    const auto t = stats(total), e = stats(extract);
-    std::printf(
-        "bench-drag %dx%d, %d drags, %s, %zu hits (%.2f/pixel): drag-to-frame median %.2f ms, p95 %.2f, "
-        "max %.2f; extraction+upload median %.2f ms, p95 %.2f\n",
-        camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), cast_->buffer.hitCount(),
-        double(cast_->buffer.hitCount()) / double(cast_->buffer.pixelCount()), t[0], t[1], t[2], e[0], e[1]);
+    const auto t = stats(total), e = stats(extract), u = stats(upload), d = stats(draw);
+    std::printf("bench-drag %dx%d, %d drags, %s, %zu hits (%.2f/pixel), caps %s\n"
+                "  drag-to-frame  median %7.2f ms  p95 %7.2f  max %7.2f\n"
+                "  extraction     median %7.2f ms  p95 %7.2f\n"
+                "  upload         median %7.2f ms  p95 %7.2f\n"
+                "  draw+swap      median %7.2f ms  p95 %7.2f\n",
+                camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER),
+                cast_->buffer.hitCount(),
+                double(cast_->buffer.hitCount()) / double(cast_->buffer.pixelCount()),
+                scene_.effects.caps ? "on" : "off", t[0], t[1], t[2], e[0], e[1], u[0], u[1], d[0], d[1]);
 }
 
 bool Viewer::stepScript()
@@ -558,7 +571,8 @@ void Viewer::drawPanel()
             ImGui::ProgressBar(float(st.progress), ImVec2(-1, 0), st.preview ? "preview cast" : "casting");
         else
             ImGui::Text(preview_ ? "preview" : "full resolution");
-        ImGui::Text("cast %.3f s   extract %.2f ms   %.0f fps", castSeconds_, extractMs_, fps_);
+        ImGui::Text("cast %.3f s  extract %.2f ms  upload %.2f ms  %.0f fps", castSeconds_, extractMs_,
+                    uploadMs_, fps_);
         if (cast_) {
             const HitBuffer& b = cast_->buffer;
             ImGui::Text("%dx%d, %.2f hits/pixel\nbuffer %.1f MB, %d B/hit", b.width(), b.height(),
