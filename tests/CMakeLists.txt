@@ -39,6 +39,6 @@ isocut_test(viewer DEPS isocut_viewer)
 # The viewer's scripted session under Xvfb (tests/view), when the viewer is built.
 if(TARGET isocut-view)
   isocut_test(view DEPS isocut_image)
-  add_dependencies(test_view isocut-view isocut-render)
+  add_dependencies(test_view isocut-view isocut-render isocut-convert)
 endif()
 isocut_test(bench DEPS isocut_bench)

@@ -51,6 +51,10 @@ struct Cast {
 CastOptions optionsFor(const Scene& scene, const PreparedScene& prepared, const Camera& camera)
 {
     CastOptions o = prepared.cast;
+    o.finder = HitFinder::parse(toString(scene.hitFinder));
+    o.traversal = scene.traversal == Scene::Traversal::Flat   ? TraversalKind::Flat
+                  : scene.traversal == Scene::Traversal::Hdda ? TraversalKind::Hierarchical
+                                                              : TraversalKind::Auto;
     o.lighting = sceneLighting(scene);
     for (std::size_t i = 0; i < o.lighting.lights.size(); ++i)
         if (scene.lights[i].type == LightSpec::Type::Point && !scene.lights[i].position)
@@ -579,9 +583,24 @@ void Viewer::drawPanel()
                         double(b.hitCount()) / double(b.pixelCount()), double(b.size()) / 1e6,
                         b.bytesPerHit());
         }
-        if (prepared_)
-            ImGui::Text("finder %s, traversal %s", prepared_->cast.finder.name().c_str(),
-                        traversalName(prepared_->cast.traversal).c_str());
+        {
+            // Hit finder and traversal change the hits: a recast.
+            const std::string finder = toString(scene_.hitFinder);
+            int f = finder == "linear" ? 0 : finder == "exact" ? 1 : 2;
+            const char* finders[] = {"linear (paper)", "exact (cubic)", finder.c_str()};
+            if (ImGui::Combo("hit finder", &f, finders, f == 2 ? 3 : 2) && f < 2) {
+                scene_.hitFinder = parseHitFinderSpec(f == 0 ? "linear" : "exact");
+                recast();
+            }
+            int t = int(scene_.traversal);
+            const char* traversals[] = {"flat DDA", "hierarchical DDA", "auto"};
+            if (ImGui::Combo("traversal", &t, traversals, 3)) {
+                scene_.traversal = Scene::Traversal(t);
+                recast();
+            }
+            if (cast_)
+                ImGui::Text("traversal used: %s", traversalName(cast_->stats.cast.traversalUsed).c_str());
+        }
         if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
         if (ImGui::CollapsingHeader("Surfaces", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -635,6 +654,17 @@ void Viewer::drawPanel()
             ImGui::SameLine();
             if (ImGui::Button("wedge")) key(GLFW_KEY_W, 0);
             if (selected_ >= 0) {
+                const CutPlaneSpec& c = scene_.cuts[std::size_t(selected_)];
+                ImGui::Text("applies to:");
+                for (int sf = 0; sf < int(scene_.surfaces.size()) && sf < 9; ++sf) {
+                    bool on = !c.surfaces ||
+                              std::find(c.surfaces->begin(), c.surfaces->end(), sf) != c.surfaces->end();
+                    const std::string label = scene_.surfaces[std::size_t(sf)].name.empty()
+                                                  ? "surface " + std::to_string(sf + 1)
+                                                  : scene_.surfaces[std::size_t(sf)].name;
+                    ImGui::SameLine();
+                    if (ImGui::Checkbox(label.c_str(), &on)) key(GLFW_KEY_1 + sf, 0);
+                }
                 if (ImGui::Button("keep/carve")) key(GLFW_KEY_M, 0);
                 ImGui::SameLine();
                 if (ImGui::Button("delete")) key(GLFW_KEY_DELETE, 0);

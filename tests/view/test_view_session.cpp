@@ -78,7 +78,7 @@ void checkSession(const fs::path& dir, const fs::path& script, const Session& s)
     EXPECT_NE(s.out.find("script done: 0 GL error(s), 0 failure(s)"), std::string::npos) << s.out << s.err;
     EXPECT_EQ(s.err.find("GL error"), std::string::npos) << s.err;
     const auto names = screenshots(script);
-    ASSERT_GE(names.size(), 3u);
+    ASSERT_GE(names.size(), 2u);
     Rgb8Image previous;
     for (const std::string& n : names) {
         SCOPED_TRACE(n);
@@ -117,6 +117,20 @@ TEST(ViewSession, ScriptedCtheadSession)
     const fs::path dir = scratchDir();
     const fs::path script = sourceDir() / "volumes" / "scripts" / "cthead.txt";
     const Session s = runViewer({(sourceDir() / "volumes" / "scenes" / "cthead.json").string(), "--script",
+                                 script.string(), "--out", dir.string()},
+                                dir);
+    checkSession(dir, script, s);
+}
+
+TEST(ViewSession, OpensAConvertedVdbAndOrbitsIt)
+{
+    const fs::path dir = scratchDir();
+    const auto c = runApp("isocut-convert", {"-g", "torus:res=48", "-o", (dir / "torus.vdb").string()});
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    const fs::path script = dir / "vdb.txt";
+    std::ofstream(script) << "wait-cast\nscreenshot first\ndrag left 60 60 90 40 3\nscroll 2\nwait-cast\n"
+                             "screenshot second\nquit\n";
+    const Session s = runViewer({(dir / "torus.vdb").string(), "--size", "160x120", "--script",
                                  script.string(), "--out", dir.string()},
                                 dir);
     checkSession(dir, script, s);
