@@ -111,6 +111,7 @@ class Viewer {
     Scene scene_;
     std::shared_ptr<const PreparedScene> prepared_;
     Camera camera_, home_;
+    Camera submitted_;  // the view of the newest cast asked for
     CastWorker<Cast> worker_{4};
     std::optional<Cast> cast_;  // what is shown
     Camera castCamera_;         // its camera (a preview's is smaller)
@@ -179,6 +180,7 @@ void Viewer::recast(bool reprepare)
 {
     std::shared_ptr<const PreparedScene> prepared = reprepare ? nullptr : prepared_;
     const Scene scene = sceneShown();
+    submitted_ = camera_;
     worker_.submit(camera_, [prepared, scene](const Camera& camera, const CastControl& control) {
         Cast c;
         c.prepared = prepared ? prepared : std::make_shared<const PreparedScene>(prepareScene(scene));
@@ -261,14 +263,19 @@ void Viewer::mouseMove(double x, double y)
     if (drag_ == Drag::None) return;
     const glm::dvec2 total = m - dragStart_;
     switch (drag_) {
+    // Each move of the view supersedes the cast before it (its preview comes
+    // back in a few ms), so the image follows the drag.
     case Drag::Orbit:
         camera_ = orbit(dragCamera_, -total.x * 0.4, total.y * 0.4);
+        recast();
         break;
     case Drag::Pan:
         camera_ = pan(dragCamera_, total.x, total.y);
+        recast();
         break;
     case Drag::Zoom:
         camera_ = zoom(dragCamera_, std::exp(total.y * 0.005));
+        recast();
         break;
     case Drag::MoveCut:
         if (selected_ >= 0) {
@@ -300,7 +307,8 @@ void Viewer::mouseButton(MouseButton b, bool press, int mods)
     if (!press) {
         const Drag was = drag_;
         drag_ = Drag::None;
-        if (was == Drag::Orbit || was == Drag::Pan || was == Drag::Zoom) recast();
+        if ((was == Drag::Orbit || was == Drag::Pan || was == Drag::Zoom) && !(camera_ == submitted_))
+            recast();
         return;
     }
     if (!overImage(mouse_.x, mouse_.y) || drag_ != Drag::None) return;
