@@ -452,6 +452,10 @@ Scene parseScene(std::string_view text, const std::string& name, const fs::path&
         doc = json::parse(text.begin(), text.end());
     } catch (const json::parse_error& e) {
         syntaxError(text, name, e);
+    } catch (const json::exception& e) {
+        // Not a syntax error but still bad input, e.g. out_of_range 406 for a
+        // number beyond double ("1e400"); found by fuzz_scene.
+        throw Error(name + ": invalid JSON: " + e.what());
     }
     return readScene(JsonReader(doc, name), absoluteDir(baseDir), absoluteDir(outputDir));
 }
