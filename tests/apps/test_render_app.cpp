@@ -110,6 +110,10 @@ TEST(RenderApp, BrokenJson)
     expectRefused({(dir / "broken.json").string(), "-o", out.string()}, dir, "JSON syntax error", {out});
     writeText(dir / "garbage.json", "\x01\xff not json at all");
     expectRefused({(dir / "garbage.json").string(), "-o", out.string()}, dir, "garbage.json", {out});
+    // A number beyond double (found by fuzz_scene): named with the file.
+    writeText(dir / "overflow.json", "{ \"camera\": { \"fov\": 1e400 } }");
+    expectRefused({(dir / "overflow.json").string(), "-o", out.string()}, dir, "overflow.json: invalid JSON",
+                  {out});
 }
 
 TEST(RenderApp, UnknownKey)
