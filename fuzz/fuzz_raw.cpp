@@ -31,7 +31,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         ISOCUT_FUZZ_CHECK(v.values.size() == v.voxelCount());
         for (int a = 0; a < 3; ++a) ISOCUT_FUZZ_CHECK(v.dims[a] == layout.dims[a]);
-        if (replace)
+        // readRaw replaces non-finite samples when asked (decodeRawBytes
+        // decodes only, NaN and all: that was a harness bug, crash-8b214e44).
+        if (viaFile && replace)
             for (float x : v.values) ISOCUT_FUZZ_CHECK(std::isfinite(x));
     });
     return 0;
