@@ -6,6 +6,9 @@
 #include "volume/density_grid.h"
 #include "volume/open_volume.h"
 
+#include <glm/trigonometric.hpp>
+
+#include <cmath>
 #include <cstdlib>
 
 namespace isocut {
@@ -63,7 +66,11 @@ Camera BenchDataset::camera(int size) const
     c.width = size;
     c.height = size;
     c.up = up;
-    return frameBox(c, volume->worldBox(), viewFrom, 1.05);
+    // frameBox fits the whole bounding sphere; narrowing the field of view
+    // afterwards crops to the middle of it.
+    Camera framed = frameBox(c, volume->worldBox(), viewFrom, 1.0);
+    framed.fovYDegrees = 2.0 * glm::degrees(std::atan(0.75 * std::tan(glm::radians(0.5 * c.fovYDegrees))));
+    return framed;
 }
 
 std::filesystem::path defaultVolumesDir()

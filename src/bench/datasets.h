@@ -39,7 +39,9 @@ struct BenchDataset {
     std::optional<PaperRow> paper;
     std::optional<GeneratorSpec> generator;  // generated volumes: the analytic field
 
-    // A perspective camera framing the volume, size × size pixels.
+    // A perspective camera framing the volume, size × size pixels: the
+    // volume's bounding sphere at 0.75 of the image, so a head fills the
+    // frame much as in the paper's figures (its box's corners may be cut).
     Camera camera(int size) const;
 };
 

@@ -49,18 +49,21 @@ TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind request
     // per ray, a frame costs about 20 flat-DDA steps of fixed work (ray set-up,
     // clipping, shading), plus 1 per flat step; the hierarchical DDA costs
     // 1.15 per step (its leaf lookups) and 10 per empty node it skips (the
-    // node query and the DDA restart), and it wins by clipping rays to the
-    // transverse cubes' bounding box and skipping empty nodes. The counts come
-    // from probe rays through the mask, so the rule sees the mask's actual
-    // layout rather than a proxy such as its occupancy.
+    // node query and the DDA restart). It wins by clipping rays to the
+    // transverse cubes' bounding box and skipping the empty space in front of
+    // the surface, so the probe rays count the work up to their first
+    // transverse cube (a first-hit image's case; on every volume measured the
+    // same choice is also within 5% of the better one for all-hit casts). The
+    // counts come from probe rays through the mask, so the rule sees the
+    // mask's layout rather than a proxy such as its occupancy.
     const FlatDda flat(volume.unionBits());
     HierarchicalDda hdda(volume.hierarchical());
     TraversalCounters f, h;
-    const auto all = [](const CubeSpan&) { return true; };
+    const auto first = [](const CubeSpan&) { return false; };
     const std::vector<IndexRay> probes = probeRays(volume.unionBits());
     for (const IndexRay& r : probes) {
-        f += flat.traverse(r, all);
-        h += hdda.traverse(r, all);
+        f += flat.traverse(r, first);
+        h += hdda.traverse(r, first);
     }
     const double rays = double(probes.size());
     const double flatCost = 20.0 * rays + double(f.cubesStepped);
