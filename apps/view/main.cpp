@@ -5,6 +5,7 @@
 #include "help.h"
 #include "viewer.h"
 
+#include "render/scene_overrides.h"
 #include "scene/scene_file.h"
 #include "util/error.h"
 #include "viewer/script.h"
@@ -59,29 +60,16 @@ int main(int argc, char** argv)
                 scene.volume.path = fs::absolute(input);
             }
         }
-        if (!generateSpec.empty()) {
-            VolumeSpec generated;
-            generated.generate = generateSpec;
-            scene.volume = std::move(generated);
-        }
-        if (!thresholds.empty()) {
-            std::vector<SurfaceSpec> surfaces;
-            for (std::size_t s = 0; s < thresholds.size(); ++s) {
-                SurfaceSpec spec = s < scene.surfaces.size() ? scene.surfaces[s] : SurfaceSpec{};
-                spec.threshold = thresholds[s];
-                surfaces.push_back(spec);
-            }
-            scene.surfaces = surfaces;
-        }
+        SceneOverrides overrides;
+        overrides.generate = generateSpec;
+        overrides.thresholds = thresholds;
         if (!size.empty()) {
-            int w = 0, h = 0;
-            char x = 0;
-            if (std::sscanf(size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-                h < 16 || w > 4096 || h > 4096)
-                throw Error("--size '" + size + "': expected WxH with 16 <= W, H <= 4096, e.g. 512x512");
-            scene.camera.width = w;
-            scene.camera.height = h;
+            const auto [w, h] = parseImageSize(size);
+            if (w < 16 || h < 16 || w > 4096 || h > 4096)
+                throw Error("--size '" + size + "': the viewer needs 16 <= W, H <= 4096, e.g. 512x512");
+            overrides.size = size;
         }
+        applyOverrides(scene, overrides);
         o.outDir = outDir;
         o.saveFile = saveFile;
         if (!scriptFile.empty()) {

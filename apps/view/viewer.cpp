@@ -51,23 +51,7 @@ struct Cast {
 CastOptions optionsFor(const Scene& scene, const PreparedScene& prepared, const Camera& camera)
 {
     CastOptions o = prepared.cast;
-    o.finder = HitFinder::parse(toString(scene.hitFinder));
-    o.traversal = scene.traversal == Scene::Traversal::Flat   ? TraversalKind::Flat
-                  : scene.traversal == Scene::Traversal::Hdda ? TraversalKind::Hierarchical
-                                                              : TraversalKind::Auto;
-    o.lighting = sceneLighting(scene);
-    for (std::size_t i = 0; i < o.lighting.lights.size(); ++i)
-        if (scene.lights[i].type == LightSpec::Type::Point && !scene.lights[i].position)
-            o.lighting.lights[i].position = glm::vec3(camera.eye);
-    o.material = sceneMaterial(scene.material);
-    o.lighting.ambient = float(scene.ambient);
-    o.looks.clear();
-    for (const SurfaceSpec& s : scene.surfaces)
-        o.looks.push_back({Rgb{float(s.color.x), float(s.color.y), float(s.color.z)}, float(s.opacity)});
-    o.cuts = sceneCuts(scene.cuts);
-    o.caps = scene.effects.caps;
-    o.translucency = scene.effects.translucency;
-    o.relight = scene.effects.relight;
+    applySceneOptions(o, scene, camera);
     return o;
 }
 

@@ -2,8 +2,8 @@
 
 #include "camera/fingerprint.h"
 #include "camera/framing.h"
-#include "scene/scene_file.h"
 #include "render/render_volume.h"
+#include "scene/scene_file.h"
 #include "transverse/converted_file.h"
 #include "util/error.h"
 #include "volume/density_grid.h"
@@ -177,6 +177,31 @@ Material sceneMaterial(const MaterialSpec& s)
     return m;
 }
 
+void applySceneOptions(CastOptions& o, const Scene& scene, const Camera& camera)
+{
+    o.finder = HitFinder::parse(toString(scene.hitFinder));
+    o.traversal = scene.traversal == Scene::Traversal::Flat   ? TraversalKind::Flat
+                  : scene.traversal == Scene::Traversal::Hdda ? TraversalKind::Hierarchical
+                                                              : TraversalKind::Auto;
+    o.normals = scene.normals == Scene::Normals::Paper ? NormalMethod::Paper : NormalMethod::Analytic;
+    o.shading = scene.effects.shading;
+    o.lighting = sceneLighting(scene);
+    for (std::size_t i = 0; i < o.lighting.lights.size(); ++i)
+        if (scene.lights[i].type == LightSpec::Type::Point && !scene.lights[i].position)
+            o.lighting.lights[i].position = glm::vec3(camera.eye);
+    o.material = sceneMaterial(scene.material);
+    o.looks.clear();
+    for (const SurfaceSpec& s : scene.surfaces)
+        o.looks.push_back({Rgb{float(s.color.x), float(s.color.y), float(s.color.z)}, float(s.opacity)});
+    o.cuts = sceneCuts(scene.cuts);
+    o.caps = scene.effects.caps;
+    o.capColour =
+        scene.effects.capColor == EffectsSpec::CapColor::Density ? CapColour::Density : CapColour::Surface;
+    o.translucency = scene.effects.translucency;
+    o.relight = scene.effects.relight;
+    o.maxHitsPerRay = scene.effects.maxHitsPerRay;
+}
+
 PreparedScene prepareScene(const Scene& scene)
 {
     initOpenVDB();
@@ -203,27 +228,8 @@ PreparedScene prepareScene(const Scene& scene)
     }
     p.camera = sceneCamera(scene.camera, *p.volume);
 
+    applySceneOptions(p.cast, scene, p.camera);
     CastOptions& o = p.cast;
-    o.finder = HitFinder::parse(toString(scene.hitFinder));
-    o.traversal = scene.traversal == Scene::Traversal::Flat   ? TraversalKind::Flat
-                  : scene.traversal == Scene::Traversal::Hdda ? TraversalKind::Hierarchical
-                                                              : TraversalKind::Auto;
-    o.normals = scene.normals == Scene::Normals::Paper ? NormalMethod::Paper : NormalMethod::Analytic;
-    o.shading = scene.effects.shading;
-    o.lighting = sceneLighting(scene);
-    for (std::size_t i = 0; i < o.lighting.lights.size(); ++i)
-        if (scene.lights[i].type == LightSpec::Type::Point && !scene.lights[i].position)
-            o.lighting.lights[i].position = glm::vec3(p.camera.eye);
-    o.material = sceneMaterial(scene.material);
-    for (const SurfaceSpec& s : scene.surfaces)
-        o.looks.push_back({Rgb{float(s.color.x), float(s.color.y), float(s.color.z)}, float(s.opacity)});
-    o.cuts = sceneCuts(scene.cuts);
-    o.caps = scene.effects.caps;
-    o.capColour =
-        scene.effects.capColor == EffectsSpec::CapColor::Density ? CapColour::Density : CapColour::Surface;
-    o.translucency = scene.effects.translucency;
-    o.relight = scene.effects.relight;
-    o.maxHitsPerRay = scene.effects.maxHitsPerRay;
 
     if (scene.effects.texture) {
         const TextureSpec& t = *scene.effects.texture;

@@ -31,6 +31,13 @@ struct PreparedScene {
 // everything. Throws isocut::Error naming the problem.
 PreparedScene prepareScene(const Scene& scene);
 
+// Sets every option the scene's specs decide (finder, traversal, normals,
+// shading, lights — point lights "at the eye" placed at camera.eye —,
+// material, looks, cuts, effects); leaves the texture, which needs the
+// volume, as it is. prepareScene uses it; so does the viewer when the user
+// changes the scene.
+void applySceneOptions(CastOptions& options, const Scene& scene, const Camera& camera);
+
 // The camera the scene asks for, framed on box where eye or target are open.
 Camera sceneCamera(const CameraSpec& spec, const RenderVolume& volume);
 
