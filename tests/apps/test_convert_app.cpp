@@ -174,3 +174,20 @@ TEST(ConvertApp, HelpExplainsItself)
     const auto g = runApp("isocut-convert", {"--help-generators"});
     EXPECT_NE(g.out.find("torus"), std::string::npos);
 }
+
+TEST(ConvertApp, ShippedVolumesConvert)
+{
+    const fs::path vols = isocut::testing::sourceDir() / "volumes";
+    const fs::path dir = scratchDir();
+    // Dims and type from the Open SciVis-style name, gzip from the extension.
+    const auto torus = runApp("isocut-convert", {(vols / "torus_64x64x32_uint8.raw.gz").string(), "--spacing",
+                                                 "1,1,2", "-T", "128", "-o", (dir / "torus.vdb").string()});
+    ASSERT_EQ(torus.exitCode, 0) << torus.err;
+    EXPECT_NE(torus.out.find("64 x 64 x 32"), std::string::npos) << torus.out;
+    EXPECT_GT(isocut::readConverted(dir / "torus.vdb").masks.at(0)->activeVoxelCount(), 1000u);
+    // A detached NRRD header.
+    const auto nested = runApp("isocut-convert", {(vols / "nested_48.nhdr").string(), "-T", "0", "-o",
+                                                  (dir / "nested.vdb").string()});
+    ASSERT_EQ(nested.exitCode, 0) << nested.err;
+    EXPECT_NE(nested.out.find("48 x 48 x 48"), std::string::npos) << nested.out;
+}
