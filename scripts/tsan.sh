@@ -30,18 +30,19 @@ if grep -q 'isocut_test(viewer' "$root/tests/CMakeLists.txt" && [ -d "$root/test
     filters[test_viewer]='*Worker*:*Background*:*Thread*'
 fi
 
+# TBB's scheduler is not built with TSan; its own synchronisation is invisible
+# to it, so reports inside TBB's range splitting and pools are suppressed (a
+# race in isocut code is reported). Exported before building: gtest test
+# discovery runs the test executables at build time.
+supp="$root/tests/robustness/tsan.supp"
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$supp ${TSAN_OPTIONS:-}"
+export ISOCUT_NO_PROGRESS=1
+
 targets=()
 for t in "${!filters[@]}"; do
     if ninja -C "$build" -t targets all 2>/dev/null | grep -q "^$t:"; then targets+=("$t"); fi
 done
 ninja -C "$build" -j"$jobs" "${targets[@]}"
-
-# TBB's scheduler is not built with TSan; its own synchronisation is invisible
-# to it, so reports whose whole stack is inside libtbb are suppressed (a race
-# in isocut code still has isocut frames and is reported).
-supp="$root/tests/robustness/tsan.supp"
-export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$supp ${TSAN_OPTIONS:-}"
-export ISOCUT_NO_PROGRESS=1
 
 status=0
 for t in "${targets[@]}"; do

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <random>
 
 namespace isocut::robustness {
@@ -153,16 +154,29 @@ HardField randomSmallField(std::uint64_t seed, int n)
     return make(kinds[seed % 8], n, rng);
 }
 
+namespace {
+const char* const kOpen[] = {"corners-at-T",  "cubes-equal-T", "double-crossing", "tangent",
+                             "u16-huge",      "tiny-range",    "negative",        "denormal-values",
+                             "extreme-range", "blobs",         "uniform"};
+// Closed variants for the parity property (the tangent field is closed already).
+const char* const kClosed[] = {"corners-at-T", "double-crossing", "blobs", "u16-huge", "tiny-range"};
+}  // namespace
+
+std::vector<std::string> hardFieldNames()
+{
+    std::vector<std::string> names(std::begin(kOpen), std::end(kOpen));
+    for (const char* n : kClosed) names.push_back(std::string(n) + "-closed");
+    names.push_back("saddle");
+    names.push_back("long");
+    return names;
+}
+
 std::vector<HardField> hardFields(std::uint64_t seed)
 {
     std::mt19937_64 rng(seed);
     std::vector<HardField> out;
-    for (const char* name :
-         {"corners-at-T", "cubes-equal-T", "double-crossing", "tangent", "u16-huge", "tiny-range", "negative",
-          "denormal-values", "extreme-range", "blobs", "uniform"})
-        out.push_back(make(name, 10, rng));
-    // Closed variants for the parity property (the tangent field is closed already).
-    for (const char* name : {"corners-at-T", "double-crossing", "blobs", "u16-huge", "tiny-range"}) {
+    for (const char* name : kOpen) out.push_back(make(name, 10, rng));
+    for (const char* name : kClosed) {
         HardField f = make(name, 9, rng);
         closeBoundary(f);
         out.push_back(std::move(f));

@@ -31,6 +31,8 @@ struct HardField {
 // (at most ~14^3, plus the long 4098x3x3 one) so rays are cheap and a failing
 // field can be printed whole.
 std::vector<HardField> hardFields(std::uint64_t seed);
+// Their names, in the same order, without generating them (test registration).
+std::vector<std::string> hardFieldNames();
 
 // A small random field of the given kind (name as in hardFields, without any
 // "-closed" suffix) for the reference-root test over many random volumes.

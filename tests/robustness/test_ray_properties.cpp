@@ -52,6 +52,7 @@ TEST_P(HardFieldRays, EveryPropertyOnEveryRay)
     const auto fields = hardFields(kSeed);
     ASSERT_LT(GetParam(), int(fields.size()));
     const HardField& f = fields[std::size_t(GetParam())];
+    ASSERT_EQ(f.name, hardFieldNames()[std::size_t(GetParam())]);
     const bool isLong = f.name == "long";
     RayChecker checker(f);
     runRays(checker, isLong ? 1500 / kRayDivisor : kRaysPerField, kSeed + std::uint64_t(GetParam()));
@@ -68,14 +69,13 @@ TEST_P(HardFieldRays, EveryPropertyOnEveryRay)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robustness, HardFieldRays, ::testing::Range(0, int(hardFields(kSeed).size())),
+INSTANTIATE_TEST_SUITE_P(Robustness, HardFieldRays, ::testing::Range(0, int(hardFieldNames().size())),
                          [](const auto& info) {
-                             std::string n = hardFields(kSeed)[std::size_t(info.param)].name;
+                             std::string n = hardFieldNames()[std::size_t(info.param)];
                              for (char& c : n)
                                  if (!std::isalnum((unsigned char)c)) c = '_';
                              return n;
                          });
-
 TEST(RayProperties, LongRayEndsInTheLastCube)
 {
     // 4097 cubes along x, slabs at x % 3 != 0 (hard_fields.cpp): a ray along
