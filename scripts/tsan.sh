@@ -5,6 +5,10 @@
 # the cast buffer and extraction — plus the viewer's background cast worker
 # once it exists (the VIEWER hook below picks its tests up by name).
 #
+# Known limitation (docs/TESTING.md): Debian's libtbb is not instrumented, so
+# TSan reports the hand-over to TBB workers in test_render/test_cut/robustness
+# as races until build-tsan uses a TSan-built oneTBB (TBB_DIR=...).
+#
 #   scripts/tsan.sh            # build (first time: long) and run
 #   TSAN_JOBS=1 scripts/tsan.sh  # fewer build jobs on a busy machine
 set -euo pipefail
