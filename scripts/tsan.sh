@@ -1,19 +1,27 @@
 #!/usr/bin/env bash
-# ThreadSanitizer run of the threaded code (issue 7): builds build-tsan with
-# -DISOCUT_SANITIZE=thread and runs the tests that exercise the renderer's
-# threads — probeRays and castImage (TBB parallel_for over rays and tiles),
-# the cast buffer and extraction — plus the viewer's background cast worker
-# once it exists (the VIEWER hook below picks its tests up by name).
+# ThreadSanitizer run of the threaded code (issue 7).
 #
-# Known limitation (docs/TESTING.md): Debian's libtbb is not instrumented, so
-# TSan reports the hand-over to TBB workers in test_render/test_cut/robustness
-# as races until build-tsan uses a TSan-built oneTBB (TBB_DIR=...).
+# By default (what CI runs): the viewer's background cast worker — std::thread,
+# generations, cancel and progress hand-off — built with -fsanitize=thread
+# straight from its sources (no TBB involved), in seconds.
 #
-#   scripts/tsan.sh            # build (first time: long) and run
-#   TSAN_JOBS=1 scripts/tsan.sh  # fewer build jobs on a busy machine
+# ISOCUT_TSAN_TBB=1 also builds build-tsan with -DISOCUT_SANITIZE=thread and
+# runs the renderer's TBB-parallel tests (probeRays, castImage, the cast
+# buffer, extraction). That needs a oneTBB built with TSan: Debian's libtbb is
+# not instrumented, so TSan reports TBB's own hand-off to its workers as races
+# (docs/TESTING.md).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="$root/build-tsan-worker"
+mkdir -p "$out"
+echo "== viewer cast worker under ThreadSanitizer"
+g++ -std=c++20 -O1 -g -fsanitize=thread -I "$root/src" -I "$root/tests" \
+    "$root/tests/viewer/test_cast_worker.cpp" "$root"/src/camera/*.cpp "$root"/src/util/*.cpp \
+    -lgtest -lgtest_main -pthread -o "$out/test_cast_worker"
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" "$out/test_cast_worker" --gtest_brief=1
+if [ "${ISOCUT_TSAN_TBB:-0}" != "1" ]; then exit 0; fi
+
 build="$root/build-tsan"
 jobs="${TSAN_JOBS:-2}"
 
