@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Draws the figures of BENCHMARKS.md from isocut-bench's CSV results.
 
     isocut-bench all            # writes bench/results/*.csv
