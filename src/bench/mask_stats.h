@@ -15,10 +15,17 @@ struct MaskStats {
     std::uint64_t transverse = 0;  // transverse cubes (union of the surfaces)
     std::uint64_t leaves = 0;      // 8³ leaf nodes holding any
     std::uint64_t blocks = 0;      // 8³ blocks the domain spans
+    std::uint64_t boxCubes = 0;    // cubes in the bounding box of the transverse cubes
+    std::uint64_t boxBlocks = 0;   // 8³ blocks that box spans
     double transverseFraction() const { return cubes ? double(transverse) / double(cubes) : 0; }
     // Fraction of the domain's 8³ blocks that hold a transverse cube: the
     // part of the volume where the hierarchical traversal cannot skip.
     double leafOccupancy() const { return blocks ? double(leaves) / double(blocks) : 0; }
+    // The hierarchical traversal clips rays to the transverse cubes' bounding
+    // box, the flat one to the whole domain: the box's share of the domain,
+    // and the leaf occupancy inside the box.
+    double boxFraction() const { return cubes ? double(boxCubes) / double(cubes) : 0; }
+    double boxOccupancy() const { return boxBlocks ? double(leaves) / double(boxBlocks) : 0; }
 };
 
 MaskStats maskStats(const RenderVolume& volume);

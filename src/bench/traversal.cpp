@@ -15,9 +15,9 @@ namespace isocut {
 namespace {
 
 const std::vector<std::string> kColumns{
-    "volume",         "transverse %", "leaf occupancy %", "mode",           "flat ms",
-    "hdda ms",        "hdda/flat",    "flat steps/ray",   "hdda steps/ray", "hdda skips/ray",
-    "transverse/ray", "auto",         "auto/best"};
+    "volume",         "transverse %",   "leaf occupancy %", "box %",     "box occupancy %",
+    "mode",           "flat ms",        "hdda ms",          "hdda/flat", "flat steps/ray",
+    "hdda steps/ray", "hdda skips/ray", "transverse/ray",   "auto",      "auto/best"};
 
 // One volume, both modes: four casts interleaved so the ratios are fair.
 void measure(Table& table, const std::string& label, const BenchDataset& d, int imageSize, int repeats)
@@ -49,7 +49,8 @@ void measure(Table& table, const std::string& label, const BenchDataset& d, int 
         const double best = std::min(tf.median, th.median);
         const double autoT = chosen == TraversalKind::Flat ? tf.median : th.median;
         table.add({label, Cell::number(100 * ms.transverseFraction(), 3),
-                   Cell::number(100 * ms.leafOccupancy(), 3), m == 0 ? "first hit" : "all hits", Cell::ms(tf),
+                   Cell::number(100 * ms.leafOccupancy(), 3), Cell::number(100 * ms.boxFraction(), 3),
+                   Cell::number(100 * ms.boxOccupancy(), 3), m == 0 ? "first hit" : "all hits", Cell::ms(tf),
                    Cell::ms(th), Cell::number(medianRatio(th, tf), 3),
                    Cell::number(double(sf.traversal.cubesStepped) / rays, 4),
                    Cell::number(double(sh.traversal.cubesStepped) / rays, 4),
