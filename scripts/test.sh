@@ -27,12 +27,16 @@ stage "AddressSanitizer + UBSan build and tests"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DISOCUT_SANITIZE=address,undefined -DISOCUT_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-# Mesa's llvmpipe and the X libraries keep allocations until exit: their leaks
-# are suppressed (tests/asan-leaks.supp); isocut's own are not.
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  LSAN_OPTIONS=suppressions=$(pwd)/tests/asan-leaks.supp:print_suppressions=0 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j "$jobs"
+asan() {
+  ASAN_OPTIONS=detect_leaks=$1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" "${@:2}"
+}
+asan 1 -E ViewSession
+# The viewer's GL sessions: memory errors and UB are checked, leaks are not —
+# Mesa's llvmpipe is dlopen'ed and unloaded at exit, and LeakSanitizer reports
+# its allocations from modules it can no longer name (so no suppression can
+# target them). The viewer's own code is leak-checked in test_viewer above.
+asan 0 -R ViewSession
 
 stage "libFuzzer targets, ${ISOCUT_FUZZ_SECONDS:-30} s each"
 bash scripts/fuzz.sh "${ISOCUT_FUZZ_SECONDS:-30}"
