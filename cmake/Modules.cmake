@@ -19,9 +19,10 @@ function(isocut_module name)
 endfunction()
 
 # tests/<module>/*.cpp → one GoogleTest executable test_<module>.
-#   isocut_test(NAME DEPS <targets...>)
+#   isocut_test(NAME DEPS <targets...> [LOCK <resource>])
+# LOCK: tests that share the resource never run at once under ctest -j.
 function(isocut_test name)
-  cmake_parse_arguments(T "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "LOCK" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(NOT _src)
     return()
@@ -31,5 +32,9 @@ function(isocut_test name)
   target_compile_options(test_${name} PRIVATE -Wall -Wextra)
   # Paths reach the tests as compile-time defaults of isocut_testing (a list in
   # gtest_discover_tests' ENVIRONMENT property keeps only its first entry).
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120)
+  if(T_LOCK)
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120 PROPERTIES RESOURCE_LOCK ${T_LOCK})
+  else()
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120)
+  endif()
 endfunction()

@@ -38,7 +38,8 @@ isocut_test(viewer DEPS isocut_viewer)
 
 # The viewer's scripted session under Xvfb (tests/view), when the viewer is built.
 if(TARGET isocut-view)
-  isocut_test(view DEPS isocut_image)
+  # One Xvfb at a time: `xvfb-run -a` servers started together can race for a display.
+  isocut_test(view DEPS isocut_image LOCK xvfb)
   add_dependencies(test_view isocut-view isocut-render isocut-convert)
 endif()
 isocut_test(bench DEPS isocut_bench)
