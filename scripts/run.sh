@@ -35,7 +35,7 @@ fi
 
 if [ -x build/apps/isocut-bench ]; then
   echo "== Table 1, measured beside the paper's"
-  ./build/apps/isocut-bench table1 --quick
+  ./build/apps/isocut-bench --repeats 3 --results out/bench table1
 fi
 echo "== images in out/:"
 ls out/*.png
