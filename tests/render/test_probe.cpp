@@ -107,7 +107,9 @@ TEST(Probe, SeveralSurfacesEqualEachAlone)
     }
     EXPECT_EQ(all.size(), total);
     for (std::size_t i = 1; i < all.size(); ++i)
-        if (all[i].ray == all[i - 1].ray) EXPECT_LE(all[i - 1].t, all[i].t);
+        if (all[i].ray == all[i - 1].ray) {
+            EXPECT_LE(all[i - 1].t, all[i].t);
+        }
 }
 
 TEST(Probe, RayFileErrorsNameTheLine)
