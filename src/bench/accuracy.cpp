@@ -10,6 +10,7 @@
 #include "bench/suite.h"
 #include "camera/framing.h"
 #include "render/hit_normal.h"
+#include "render/index_ray.h"
 #include "render/ray_tracer.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -111,9 +112,7 @@ std::vector<Measured> measureFinder(const BenchDataset& d, const Camera& cam, co
             auto& tracer = tracers.local();
             for (int x = 0; x < cam.width; ++x) {
                 const Ray world = gen.pixelRay(x, y);
-                const Ray index = toIndexSpace(world, v.worldToIndex());
-                const IndexRay ray{{index.origin.x, index.origin.y, index.origin.z},
-                                   {index.dir.x, index.dir.y, index.dir.z}};
+                const IndexRay ray = indexRay(world, v.worldToIndex());
                 SurfaceHit first;
                 bool found = false;
                 tracer.trace(ray, [&](const SurfaceHit& h) {
@@ -153,9 +152,7 @@ std::vector<Truth> truths(const BenchDataset& d, const Camera& cam)
     tbb::parallel_for(0, cam.height, [&](int y) {
         for (int x = 0; x < cam.width; ++x) {
             const Ray world = gen.pixelRay(x, y);
-            const Ray index = toIndexSpace(world, v.worldToIndex());
-            const IndexRay ray{{index.origin.x, index.origin.y, index.origin.z},
-                               {index.dir.x, index.dir.y, index.dir.z}};
+            const IndexRay ray = indexRay(world, v.worldToIndex());
             Truth& t = out[std::size_t(y) * std::size_t(cam.width) + std::size_t(x)];
             t.tri = trilinearFirstCrossing(v, ray, T);
             // The analytic surface inside the sampled box only (the volume ends there).

@@ -3,6 +3,7 @@
 #include "cut/cut_view.h"
 #include "hitbuffer/hit_buffer_builder.h"
 #include "render/hit_samples.h"
+#include "render/index_ray.h"
 #include "render/ray_tracer.h"
 
 #include <tbb/blocked_range2d.h>
@@ -51,9 +52,7 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
             for (int y = r.rows().begin(); y != r.rows().end(); ++y)
                 for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
                     const Ray world = rays.pixelRay(x, y);
-                    const Ray index = toIndexSpace(world, volume.worldToIndex());
-                    const IndexRay ray{{index.origin.x, index.origin.y, index.origin.z},
-                                       {index.dir.x, index.dir.y, index.dir.z}};
+                    const IndexRay ray = indexRay(world, volume.worldToIndex());
                     chunk.beginPixel(x, y);
                     tally.counters += tracer.trace(ray, [&](const SurfaceHit& h) {
                         if (h.kind == HitKind::Touch) return true;  // a graze shows nothing

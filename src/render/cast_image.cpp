@@ -2,6 +2,7 @@
 
 #include "cut/cut_view.h"
 #include "render/hit_samples.h"
+#include "render/index_ray.h"
 #include "render/ray_tracer.h"
 
 #include <tbb/blocked_range2d.h>
@@ -104,9 +105,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
             for (int y = r.rows().begin(); y != r.rows().end(); ++y)
                 for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
                     const Ray world = view.rays().pixelRay(x, y);
-                    const Ray index = toIndexSpace(world, volume.worldToIndex());
-                    const IndexRay ray{{index.origin.x, index.origin.y, index.origin.z},
-                                       {index.dir.x, index.dir.y, index.dir.z}};
+                    const IndexRay ray = indexRay(world, volume.worldToIndex());
                     const RayCut cut = view.ray(x, y);
                     tally.samples.clear();
                     std::uint32_t count = 0;
