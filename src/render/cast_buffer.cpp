@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <mutex>
 
 namespace isocut {
 
@@ -32,7 +33,8 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
     constexpr int kTile = 16;
     const std::size_t tiles =
         std::size_t((width + kTile - 1) / kTile) * std::size_t((height + kTile - 1) / kTile);
-    std::atomic<std::size_t> tilesDone{0};
+    std::size_t tilesDone = 0;
+    std::mutex progressMutex;  // control.progress: one call at a time, in order
     std::atomic<bool> cancelled{false};
 
     withFinder(o.finder, [&](const auto& finder) {
@@ -64,8 +66,10 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
             builder.submit(std::move(chunk));
             tally.normals += maker.normals;
             tally.textureLookups += maker.textureLookups;
-            const std::size_t done = ++tilesDone;
-            if (control.progress) control.progress(double(done) / double(tiles));
+            if (control.progress) {
+                const std::lock_guard lock(progressMutex);
+                control.progress(double(++tilesDone) / double(tiles));
+            }
         });
     });
     if (cancelled) return HitBuffer();

@@ -20,7 +20,8 @@ struct BufferStats {
 };
 
 // Cancel and progress for long casts (the viewer's background worker): cancel
-// is polled once per tile; progress gets the fraction of tiles done.
+// is polled once per tile; progress gets the fraction of tiles done, called
+// from the cast's threads but one call at a time, increasing.
 struct CastControl {
     const std::atomic<bool>* cancel = nullptr;
     std::function<void(double)> progress;

@@ -15,7 +15,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
 #include <random>
+#include <vector>
 
 using namespace isocut;
 
@@ -170,10 +173,15 @@ TEST(CastBuffer, CancelledCastReturnsNothing)
     const HitBuffer b = castBuffer(*vol, view(64, 64, {0, -3, 0}), {}, nullptr, control);
     EXPECT_EQ(b.width(), 0);
     cancel = false;
-    double last = 0;
-    control.progress = [&](double f) { last = std::max(last, f); };
+    // Not synchronised: castBuffer calls progress one tile at a time, in order
+    // (a race or a reordering here fails under scripts/tsan.sh).
+    std::vector<double> reported;
+    control.progress = [&](double f) { reported.push_back(f); };
     EXPECT_EQ(castBuffer(*vol, view(64, 64, {0, -3, 0}), {}, nullptr, control).width(), 64);
-    EXPECT_DOUBLE_EQ(last, 1.0);
+    ASSERT_FALSE(reported.empty());
+    // Strictly increasing: no two calls report the same tile count.
+    EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end(), std::less_equal<double>()));
+    EXPECT_DOUBLE_EQ(reported.back(), 1.0);
 }
 
 TEST(CastBuffer, CTheadExtractionEqualsDirectCast)
