@@ -7,3 +7,7 @@ add_executable(bench_traverse bench_traverse.cpp)
 target_link_libraries(bench_traverse PRIVATE isocut_bench benchmark::benchmark)
 add_executable(bench_hits bench_hits.cpp)
 target_link_libraries(bench_hits PRIVATE isocut_intersect benchmark::benchmark)
+
+# A whole first-hit frame of CThead, for profiling the cast.
+add_executable(bench_cast bench_cast.cpp)
+target_link_libraries(bench_cast PRIVATE isocut_bench benchmark::benchmark)

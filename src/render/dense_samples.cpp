@@ -16,6 +16,15 @@ CubeNeighbourhood DenseSamples::neighbourhood(const std::array<int, 3>& c) const
     if (c[1] + 2 > hi[1]) n.border |= BorderHighY;
     if (c[2] - 1 < lo[2]) n.border |= BorderLowZ;
     if (c[2] + 2 > hi[2]) n.border |= BorderHighZ;
+    if (n.border == 0) {
+        // Inside the domain (almost every hit): sixteen rows of four, no bounds tests.
+        const std::size_t sy = std::size_t(dims[0]), sz = sy * std::size_t(dims[1]);
+        const float* p = values.data() + offset(c[0] - 1, c[1] - 1, c[2] - 1);
+        for (int k = 0; k < 4; ++k)
+            for (int j = 0; j < 4; ++j)
+                std::copy_n(p + std::size_t(k) * sz + std::size_t(j) * sy, 4, n.v[k][j]);
+        return n;
+    }
     for (int k = -1; k <= 2; ++k)
         for (int j = -1; j <= 2; ++j)
             for (int i = -1; i <= 2; ++i) {

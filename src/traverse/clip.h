@@ -1,6 +1,6 @@
 // Ray–box clipping against a box of cubes: the slab test, written for the
 // inputs that break the textbook version. Both traversals start here, and a ray
-// that misses costs six divisions and a few compares.
+// that misses costs three reciprocals and a few multiply-compares.
 //
 // - A zero direction component (+0 or -0) is decided explicitly, never by
 //   dividing: the ray is inside that slab when lo <= o < hi + 1 and misses
@@ -52,8 +52,9 @@ inline RaySegment clipRay(const IndexRay& ray, const CubeBox& box, double tMin =
             continue;
         }
         moving = true;
-        const double tLo = planeTime(box.lo[a], o, d);
-        const double tHi = planeTime(box.hi[a] + 1, o, d);
+        const AxisTimes times(o, d);
+        const double tLo = times.at(box.lo[a]);
+        const double tHi = times.at(box.hi[a] + 1);
         const double tNear = d > 0.0 ? tLo : tHi;
         const double tFar = d > 0.0 ? tHi : tLo;
         if (tNear > t0) t0 = tNear;

@@ -70,6 +70,36 @@ class HierarchicalDda {
                             : int(UpperT::TOTAL);  // root tile or no root entry: 4096^3
     }
 
+    // An empty 8^3 tile of a 128^3 node often lies in a larger empty block:
+    // the edge (log2, in cubes) of the largest aligned block of 2x2x2 or 4x4x4
+    // tiles around tile i that holds neither a leaf nor an active tile, read
+    // from the node's masks (a few words), so a ray crosses empty space in
+    // fewer, longer skips. The node's bit layout is x, y, z (4 bits each, z
+    // lowest): a 64-bit word holds 4 y-rows of 16 z-bits.
+    static int emptyBlockLog2(const LowerT& lower, openvdb::Index i)
+    {
+        const auto& child = lower.getChildMask();
+        const auto& value = lower.getValueMask();
+        const auto empty = [&](int k) {  // block of 2^k tiles per axis, k = 1, 2
+            const int n = 1 << k;
+            const openvdb::Index tx = (i >> 8) & ~openvdb::Index(n - 1);
+            const openvdb::Index ty = ((i >> 4) & 15) & ~openvdb::Index(n - 1);
+            const openvdb::Index tz = (i & 15) & ~openvdb::Index(n - 1);
+            std::uint64_t rows = 0;
+            for (int y = 0; y < n; ++y) rows |= ((std::uint64_t(1) << n) - 1) << (((ty + y) & 3) * 16 + tz);
+            for (int x = 0; x < n; ++x) {
+                const openvdb::Index w = ((tx + x) << 2) | (ty >> 2);
+                if ((child.template getWord<std::uint64_t>(w) | value.template getWord<std::uint64_t>(w)) &
+                    rows)
+                    return false;
+            }
+            return true;
+        };
+        if (empty(2)) return int(LeafT::TOTAL) + 2;
+        if (empty(1)) return int(LeafT::TOTAL) + 1;
+        return int(LeafT::TOTAL);
+    }
+
     const TreeT* tree_;
     openvdb::tree::ValueAccessor<const TreeT> acc_;
     CubeBox box_;
@@ -88,28 +118,30 @@ TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, doub
 
     for (;;) {
         const openvdb::Coord ijk(cur.cell[0], cur.cell[1], cur.cell[2]);
-        const LeafT* leaf = acc_.probeConstLeaf(ijk);
+        // One accessor query per region in the common case: the 128^3 node
+        // (cached) answers leaf, active tile or empty tile from its masks.
+        const LeafT* leaf = nullptr;
         int log2 = int(LeafT::TOTAL);
-        if (!leaf) {
+        bool active = true;
+        if (const LowerT* lower = acc_.template probeConstNode<LowerT>(ijk)) {
+            const openvdb::Index i = LowerT::coordToOffset(ijk);
+            if (lower->isChildMaskOn(i))
+                leaf = acc_.probeConstLeaf(ijk);
+            else if (!(active = lower->isValueMaskOn(i)))
+                log2 = emptyBlockLog2(*lower, i);
+        } else {
             log2 = regionLog2(acc_.getValueDepth(ijk));
-            if (!acc_.isValueOn(ijk)) {
+            active = acc_.isValueOn(ijk);
+        }
+        if (!leaf) {
+            if (!active) {
                 // Empty region: leave it at the earliest of its far faces.
                 ++n.nodesSkipped;
                 if (++moves > bound) {
                     ++n.overruns;
                     return n;
                 }
-                const int keep = ~((1 << log2) - 1);
-                double tb = std::numeric_limits<double>::infinity();
-                for (int a = 0; a < 3; ++a) {
-                    if (rc.step(a) == 0) continue;
-                    const int lo = cur.cell[a] & keep;
-                    const double t =
-                        planeTime(rc.step(a) > 0 ? lo + (1 << log2) : lo, rc.origin(a), rc.dir(a));
-                    if (t < tb) tb = t;
-                }
-                if (!(tb < seg.tExit)) return n;
-                cur = rc.start(tb, box_);
+                if (!(rc.skipRegion(cur, log2, box_, seg.tExit) < seg.tExit)) return n;
                 continue;
             }
         }

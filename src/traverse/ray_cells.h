@@ -68,6 +68,7 @@ class RayCells {
             d_[a] = ray.dir[a];
             step_[a] = d_[a] > 0.0 ? 1 : d_[a] < 0.0 ? -1 : 0;
             up_[a] = d_[a] > 0.0 ? 1 : 0;
+            if (step_[a] != 0) times_[a] = AxisTimes(o_[a], d_[a]);
         }
     }
 
@@ -75,23 +76,42 @@ class RayCells {
     double origin(int a) const { return o_[a]; }
     double dir(int a) const { return d_[a]; }
 
-    // The time the ray leaves / enters cell c along axis a. Precondition: d_a != 0.
-    double leave(int a, int c) const { return planeTime(c + up_[a], o_[a], d_[a]); }
-    double enter(int a, int c) const { return planeTime(c + 1 - up_[a], o_[a], d_[a]); }
+    // The time the ray crosses the plane x_a = p, and the time it leaves /
+    // enters cell c along axis a. Precondition: d_a != 0.
+    double time(int a, int p) const { return times_[a].at(p); }
+    double leave(int a, int c) const { return times_[a].at(c + up_[a]); }
+    double enter(int a, int c) const { return times_[a].at(c + 1 - up_[a]); }
 
-    // c_a(t). Precondition: t in the segment clipRay gave for this box. The
-    // position is only a guess (it is rounded); the exact boundary times decide.
-    int cellAt(int a, double t, const CubeBox& box) const
+    // c_a(t), and the time the ray leaves that cell along a (+inf when d_a =
+    // 0). Precondition: t in the segment clipRay gave for this box. The
+    // position is only a guess (it is rounded); the exact boundary times
+    // decide. Each boundary time is computed once: a cell's entry time is its
+    // predecessor's leave time.
+    int cellAt(int a, double t, const CubeBox& box, double& leaveTime) const
     {
-        if (step_[a] == 0) return int(std::floor(o_[a]));
+        if (step_[a] == 0) {
+            leaveTime = std::numeric_limits<double>::infinity();
+            return int(std::floor(o_[a]));
+        }
         const double lo = double(box.lo[a]) - 1.0;
         const double hi = double(box.hi[a]) + 1.0;
         int c = int(std::clamp(std::floor(o_[a] + t * d_[a]), lo, hi));
         // The guards stop at the box's neighbours, should the precondition fail.
         const int last = step_[a] > 0 ? box.hi[a] + 1 : box.lo[a] - 1;
         const int first = step_[a] > 0 ? box.lo[a] - 1 : box.hi[a] + 1;
-        while (c != last && leave(a, c) <= t) c += step_[a];
-        while (c != first && enter(a, c) > t) c -= step_[a];
+        double l = leave(a, c);
+        while (c != last && l <= t) {
+            c += step_[a];
+            l = leave(a, c);
+        }
+        for (;;) {
+            if (c == first) break;
+            const double e = enter(a, c);  // = leave(a, c - step)
+            if (!(e > t)) break;
+            c -= step_[a];
+            l = e;
+        }
+        leaveTime = l;
         return c;
     }
 
@@ -100,11 +120,56 @@ class RayCells {
     {
         DdaCursor cur;
         cur.t = t;
-        for (int a = 0; a < 3; ++a) {
-            cur.cell[a] = cellAt(a, t, box);
-            cur.tNext[a] = step_[a] != 0 ? leave(a, cur.cell[a]) : std::numeric_limits<double>::infinity();
-        }
+        for (int a = 0; a < 3; ++a) cur.cell[a] = cellAt(a, t, box, cur.tNext[a]);
         return cur;
+    }
+
+    // Leaves the region of edge 2^log2 cells (aligned to its size) that holds
+    // cur.cell, at the earliest of its far faces: returns that time t, and
+    // when t < tExit moves cur to it (start(t, box)'s state). The hierarchical
+    // traversal's skip over an empty node. Only the axes whose cell changes
+    // (cur.tNext[a] <= t) move: an axis leaving through its far face goes
+    // straight to the cell beyond; another walks on from its cell, one
+    // boundary time per cell, across a small region, and is looked up with
+    // cellAt across a large one.
+    double skipRegion(DdaCursor& cur, int log2, const CubeBox& box, double tExit) const
+    {
+        constexpr int kWalkLog2 = 5;  // 32 cells
+        const int size = 1 << log2, keep = ~(size - 1);
+        std::array<int, 3> face{};
+        std::array<double, 3> tf{};
+        double t = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 3; ++a) {
+            if (step_[a] == 0) continue;
+            const int lo = cur.cell[a] & keep;
+            face[a] = step_[a] > 0 ? lo + size : lo;
+            tf[a] = time(a, face[a]);
+            if (tf[a] < t) t = tf[a];
+        }
+        if (!(t < tExit)) return t;
+        for (int a = 0; a < 3; ++a) {
+            if (!(cur.tNext[a] <= t)) continue;
+            int c;
+            if (tf[a] == t) {
+                c = step_[a] > 0 ? face[a] : face[a] - 1;
+            } else if (log2 > kWalkLog2) {
+                cur.cell[a] = cellAt(a, t, box, cur.tNext[a]);
+                continue;
+            } else {
+                c = cur.cell[a] + step_[a];
+            }
+            // Successive planes can round to the same time far from the origin.
+            const int last = step_[a] > 0 ? box.hi[a] + 1 : box.lo[a] - 1;
+            double l = leave(a, c);
+            while (l <= t && c != last) {
+                c += step_[a];
+                l = leave(a, c);
+            }
+            cur.cell[a] = c;
+            cur.tNext[a] = l;
+        }
+        cur.t = t;
+        return t;
     }
 
     // Leaves the current state at tOut = cur.tOut(): every axis leaving at
@@ -140,6 +205,7 @@ class RayCells {
   private:
     std::array<double, 3> o_{}, d_{};
     std::array<int, 3> step_{}, up_{};
+    std::array<AxisTimes, 3> times_{};
 };
 
 }  // namespace isocut

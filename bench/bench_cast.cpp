@@ -1,0 +1,56 @@
+// A whole first-hit frame of a paper dataset (CThead when ../shared/volumes
+// has it, else its generated stand-in) as isocut-bench's table1 frames it:
+// the paper's linear finder and normals, shaded, at 300² and 1024², with each
+// traversal and `auto`. For profiling the cast (perf record this), not for
+// the figures in BENCHMARKS.md (isocut-bench times those side by side).
+// The single_thread variants run on one TBB thread: their CPU time is the
+// cost of a frame's work even on a busy machine (with two threads, idle TBB
+// workers spin and the process's CPU time is not the work's).
+#include "bench/cast_timing.h"
+#include "bench/datasets.h"
+#include "render/cast_image.h"
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+namespace isocut {
+namespace {
+
+const BenchDataset& cthead()
+{
+    static const BenchDataset d = paperDataset("CThead", defaultVolumesDir());
+    return d;
+}
+
+void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
+{
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    threads > 0 ? std::size_t(threads)
+                                                : tbb::this_task_arena::max_concurrency());
+    const BenchDataset& d = cthead();
+    const Camera cam = d.camera(int(state.range(0)));
+    const CastOptions o = paperCast("linear", t);
+    CastStats stats;
+    for (auto _ : state) {
+        CastImage img = castImage(*d.volume, cam, o);
+        stats = img.stats;
+        benchmark::DoNotOptimize(img.colour.rgb.data());
+    }
+    state.counters["steps/ray"] = double(stats.traversal.cubesStepped) / double(stats.rays);
+    state.counters["tested/ray"] = double(stats.traversal.cubesVisited) / double(stats.rays);
+    state.counters["skips/ray"] = double(stats.traversal.nodesSkipped) / double(stats.rays);
+    state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
+}
+
+#define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()
+BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
+
+}  // namespace
+}  // namespace isocut
+
+BENCHMARK_MAIN();
