@@ -65,9 +65,8 @@ TraversalCounters FlatDda::traverse(const IndexRay& ray, V&& visit, double tMin,
     const std::uint64_t* words = bits_->words().data();
     std::uint64_t bit = bits_->bitIndex(cur.cell[0], cur.cell[1], cur.cell[2]);
 
-    // Which axes step is data, not control: the three updates are selects, so
-    // a diagonal ray (the axis changing from step to step) costs no branch
-    // mispredictions, only three multiplies where one would do.
+    // The axes step by branches: a branch-free version (three selects and
+    // three boundary times per step) measured twice as slow on CThead.
     for (std::uint64_t steps = 0;; ++steps) {
         assert(box_.contains(cur.cell));
         const double tOut = cur.tOut();
