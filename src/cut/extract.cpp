@@ -3,6 +3,7 @@
 #include "cut/composite.h"
 #include "shade/oct_normal.h"
 #include "shade/pixel.h"
+#include "shade/shade_table.h"
 #include "util/error.h"
 
 #include <tbb/blocked_range.h>
@@ -248,7 +249,7 @@ namespace {
 // the near/far row. Decides exactly as CutShader::shadeHits does (near <=
 // t <= far is visible() for one group without intervals).
 void firstHitRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
-                 Rgb8 background, const std::array<Rgb8, 64>& colour)
+                 Rgb8 background, const ShadeTable& shade)
 {
     const float* nearT = row.near(0);
     const float* farT = row.far(0);
@@ -279,7 +280,7 @@ void firstHitRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint
             write(rgb, z, x, background, kInf);
         } else {
             const int s = surfaceKind ? surfaceOf(surfaceKind[shown]) : 0;
-            write(rgb, z, x, shadePixel(colour[std::size_t(s)], intensity[shown]), depth[shown]);
+            write(rgb, z, x, shade(s, intensity[shown]), depth[shown]);
         }
     }
 }
@@ -287,7 +288,7 @@ void firstHitRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint
 // One surface group with carved intervals (the classic cut-away), plain
 // colours: visible() for group 0 on the row arrays, without a RayCut per pixel.
 void carvedRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
-               float* z, Rgb8 background, const std::array<Rgb8, 64>& colour)
+               float* z, Rgb8 background, const ShadeTable& shade)
 {
     const float* nearT = row.near(0);
     const float* farT = row.far(0);
@@ -321,7 +322,7 @@ void carvedRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int
             write(rgb, z, x, background, kInf);
         } else {
             const int s = surfaceKind ? surfaceOf(surfaceKind[shown]) : 0;
-            write(rgb, z, x, shadePixel(colour[std::size_t(s)], intensity[shown]), depth[shown]);
+            write(rgb, z, x, shade(s, intensity[shown]), depth[shown]);
         }
     }
 }
@@ -351,6 +352,8 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
     const CutSet& cuts = view.cuts();
     const bool oneGroup = !shader.composite_ && shader.plain_ && cuts.groupCount() == 1;
     const int intervals = int(cuts.intervals().size());
+    const std::size_t looks = std::min<std::size_t>(style.surfaces.size(), shader.colour_.size());
+    const ShadeTable shade(std::span<const Rgb8>(shader.colour_.data(), looks), toRgb8(SurfaceLook{}.colour));
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         CutView::Row row;
         for (int y = rows.begin(); y < rows.end(); ++y) {
@@ -358,11 +361,11 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
             if (oneGroup && intervals == 0) {
-                firstHitRow(buffer, row, y, rgb, z, style.background, shader.colour_);
+                firstHitRow(buffer, row, y, rgb, z, style.background, shade);
                 continue;
             }
             if (oneGroup) {
-                carvedRow(buffer, row, intervals, y, rgb, z, style.background, shader.colour_);
+                carvedRow(buffer, row, intervals, y, rgb, z, style.background, shade);
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
