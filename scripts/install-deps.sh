@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 mesa-utils
   clang libclang-rt-14-dev clang-format
+  dpkg-dev  # apt-get source onetbb: scripts/tsan.sh builds it with ThreadSanitizer
   python3-matplotlib
 )
 
