@@ -3,7 +3,9 @@
 #   1. the Release build and its suite (ctest),
 #   2. the same suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/),
 #   3. each libFuzzer target for a bounded time over its seed corpus (scripts/fuzz.sh),
-#   4. the threaded code under ThreadSanitizer (scripts/tsan.sh).
+#   4. the renderer's TBB-parallel tests and the viewer's cast worker under
+#      ThreadSanitizer, against a oneTBB built with TSan from Debian's source
+#      (scripts/tsan.sh, build-tsan/).
 # Environment:
 #   ISOCUT_QUICK=1         Release suite only (a quick local loop)
 #   ISOCUT_FUZZ_SECONDS=N  seconds per fuzz target (default 30)
@@ -41,7 +43,7 @@ asan 0 -R ViewSession
 stage "libFuzzer targets, ${ISOCUT_FUZZ_SECONDS:-30} s each"
 bash scripts/fuzz.sh "${ISOCUT_FUZZ_SECONDS:-30}"
 
-stage "ThreadSanitizer on the threaded code"
-bash scripts/tsan.sh
+stage "ThreadSanitizer on the threaded code (instrumented oneTBB)"
+TSAN_JOBS="$jobs" bash scripts/tsan.sh
 
 stage "all passed"
