@@ -14,62 +14,9 @@
 
 namespace isocut {
 
-namespace {
-
-// Probe rays for the `auto` traversal: 3 directions x 6 x 6 rays, each
-// slanted off one axis, from outside the domain across it. View-independent,
-// and cheap (about a hundred rays, no hit finding: ~0.1-0.2 ms).
-std::vector<IndexRay> probeRays(const CubeBits& bits)
-{
-    const auto o = bits.origin();
-    const auto n = bits.dims();
-    std::vector<IndexRay> rays;
-    for (int a = 0; a < 3; ++a) {
-        const int b = (a + 1) % 3, c = (a + 2) % 3;
-        for (int i = 0; i < 6; ++i)
-            for (int j = 0; j < 6; ++j) {
-                IndexRay r;
-                r.origin[a] = o[a] - 0.5;
-                r.origin[b] = o[b] + n[b] * (i + 0.5) / 6.0;
-                r.origin[c] = o[c] + n[c] * (j + 0.5) / 6.0;
-                r.dir[a] = 1.0;
-                r.dir[b] = (i < 3 ? 0.25 : -0.25) * n[b] / std::max(1, n[a]);
-                r.dir[c] = (j < 3 ? 0.2 : -0.2) * n[c] / std::max(1, n[a]);
-                rays.push_back(r);
-            }
-    }
-    return rays;
-}
-
-}  // namespace
-
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested)
 {
-    if (requested != TraversalKind::Auto) return requested;
-    // Chosen from what isocut-bench measured (BENCHMARKS.md, "traversal"):
-    // per ray, a frame costs about 20 flat-DDA steps of fixed work (ray set-up,
-    // clipping, shading), plus 1 per flat step; the hierarchical DDA costs
-    // 1.15 per step (its leaf lookups) and 10 per empty node it skips (the
-    // node query and the DDA restart). It wins by clipping rays to the
-    // transverse cubes' bounding box and skipping the empty space in front of
-    // the surface, so the probe rays count the work up to their first
-    // transverse cube (a first-hit image's case; on every volume measured the
-    // same choice is also within 5% of the better one for all-hit casts). The
-    // counts come from probe rays through the mask, so the rule sees the
-    // mask's layout rather than a proxy such as its occupancy.
-    const FlatDda flat(volume.unionBits());
-    HierarchicalDda hdda(volume.hierarchical());
-    TraversalCounters f, h;
-    const auto first = [](const CubeSpan&) { return false; };
-    const std::vector<IndexRay> probes = probeRays(volume.unionBits());
-    for (const IndexRay& r : probes) {
-        f += flat.traverse(r, first);
-        h += hdda.traverse(r, first);
-    }
-    const double rays = double(probes.size());
-    const double flatCost = 20.0 * rays + double(f.cubesStepped);
-    const double hddaCost = 20.0 * rays + 1.15 * double(h.cubesStepped) + 10.0 * double(h.nodesSkipped);
-    return hddaCost < flatCost ? TraversalKind::Hierarchical : TraversalKind::Flat;
+    return requested == TraversalKind::Auto ? volume.autoTraversal() : requested;
 }
 
 CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& o)

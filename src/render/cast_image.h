@@ -83,7 +83,7 @@ struct CastImage {
     CastStats stats;
 };
 
-// Auto → Flat or Hierarchical from statistics of the union mask.
+// Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h).
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested);
 
 CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& options);

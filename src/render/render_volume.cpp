@@ -1,6 +1,7 @@
 #include "render/render_volume.h"
 
 #include "camera/framing.h"
+#include "render/auto_traversal.h"
 #include "transverse/classify.h"
 #include "transverse/converted_file.h"
 #include "traverse/hierarchical_dda.h"
@@ -104,6 +105,7 @@ void RenderVolume::finish()
     indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);
     gradientToWorld_ = glm::transpose(glm::dmat3(worldToIndex_));
+    autoTraversal_ = chooseTraversal(*this);
 }
 
 WorldBox RenderVolume::worldBox() const

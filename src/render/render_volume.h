@@ -7,6 +7,7 @@
 #pragma once
 
 #include "render/dense_samples.h"
+#include "render/render_settings.h"
 #include "transverse/cube_bits.h"
 
 #include <glm/mat3x3.hpp>
@@ -63,6 +64,10 @@ class RenderVolume {
     // M the linear part of worldToIndex.
     const glm::dmat3& gradientToWorld() const { return gradientToWorld_; }
 
+    // What TraversalKind::Auto means for this volume (render/auto_traversal.h),
+    // decided once when the volume is built.
+    TraversalKind autoTraversal() const { return autoTraversal_; }
+
     // The world box of the voxel domain (for framing a default view).
     WorldBox worldBox() const;
 
@@ -80,6 +85,7 @@ class RenderVolume {
     std::shared_ptr<const HierarchicalDda> hierarchical_;
     glm::dmat4 worldToIndex_{1.0}, indexToWorld_{1.0};
     glm::dmat3 gradientToWorld_{1.0};
+    TraversalKind autoTraversal_ = TraversalKind::Flat;
 };
 
 }  // namespace isocut
