@@ -84,7 +84,8 @@ struct InsideStack {
     }
 };
 
-// As in firstHitRow below: ask early for the hits of a pixel further on.
+// Ask early for the hits of a pixel further on: in the general path each
+// pixel's work is long and branchy enough to hide nothing on its own.
 void prefetchHits(const HitBuffer& b, std::uint32_t h)
 {
     __builtin_prefetch(b.depth().data() + h);
@@ -244,87 +245,80 @@ CutShader::Pixel CutShader::shade(std::span<const HitSample> hits, const RayCut&
 
 namespace {
 
-// The paper's case: a cut that applies to all surfaces alike and carves
-// nothing, coloured by surface colour and stored intensity; the loop runs on
-// the near/far row. Decides exactly as CutShader::shadeHits does (near <=
-// t <= far is visible() for one group without intervals).
-void firstHitRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
-                 Rgb8 background, const ShadeTable& shade)
+// The paper's case and the classic cut-away: a cut that applies to all
+// surfaces alike (one surface group), plain colours (surface colour x stored
+// intensity), and no, one or several carved intervals. Decides exactly as
+// CutShader::shadeHits does (near <= t <= far and outside every removed
+// interval is visible() for one group), on the row arrays directly, in two
+// passes per row: first each pixel's shown hit (a tight loop of compares over
+// depths), then its colour (lookups). Split, each loop keeps its values in
+// registers; the hardware prefetcher follows both, as a row's hits are
+// consecutive in memory.
+template <class Keep>
+void firstKeptRow(const std::uint32_t* off, const float* depth, const float* nearT, const float* farT,
+                  int width, Keep keep, std::uint32_t* shown)
 {
-    const float* nearT = row.near(0);
-    const float* farT = row.far(0);
-    const int width = buf.width();
-    const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
+    for (int x = 0; x < width; ++x) {
+        const float n = nearT[x], f = farT[x];
+        std::uint32_t s = kNone;
+        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
+            const float t = depth[h];
+            if (t > f) break;
+            if (t >= n && keep(x, t)) {
+                s = h;
+                break;
+            }
+        }
+        shown[x] = s;
+    }
+}
+
+void shadeRow(const HitBuffer& buf, const std::uint32_t* shown, int width, std::uint8_t* rgb, float* z,
+              Rgb8 background, const ShadeTable& shade)
+{
     const float* depth = buf.depth().data();
     const std::uint8_t* intensity = buf.intensity().data();
     const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data();
     for (int x = 0; x < width; ++x) {
-        // A pixel's hits follow the previous pixel's in memory; asking early
-        // for those a few pixels on hides the misses that the hit loop's
-        // branches would otherwise serialise.
-        if (x + 32 < width) {
-            __builtin_prefetch(depth + off[x + 32]);
-            __builtin_prefetch(intensity + off[x + 32]);
-        }
-        const float n = nearT[x], f = farT[x];
-        std::uint32_t shown = kNone;
-        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
-            const float t = depth[h];
-            if (t > f) break;
-            if (t >= n) {
-                shown = h;
-                break;
-            }
-        }
-        if (shown == kNone) {
+        const std::uint32_t h = shown[x];
+        if (h == kNone) {
             write(rgb, z, x, background, kInf);
         } else {
-            const int s = surfaceKind ? surfaceOf(surfaceKind[shown]) : 0;
-            write(rgb, z, x, shade(s, intensity[shown]), depth[shown]);
+            const int s = surfaceKind ? surfaceOf(surfaceKind[h]) : 0;
+            write(rgb, z, x, shade(s, intensity[h]), depth[h]);
         }
     }
 }
 
-// One surface group with carved intervals (the classic cut-away), plain
-// colours: visible() for group 0 on the row arrays, without a RayCut per pixel.
-void carvedRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
-               float* z, Rgb8 background, const ShadeTable& shade)
+void plainRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
+              float* z, Rgb8 background, const ShadeTable& shade, std::vector<std::uint32_t>& shown)
 {
-    const float* nearT = row.near(0);
-    const float* farT = row.far(0);
-    std::array<const float*, CutSet::kMaxIntervals> t0, t1;
-    for (int i = 0; i < intervals; ++i) {
-        t0[std::size_t(i)] = row.t0(i);
-        t1[std::size_t(i)] = row.t1(i);
-    }
     const int width = buf.width();
+    shown.resize(std::size_t(width));
     const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
     const float* depth = buf.depth().data();
-    const std::uint8_t* intensity = buf.intensity().data();
-    const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data();
-    for (int x = 0; x < width; ++x) {
-        if (x + 32 < width) prefetchHits(buf, off[x + 32]);
-        const float n = nearT[x], f = farT[x];
-        std::uint32_t shown = kNone;
-        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
-            const float t = depth[h];
-            if (t > f) break;
-            if (!(t >= n)) continue;
-            bool removed = false;
-            for (int i = 0; i < intervals; ++i)
-                removed = removed || (t0[std::size_t(i)][x] < t && t < t1[std::size_t(i)][x]);
-            if (!removed) {
-                shown = h;
-                break;
-            }
-        }
-        if (shown == kNone) {
-            write(rgb, z, x, background, kInf);
-        } else {
-            const int s = surfaceKind ? surfaceOf(surfaceKind[shown]) : 0;
-            write(rgb, z, x, shade(s, intensity[shown]), depth[shown]);
-        }
+    const float* nearT = row.near(0);
+    const float* farT = row.far(0);
+    if (intervals == 0) {
+        firstKeptRow(
+            off, depth, nearT, farT, width, [](int, float) { return true; }, shown.data());
+    } else if (intervals == 1) {
+        const float* t0 = row.t0(0);
+        const float* t1 = row.t1(0);
+        firstKeptRow(
+            off, depth, nearT, farT, width, [&](int x, float t) { return !(t0[x] < t && t < t1[x]); },
+            shown.data());
+    } else {
+        firstKeptRow(
+            off, depth, nearT, farT, width,
+            [&](int x, float t) {
+                for (int i = 0; i < intervals; ++i)
+                    if (row.t0(i)[x] < t && t < row.t1(i)[x]) return false;
+                return true;
+            },
+            shown.data());
     }
+    shadeRow(buf, shown.data(), width, rgb, z, background, shade);
 }
 
 }  // namespace
@@ -356,16 +350,13 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
     const ShadeTable shade(std::span<const Rgb8>(shader.colour_.data(), looks), toRgb8(SurfaceLook{}.colour));
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         CutView::Row row;
+        std::vector<std::uint32_t> shown;
         for (int y = rows.begin(); y < rows.end(); ++y) {
             view.evaluateRow(y, row);
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
-            if (oneGroup && intervals == 0) {
-                firstHitRow(buffer, row, y, rgb, z, style.background, shade);
-                continue;
-            }
             if (oneGroup) {
-                carvedRow(buffer, row, intervals, y, rgb, z, style.background, shade);
+                plainRow(buffer, row, intervals, y, rgb, z, style.background, shade, shown);
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
