@@ -8,9 +8,12 @@
 // workers spin and the process's CPU time is not the work's).
 #include "bench/cast_timing.h"
 #include "bench/datasets.h"
+#include "bench/paper_cuts.h"
+#include "render/cast_buffer.h"
 #include "render/cast_image.h"
 
 #include <benchmark/benchmark.h>
+#include <map>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
@@ -43,12 +46,38 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
     state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
 }
 
+// Extraction of table1's cuts from the CThead buffer, the output image
+// reused as the viewer's frame loop does (the buffer stays warm in cache
+// between frames, as it does while a user drags a cut).
+void BM_ExtractCThead(benchmark::State& state, int cut)
+{
+    const BenchDataset& d = cthead();
+    const Camera cam = d.camera(int(state.range(0)));
+    const CastOptions o = paperCast("linear");
+    static std::map<int, HitBuffer> buffers;
+    if (!buffers.count(cam.width)) buffers.emplace(cam.width, castBuffer(*d.volume, cam, o));
+    const HitBuffer& buffer = buffers.at(cam.width);
+    const std::vector<NamedCut> cuts = paperCuts(d);
+    const CutSet set = cut == 0 ? CutSet() : cuts[std::size_t(cut - 1)].cuts;
+    CutImage out;
+    for (auto _ : state) {
+        extractImage(*d.volume, buffer, cam, set, o, out);
+        benchmark::DoNotOptimize(out.colour.rgb.data());
+    }
+    state.SetLabel(cut == 0 ? "uncut" : cuts[std::size_t(cut - 1)].name);
+}
+
 #define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()
 BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
+#define EXTRACT_SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut1, 1) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut2, 2) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut3, 3) EXTRACT_SIZES;
 
 }  // namespace
 }  // namespace isocut

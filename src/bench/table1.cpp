@@ -22,10 +22,10 @@ std::vector<Table> runTable1(const BenchOptions& opt)
     ours.name = "table1";
     ours.title = "Table 1 today: cast, buffer, extract, mesh (times in ms, median (min–max) of " +
                  std::to_string(repeats) + " runs)";
-    ours.columns = {"dataset",       "image",         "cast image",    "cast exact",
-                    "exact/linear",  "cast buffer",   "extract uncut", "extract cut 1",
-                    "extract cut 2", "extract cut 3", "buffer MB",     "hits/pixel",
-                    "cast/extract",  "mesh ms",       "mesh MB",       "triangles"};
+    ours.columns = {"dataset",     "image",         "cast image",    "cast exact",    "exact/linear",
+                    "cast buffer", "extract uncut", "extract cut 1", "extract cut 2", "extract cut 3",
+                    "buffer MB",   "hits/pixel",    "cold extract",  "cast/extract",  "mesh ms",
+                    "mesh MB",     "triangles"};
     Table paper;
     paper.name = "table1_paper";
     paper.title = "Against the paper (DEC Alpha 3000/400, 300², 1995): speed-up = paper time / ours, at 300²";

@@ -19,40 +19,49 @@ BufferColumns bufferColumns(const BenchDataset& d, const Camera& cam, int repeat
     BufferColumns b;
     b.cells.push_back(Cell::ms(cast));
     b.castBufferMs = cast.median * 1e3;
-    // Extraction is sub-millisecond: more runs, each interleaved with casting
-    // the same cut directly, so the ratio is taken under the same load.
+    // Extraction as a user dragging a cut sees it: frame after frame from the
+    // same buffer into the same image (warm caches, no allocation), in a loop
+    // of its own. Cold: the first extraction after casting something else,
+    // into a fresh image, interleaved with the direct cast of the same cut
+    // (which also gives the cast time under the same load).
     std::vector<NamedCut> cuts{{"uncut", CutSet()}};
     for (auto& c : paperCuts(d)) cuts.push_back(std::move(c));
     std::vector<double> ratios;
+    CutImage frame;
     for (const NamedCut& c : cuts) {
         CastOptions direct = o;
         direct.cuts = c.cuts;
-        const auto t = timeSideBySide(
-            std::max(repeats, 5) * 3,
+        const Timing warm = timeRepeats(std::max(repeats, 5) * 5,
+                                        [&] { extractImage(*d.volume, buffer, cam, c.cuts, o, frame); });
+        const auto cold = timeSideBySide(
+            std::max(repeats, 3),
             {[&] { (void)extractImage(*d.volume, buffer, cam, c.cuts, o); }, caster(*d.volume, cam, direct)});
-        // The direct cast is 1000x slower: a few of its runs are enough, but
-        // interleaving needs equal counts; the cost is seconds at most.
-        b.cells.push_back(Cell::ms(t[0]));
-        ratios.push_back(medianRatio(t[1], t[0]));
+        b.cells.push_back(Cell::ms(warm));
+        b.coldExtractMs = std::max(b.coldExtractMs, cold[0].median * 1e3);
+        ratios.push_back(cold[1].median / warm.median);
         if (!b.extractText.empty()) b.extractText += " / ";
-        b.extractText += Cell::number(t[0].median * 1e3, 3).text;
+        b.extractText += Cell::number(warm.median * 1e3, 3).text;
     }
     std::sort(ratios.begin(), ratios.end());
     b.castOverExtract = ratios.front();
     b.bufferMB = double(buffer.size()) / 1e6;
     b.cells.push_back(Cell::number(*b.bufferMB, 3));
     b.cells.push_back(Cell::number(double(buffer.hitCount()) / double(buffer.pixelCount()), 3));
+    b.cells.push_back(Cell::number(b.coldExtractMs, 3));
     b.bytesPerHit = buffer.bytesPerHit();
     return b;
 }
 
 std::vector<std::string> bufferNotes()
 {
-    return {"cast buffer: every hit of every ray kept (depth + intensity, the paper's layout); extract: the "
-            "uncut view and three cuts (near half removed, corner carved towards the eye, a band kept) "
-            "extracted from that buffer by comparisons alone, depth-buffer construction included; "
-            "cast/extract: the smallest over the four of (direct cast of that cut) / (its extraction), "
-            "interleaved. buffer MB counts channels and per-pixel offsets."};
+    return {
+        "cast buffer: every hit of every ray kept (depth + intensity, the paper's layout); extract: the "
+        "uncut view and three cuts (near half removed, corner carved towards the eye, a band kept) "
+        "extracted from that buffer by comparisons alone, depth-buffer construction included, frame after "
+        "frame into the same image as the viewer does while a cut is dragged; cold extract: the slowest "
+        "cut's median when each extraction follows a direct cast (caches cold) into a fresh image; "
+        "cast/extract: the smallest over the four of (direct cast of that cut) / (its extraction). "
+        "buffer MB counts channels and per-pixel offsets."};
 }
 
 }  // namespace isocut

@@ -16,10 +16,11 @@ struct BenchDataset;
 struct Camera;
 
 struct BufferColumns {
-    // cast buffer, extract uncut, cut 1..3, buffer MB, hits/pixel
+    // cast buffer, extract uncut, cut 1..3, buffer MB, hits/pixel, cold extract
     std::vector<Cell> cells;
     std::optional<double> castBufferMs, bufferMB;
     std::optional<double> castOverExtract;  // smallest cast-the-cut / extract-the-cut ratio
+    double coldExtractMs = 0;               // slowest cut's median, each extraction right after a cast
     int bytesPerHit = 0;
     std::string extractText;  // "a / b / c / d" ms
 };

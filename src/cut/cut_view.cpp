@@ -4,6 +4,7 @@
 #include <glm/trigonometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -66,6 +67,11 @@ inline Bounds carveBounds(float num, float den, float len)
             par ? (below ? kInf : -kInf) : (den > 0.0f ? t : kInf)};
 }
 
+// One plane on one row: num = rn + bn x, den = rd + bd x.
+struct PlaneRow {
+    float rn, rd, bn, bd;
+};
+
 // The row loops, 8 pixels at a time with AVX2 where the CPU has it, else 4
 // with SSE2, then the same operations one pixel at a time. GCC does not
 // vectorise these itself (sqrt may set errno, the selects defeat
@@ -96,46 +102,60 @@ __attribute__((target("avx2"))) std::size_t rowLengthAvx2(float* len, std::size_
     return x;
 }
 
+// One plane's bounds on 8 lanes (fx the lanes' x, l their ray lengths).
 template <bool kKeep>
-__attribute__((target("avx2"))) std::size_t foldRowAvx2(float* lowerAcc, float* upperAcc, const float* len,
-                                                        std::size_t W, float rn, float rd, float bn, float bd)
+__attribute__((target("avx2"), always_inline)) inline void
+blockBoundsAvx2(__m256 fx, __m256 l, float rn, float rd, float bn, float bd, __m256& lower, __m256& upper)
 {
-    std::size_t x = 0;
-    const __m256 lanes = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
     const __m256 zero = _mm256_setzero_ps(), inf = _mm256_set1_ps(kInf), ninf = _mm256_set1_ps(-kInf);
     const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
     const __m256 tol = _mm256_set1_ps(CutView::kParallelTolerance);
+    const __m256 num = _mm256_add_ps(_mm256_set1_ps(rn), _mm256_mul_ps(_mm256_set1_ps(bn), fx));
+    const __m256 den = _mm256_add_ps(_mm256_set1_ps(rd), _mm256_mul_ps(_mm256_set1_ps(bd), fx));
+    const __m256 par = _mm256_cmp_ps(_mm256_and_ps(den, absMask), _mm256_mul_ps(tol, l), _CMP_LE_OQ);
+    const __m256 pos = _mm256_cmp_ps(den, zero, _CMP_GT_OQ);
+    if (_mm256_movemask_ps(par) == 0) {
+        const __m256 t = _mm256_div_ps(_mm256_mul_ps(num, l), den);
+        lower = kKeep ? _mm256_blendv_ps(ninf, t, pos) : _mm256_blendv_ps(t, ninf, pos);
+        upper = kKeep ? _mm256_blendv_ps(t, inf, pos) : _mm256_blendv_ps(inf, t, pos);
+        return;
+    }
+    const __m256 t = _mm256_div_ps(_mm256_mul_ps(num, l), _mm256_blendv_ps(den, _mm256_set1_ps(1.0f), par));
+    const __m256 below = _mm256_cmp_ps(num, zero, _CMP_GT_OQ);
+    const __m256 neg = _mm256_cmp_ps(den, zero, _CMP_LT_OQ);
+    if (kKeep) {
+        lower = _mm256_blendv_ps(_mm256_blendv_ps(ninf, t, pos), _mm256_blendv_ps(ninf, inf, below), par);
+        upper = _mm256_blendv_ps(_mm256_blendv_ps(inf, t, neg), _mm256_blendv_ps(inf, ninf, below), par);
+    } else {
+        lower = _mm256_blendv_ps(_mm256_blendv_ps(ninf, t, neg), _mm256_blendv_ps(inf, ninf, below), par);
+        upper = _mm256_blendv_ps(_mm256_blendv_ps(inf, t, pos), _mm256_blendv_ps(ninf, inf, below), par);
+    }
+}
+
+// Every plane of a group (or carved interval) folded over a row, 8 lanes at a
+// time, the accumulators in registers: lower = max(lower0, plane 0, plane 1,
+// ...), upper = min(...), in plane order, as the one-plane-at-a-time loops
+// compute them. Returns how far it got (a multiple of 8).
+template <bool kKeep>
+__attribute__((target("avx2"))) std::size_t foldPlanesAvx2(float* lowerAcc, float* upperAcc, const float* len,
+                                                           std::size_t W, const PlaneRow* planes, int count,
+                                                           float lower0, float upper0)
+{
+    std::size_t x = 0;
+    const __m256 lanes = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
     for (; x + 8 <= W; x += 8) {
         const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(int(x))), lanes);
-        const __m256 num = _mm256_add_ps(_mm256_set1_ps(rn), _mm256_mul_ps(_mm256_set1_ps(bn), fx));
-        const __m256 den = _mm256_add_ps(_mm256_set1_ps(rd), _mm256_mul_ps(_mm256_set1_ps(bd), fx));
         const __m256 l = _mm256_loadu_ps(len + x);
-        const __m256 par = _mm256_cmp_ps(_mm256_and_ps(den, absMask), _mm256_mul_ps(tol, l), _CMP_LE_OQ);
-        const __m256 pos = _mm256_cmp_ps(den, zero, _CMP_GT_OQ);
-        __m256 lower, upper;
-        if (_mm256_movemask_ps(par) == 0) {
-            const __m256 t = _mm256_div_ps(_mm256_mul_ps(num, l), den);
-            lower = kKeep ? _mm256_blendv_ps(ninf, t, pos) : _mm256_blendv_ps(t, ninf, pos);
-            upper = kKeep ? _mm256_blendv_ps(t, inf, pos) : _mm256_blendv_ps(inf, t, pos);
-        } else {
-            const __m256 t =
-                _mm256_div_ps(_mm256_mul_ps(num, l), _mm256_blendv_ps(den, _mm256_set1_ps(1.0f), par));
-            const __m256 below = _mm256_cmp_ps(num, zero, _CMP_GT_OQ);
-            const __m256 neg = _mm256_cmp_ps(den, zero, _CMP_LT_OQ);
-            if (kKeep) {
-                lower =
-                    _mm256_blendv_ps(_mm256_blendv_ps(ninf, t, pos), _mm256_blendv_ps(ninf, inf, below), par);
-                upper =
-                    _mm256_blendv_ps(_mm256_blendv_ps(inf, t, neg), _mm256_blendv_ps(inf, ninf, below), par);
-            } else {
-                lower =
-                    _mm256_blendv_ps(_mm256_blendv_ps(ninf, t, neg), _mm256_blendv_ps(inf, ninf, below), par);
-                upper =
-                    _mm256_blendv_ps(_mm256_blendv_ps(inf, t, pos), _mm256_blendv_ps(ninf, inf, below), par);
-            }
+        __m256 lo = _mm256_set1_ps(lower0), hi = _mm256_set1_ps(upper0);
+        for (int k = 0; k < count; ++k) {
+            const PlaneRow& p = planes[k];
+            __m256 lower, upper;
+            blockBoundsAvx2<kKeep>(fx, l, p.rn, p.rd, p.bn, p.bd, lower, upper);
+            lo = _mm256_max_ps(lo, lower);
+            hi = _mm256_min_ps(hi, upper);
         }
-        _mm256_storeu_ps(lowerAcc + x, _mm256_max_ps(_mm256_loadu_ps(lowerAcc + x), lower));
-        _mm256_storeu_ps(upperAcc + x, _mm256_min_ps(_mm256_loadu_ps(upperAcc + x), upper));
+        _mm256_storeu_ps(lowerAcc + x, lo);
+        _mm256_storeu_ps(upperAcc + x, hi);
     }
     return x;
 }
@@ -175,15 +195,11 @@ inline __m128 select(__m128 mask, __m128 a, __m128 b)
 #endif
 
 // lowerAcc = max(lowerAcc, lower), upperAcc = min(upperAcc, upper) of one
-// plane over a row; num = rn + bn x, den = rd + bd x.
+// plane over a row from x on; num = rn + bn x, den = rd + bd x.
 template <bool kKeep>
-void foldRow(float* lowerAcc, float* upperAcc, const float* len, std::size_t W, float rn, float rd, float bn,
-             float bd)
+void foldRow(float* lowerAcc, float* upperAcc, const float* len, std::size_t W, std::size_t x, float rn,
+             float rd, float bn, float bd)
 {
-    std::size_t x = 0;
-#if defined(ISOCUT_CUT_AVX2)
-    if (kHasAvx2) x = foldRowAvx2<kKeep>(lowerAcc, upperAcc, len, W, rn, rd, bn, bd);
-#endif
 #if defined(__SSE2__)
     const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
     const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
@@ -224,6 +240,23 @@ void foldRow(float* lowerAcc, float* upperAcc, const float* len, std::size_t W, 
         lowerAcc[x] = maxf(lowerAcc[x], b.lower);
         upperAcc[x] = minf(upperAcc[x], b.upper);
     }
+}
+
+// lowerAcc = max(lower0, every plane's lower), upperAcc = min(upper0, ...)
+// over a row: all planes per block with AVX2, then the rest of the row plane
+// by plane.
+template <bool kKeep>
+void foldPlanes(float* lowerAcc, float* upperAcc, const float* len, std::size_t W, const PlaneRow* planes,
+                int count, float lower0, float upper0)
+{
+    std::size_t x = 0;
+#if defined(ISOCUT_CUT_AVX2)
+    if (kHasAvx2) x = foldPlanesAvx2<kKeep>(lowerAcc, upperAcc, len, W, planes, count, lower0, upper0);
+#endif
+    std::fill(lowerAcc + x, lowerAcc + W, lower0);
+    std::fill(upperAcc + x, upperAcc + W, upper0);
+    for (int k = 0; k < count; ++k)
+        foldRow<kKeep>(lowerAcc, upperAcc, len, W, x, planes[k].rn, planes[k].rd, planes[k].bn, planes[k].bd);
 }
 
 }  // namespace
@@ -363,26 +396,24 @@ void CutView::evaluateRow(int y, Row& row) const
     else
         std::fill_n(len, W, 1.0f);
 
+    // Planes folded together, their coefficients at this row first (at most
+    // kMaxPlanes of them).
+    std::array<PlaneRow, CutSet::kMaxPlanes> planes;
+    const auto rowOf = [&](int k) {
+        const Coefficients& c = coef_[std::size_t(k)];
+        return PlaneRow{c.an + c.cn * fy, c.ad + c.cd * fy, c.bn, c.bd};
+    };
     for (int g = 0; g < G; ++g) {
-        float* nearT = row.slot(1 + g);
-        float* farT = row.slot(1 + G + g);
-        std::fill_n(nearT, W, 0.0f);
-        std::fill_n(farT, W, kInf);
-        for (int k : cuts_.keepPlanes(g)) {
-            const Coefficients& c = coef_[std::size_t(k)];
-            foldRow<true>(nearT, farT, len, W, c.an + c.cn * fy, c.ad + c.cd * fy, c.bn, c.bd);
-        }
+        int n = 0;
+        for (int k : cuts_.keepPlanes(g)) planes[std::size_t(n++)] = rowOf(k);
+        foldPlanes<true>(row.slot(1 + g), row.slot(1 + G + g), len, W, planes.data(), n, 0.0f, kInf);
     }
     const auto& intervals = cuts_.intervals();
     for (int i = 0; i < I; ++i) {
-        float* t0 = row.slot(1 + 2 * G + i);
-        float* t1 = row.slot(1 + 2 * G + I + i);
-        std::fill_n(t0, W, -kInf);
-        std::fill_n(t1, W, kInf);
-        for (int k : intervals[std::size_t(i)].planes) {
-            const Coefficients& c = coef_[std::size_t(k)];
-            foldRow<false>(t0, t1, len, W, c.an + c.cn * fy, c.ad + c.cd * fy, c.bn, c.bd);
-        }
+        int n = 0;
+        for (int k : intervals[std::size_t(i)].planes) planes[std::size_t(n++)] = rowOf(k);
+        foldPlanes<false>(row.slot(1 + 2 * G + i), row.slot(1 + 2 * G + I + i), len, W, planes.data(), n,
+                          -kInf, kInf);
     }
 }
 

@@ -94,9 +94,17 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
 CutImage extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
                       const CutSet& cuts, const CastOptions& o)
 {
+    CutImage out;
+    extractImage(volume, buffer, camera, cuts, o, out);
+    return out;
+}
+
+void extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
+                  const CutSet& cuts, const CastOptions& o, CutImage& out)
+{
     const CutView view(camera, cuts);
     const ShadingSetup setup(volume, o);
-    return extract(buffer, view, setup.style);
+    extract(buffer, view, setup.style, out);
 }
 
 }  // namespace isocut

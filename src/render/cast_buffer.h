@@ -39,5 +39,9 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
 // comparisons only.
 CutImage extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
                       const CutSet& cuts, const CastOptions& options);
+// The same into out, reusing its memory (a frame loop: no allocation once the
+// size is right).
+void extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
+                  const CutSet& cuts, const CastOptions& options, CutImage& out);
 
 }  // namespace isocut
