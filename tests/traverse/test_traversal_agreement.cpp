@@ -243,3 +243,37 @@ TEST(Traverse, EmptyAndSingleCubeGrids)
 
 }  // namespace
 }  // namespace isocut
+
+namespace isocut {
+namespace {
+
+using namespace traverse_testing;
+
+// Empty space inside a 128³ node is crossed in aligned blocks of up to 32³
+// cubes, not one 8³ tile at a time: between leaves at x = 0..7 and
+// x = 120..127 a ray along x skips [8, 16) as a tile (the 16³ block holds the
+// first leaf), [16, 32) as a 16³ block, [32, 64) and [64, 96) as 32³ blocks,
+// then [96, 112) and [112, 120): six skips where tiles alone take fourteen.
+// The spans are the flat DDA's either way.
+TEST(Traverse, EmptyBlocksOfANodeAreSkippedWhole)
+{
+    openvdb::MaskGrid grid;
+    grid.tree().setValueOn(openvdb::Coord(3, 4, 4));
+    grid.tree().setValueOn(openvdb::Coord(121, 4, 4));
+    HierarchicalDda hier(grid);
+    CubeSet set{"two leaves", CubeBox{{0, 0, 0}, {127, 7, 7}}, {{3, 4, 4}, {121, 4, 4}}, {}};
+    const CubeBits bits = toCubeBits(set);
+    const FlatDda flat(bits);
+    const IndexRay ray{{-0.5, 4.5, 4.5}, {1.0, 0.0, 0.0}};
+    const std::string d = disagreement(flat, hier, RayCase{ray});
+    EXPECT_TRUE(d.empty()) << d;
+    std::vector<CubeSpan> hs;
+    const TraversalCounters n = hier.traverse(ray, Recorder{&hs});
+    ASSERT_EQ(hs.size(), 2u);
+    EXPECT_EQ(n.nodesSkipped, 6u);
+    // Clipped to the active box, x in [3, 122): cubes 3..7 and 120..121.
+    EXPECT_EQ(n.cubesStepped, 7u);
+}
+
+}  // namespace
+}  // namespace isocut
