@@ -27,10 +27,9 @@ double faceExactTrilinear(const CubeCorners& c, const openvdb::math::Vec3d& p)
 LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r)
 {
     LinearSpan s;
-    openvdb::math::Vec3d P, Q;
-    if (!spanSegment(r, P, Q)) return s;
-    s.fIn = faceExactTrilinear(c, P);
-    s.fOut = faceExactTrilinear(c, Q);
+    if (!spanSegment(r, s.in, s.out)) return s;
+    s.fIn = faceExactTrilinear(c, s.in);
+    s.fOut = faceExactTrilinear(c, s.out);
     s.valid = true;
     return s;
 }
@@ -45,9 +44,7 @@ CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T)
     // the rounded differences too (rounding is monotone): the ratio is in [0, 1].
     const double w = std::clamp((T - s.fIn) / (s.fOut - s.fIn), 0.0, 1.0);
     const double t = std::clamp(r.tIn + w * (r.tOut - r.tIn), r.tIn, r.tOut);
-    openvdb::math::Vec3d P, Q;
-    spanSegment(r, P, Q);
-    out.push({t, P + w * (Q - P), inOut ? HitKind::Enter : HitKind::Exit});
+    out.push({t, s.in + w * (s.out - s.in), inOut ? HitKind::Enter : HitKind::Exit});
     return out;
 }
 
@@ -56,11 +53,10 @@ CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
     if (have_ && r.tIn == tIn_ && r.tOut == tOut_) {
         carried_ += 2;  // same span again, another threshold
     } else if (have_ && r.tIn == tOut_ && last_.valid) {
-        openvdb::math::Vec3d P, Q;
         LinearSpan s;
-        if (spanSegment(r, P, Q)) {
+        if (spanSegment(r, s.in, s.out)) {
             s.fIn = last_.fOut;
-            s.fOut = faceExactTrilinear(c, Q);
+            s.fOut = faceExactTrilinear(c, s.out);
             s.valid = true;
             ++carried_;
         }

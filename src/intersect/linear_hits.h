@@ -23,9 +23,11 @@
 
 namespace isocut {
 
-// F(α), F(β) for one span; valid is false for an empty or non-finite span.
+// F(α), F(β) for one span, and α, β themselves (cube-local, snapped onto
+// the faces by spanSegment); valid is false for an empty or non-finite span.
 struct LinearSpan {
     double fIn = 0, fOut = 0;
+    openvdb::math::Vec3d in{0.0}, out{0.0};
     bool valid = false;
 };
 
