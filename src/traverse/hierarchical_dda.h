@@ -1,9 +1,10 @@
 // Hierarchical traversal over the transverse MaskGrid's tree: empty space is
 // skipped a whole node at a time (an absent root entry or inactive root tile:
 // 4096^3; an inactive tile of a 4096^3 internal node: 128^3; of a 128^3 node:
-// 8^3), and inside a leaf, or an active tile (every cube transverse), the
-// voxel-level DDA of ray_cells.h steps cube by cube. It reports exactly the
-// spans FlatDda reports, bit for bit.
+// 8^3, or the aligned 16^3 or 32^3 block of such tiles around it when the
+// node's masks say the whole block is empty), and inside a leaf, or an active
+// tile (every cube transverse), the voxel-level DDA of ray_cells.h steps cube
+// by cube. It reports exactly the spans FlatDda reports, bit for bit.
 //
 // Why not OpenVDB's math::VolumeHDDA / tools::VolumeRayIntersector: they step
 // with math::DDA, which accumulates tNext += tDelta (the times drift from the
@@ -13,10 +14,11 @@
 // made to agree bitwise with the flat DDA. They also need a finite ray clipped
 // by math::Ray (which drops segments shorter than 1e-5) and can loop on a
 // semi-infinite ray against an empty grid (OpenVDB #1710). Here the skipping
-// is a few lines over the tree's node levels: the cell's node is found with a
-// ValueAccessor (probeConstLeaf, getValueDepth, isValueOn), the time the ray
-// leaves an empty node comes from planeTime, and the DDA re-enters at c(t)
-// through RayCells::start, the same state the flat DDA is in at that time.
+// is a few lines over the tree's node levels: the cell's 128^3 node comes from
+// a ValueAccessor (its child and value masks answer leaf, active tile or empty
+// tile; above that level getValueDepth and isValueOn), the time the ray leaves
+// an empty region comes from plane_time.h, and the DDA re-enters at c(t)
+// through RayCells::skipRegion, the same state the flat DDA is in at that time.
 //
 // Expensive header (openvdb.h): include it from .cpp files only. An object
 // holds a ValueAccessor and so is per thread: build one per grid and copy it
