@@ -1,8 +1,9 @@
 // A whole first-hit frame of a paper dataset (CThead when ../shared/volumes
 // has it, else its generated stand-in) as isocut-bench's table1 frames it:
 // the paper's linear finder and normals, shaded, at 300² and 1024², with each
-// traversal and `auto`. For profiling the cast (perf record this), not for
-// the figures in BENCHMARKS.md (isocut-bench times those side by side).
+// traversal and `auto`; and table1's cuts extracted from the CThead buffer.
+// For profiling (perf record this) and the kernel section of BENCHMARKS.md;
+// its tables come from isocut-bench, which times runs side by side.
 // The single_thread variants run on one TBB thread: their CPU time is the
 // cost of a frame's work even on a busy machine (with two threads, idle TBB
 // workers spin and the process's CPU time is not the work's).
