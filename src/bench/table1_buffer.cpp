@@ -28,6 +28,7 @@ BufferColumns bufferColumns(const BenchDataset& d, const Camera& cam, int repeat
     for (auto& c : paperCuts(d)) cuts.push_back(std::move(c));
     std::vector<double> ratios;
     CutImage frame;
+    double coldExtractMs = 0;  // the slowest cut's median
     for (const NamedCut& c : cuts) {
         CastOptions direct = o;
         direct.cuts = c.cuts;
@@ -37,7 +38,7 @@ BufferColumns bufferColumns(const BenchDataset& d, const Camera& cam, int repeat
             std::max(repeats, 3),
             {[&] { (void)extractImage(*d.volume, buffer, cam, c.cuts, o); }, caster(*d.volume, cam, direct)});
         b.cells.push_back(Cell::ms(warm));
-        b.coldExtractMs = std::max(b.coldExtractMs, cold[0].median * 1e3);
+        coldExtractMs = std::max(coldExtractMs, cold[0].median * 1e3);
         ratios.push_back(cold[1].median / warm.median);
         if (!b.extractText.empty()) b.extractText += " / ";
         b.extractText += Cell::number(warm.median * 1e3, 3).text;
@@ -47,7 +48,7 @@ BufferColumns bufferColumns(const BenchDataset& d, const Camera& cam, int repeat
     b.bufferMB = double(buffer.size()) / 1e6;
     b.cells.push_back(Cell::number(*b.bufferMB, 3));
     b.cells.push_back(Cell::number(double(buffer.hitCount()) / double(buffer.pixelCount()), 3));
-    b.cells.push_back(Cell::number(b.coldExtractMs, 3));
+    b.cells.push_back(Cell::number(coldExtractMs, 3));
     b.bytesPerHit = buffer.bytesPerHit();
     return b;
 }

@@ -20,7 +20,6 @@ struct BufferColumns {
     std::vector<Cell> cells;
     std::optional<double> castBufferMs, bufferMB;
     std::optional<double> castOverExtract;  // smallest cast-the-cut / extract-the-cut ratio
-    double coldExtractMs = 0;               // slowest cut's median, each extraction right after a cast
     int bytesPerHit = 0;
     std::string extractText;  // "a / b / c / d" ms
 };

@@ -335,7 +335,8 @@ RayCut CutView::ray(int x, int y) const
     r.groupOf_ = cuts_.groupTable().data();
     r.groupCount_ = cuts_.groupCount();
     const float fx = float(x), fy = float(y);
-    const float len = rayLength(fx, fy);
+    // Without planes (an uncut cast, per pixel) no ray length is needed.
+    const float len = cuts_.empty() ? 1.0f : rayLength(fx, fy);
     auto numDen = [&](int plane, float& num, float& den) {
         const Coefficients& k = coef_[std::size_t(plane)];
         num = (k.an + k.cn * fy) + k.bn * fx;

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace isocut {
@@ -346,8 +347,12 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
     const CutSet& cuts = view.cuts();
     const bool oneGroup = !shader.composite_ && shader.plain_ && cuts.groupCount() == 1;
     const int intervals = int(cuts.intervals().size());
-    const std::size_t looks = std::min<std::size_t>(style.surfaces.size(), shader.colour_.size());
-    const ShadeTable shade(std::span<const Rgb8>(shader.colour_.data(), looks), toRgb8(SurfaceLook{}.colour));
+    std::optional<ShadeTable> shade;  // the plain rows' colours
+    if (oneGroup)
+        shade.emplace(
+            std::span<const Rgb8>(shader.colour_.data(),
+                                  std::min<std::size_t>(style.surfaces.size(), shader.colour_.size())),
+            toRgb8(SurfaceLook{}.colour));
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         CutView::Row row;
         std::vector<std::uint32_t> shown;
@@ -356,7 +361,7 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
             if (oneGroup) {
-                plainRow(buffer, row, intervals, y, rgb, z, style.background, shade, shown);
+                plainRow(buffer, row, intervals, y, rgb, z, style.background, *shade, shown);
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);

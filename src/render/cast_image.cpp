@@ -27,9 +27,6 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     const ShadingSetup setup(volume, o);
     const CutShader shader(view, setup.style, setup.layout);
     const bool firstOnly = shader.stopsAtFirstKeptHit();
-    // Without planes every ray keeps everything: one RayCut for all pixels.
-    const bool uncut = view.cuts().empty();
-    const RayCut uncutRay = view.ray(0, 0);
 
     const int width = camera.width, height = camera.height;
     CastImage img;
@@ -56,7 +53,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
                 for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
                     const Ray world = view.rays().pixelRay(x, y);
                     const IndexRay ray = indexRay(world, volume.worldToIndex());
-                    const RayCut cut = uncut ? uncutRay : view.ray(x, y);
+                    const RayCut cut = view.ray(x, y);
                     tally.samples.clear();
                     std::uint32_t count = 0;
                     bool found = false;

@@ -122,30 +122,28 @@ TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, doub
         const openvdb::Coord ijk(cur.cell[0], cur.cell[1], cur.cell[2]);
         // One accessor query per region in the common case: the 128^3 node
         // (cached) answers leaf, active tile or empty tile from its masks.
-        const LeafT* leaf = nullptr;
+        const LeafT* leaf = nullptr;  // else a tile: active (all transverse) or empty
         int log2 = int(LeafT::TOTAL);
         bool active = true;
         if (const LowerT* lower = acc_.template probeConstNode<LowerT>(ijk)) {
             const openvdb::Index i = LowerT::coordToOffset(ijk);
             if (lower->isChildMaskOn(i))
-                leaf = acc_.probeConstLeaf(ijk);
+                leaf = lower->probeConstLeaf(ijk);
             else if (!(active = lower->isValueMaskOn(i)))
                 log2 = emptyBlockLog2(*lower, i);
         } else {
             log2 = regionLog2(acc_.getValueDepth(ijk));
             active = acc_.isValueOn(ijk);
         }
-        if (!leaf) {
-            if (!active) {
-                // Empty region: leave it at the earliest of its far faces.
-                ++n.nodesSkipped;
-                if (++moves > bound) {
-                    ++n.overruns;
-                    return n;
-                }
-                if (!(rc.skipRegion(cur, log2, box_, seg.tExit) < seg.tExit)) return n;
-                continue;
+        if (!active) {
+            // Empty region: leave it at the earliest of its far faces.
+            ++n.nodesSkipped;
+            if (++moves > bound) {
+                ++n.overruns;
+                return n;
             }
+            if (!(rc.skipRegion(cur, log2, box_, seg.tExit) < seg.tExit)) return n;
+            continue;
         }
         // A leaf, or an active tile (every cube in it is transverse): step
         // cube by cube until the ray leaves this region.
