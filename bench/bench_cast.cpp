@@ -13,9 +13,14 @@
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 
+#include "shade/shade_table.h"
+
 #include <benchmark/benchmark.h>
+#include <cstring>
 #include <map>
+#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 namespace isocut {
@@ -50,8 +55,11 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
 // Extraction of table1's cuts from the CThead buffer, the output image
 // reused as the viewer's frame loop does (the buffer stays warm in cache
 // between frames, as it does while a user drags a cut).
-void BM_ExtractCThead(benchmark::State& state, int cut)
+void BM_ExtractCThead(benchmark::State& state, int cut, int threads)
 {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    threads > 0 ? std::size_t(threads)
+                                                : tbb::this_task_arena::max_concurrency());
     const BenchDataset& d = cthead();
     const Camera cam = d.camera(int(state.range(0)));
     const CastOptions o = paperCast("linear");
@@ -68,6 +76,45 @@ void BM_ExtractCThead(benchmark::State& state, int cut)
     state.SetLabel(cut == 0 ? "uncut" : cuts[std::size_t(cut - 1)].name);
 }
 
+// Lower bounds for any extraction, from the same buffer with the same TBB row
+// loop: floor_first_hit shows each pixel's first hit with no cut at all (its
+// offset, its intensity, a table lookup, the colour written); floor_copy only
+// copies a finished image of that size. Against a direct cast they bound the
+// cast/extract ratio any extraction by comparisons can reach.
+void BM_ExtractFloorCThead(benchmark::State& state, bool copyOnly)
+{
+    const BenchDataset& d = cthead();
+    const Camera cam = d.camera(int(state.range(0)));
+    static std::map<int, HitBuffer> buffers;
+    if (!buffers.count(cam.width))
+        buffers.emplace(cam.width, castBuffer(*d.volume, cam, paperCast("linear")));
+    const HitBuffer& buffer = buffers.at(cam.width);
+    const int w = buffer.width(), h = buffer.height();
+    const ShadeTable shade(std::span<const Rgb8>(), Rgb8{230, 217, 191});
+    Rgb8Image out(w, h);
+    const Rgb8Image finished = extractImage(*d.volume, buffer, cam, CutSet(), paperCast("linear")).colour;
+    for (auto _ : state) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y < rows.end(); ++y) {
+                std::uint8_t* rgb = out.pixel(0, y);
+                if (copyOnly) {
+                    std::memcpy(rgb, finished.pixel(0, y), std::size_t(3 * w));
+                    continue;
+                }
+                const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
+                const std::uint8_t* intensity = buffer.intensity().data();
+                for (int x = 0; x < w; ++x) {
+                    const Rgb8 c = off[x + 1] > off[x] ? shade(0, intensity[off[x]]) : Rgb8{0, 0, 0};
+                    rgb[3 * x] = c.r;
+                    rgb[3 * x + 1] = c.g;
+                    rgb[3 * x + 2] = c.b;
+                }
+            }
+        });
+        benchmark::DoNotOptimize(out.rgb.data());
+    }
+}
+
 #define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()
 BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
@@ -75,10 +122,16 @@ BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) S
 BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
 #define EXTRACT_SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
-BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0) EXTRACT_SIZES;
-BENCHMARK_CAPTURE(BM_ExtractCThead, cut1, 1) EXTRACT_SIZES;
-BENCHMARK_CAPTURE(BM_ExtractCThead, cut2, 2) EXTRACT_SIZES;
-BENCHMARK_CAPTURE(BM_ExtractCThead, cut3, 3) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0, 0) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut1, 1, 0) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut2, 2, 0) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut3, 3, 0) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_first_hit, false) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_copy, true) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, uncut_single_thread, 0, 1) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_single_thread, 1, 1) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut2_single_thread, 2, 1) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut3_single_thread, 3, 1) EXTRACT_SIZES;
 
 }  // namespace
 }  // namespace isocut
