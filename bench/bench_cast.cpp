@@ -55,17 +55,19 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
 // Extraction of table1's cuts from the CThead buffer, the output image
 // reused as the viewer's frame loop does (the buffer stays warm in cache
 // between frames, as it does while a user drags a cut).
-void BM_ExtractCThead(benchmark::State& state, int cut, int threads)
+void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps = false)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
                                                 : tbb::this_task_arena::max_concurrency());
     const BenchDataset& d = cthead();
     const Camera cam = d.camera(int(state.range(0)));
-    const CastOptions o = paperCast("linear");
-    static std::map<int, HitBuffer> buffers;
-    if (!buffers.count(cam.width)) buffers.emplace(cam.width, castBuffer(*d.volume, cam, o));
-    const HitBuffer& buffer = buffers.at(cam.width);
+    CastOptions o = paperCast("linear");
+    o.caps = caps;
+    static std::map<std::pair<int, bool>, HitBuffer> buffers;
+    const std::pair key{cam.width, caps};
+    if (!buffers.count(key)) buffers.emplace(key, castBuffer(*d.volume, cam, o));
+    const HitBuffer& buffer = buffers.at(key);
     const std::vector<NamedCut> cuts = paperCuts(d);
     const CutSet set = cut == 0 ? CutSet() : cuts[std::size_t(cut - 1)].cuts;
     CutImage out;
@@ -73,7 +75,8 @@ void BM_ExtractCThead(benchmark::State& state, int cut, int threads)
         extractImage(*d.volume, buffer, cam, set, o, out);
         benchmark::DoNotOptimize(out.colour.rgb.data());
     }
-    state.SetLabel(cut == 0 ? "uncut" : cuts[std::size_t(cut - 1)].name);
+    state.SetLabel((cut == 0 ? std::string("uncut") : cuts[std::size_t(cut - 1)].name) +
+                   (caps ? ", caps" : ""));
 }
 
 // Lower bounds for any extraction, from the same buffer with the same TBB row
@@ -126,6 +129,8 @@ BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut1, 1, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut2, 2, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut3, 3, 0) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_caps, 1, 0, true) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut2_caps, 2, 0, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_first_hit, false) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_copy, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, uncut_single_thread, 0, 1) EXTRACT_SIZES;

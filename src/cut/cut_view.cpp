@@ -320,13 +320,26 @@ float CutView::rayLength(float fx, float fy) const
 
 CutView::Crossing CutView::crossing(int plane, int x, int y) const
 {
+    return crossing(plane, x, y, rayLength(float(x), float(y)));
+}
+
+CutView::Crossing CutView::crossing(int plane, int x, int y, float len) const
+{
     const Coefficients& k = coef_[std::size_t(plane)];
     const float fx = float(x), fy = float(y);
-    const float len = rayLength(fx, fy);
     const float num = (k.an + k.cn * fy) + k.bn * fx;
     const float den = (k.ad + k.cd * fy) + k.bd * fx;
     const bool par = isParallel(den, len);
     return {planeDepth(num, den, len, par), par, !par && den > 0.0f};
+}
+
+Ray CutView::pixelRay(int x, int y, float length) const
+{
+    if (!perspective_) return rays_.pixelRay(x, y);  // no normalisation to save
+    const float fx = float(x), fy = float(y);
+    const glm::dvec3 d((d0_[0] + dy_[0] * fy) + dx_[0] * fx, (d0_[1] + dy_[1] * fy) + dx_[1] * fx,
+                       (d0_[2] + dy_[2] * fy) + dx_[2] * fx);
+    return Ray{rays_.camera().eye, d * (1.0 / double(length))};
 }
 
 RayCut CutView::ray(int x, int y) const
@@ -337,6 +350,7 @@ RayCut CutView::ray(int x, int y) const
     const float fx = float(x), fy = float(y);
     // Without planes (an uncut cast, per pixel) no ray length is needed.
     const float len = cuts_.empty() ? 1.0f : rayLength(fx, fy);
+    r.length_ = len;
     auto numDen = [&](int plane, float& num, float& den) {
         const Coefficients& k = coef_[std::size_t(plane)];
         num = (k.an + k.cn * fy) + k.bn * fx;
@@ -385,11 +399,12 @@ void CutView::evaluateRow(int y, Row& row) const
 
     float* len = row.slot(0);
     if (cuts_.empty()) {
+        std::fill_n(len, W, 1.0f);  // as ray() reports it; no plane needs it
         for (int g = 0; g < G; ++g) {
             std::fill_n(row.slot(1 + g), W, 0.0f);
             std::fill_n(row.slot(1 + G + g), W, kInf);
         }
-        return;  // no plane needs the ray lengths
+        return;
     }
     if (perspective_)
         rowLength(len, W, d0_[0] + dy_[0] * fy, d0_[1] + dy_[1] * fy, d0_[2] + dy_[2] * fy, dx_[0], dx_[1],

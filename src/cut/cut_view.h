@@ -50,11 +50,19 @@ class CutView {
         bool facing;
     };
     Crossing crossing(int plane, int x, int y) const;
+    // The same, with the pixel's ray length given (RayCut::length()).
+    Crossing crossing(int plane, int x, int y, float length) const;
+
+    // Pixel (x, y)'s ray from the cut's own float coefficients, given its
+    // length (RayCut::length()): rays().pixelRay() to float precision without
+    // its double normalisation, for per-pixel work such as shading a cap.
+    Ray pixelRay(int x, int y, float length) const;
 
     // One image row of cuts, for loops over pixels; reuse it across rows (it
     // allocates only when the width or the set's size grows).
     class Row {
       public:
+        const float* length() const { return data_.data(); }  // L per pixel (RayCut::length())
         const float* near(int group) const { return &data_[std::size_t(1 + group) * width_]; }
         const float* far(int group) const { return &data_[std::size_t(1 + groups_ + group) * width_]; }
         const float* t0(int i) const { return &data_[std::size_t(1 + 2 * groups_ + i) * width_]; }
@@ -67,7 +75,8 @@ class CutView {
       private:
         friend class CutView;
         float* slot(int i) { return &data_[std::size_t(i) * width_]; }
-        std::vector<float> data_;  // L, near per group, far per group, t0 and t1 per interval
+        std::vector<float>
+            data_;  // L (1 without planes), near per group, far per group, t0 and t1 per interval
         std::size_t width_ = 0;
         int groups_ = 0;
         int intervals_ = 0;
@@ -97,6 +106,7 @@ inline RayCut CutView::Row::at(int x) const
     r.groupCount_ = groups_;
     r.end_ = -std::numeric_limits<float>::infinity();
     const std::size_t i = std::size_t(x);
+    r.length_ = data_[i];
     for (int g = 0; g < groups_; ++g) {
         r.near_[std::size_t(g)] = near(g)[i];
         r.far_[std::size_t(g)] = far(g)[i];

@@ -145,6 +145,28 @@ template <class Hits> Rgb8 CutShader::effectColourOf(const Hits& hits, int i, in
     return shadePixel(base, quantizeIntensity(q));
 }
 
+Rgb8 CutShader::capColour(const std::vector<int>& planes, float t, int surface, float rayLength, int x,
+                          int y) const
+{
+    // The face's plane: the one that crosses this ray exactly there.
+    const CutSet& cuts = view_.cuts();
+    glm::dvec3 n = cuts.planes()[std::size_t(planes.front())].normal;
+    if (planes.size() > 1)
+        for (int k : planes) {
+            const CutView::Crossing cr = view_.crossing(k, x, y, rayLength);
+            if (cr.facing && cr.t == t) {
+                n = cuts.planes()[std::size_t(k)].normal;
+                break;
+            }
+        }
+    const Ray r = view_.pixelRay(x, y, rayLength);
+    const glm::dvec3 p = r.at(double(t));
+    const Rgb8 base = style_.capColour ? toRgb8(style_.capColour(p, surface)) : colour_[std::size_t(surface)];
+    // The face looks back along the ray: -N, as D·N > 0 for a face the ray enters.
+    const float q = style_.lighting->intensity(glm::vec3(p), glm::vec3(-n), glm::vec3(-r.dir));
+    return shadePixel(base, quantizeIntensity(q));
+}
+
 template <class Hits>
 CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x, int y) const
 {
@@ -162,12 +184,23 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
     // Translucency and/or caps: hits and cut faces in depth order.
     const CutSet& cuts = view_.cuts();
     const bool caps = style_.caps, translucent = style_.translucency;
+    // Opaque surfaces (caps alone): the first colour added is the pixel,
+    // exactly what compositing it at opacity 1 over the background gives.
     FrontToBack acc;
+    Rgb8 first = style_.background;
+    bool done = false;
     float shownDepth = kInf;
     auto add = [&](Rgb8 colour, int surface, float t) {
-        acc.add(colour, translucent ? opacity_[std::size_t(surface)] : 1.0f);
+        if (translucent) {
+            acc.add(colour, opacity_[std::size_t(surface)]);
+        } else {
+            first = colour;
+            done = true;
+        }
         if (shownDepth == kInf) shownDepth = t;
     };
+    auto opaque = [&] { return translucent ? acc.opaque() : done; };
+    auto result = [&] { return Pixel{translucent ? acc.over(style_.background) : first, shownDepth}; };
 
     std::array<Face, CutSet::kMaxGroups + CutSet::kMaxIntervals> faces;
     int faceCount = 0, next = 0;
@@ -185,6 +218,24 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
         }
         std::sort(faces.begin(), faces.begin() + faceCount,
                   [](const Face& a, const Face& b) { return a.t < b.t; });
+    }
+    // Without a cut face on this ray no cap can be drawn, so which solids the
+    // ray is in does not matter (most pixels of a cut view).
+    const bool tracksInside = faceCount > 0;
+    if (!tracksInside && !translucent) {
+        const float end = rc.end();
+        for (int i = 0; i < count; ++i) {
+            const float t = hits.depth(i);
+            if (t > end) break;
+            const int s = hits.surface(i);
+            if (rc.visible(t, s)) {
+                add(colourOf(hits, i, x, y), s, t);
+                break;
+            }
+        }
+        return result();
+    }
+    if (tracksInside) {
         // Solids the eye is in: those whose first crossing is an Exit.
         std::uint64_t seen = 0;
         for (int i = 0; i < count; ++i) {
@@ -200,34 +251,20 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
         for (int j = inside.n - 1; j >= 0; --j) {
             const int s = inside.s[std::size_t(j)];
             if (!((f.groups >> rc.groupOf(s)) & 1u) || !rc.visible(f.t, s)) continue;
-            // The face's plane: the one that crosses this ray exactly there.
-            glm::dvec3 n = cuts.planes()[std::size_t(f.planes->front())].normal;
-            for (int k : *f.planes) {
-                const CutView::Crossing cr = view_.crossing(k, x, y);
-                if (cr.facing && cr.t == f.t) {
-                    n = cuts.planes()[std::size_t(k)].normal;
-                    break;
-                }
-            }
-            const Ray r = view_.rays().pixelRay(x, y);
-            const glm::dvec3 p = r.at(double(f.t));
-            const Rgb8 base = style_.capColour ? toRgb8(style_.capColour(p, s)) : colour_[std::size_t(s)];
-            // The face looks back along the ray: -N, as D·N > 0 for a face the ray enters.
-            const float q = style_.lighting->intensity(glm::vec3(p), glm::vec3(-n), glm::vec3(-r.dir));
-            add(shadePixel(base, quantizeIntensity(q)), s, f.t);
+            add(capColour(*f.planes, f.t, s, rc.length(), x, y), s, f.t);
             return;
         }
     };
 
-    for (int i = 0; i < count && !acc.opaque(); ++i) {
+    for (int i = 0; i < count && !opaque(); ++i) {
         const float t = hits.depth(i);
-        while (next < faceCount && faces[std::size_t(next)].t <= t && !acc.opaque())
+        while (next < faceCount && faces[std::size_t(next)].t <= t && !opaque())
             drawCap(faces[std::size_t(next++)]);
-        if (acc.opaque()) break;
+        if (opaque()) break;
         if (next >= faceCount && t > rc.end()) break;
         const int s = hits.surface(i);
         if (rc.visible(t, s)) add(colourOf(hits, i, x, y), s, t);
-        if (caps) {
+        if (tracksInside) {
             const Crossing k = hits.crossing(i);
             if (k == Crossing::Enter)
                 inside.push(s);
@@ -235,13 +272,65 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
                 inside.remove(s);
         }
     }
-    while (next < faceCount && !acc.opaque()) drawCap(faces[std::size_t(next++)]);
-    return {acc.over(style_.background), shownDepth};
+    while (next < faceCount && !opaque()) drawCap(faces[std::size_t(next++)]);
+    return result();
 }
 
 CutShader::Pixel CutShader::shade(std::span<const HitSample> hits, const RayCut& cut, int x, int y) const
 {
     return shadeHits(SampleHits{hits, layout_.has(Channel::SurfaceKind)}, cut, x, y);
+}
+
+// shadeHits for caps on one surface group with keep planes only and opaque
+// surfaces (a plane dragged through the volume), on the row arrays: with one
+// group every solid counts at the near face and no hit before it is
+// visible, so a pixel shows the cap of the solid entered last if the crossings
+// before the face leave the ray inside one, and otherwise its first kept hit.
+void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
+                        const ShadeTable& shade) const
+{
+    const int width = buf.width();
+    const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
+    const float* depth = buf.depth().data();
+    const std::uint8_t* kind = buf.surfaceKind().data();
+    const std::uint8_t* intensity = buf.intensity().data();
+    const float* nearT = row.near(0);
+    const float* farT = row.far(0);
+    const float* length = row.length();
+    const std::vector<int>& planes = view_.cuts().keepPlanes(0);
+    for (int x = 0; x < width; ++x) {
+        const float n = nearT[x], f = farT[x];
+        std::uint32_t h = off[x];
+        const std::uint32_t e = off[x + 1];
+        if (n > 0.0f && n < kInf && n <= f) {
+            InsideStack inside;
+            std::uint64_t seen = 0;  // solids the eye is in: first crossing an Exit
+            for (std::uint32_t i = h; i < e; ++i) {
+                const Crossing k = crossingOf(kind[i]);
+                const int s = surfaceOf(kind[i]);
+                if (k == Crossing::Touch || ((seen >> s) & 1u)) continue;
+                seen |= std::uint64_t(1) << s;
+                if (k == Crossing::Exit) inside.push(s);
+            }
+            for (; h < e && depth[h] < n; ++h) {
+                const Crossing k = crossingOf(kind[h]);
+                if (k == Crossing::Enter)
+                    inside.push(surfaceOf(kind[h]));
+                else if (k == Crossing::Exit)
+                    inside.remove(surfaceOf(kind[h]));
+            }
+            if (inside.n > 0) {
+                write(rgb, z, x, capColour(planes, n, inside.s[std::size_t(inside.n - 1)], length[x], x, y),
+                      n);
+                continue;
+            }
+        }
+        while (h < e && depth[h] < n) ++h;
+        if (h < e && depth[h] <= f)
+            write(rgb, z, x, shade(surfaceOf(kind[h]), intensity[h]), depth[h]);
+        else
+            write(rgb, z, x, style_.background, kInf);
+    }
 }
 
 namespace {
@@ -291,8 +380,12 @@ void shadeRow(const HitBuffer& buf, const std::uint32_t* shown, int width, std::
     }
 }
 
-void plainRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
-              float* z, Rgb8 background, const ShadeTable& shade, std::vector<std::uint32_t>& shown)
+// Not inlined into extract()'s row loop: there, next to the general and the
+// caps paths, GCC allocates its registers worse (measured: 10% more
+// instructions per pixel).
+[[gnu::noinline]] void plainRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y,
+                                std::uint8_t* rgb, float* z, Rgb8 background, const ShadeTable& shade,
+                                std::vector<std::uint32_t>& shown)
 {
     const int width = buf.width();
     shown.resize(std::size_t(width));
@@ -347,21 +440,31 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
     const CutSet& cuts = view.cuts();
     const bool oneGroup = !shader.composite_ && shader.plain_ && cuts.groupCount() == 1;
     const int intervals = int(cuts.intervals().size());
+    const bool capsOneGroup = style.caps && !style.translucency && shader.plain_ && cuts.groupCount() == 1 &&
+                              intervals == 0 && !cuts.empty();
     std::optional<ShadeTable> shade;  // the plain rows' colours
-    if (oneGroup)
+    if (oneGroup || capsOneGroup)
         shade.emplace(
             std::span<const Rgb8>(shader.colour_.data(),
                                   std::min<std::size_t>(style.surfaces.size(), shader.colour_.size())),
             toRgb8(SurfaceLook{}.colour));
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-        CutView::Row row;
-        std::vector<std::uint32_t> shown;
+        // Per thread, kept from task to task and frame to frame: tasks are a
+        // row or two, and allocating and zeroing these per task cost 10% of a
+        // plain extraction. A task runs no nested parallel work, so nothing
+        // else on this thread uses them meanwhile.
+        thread_local CutView::Row row;
+        thread_local std::vector<std::uint32_t> shown;
         for (int y = rows.begin(); y < rows.end(); ++y) {
             view.evaluateRow(y, row);
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
             if (oneGroup) {
                 plainRow(buffer, row, intervals, y, rgb, z, style.background, *shade, shown);
+                continue;
+            }
+            if (capsOneGroup) {
+                shader.capsRow(buffer, row, y, rgb, z, *shade);
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);

@@ -43,6 +43,8 @@
 
 namespace isocut {
 
+class ShadeTable;
+
 struct SurfaceLook {
     Rgb colour{0.9f, 0.85f, 0.75f};
     float opacity = 1.0f;  // used with translucency only
@@ -101,6 +103,11 @@ class CutShader {
   private:
     friend void extract(const HitBuffer&, const CutView&, const ExtractStyle&, CutImage&);
     template <class Hits> Pixel shadeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
+    // The cap of `surface` on a cut face at depth t made by one of `planes`.
+    Rgb8 capColour(const std::vector<int>& planes, float t, int surface, float rayLength, int x, int y) const;
+    // A row of caps for one surface group, keep planes only, opaque surfaces.
+    void capsRow(const HitBuffer& buffer, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
+                 const ShadeTable& shade) const;
     template <class Hits> Rgb8 colourOf(const Hits& hits, int i, int x, int y) const;
     template <class Hits> [[gnu::noinline]] Rgb8 effectColourOf(const Hits& hits, int i, int x, int y) const;
 

@@ -48,6 +48,10 @@ class RayCut {
     // No depth beyond this is visible for any surface (the largest far).
     float end() const { return end_; }
 
+    // The length L of the ray's unnormalised direction (cut/cut_view.h), for
+    // CutView::crossing without recomputing it.
+    float length() const { return length_; }
+
   private:
     friend class CutView;
     friend class CutDepthBuffers;
@@ -56,6 +60,7 @@ class RayCut {
     int groupCount_ = 0;
     int removedCount_ = 0;
     float end_ = 0.0f;
+    float length_ = 1.0f;
     // Only the first groupCount_ / removedCount_ entries are set: a RayCut is
     // made per pixel, and clearing the rest would cost more than the cut.
     std::array<float, CutSet::kMaxGroups> near_;

@@ -51,6 +51,7 @@ BlinnPhong::BlinnPhong(const Lighting& lighting, const Material& material)
     validate(lighting, material);
     ambient_ = lighting.ambient * material.ambient;
     shininess_ = material.shininess;
+    wholeShininess_ = shininess_ <= 256.0f && shininess_ == std::floor(shininess_) ? int(shininess_) : -1;
     twoSided_ = material.twoSided;
     lights_.reserve(lighting.lights.size());
     for (const Light& light : lighting.lights) {

@@ -57,13 +57,28 @@ class BlinnPhong {
             const float nh = glm::dot(n, hv);
             // n·h > 0 also rejects NaN; |l + v| ≈ 0 leaves h undefined.
             if (nh > 0.0f && hlen2 > kTinyLength2 && light.specular > 0.0f)
-                sum += light.specular * std::pow(nh / std::sqrt(hlen2), shininess_);
+                sum += light.specular * specularPower(nh / std::sqrt(hlen2));
         }
         if (!(sum > 0.0f)) return 0.0f;
         return sum < 1.0f ? sum : 1.0f;
     }
 
     float ambient() const { return ambient_; }
+
+    // x^shininess for x in (0, 1]. Whole exponents up to 256 (what scenes
+    // use) by repeated squaring: a handful of multiplies instead of powf's
+    // log and exp, with a relative error of about shininess ulps (< 3e-5 at
+    // 256, far below an intensity byte's 1/510); others through std::pow.
+    float specularPower(float x) const
+    {
+        if (wholeShininess_ < 0) return std::pow(x, shininess_);
+        float result = 1.0f;
+        for (int e = wholeShininess_; e; e >>= 1) {
+            if (e & 1) result *= x;
+            x *= x;
+        }
+        return result;
+    }
 
   private:
     enum class Kind { Directional, Headlight, Point };
@@ -78,6 +93,7 @@ class BlinnPhong {
     std::vector<Prepared> lights_;
     float ambient_;
     float shininess_;
+    int wholeShininess_;  // shininess_ when a whole number <= 256, else -1
     bool twoSided_;
 };
 

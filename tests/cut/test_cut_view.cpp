@@ -313,6 +313,20 @@ TEST(CutView, RowsEqualSinglePixelEvaluationBitwise)
                     ASSERT_TRUE(sameBits(a.removed(i).t1, b.removed(i).t1));
                 }
                 ASSERT_TRUE(sameBits(a.end(), b.end()));
+                // The carried ray length gives the same crossings, and a ray
+                // equal to the camera's to float precision.
+                ASSERT_TRUE(sameBits(a.length(), b.length()));
+                for (int k = 0; k < int(cuts.planes().size()); ++k) {
+                    const CutView::Crossing c = view.crossing(k, x, y),
+                                            d = view.crossing(k, x, y, a.length());
+                    ASSERT_TRUE(sameBits(c.t, d.t) && c.parallel == d.parallel && c.facing == d.facing);
+                }
+                if (!cuts.empty()) {
+                    const Ray fast = view.pixelRay(x, y, a.length()), exact = view.rays().pixelRay(x, y);
+                    EXPECT_LT(glm::length(fast.dir - exact.dir), 1e-6);
+                    EXPECT_LT(glm::length(fast.origin - exact.origin),
+                              1e-6 * (1.0 + glm::length(exact.origin)));
+                }
             }
         }
     }

@@ -372,7 +372,8 @@ TEST(Extract, EqualsTheDirectCastPathForEveryEffect)
 {
     std::mt19937 rng(77);
     const BlinnPhong lighting(Lighting{}, Material{});
-    for (int trial = 0; trial < 48; ++trial) {
+    int capsOnKeepOnlyCuts = 0;  // cap pixels of one-group keep-only sets (their own row loop)
+    for (int trial = 0; trial < 96; ++trial) {
         const int w = 15, h = 9;
         ExtractStyle st = lookStyle();
         st.lighting = &lighting;
@@ -391,7 +392,10 @@ TEST(Extract, EqualsTheDirectCastPathForEveryEffect)
                 s.texture = std::uint16_t(word(rng));
             }
         const HitBuffer buf = bufferOf(w, h, layout, px);
-        const CutSet cuts = testing::randomCutSet(rng, 6);
+        // Half the sets keep-only for all surfaces: the paper's cut, which
+        // extraction runs on its own row loops (with caps too).
+        const bool keepOnly = trial % 8 >= 4;
+        const CutSet cuts = testing::randomCutSet(rng, 6, !keepOnly, !keepOnly);
         const CutView view(perspectiveCamera(w, h, testing::randomUnit(rng) * 10.0), cuts);
         const CutImage img = extract(buf, view, st);
         const CutShader shader(view, st, layout);
@@ -408,8 +412,11 @@ TEST(Extract, EqualsTheDirectCastPathForEveryEffect)
                 const CutShader::Pixel p = shader.shade(ray, x, y);
                 ASSERT_EQ(pixelOf(img, x, y), p.colour) << "trial " << trial << " pixel " << x << "," << y;
                 ASSERT_EQ(img.depth.at(x, y), p.depth) << "trial " << trial;
+                const RayCut rc = view.ray(x, y);
+                if (st.caps && keepOnly && !cuts.empty() && p.depth == rc.near(0)) ++capsOnKeepOnlyCuts;
             }
     }
+    EXPECT_GT(capsOnKeepOnlyCuts, 100);
 }
 
 }  // namespace

@@ -90,6 +90,27 @@ TEST(BlinnPhong, MatchesTheFormulaForRandomLightsAndNormals)
     EXPECT_GT(nonTrivial, 5000);
 }
 
+TEST(BlinnPhong, SpecularPowerIsPowToFarBelowAnIntensityByte)
+{
+    // Whole exponents go by repeated squaring, others through std::pow.
+    for (float shininess : {0.0f, 1.0f, 2.0f, 7.0f, 24.0f, 32.0f, 100.0f, 256.0f, 2.5f, 300.0f}) {
+        Material m;
+        m.shininess = shininess;
+        const BlinnPhong phong(Lighting{}, m);
+        for (int i = 1; i <= 1000; ++i) {
+            const float x = float(i) / 1000.0f;
+            const float want = std::pow(x, shininess);
+            const float got = phong.specularPower(x);
+            if (shininess == std::floor(shininess) && shininess <= 256.0f)
+                // Each squaring doubles the relative error: about shininess ulps.
+                EXPECT_LE(std::fabs(got - want), (shininess + 1.0f) * 1.2e-7f * want)
+                    << "x=" << x << " shininess=" << shininess;
+            else
+                EXPECT_EQ(got, want) << "x=" << x << " shininess=" << shininess;
+        }
+    }
+}
+
 TEST(BlinnPhong, TwoSidedFlipsBackFacingNormals)
 {
     Lighting lighting;
