@@ -180,10 +180,16 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
         }
         return {style_.background, kInf};
     }
+    return style_.translucency ? compositeHits<true>(hits, rc, x, y) : compositeHits<false>(hits, rc, x, y);
+}
 
-    // Translucency and/or caps: hits and cut faces in depth order.
+// Translucency and/or caps: hits and cut faces in depth order.
+template <bool kTranslucent, class Hits>
+CutShader::Pixel CutShader::compositeHits(const Hits& hits, const RayCut& rc, int x, int y) const
+{
+    const int count = hits.size();
     const CutSet& cuts = view_.cuts();
-    const bool caps = style_.caps, translucent = style_.translucency;
+    const bool caps = style_.caps;
     // Opaque surfaces (caps alone): the first colour added is the pixel,
     // exactly what compositing it at opacity 1 over the background gives.
     FrontToBack acc;
@@ -191,7 +197,7 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
     bool done = false;
     float shownDepth = kInf;
     auto add = [&](Rgb8 colour, int surface, float t) {
-        if (translucent) {
+        if constexpr (kTranslucent) {
             acc.add(colour, opacity_[std::size_t(surface)]);
         } else {
             first = colour;
@@ -199,8 +205,14 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
         }
         if (shownDepth == kInf) shownDepth = t;
     };
-    auto opaque = [&] { return translucent ? acc.opaque() : done; };
-    auto result = [&] { return Pixel{translucent ? acc.over(style_.background) : first, shownDepth}; };
+    auto opaque = [&] {
+        if constexpr (kTranslucent) return acc.opaque();
+        return done;
+    };
+    auto result = [&] {
+        if constexpr (kTranslucent) return Pixel{acc.over(style_.background), shownDepth};
+        return Pixel{first, shownDepth};
+    };
 
     std::array<Face, CutSet::kMaxGroups + CutSet::kMaxIntervals> faces;
     int faceCount = 0, next = 0;
@@ -222,7 +234,7 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
     // Without a cut face on this ray no cap can be drawn, so which solids the
     // ray is in does not matter (most pixels of a cut view).
     const bool tracksInside = faceCount > 0;
-    if (!tracksInside && !translucent) {
+    if (!tracksInside && !kTranslucent) {
         const float end = rc.end();
         for (int i = 0; i < count; ++i) {
             const float t = hits.depth(i);

@@ -19,10 +19,11 @@
 //  - Texture: with a texture channel, the colour map of the stored coordinate
 //    replaces the surface colour.
 //
-// Only what is asked for is computed: without caps no crossings are looked at,
-// without translucency each pixel stops at its first kept hit. The common case
-// (cuts that apply to every surface, no carving) runs on the near/far rows
-// directly.
+// Only what is asked for is computed: without caps no crossings are looked at
+// (with caps, only on rays that meet a cut face), without translucency each
+// pixel stops at its first kept hit or cap. The common cases run on the
+// near/far rows directly: cuts that apply to every surface with plain
+// colours, and those of keep planes only with caps.
 #pragma once
 
 #include "cut/cut_view.h"
@@ -103,6 +104,8 @@ class CutShader {
   private:
     friend void extract(const HitBuffer&, const CutView&, const ExtractStyle&, CutImage&);
     template <class Hits> Pixel shadeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
+    template <bool kTranslucent, class Hits>
+    Pixel compositeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
     // The cap of `surface` on a cut face at depth t made by one of `planes`.
     Rgb8 capColour(const std::vector<int>& planes, float t, int surface, float rayLength, int x, int y) const;
     // A row of caps for one surface group, keep planes only, opaque surfaces.
