@@ -22,6 +22,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tuple>
 
 namespace isocut {
 namespace {
@@ -55,7 +56,8 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
 // Extraction of table1's cuts from the CThead buffer, the output image
 // reused as the viewer's frame loop does (the buffer stays warm in cache
 // between frames, as it does while a user drags a cut).
-void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps = false)
+void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps = false,
+                      bool translucent = false)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
@@ -64,8 +66,10 @@ void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps =
     const Camera cam = d.camera(int(state.range(0)));
     CastOptions o = paperCast("linear");
     o.caps = caps;
-    static std::map<std::pair<int, bool>, HitBuffer> buffers;
-    const std::pair key{cam.width, caps};
+    o.translucency = translucent;
+    if (translucent) o.looks = {SurfaceLook{{0.95f, 0.8f, 0.7f}, 0.5f}};
+    static std::map<std::tuple<int, bool, bool>, HitBuffer> buffers;
+    const std::tuple key{cam.width, caps, translucent};
     if (!buffers.count(key)) buffers.emplace(key, castBuffer(*d.volume, cam, o));
     const HitBuffer& buffer = buffers.at(key);
     const std::vector<NamedCut> cuts = paperCuts(d);
@@ -131,6 +135,7 @@ BENCHMARK_CAPTURE(BM_ExtractCThead, cut2, 2, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut3, 3, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_caps, 1, 0, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut2_caps, 2, 0, true) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_translucent, 1, 0, false, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_first_hit, false) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_copy, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, uncut_single_thread, 0, 1) EXTRACT_SIZES;

@@ -125,7 +125,7 @@ CutShader::CutShader(const CutView& view, const ExtractStyle& style, HitLayout l
     }
 }
 
-template <class Hits> Rgb8 CutShader::colourOf(const Hits& hits, int i, int x, int y) const
+template <class Hits> inline Rgb8 CutShader::colourOf(const Hits& hits, int i, int x, int y) const
 {
     if (plain_) return shadePixel(colour_[std::size_t(hits.surface(i))], hits.intensity(i));
     return effectColourOf(hits, i, x, y);
@@ -167,8 +167,12 @@ Rgb8 CutShader::capColour(const std::vector<int>& planes, float t, int surface, 
     return shadePixel(base, quantizeIntensity(q));
 }
 
+// Inlined into extract()'s pixel loop, whose RayCut then stays in registers:
+// called, translucent extraction of CThead measured 1.6x slower at the same
+// instruction count.
 template <class Hits>
-CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x, int y) const
+[[gnu::always_inline]] inline CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
+                                                                    int y) const
 {
     const int count = hits.size();
     if (!composite_) {
@@ -185,7 +189,8 @@ CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
 
 // Translucency and/or caps: hits and cut faces in depth order.
 template <bool kTranslucent, class Hits>
-CutShader::Pixel CutShader::compositeHits(const Hits& hits, const RayCut& rc, int x, int y) const
+[[gnu::always_inline]] inline CutShader::Pixel CutShader::compositeHits(const Hits& hits, const RayCut& rc,
+                                                                        int x, int y) const
 {
     const int count = hits.size();
     const CutSet& cuts = view_.cuts();
