@@ -1,7 +1,8 @@
 // A whole first-hit frame of a paper dataset (CThead when ../shared/volumes
 // has it, else its generated stand-in) as isocut-bench's table1 frames it:
 // the paper's linear finder and normals, shaded, at 300² and 1024², with each
-// traversal and `auto`; and table1's cuts extracted from the CThead buffer.
+// traversal and `auto`; and table1's cuts extracted from the CThead buffer
+// (plain, with caps, translucent, on one thread), beside the floors below.
 // For profiling (perf record this) and the kernel section of BENCHMARKS.md;
 // its tables come from isocut-bench, which times runs side by side.
 // The single_thread variants run on one TBB thread: their CPU time is the
