@@ -309,7 +309,7 @@ CutView::CutView(const Camera& camera, const CutSet& cuts)
     }
 }
 
-float CutView::rayLength(float fx, float fy) const
+float CutView::lengthAt(float fx, float fy) const
 {
     if (!perspective_) return 1.0f;
     const float cx = (d0_[0] + dy_[0] * fy) + dx_[0] * fx;
@@ -320,7 +320,7 @@ float CutView::rayLength(float fx, float fy) const
 
 CutView::Crossing CutView::crossing(int plane, int x, int y) const
 {
-    return crossing(plane, x, y, rayLength(float(x), float(y)));
+    return crossing(plane, x, y, lengthAt(float(x), float(y)));
 }
 
 CutView::Crossing CutView::crossing(int plane, int x, int y, float len) const
@@ -331,6 +331,11 @@ CutView::Crossing CutView::crossing(int plane, int x, int y, float len) const
     const float den = (k.ad + k.cd * fy) + k.bd * fx;
     const bool par = isParallel(den, len);
     return {planeDepth(num, den, len, par), par, !par && den > 0.0f};
+}
+
+float CutView::rayLength(int x, int y) const
+{
+    return cuts_.empty() ? 1.0f : lengthAt(float(x), float(y));
 }
 
 Ray CutView::pixelRay(int x, int y, float length) const
@@ -349,7 +354,7 @@ RayCut CutView::ray(int x, int y) const
     r.groupCount_ = cuts_.groupCount();
     const float fx = float(x), fy = float(y);
     // Without planes (an uncut cast, per pixel) no ray length is needed.
-    const float len = cuts_.empty() ? 1.0f : rayLength(fx, fy);
+    const float len = rayLength(x, y);
     r.length_ = len;
     auto numDen = [&](int plane, float& num, float& den) {
         const Coefficients& k = coef_[std::size_t(plane)];

@@ -53,6 +53,10 @@ class CutView {
     // The same, with the pixel's ray length given (RayCut::length()).
     Crossing crossing(int plane, int x, int y, float length) const;
 
+    // Pixel (x, y)'s ray length L as RayCut::length() reports it (1 when the
+    // set has no planes).
+    float rayLength(int x, int y) const;
+
     // Pixel (x, y)'s ray from the cut's own float coefficients, given its
     // length (RayCut::length()): rays().pixelRay() to float precision without
     // its double normalisation, for per-pixel work such as shading a cap.
@@ -89,7 +93,7 @@ class CutView {
         float an, bn, cn;  // num = (an + cn*y) + bn*x
         float ad, bd, cd;  // den = (ad + cd*y) + bd*x
     };
-    float rayLength(float fx, float fy) const;
+    float lengthAt(float fx, float fy) const;  // L, whether or not the set has planes
 
     CutSet cuts_;
     RayGenerator rays_;

@@ -41,6 +41,7 @@ RayCut CutDepthBuffers::at(int x, int y) const
     r.groupCount_ = groups_;
     r.removedCount_ = intervals_;
     r.end_ = -std::numeric_limits<float>::infinity();
+    r.length_ = view_->rayLength(x, y);
     for (int g = 0; g < groups_; ++g) {
         r.near_[std::size_t(g)] = near(g, x, y);
         r.far_[std::size_t(g)] = far(g, x, y);

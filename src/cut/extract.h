@@ -57,7 +57,8 @@ struct ExtractStyle {
     bool translucency = false;
     bool caps = false;
     // The cap colour at a world point of a surface's solid; empty = the
-    // surface's colour. Called from several threads at once.
+    // surface's colour. Called from several threads at once, inside
+    // extract()'s parallel rows: it must not start parallel (TBB) work.
     std::function<Rgb(const glm::dvec3& point, int surface)> capColour;
     // Shades caps (with the plane's normal) and, with relight, every hit.
     const BlinnPhong* lighting = nullptr;

@@ -360,6 +360,7 @@ TEST(CutDepthBuffers, EqualSinglePixelEvaluationBitwise)
                     ASSERT_TRUE(sameBits(a.removed(i).t1, b.removed(i).t1));
                     ASSERT_EQ(a.removed(i).groups, b.removed(i).groups);
                 }
+                ASSERT_TRUE(sameBits(a.length(), b.length()));
             }
     }
 }
