@@ -353,8 +353,7 @@ RayCut CutView::ray(int x, int y) const
     r.groupOf_ = cuts_.groupTable().data();
     r.groupCount_ = cuts_.groupCount();
     const float fx = float(x), fy = float(y);
-    // Without planes (an uncut cast, per pixel) no ray length is needed.
-    const float len = rayLength(x, y);
+    const float len = rayLength(x, y);  // 1, not computed, without planes (an uncut cast)
     r.length_ = len;
     auto numDen = [&](int plane, float& num, float& den) {
         const Coefficients& k = coef_[std::size_t(plane)];

@@ -79,8 +79,8 @@ class CutView {
       private:
         friend class CutView;
         float* slot(int i) { return &data_[std::size_t(i) * width_]; }
-        std::vector<float>
-            data_;  // L (1 without planes), near per group, far per group, t0 and t1 per interval
+        // L (1 without planes), near per group, far per group, t0 and t1 per interval.
+        std::vector<float> data_;
         std::size_t width_ = 0;
         int groups_ = 0;
         int intervals_ = 0;
