@@ -83,6 +83,27 @@ struct InsideStack {
         remove(surface);
         s[std::size_t(n++)] = std::uint8_t(surface);
     }
+    // Follows a hit: an Enter pushes its surface, an Exit removes it.
+    void cross(Crossing k, int surface)
+    {
+        if (k == Crossing::Enter)
+            push(surface);
+        else if (k == Crossing::Exit)
+            remove(surface);
+    }
+    // Starts a ray: the solids the eye is in, those whose first crossing
+    // (Touches aside) is an Exit.
+    template <class Hits> void aroundEye(const Hits& hits)
+    {
+        std::uint64_t seen = 0;
+        for (int i = 0; i < hits.size(); ++i) {
+            const Crossing k = hits.crossing(i);
+            const int surface = hits.surface(i);
+            if (k == Crossing::Touch || ((seen >> surface) & 1u)) continue;
+            seen |= std::uint64_t(1) << surface;
+            if (k == Crossing::Exit) push(surface);
+        }
+    }
 };
 
 // Ask early for the hits of a pixel further on: in the general path each
@@ -252,17 +273,7 @@ template <bool kTranslucent, class Hits>
         }
         return result();
     }
-    if (tracksInside) {
-        // Solids the eye is in: those whose first crossing is an Exit.
-        std::uint64_t seen = 0;
-        for (int i = 0; i < count; ++i) {
-            const Crossing k = hits.crossing(i);
-            const int s = hits.surface(i);
-            if (k == Crossing::Touch || ((seen >> s) & 1u)) continue;
-            seen |= std::uint64_t(1) << s;
-            if (k == Crossing::Exit) inside.push(s);
-        }
-    }
+    if (tracksInside) inside.aroundEye(hits);
 
     auto drawCap = [&](const Face& f) {
         for (int j = inside.n - 1; j >= 0; --j) {
@@ -281,13 +292,7 @@ template <bool kTranslucent, class Hits>
         if (next >= faceCount && t > rc.end()) break;
         const int s = hits.surface(i);
         if (rc.visible(t, s)) add(colourOf(hits, i, x, y), s, t);
-        if (tracksInside) {
-            const Crossing k = hits.crossing(i);
-            if (k == Crossing::Enter)
-                inside.push(s);
-            else if (k == Crossing::Exit)
-                inside.remove(s);
-        }
+        if (tracksInside) inside.cross(hits.crossing(i), s);
     }
     while (next < faceCount && !opaque()) drawCap(faces[std::size_t(next++)]);
     return result();
@@ -321,21 +326,8 @@ void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, st
         const std::uint32_t e = off[x + 1];
         if (n > 0.0f && n < kInf && n <= f) {
             InsideStack inside;
-            std::uint64_t seen = 0;  // solids the eye is in: first crossing an Exit
-            for (std::uint32_t i = h; i < e; ++i) {
-                const Crossing k = crossingOf(kind[i]);
-                const int s = surfaceOf(kind[i]);
-                if (k == Crossing::Touch || ((seen >> s) & 1u)) continue;
-                seen |= std::uint64_t(1) << s;
-                if (k == Crossing::Exit) inside.push(s);
-            }
-            for (; h < e && depth[h] < n; ++h) {
-                const Crossing k = crossingOf(kind[h]);
-                if (k == Crossing::Enter)
-                    inside.push(surfaceOf(kind[h]));
-                else if (k == Crossing::Exit)
-                    inside.remove(surfaceOf(kind[h]));
-            }
+            inside.aroundEye(BufferHits{buf, h, e - h});
+            for (; h < e && depth[h] < n; ++h) inside.cross(crossingOf(kind[h]), surfaceOf(kind[h]));
             if (inside.n > 0) {
                 write(rgb, z, x, capColour(planes, n, inside.s[std::size_t(inside.n - 1)], length[x], x, y),
                       n);
