@@ -81,7 +81,7 @@ void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps =
         benchmark::DoNotOptimize(out.colour.rgb.data());
     }
     state.SetLabel((cut == 0 ? std::string("uncut") : cuts[std::size_t(cut - 1)].name) +
-                   (caps ? ", caps" : ""));
+                   (caps ? ", caps" : "") + (translucent ? ", translucent" : ""));
 }
 
 // Lower bounds for any extraction, from the same buffer with the same TBB row
