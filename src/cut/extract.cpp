@@ -188,6 +188,21 @@ Rgb8 CutShader::capColour(const std::vector<int>& planes, float t, int surface, 
     return shadePixel(base, quantizeIntensity(q));
 }
 
+// The first kept hit, or the background: a pixel without caps or
+// translucency, and one with opaque caps whose ray meets no cut face.
+template <class Hits>
+[[gnu::always_inline]] inline CutShader::Pixel CutShader::firstKept(const Hits& hits, const RayCut& rc, int x,
+                                                                    int y) const
+{
+    const float end = rc.end();
+    for (int i = 0; i < hits.size(); ++i) {
+        const float t = hits.depth(i);
+        if (t > end) break;
+        if (rc.visible(t, hits.surface(i))) return {colourOf(hits, i, x, y), t};
+    }
+    return {style_.background, kInf};
+}
+
 // Inlined into extract()'s pixel loop, whose RayCut then stays in registers:
 // called, translucent extraction of CThead measured 1.6x slower at the same
 // instruction count.
@@ -195,16 +210,7 @@ template <class Hits>
 [[gnu::always_inline]] inline CutShader::Pixel CutShader::shadeHits(const Hits& hits, const RayCut& rc, int x,
                                                                     int y) const
 {
-    const int count = hits.size();
-    if (!composite_) {
-        const float end = rc.end();
-        for (int i = 0; i < count; ++i) {
-            const float t = hits.depth(i);
-            if (t > end) break;
-            if (rc.visible(t, hits.surface(i))) return {colourOf(hits, i, x, y), t};
-        }
-        return {style_.background, kInf};
-    }
+    if (!composite_) return firstKept(hits, rc, x, y);
     return style_.translucency ? compositeHits<true>(hits, rc, x, y) : compositeHits<false>(hits, rc, x, y);
 }
 
@@ -260,19 +266,7 @@ template <bool kTranslucent, class Hits>
     // Without a cut face on this ray no cap can be drawn, so which solids the
     // ray is in does not matter (most pixels of a cut view).
     const bool tracksInside = faceCount > 0;
-    if (!tracksInside && !kTranslucent) {
-        const float end = rc.end();
-        for (int i = 0; i < count; ++i) {
-            const float t = hits.depth(i);
-            if (t > end) break;
-            const int s = hits.surface(i);
-            if (rc.visible(t, s)) {
-                add(colourOf(hits, i, x, y), s, t);
-                break;
-            }
-        }
-        return result();
-    }
+    if (!tracksInside && !kTranslucent) return firstKept(hits, rc, x, y);
     if (tracksInside) inside.aroundEye(hits);
 
     auto drawCap = [&](const Face& f) {

@@ -105,6 +105,7 @@ class CutShader {
   private:
     friend void extract(const HitBuffer&, const CutView&, const ExtractStyle&, CutImage&);
     template <class Hits> Pixel shadeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
+    template <class Hits> Pixel firstKept(const Hits& hits, const RayCut& cut, int x, int y) const;
     template <bool kTranslucent, class Hits>
     Pixel compositeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
     // The cap of `surface` on a cut face at depth t made by one of `planes`.
