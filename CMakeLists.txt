@@ -20,6 +20,7 @@ if(ISOCUT_SANITIZE)
   add_link_options(-fsanitize=${ISOCUT_SANITIZE})
 endif()
 
+include(cmake/BuildSpeed.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/Modules.cmake)
 

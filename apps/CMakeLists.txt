@@ -1,13 +1,18 @@
+#   isocut_app(NAME DIR [PCH] <libraries...>)   PCH: as for isocut_module
 function(isocut_app name dir)
+  cmake_parse_arguments(A "PCH" "" "" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   add_executable(${name} ${_src})
-  target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11)
+  target_link_libraries(${name} PRIVATE ${A_UNPARSED_ARGUMENTS} CLI11::CLI11)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE ISOCUT_VERSION="${PROJECT_VERSION}")
+  if(A_PCH)
+    isocut_pch(${name})
+  endif()
 endfunction()
 
-isocut_app(isocut-convert convert isocut_transverse)
-isocut_app(isocut-render render isocut_render)
+isocut_app(isocut-convert convert PCH isocut_transverse)
+isocut_app(isocut-render render PCH isocut_render)
 isocut_app(isocut-bench bench isocut_bench)
 
 # The viewer: GLFW + OpenGL 3.3 core + Debian's Dear ImGui (libimgui-dev ships

@@ -1,8 +1,12 @@
 # One static library per src/ module, so a module's tests build and link only
 # what that module needs (OpenVDB translation units are expensive on 2 cores).
-#   isocut_module(NAME DEPS <targets...>)
+#   isocut_module(NAME [PCH] DEPS <targets...>)
+# PCH: most of the module's files include OpenVDB's grid headers, so they are
+# precompiled once for it (cmake/BuildSpeed.cmake). Not for modules where few
+# do: including them through the PCH still costs each file ~2.7 s of code
+# generation, more than a light file takes in all.
 function(isocut_module name)
-  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(M "PCH" "" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   file(GLOB _hdr CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.h)
   if(_src)
@@ -10,6 +14,9 @@ function(isocut_module name)
     target_include_directories(isocut_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(isocut_${name} PUBLIC ${M_DEPS})
     target_compile_options(isocut_${name} PRIVATE -Wall -Wextra)
+    if(M_PCH)
+      isocut_pch(isocut_${name})
+    endif()
   else()
     add_library(isocut_${name} INTERFACE)
     target_include_directories(isocut_${name} INTERFACE ${PROJECT_SOURCE_DIR}/src)
@@ -19,10 +26,11 @@ function(isocut_module name)
 endfunction()
 
 # tests/<module>/*.cpp → one GoogleTest executable test_<module>.
-#   isocut_test(NAME DEPS <targets...> [LOCK <resource>])
+#   isocut_test(NAME [PCH] DEPS <targets...> [LOCK <resource>])
 # LOCK: tests that share the resource never run at once under ctest -j.
+# PCH: as for isocut_module.
 function(isocut_test name)
-  cmake_parse_arguments(T "" "LOCK" "DEPS" ${ARGN})
+  cmake_parse_arguments(T "PCH" "LOCK" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(NOT _src)
     return()
@@ -30,6 +38,9 @@ function(isocut_test name)
   add_executable(test_${name} ${_src})
   target_link_libraries(test_${name} PRIVATE ${T_DEPS} isocut_testing GTest::gtest_main)
   target_compile_options(test_${name} PRIVATE -Wall -Wextra)
+  if(T_PCH)
+    isocut_pch(test_${name})
+  endif()
   # Paths reach the tests as compile-time defaults of isocut_testing (a list in
   # gtest_discover_tests' ENVIRONMENT property keeps only its first entry).
   if(T_LOCK)

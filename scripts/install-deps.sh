@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  g++ cmake ninja-build pkg-config
+  g++ cmake ninja-build pkg-config ccache
   libopenvdb-dev libnanovdb-dev libboost-iostreams-dev libtbb-dev zlib1g-dev
   libopenimageio-dev openimageio-tools
   libglfw3-dev libglm-dev libgl-dev libopengl-dev libimgui-dev

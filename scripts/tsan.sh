@@ -7,26 +7,29 @@
 # Debian's libtbb is not built with TSan, so TSan cannot see TBB's own
 # hand-off to its workers and reports it as races. This script therefore
 # builds oneTBB from Debian's own source package (`apt-get source onetbb`, the
-# version of the installed libtbb12) with -fsanitize=thread into
-# build-tsan/tbb-tsan (once; skipped while that prefix holds the same
-# version), builds the tests against it and runs them with only that libtbb
-# loaded (checked). Nothing is suppressed: any report fails the run.
+# version of the installed libtbb12) with -fsanitize=thread into a cache
+# outside the clone (~/.cache/isocut/tbb-tsan-<version>: built once per
+# machine, so a fresh clone, as CI's is, reuses it), builds the tests against
+# it and runs them with only that libtbb loaded (checked). Nothing is
+# suppressed: any report fails the run.
 # Environment:
-#   TSAN_JOBS=N   parallel build jobs (default 2)
+#   TSAN_JOBS=N          parallel build jobs (default 2)
+#   ISOCUT_TBB_TSAN=DIR  where the instrumented oneTBB is (or is built)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-tsan"
-tbb="$build/tbb-tsan"
 jobs="${TSAN_JOBS:-2}"
 start=$(date +%s)
 elapsed() { echo "$(($(date +%s) - start)) s"; }
 
 # --- oneTBB with -fsanitize=thread, from Debian's source package -------------
 tbb_version="$(dpkg-query -W -f='${source:Version}' libtbb12)"
+tbb="${ISOCUT_TBB_TSAN:-${XDG_CACHE_HOME:-$HOME/.cache}/isocut/tbb-tsan-$tbb_version}"
 if [ "$(cat "$tbb/VERSION" 2>/dev/null || true)" != "$tbb_version" ]; then
     echo "== oneTBB $tbb_version from Debian's source, built with -fsanitize=thread into $tbb"
     work="$build/tbb-tsan-work"
+    mkdir -p "$(dirname "$tbb")"
     rm -rf "$work" "$tbb"
     mkdir -p "$work/apt/lists/partial" "$work/apt/cache/archives/partial"
     # A private deb-src list, so the machine's apt configuration is left as it

@@ -8,15 +8,14 @@ set(ISOCUT_SHARED_VOLUMES "${PROJECT_SOURCE_DIR}/../shared/volumes" CACHE PATH
 add_library(isocut_testing STATIC support/test_support.cpp)
 target_include_directories(isocut_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isocut_testing PUBLIC GTest::gtest)
-target_compile_definitions(isocut_testing PRIVATE
-  ISOCUT_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ISOCUT_DEFAULT_BIN_DIR="${PROJECT_BINARY_DIR}/apps"
-  ISOCUT_DEFAULT_SHARED_VOLUMES="${ISOCUT_SHARED_VOLUMES}")
+# Paths reach the tests as compile-time defaults (support/test_paths.h.in).
+configure_file(support/test_paths.h.in support/test_paths.h @ONLY)
+target_include_directories(isocut_testing PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # One executable per src/ module (tests mirror src/).
 isocut_test(util DEPS isocut_util)
 isocut_test(volume DEPS isocut_volume)
-isocut_test(transverse DEPS isocut_transverse)
+isocut_test(transverse PCH DEPS isocut_transverse)
 isocut_test(camera DEPS isocut_camera)
 isocut_test(intersect DEPS isocut_intersect)
 isocut_test(traverse DEPS isocut_traverse isocut_camera)
@@ -30,7 +29,7 @@ if(TARGET test_apps)
   add_dependencies(test_apps isocut-convert)
   add_dependencies(test_apps isocut-render)
 endif()
-isocut_test(render DEPS isocut_render)
+isocut_test(render PCH DEPS isocut_render)
 isocut_test(hitbuffer DEPS isocut_hitbuffer)
 isocut_test(cut DEPS isocut_cut)
 isocut_test(robustness DEPS isocut_render isocut_cut isocut_hitbuffer isocut_scene)
@@ -42,4 +41,4 @@ if(TARGET isocut-view)
   isocut_test(view DEPS isocut_image LOCK xvfb)
   add_dependencies(test_view isocut-view isocut-render isocut-convert)
 endif()
-isocut_test(bench DEPS isocut_bench)
+isocut_test(bench PCH DEPS isocut_bench)

@@ -6,24 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
 namespace fs = std::filesystem;
 using namespace isocut;
 
 namespace {
 
-// From this file's own location, not sourceDir(): under ctest the
-// ISOCUT_SOURCE_DIR variable does not arrive (gtest_discover_tests passes only
-// the first entry of its ENVIRONMENT list), and sourceDir() then falls back to
-// the working directory, the build tree.
-fs::path scenesDir()
-{
-    const char* env = std::getenv("ISOCUT_SOURCE_DIR");
-    const fs::path root =
-        env && *env ? fs::path(env) : fs::path(__FILE__).parent_path().parent_path().parent_path();
-    return root / "volumes" / "scenes";
-}
+fs::path scenesDir() { return isocut::testing::sourceDir() / "volumes" / "scenes"; }
 
 }  // namespace
 

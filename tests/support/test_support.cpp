@@ -7,6 +7,8 @@
 #include <random>
 #include <sys/wait.h>
 
+#include "support/test_paths.h"
+
 namespace isocut::testing {
 
 namespace fs = std::filesystem;
