@@ -100,7 +100,12 @@ void RenderVolume::finish()
         unionMask_->tree().topologyUnion(s.mask->tree());
     }
     unionBits_ = surfaces_.size() == 1 ? surfaces_[0].bits : toCubeBits(*unionMask_, cubes);
-    hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_);
+    // The same domain as the CubeBits, so both traversals close the same faces.
+    CubeBox domain;
+    if (!cubes.empty())
+        domain = CubeBox{{cubes.min().x(), cubes.min().y(), cubes.min().z()},
+                         {cubes.max().x(), cubes.max().y(), cubes.max().z()}};
+    hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_, domain);
 
     indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);

@@ -4,6 +4,9 @@
 // ray, transverse or not. The hierarchical traversal (hierarchical_dda.h)
 // reports exactly the same spans; ray_cells.h is the contract both follow.
 //
+// The CubeBits' box is the domain (toCubeBits over cubeDomain): its upper
+// faces are closed, so rays lying in them see its last cubes (clip.h).
+//
 // Light header (no openvdb.h). Holds a pointer to the CubeBits, which must
 // outlive it; const and shareable between threads.
 #pragma once
@@ -48,9 +51,9 @@ template <CubeVisitor V>
 TraversalCounters FlatDda::traverse(const IndexRay& ray, V&& visit, double tMin, double tMax) const
 {
     TraversalCounters n;
-    const RaySegment seg = clipRay(ray, box_, tMin, tMax);
+    const RaySegment seg = clipRay(ray, box_, box_, tMin, tMax);
     if (!seg.hit()) return n;
-    const RayCells rc(ray);
+    const RayCells rc(ray, box_);
     DdaCursor cur = rc.start(seg.tEnter, box_);
     const std::uint64_t bound = rc.stepBound(seg, box_);
 

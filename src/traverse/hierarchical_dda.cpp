@@ -2,7 +2,8 @@
 
 namespace isocut {
 
-HierarchicalDda::HierarchicalDda(const openvdb::MaskGrid& mask) : tree_(&mask.tree()), acc_(mask.tree())
+HierarchicalDda::HierarchicalDda(const openvdb::MaskGrid& mask, const CubeBox& domain)
+    : tree_(&mask.tree()), acc_(mask.tree()), domain_(domain)
 {
     openvdb::CoordBBox bbox;
     if (tree_->evalActiveVoxelBoundingBox(bbox)) {

@@ -48,8 +48,11 @@ class HierarchicalDda {
     using LeafT = TreeT::LeafNodeType;
 
     // Active cubes of mask are the transverse cubes (cube coordinate = voxel
-    // coordinate). Works with leaves and active tiles at any level.
-    explicit HierarchicalDda(const openvdb::MaskGrid& mask);
+    // coordinate). Works with leaves and active tiles at any level. domain is
+    // the box of cubes the mask was classified over (the flat traversal's
+    // CubeBits box): its upper faces are closed (clip.h), whatever the mask's
+    // active box, so both traversals agree on rays lying in them.
+    HierarchicalDda(const openvdb::MaskGrid& mask, const CubeBox& domain);
 
     // The active bounding box: rays are clipped to it, so a ray that misses
     // every transverse cube's neighbourhood costs one clip.
@@ -104,16 +107,16 @@ class HierarchicalDda {
 
     const TreeT* tree_;
     openvdb::tree::ValueAccessor<const TreeT> acc_;
-    CubeBox box_;
+    CubeBox box_, domain_;
 };
 
 template <CubeVisitor V>
 TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, double tMin, double tMax)
 {
     TraversalCounters n;
-    const RaySegment seg = clipRay(ray, box_, tMin, tMax);
+    const RaySegment seg = clipRay(ray, box_, domain_, tMin, tMax);
     if (!seg.hit()) return n;
-    const RayCells rc(ray);
+    const RayCells rc(ray, domain_);
     DdaCursor cur = rc.start(seg.tEnter, box_);
     const std::uint64_t bound = rc.stepBound(seg, box_);
     std::uint64_t moves = 0;  // steps and skips: each moves an axis >= 1 cell

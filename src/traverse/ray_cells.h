@@ -4,7 +4,9 @@
 // to it bit for bit). Along an axis a with d_a != 0 the ray is in cell c during
 // [enter_a(c), leave_a(c)), the planeTime()s of the cell's two faces in the
 // order the ray crosses them; along an axis with d_a == 0 it is in cell
-// floor(o_a) all the time (cells are half-open, like OpenVDB's). The ray's cell
+// floor(o_a) all the time (cells are half-open, like OpenVDB's), except on the
+// domain's upper face o_a = hi_a + 1, which belongs to cell hi_a (the domain
+// is a closed box: clip.h, restingCell). The ray's cell
 // at time t, c(t), is the triple of those: piecewise constant and
 // right-continuous in t. A traversal reports each transverse cube that c(t)
 // takes for t in the clipped segment [tEnter, tExit), in order, with tIn the
@@ -60,15 +62,19 @@ struct DdaCursor {
 
 class RayCells {
   public:
-    // Precondition: the ray is finite and clipRay found a hit.
-    explicit RayCells(const IndexRay& ray)
+    // Precondition: the ray is finite and clipRay found a hit in a box of
+    // this domain.
+    RayCells(const IndexRay& ray, const CubeBox& domain)
     {
         for (int a = 0; a < 3; ++a) {
             o_[a] = ray.origin[a];
             d_[a] = ray.dir[a];
             step_[a] = d_[a] > 0.0 ? 1 : d_[a] < 0.0 ? -1 : 0;
             up_[a] = d_[a] > 0.0 ? 1 : 0;
-            if (step_[a] != 0) times_[a] = AxisTimes(o_[a], d_[a]);
+            if (step_[a] != 0)
+                times_[a] = AxisTimes(o_[a], d_[a]);
+            else
+                rest_[a] = int(restingCell(o_[a], domain.hi[a]));
         }
     }
 
@@ -83,15 +89,15 @@ class RayCells {
     double enter(int a, int c) const { return times_[a].at(c + 1 - up_[a]); }
 
     // c_a(t), and the time the ray leaves that cell along a (+inf when d_a =
-    // 0). Precondition: t in the segment clipRay gave for this box. The
-    // position is only a guess (it is rounded); the exact boundary times
-    // decide. Each boundary time is computed once: a cell's entry time is its
-    // predecessor's leave time.
+    // 0, where the cell is restingCell's). Precondition: t in the segment
+    // clipRay gave for this box. The position is only a guess (it is
+    // rounded); the exact boundary times decide. Each boundary time is computed once: a cell's entry time is
+    // its predecessor's leave time.
     int cellAt(int a, double t, const CubeBox& box, double& leaveTime) const
     {
         if (step_[a] == 0) {
             leaveTime = std::numeric_limits<double>::infinity();
-            return int(std::floor(o_[a]));
+            return rest_[a];
         }
         const double lo = double(box.lo[a]) - 1.0;
         const double hi = double(box.hi[a]) + 1.0;
@@ -204,7 +210,7 @@ class RayCells {
 
   private:
     std::array<double, 3> o_{}, d_{};
-    std::array<int, 3> step_{}, up_{};
+    std::array<int, 3> step_{}, up_{}, rest_{};
     std::array<AxisTimes, 3> times_{};
 };
 

@@ -32,10 +32,18 @@ TEST(Clip, ZeroComponentsDecidedWithoutDividing)
         s = clipRay(IndexRay{{-10.0, 4.5, 5.0}, {1.0, zero, zero}}, kBox);
         EXPECT_TRUE(s.hit());
         EXPECT_FALSE(std::isnan(s.tEnter) || std::isnan(s.tExit));
-        // On the upper face plane: outside, so no box size changes a traversal.
+        // On the upper face plane of the domain: inside (the domain is a closed
+        // box), in the last cells.
         s = clipRay(IndexRay{{-10.0, 4.5, 6.0}, {1.0, zero, zero}}, kBox);
+        EXPECT_TRUE(s.hit());
+        s = clipRay(IndexRay{{-10.0, 10.0, 6.0}, {1.0, zero, zero}}, kBox);  // along an upper edge line
+        EXPECT_TRUE(s.hit());
+        // On the upper face of a box inside a larger domain: outside, so no
+        // box size changes a traversal.
+        const CubeBox domain{{-3, 2, 5}, {6, 9, 8}};
+        s = clipRay(IndexRay{{-10.0, 4.5, 6.0}, {1.0, zero, zero}}, kBox, domain);
         EXPECT_FALSE(s.hit());
-        s = clipRay(IndexRay{{-10.0, 2.0, 6.0}, {1.0, zero, zero}}, kBox);  // along an edge line
+        s = clipRay(IndexRay{{-10.0, 2.0, 6.0}, {1.0, zero, zero}}, kBox, domain);
         EXPECT_FALSE(s.hit());
         // Outside the slab.
         EXPECT_FALSE(clipRay(IndexRay{{-10.0, 4.5, 4.999}, {1.0, zero, zero}}, kBox).hit());
@@ -118,7 +126,7 @@ TEST(Clip, MatchesLongDoubleSlabTest)
             const long double o = rc.ray.origin[a], d = rc.ray.dir[a];
             const long double lo = kBox.lo[a], hi = kBox.hi[a] + 1.0L;
             if (d == 0) {
-                in = in && lo <= o && o < hi;
+                in = in && lo <= o && o <= hi;  // the box is its own domain: closed
                 continue;
             }
             long double a0 = (lo - o) / d, a1 = (hi - o) / d;
@@ -141,7 +149,8 @@ TEST(Clip, MatchesLongDoubleSlabTest)
 }
 
 // RayCells::start(t) is the contract's c(t): along each moving axis
-// enter(c) <= t < leave(c), along a fixed axis c = floor(o).
+// enter(c) <= t < leave(c), along a fixed axis c = floor(o), or the last cell
+// on the domain's upper face.
 TEST(RayCells, StartIsTheCellAtTime)
 {
     std::mt19937_64 rng(17);
@@ -151,7 +160,7 @@ TEST(RayCells, StartIsTheCellAtTime)
         const RayCase rc = randomRay(rng, kBox);
         const RaySegment s = clipRay(rc.ray, kBox, rc.tMin, rc.tMax);
         if (!s.hit()) continue;
-        const RayCells cells(rc.ray);
+        const RayCells cells(rc.ray, kBox);
         for (const double t : {s.tEnter, s.tEnter + u(rng) * (s.tExit - s.tEnter)}) {
             if (!(t < s.tExit)) continue;
             const DdaCursor cur = cells.start(t, kBox);
@@ -159,7 +168,8 @@ TEST(RayCells, StartIsTheCellAtTime)
             EXPECT_EQ(cur.t, t);
             for (int a = 0; a < 3; ++a) {
                 if (cells.step(a) == 0) {
-                    EXPECT_EQ(cur.cell[a], int(std::floor(rc.ray.origin[a])));
+                    const double o = rc.ray.origin[a];
+                    EXPECT_EQ(cur.cell[a], o == kBox.hi[a] + 1.0 ? kBox.hi[a] : int(std::floor(o)));
                     EXPECT_EQ(cur.tNext[a], std::numeric_limits<double>::infinity());
                 } else {
                     EXPECT_LE(cells.enter(a, cur.cell[a]), t) << describe(rc);

@@ -29,15 +29,16 @@ struct RefSpan {
 
 // halfOpen: along an axis the ray does not move on, the cube is [c, c+1), the
 // traversal's convention (a ray lying in the face between two cubes belongs to
-// the upper one only); otherwise the closed box.
-RefSpan refClip(const RayCase& rc, const Cube& c, long double grow, bool halfOpen)
+// the upper one only), except for the domain's last cube, which is closed
+// above (the domain is a closed box); otherwise the closed box.
+RefSpan refClip(const RayCase& rc, const Cube& c, long double grow, bool halfOpen, const CubeBox& domain)
 {
     long double t0 = rc.tMin, t1 = rc.tMax;
     for (int a = 0; a < 3; ++a) {
         const long double o = rc.ray.origin[a], d = rc.ray.dir[a];
         const long double lo = c[a] - grow, hi = c[a] + 1.0L + grow;
         if (d == 0) {
-            if (o < lo || o > hi || (halfOpen && o == hi)) return {0, 0, false};
+            if (o < lo || o > hi || (halfOpen && o == hi && c[a] != domain.hi[a])) return {0, 0, false};
             continue;
         }
         long double a0 = (lo - o) / d, a1 = (hi - o) / d;
@@ -61,7 +62,7 @@ std::string referenceProblems(const FlatDda& flat, const CubeSet& set, const Ray
     std::map<Cube, CubeSpan> visited;
     for (const CubeSpan& s : spans) visited[s.cube] = s;
     for (const Cube& c : set.cubes) {
-        const RefSpan r = refClip(rc, c, 0.0L, true);
+        const RefSpan r = refClip(rc, c, 0.0L, true, set.box);
         if (!r.hit || (r.t1 - r.t0) * speed <= tol) continue;
         const auto it = visited.find(c);
         if (it == visited.end()) {
@@ -74,7 +75,7 @@ std::string referenceProblems(const FlatDda& flat, const CubeSet& set, const Ray
                  std::to_string(double(r.t0)) + ", " + std::to_string(double(r.t1)) + "]; ";
     }
     for (const CubeSpan& s : spans) {
-        const RefSpan r = refClip(rc, s.cube, tol, false);
+        const RefSpan r = refClip(rc, s.cube, tol, false, set.box);
         if (!r.hit || s.tIn < r.t0 - tol / speed || s.tOut > r.t1 + tol / speed)
             p += "visited " + describe(s) + " is not where the ray touches it; ";
     }
@@ -213,6 +214,65 @@ TEST(FlatReference, LongRaysDoNotDrift)
         for (int a = 0; a < 3; ++a) expectCount += std::abs(spans.back().cube[a] - spans.front().cube[a]);
         EXPECT_EQ(int(spans.size()), expectCount) << "one cube per plane crossed";
     }
+}
+
+// The domain is a closed box: a ray lying in its upper face x = hi + 1
+// (axis-parallel or slanted in that plane) sees the last layer of cubes, with
+// the same spans as the mirrored ray in the lower face x = lo sees the first
+// layer; a ray lying in an upper edge sees the cubes along it. Only the
+// domain's faces are closed: a ray in the plane just above a smaller box of
+// cubes inside a larger domain belongs to the cubes above that plane.
+TEST(FlatReference, RaysInTheDomainsUpperFacesSeeItsLastCubes)
+{
+    CubeSet set{"solid", CubeBox{{0, 0, 0}, {5, 4, 3}}, {}, {}};
+    addSolid(set, set.box);
+    const CubeBits bits = toCubeBits(set);
+    const FlatDda flat(bits);
+    for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        for (const double slope : {0.0, 0.37}) {
+            IndexRay lower{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, upper = lower;
+            lower.origin[a] = set.box.lo[a];
+            upper.origin[a] = set.box.hi[a] + 1.0;
+            for (IndexRay* r : {&lower, &upper}) {
+                r->origin[b] = -1.0;
+                r->origin[c] = 0.25;
+                r->dir[b] = 1.0;
+                r->dir[c] = slope;
+            }
+            std::vector<CubeSpan> lo, hi;
+            flat.traverse(lower, Recorder{&lo});
+            flat.traverse(upper, Recorder{&hi});
+            SCOPED_TRACE(describe(RayCase{upper}));
+            ASSERT_FALSE(lo.empty());
+            ASSERT_EQ(hi.size(), lo.size());
+            for (std::size_t k = 0; k < lo.size(); ++k) {
+                EXPECT_EQ(lo[k].cube[a], set.box.lo[a]);
+                EXPECT_EQ(hi[k].cube[a], set.box.hi[a]);
+                EXPECT_EQ(hi[k].cube[b], lo[k].cube[b]);
+                EXPECT_EQ(hi[k].cube[c], lo[k].cube[c]);
+                EXPECT_EQ(hi[k].tIn, lo[k].tIn);
+                EXPECT_EQ(hi[k].tOut, lo[k].tOut);
+            }
+        }
+        // Along the upper edge where the faces a and b meet.
+        IndexRay edge{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+        edge.origin[a] = set.box.hi[a] + 1.0;
+        edge.origin[b] = set.box.hi[b] + 1.0;
+        edge.origin[c] = -2.0;
+        edge.dir[c] = 1.0;
+        std::vector<CubeSpan> spans;
+        flat.traverse(edge, Recorder{&spans});
+        ASSERT_EQ(int(spans.size()), set.box.hi[c] - set.box.lo[c] + 1) << describe(RayCase{edge});
+        EXPECT_EQ(spans.front().cube[a], set.box.hi[a]);
+        EXPECT_EQ(spans.front().cube[b], set.box.hi[b]);
+    }
+    // Beyond the upper face: nothing.
+    EXPECT_FALSE(clipRay(IndexRay{{6.0 + 1e-15, -1.0, 0.5}, {0.0, 1.0, 0.0}}, set.box).hit());
+    // The plane above a smaller box inside the domain is not a face of the domain.
+    const CubeBox inner{{0, 0, 0}, {2, 4, 3}};
+    EXPECT_FALSE(clipRay(IndexRay{{3.0, -1.0, 0.5}, {0.0, 1.0, 0.0}}, inner, set.box).hit());
+    EXPECT_TRUE(clipRay(IndexRay{{3.0, -1.0, 0.5}, {0.0, 1.0, 0.0}}, inner, inner).hit());
 }
 
 TEST(FlatReference, CountersAndEarlyStop)

@@ -104,7 +104,7 @@ TEST_P(Agreement, RandomAndStructuredRays)
         const openvdb::MaskGrid::Ptr grid = toMaskGrid(sc.set, prune);
         ASSERT_EQ(grid->activeVoxelCount(), sc.set.cubes.size());
         const FlatDda flat(bits);
-        HierarchicalDda hier(*grid);
+        HierarchicalDda hier(*grid, sc.set.box);
         int failures = 0;
         TraversalCounters nf, nh;
         // Random rays, half of them aimed around the transverse cubes' box
@@ -151,7 +151,7 @@ TEST(Traverse, EarlyStopAgrees)
     const CubeBits bits = toCubeBits(set);
     const auto grid = toMaskGrid(set, false);
     const FlatDda flat(bits);
-    HierarchicalDda hier(*grid);
+    HierarchicalDda hier(*grid, set.box);
     int stopped = 0;
     for (int i = 0; i < 3000; ++i) {
         const RayCase rc = randomRay(rng, set.box);
@@ -193,7 +193,7 @@ TEST(Traverse, RootTileMatchesSolidRegion)
     addSolid(solid, region);
     const CubeBits bits = toCubeBits(solid);
     const FlatDda flat(bits);
-    HierarchicalDda hier(grid);
+    HierarchicalDda hier(grid, region);
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (int i = 0; i < 2000; ++i) {
@@ -218,7 +218,7 @@ TEST(Traverse, RootTileMatchesSolidRegion)
 TEST(Traverse, EmptyAndSingleCubeGrids)
 {
     openvdb::MaskGrid empty;
-    HierarchicalDda h0(empty);
+    HierarchicalDda h0(empty, CubeBox{});
     EXPECT_TRUE(h0.box().empty());
     std::vector<CubeSpan> spans;
     const TraversalCounters n0 = h0.traverse(IndexRay{{0.5, 0.5, -1e9}, {0.0, 0.0, 1.0}}, Recorder{&spans});
@@ -227,7 +227,7 @@ TEST(Traverse, EmptyAndSingleCubeGrids)
 
     openvdb::MaskGrid one;
     one.tree().setValueOn(openvdb::Coord(10, -3, 7));
-    HierarchicalDda h1(one);
+    HierarchicalDda h1(one, CubeBox{{-100, -100, -100}, {100, 100, 100}});
     HierarchicalDda copy = h1;  // one per thread
     const IndexRay ray{{-1e6, -2.5, 7.5}, {1.0, 0.0, 0.0}};
     const TraversalCounters n1 = copy.traverse(ray, Recorder{&spans});
@@ -260,8 +260,8 @@ TEST(Traverse, EmptyBlocksOfANodeAreSkippedWhole)
     openvdb::MaskGrid grid;
     grid.tree().setValueOn(openvdb::Coord(3, 4, 4));
     grid.tree().setValueOn(openvdb::Coord(121, 4, 4));
-    HierarchicalDda hier(grid);
     CubeSet set{"two leaves", CubeBox{{0, 0, 0}, {127, 7, 7}}, {{3, 4, 4}, {121, 4, 4}}, {}};
+    HierarchicalDda hier(grid, set.box);
     const CubeBits bits = toCubeBits(set);
     const FlatDda flat(bits);
     const IndexRay ray{{-0.5, 4.5, 4.5}, {1.0, 0.0, 0.0}};
