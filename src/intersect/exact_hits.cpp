@@ -84,34 +84,6 @@ CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T)
     openvdb::math::Vec3d P, Q;
     if (!spanSegment(r, P, Q)) return out;
     const RayCubic g = rayCubic(c, P, Q, T);
-    if (g.flat()) {
-        // Flat to within rounding, yet the sides at the ends (which the
-        // neighbouring cubes read bitwise the same at the shared faces) can
-        // still differ, by rounding of values at T: a sliver span past an
-        // edge or corner where F = T. Report that one crossing, mid-span, or
-        // the next cube would repeat the previous one's Enter or Exit (found
-        // by the robustness suite's alternation property).
-        if ((g.c[0] > 0) != (g.atExit > 0))
-            out.push({std::clamp(r.tIn + 0.5 * (r.tOut - r.tIn), r.tIn, r.tOut), P + 0.5 * (Q - P),
-                      g.atExit > 0 ? HitKind::Enter : HitKind::Exit});
-        return out;
-    }
-
-    // Breaks: the span's ends and g's extrema between them.
-    double u[4], gu[4];
-    bool inside[4];
-    int n = 0;
-    u[n++] = 0;
-    double e[2];
-    const int ne = derivativeRoots(g, e);
-    for (int i = 0; i < ne; ++i) u[n++] = e[i];
-    u[n++] = 1;
-    for (int i = 0; i < n; ++i) {
-        gu[i] = i == 0 ? g.c[0] : i == n - 1 ? g.atExit : g(u[i]);
-        inside[i] = gu[i] > 0;
-    }
-
-    const double tol = g.tolerance();
     const openvdb::math::Vec3d D = Q - P;
     const double span = r.tOut - r.tIn;
     auto emit = [&](double uh, HitKind kind) {
@@ -119,21 +91,56 @@ CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T)
         out.push({std::clamp(r.tIn + uh * span, r.tIn, r.tOut), P + uh * D, kind});
     };
 
-    // An extremum at T within rounding, with the same side on both neighbours,
-    // is a touch: give it its neighbours' side so that rounding at the extremum
-    // cannot split it into an Exit/Enter pair.
-    bool touch[4] = {false, false, false, false};
-    for (int i = 1; i + 1 < n; ++i) {
-        if (std::abs(gu[i]) <= tol && inside[i - 1] == inside[i + 1]) {
-            touch[i] = true;
-            inside[i] = inside[i - 1];
+    // Breaks: the span's ends and g's extrema between them (none on a flat
+    // span), each with its side. A run of consecutive breaks at T is one
+    // point at T, not several: g is monotone between breaks, so it stays
+    // within rounding of T across the run (a double root that rounding moved
+    // or split, e.g. a touch at a lattice corner that the derivative puts an
+    // ulp inside the span). An end in the run stands for it, so that a
+    // crossing there lands on the end's t, the one its neighbour cube uses.
+    struct Break {
+        double u, g;
+        Side side;
+    };
+    Break b[4];
+    int n = 0;
+    auto add = [&](double u, double gu, double tol, bool end) {
+        const Side side = sideOf(gu, tol);
+        if (n > 0 && side == Side::AtT && b[n - 1].side == Side::AtT) {
+            if (end) b[n - 1] = {u, gu, side};  // the run's end stands for it
+            return;
         }
+        b[n++] = {u, gu, side};
+    };
+    add(0, g.c[0], g.tolIn, true);
+    const bool flat = g.flat();
+    if (!flat) {
+        double e[2];
+        const int ne = derivativeRoots(g, e);
+        for (int i = 0; i < ne; ++i) add(e[i], g(e[i]), g.tolerance(), false);
     }
-    for (int i = 0; i + 1 < n; ++i) {
-        if (touch[i]) emit(u[i], HitKind::Touch);
-        if (inside[i] != inside[i + 1])
-            emit(refineCrossing(g, u[i], gu[i], u[i + 1], gu[i + 1]),
-                 inside[i + 1] ? HitKind::Enter : HitKind::Exit);
+    add(1, g.atExit, g.tolOut, true);
+    const auto isEnd = [&](int i) { return b[i].u == 0 || b[i].u == 1; };
+    const auto inside = [&](int i) { return i >= 0 && i < n && b[i].side == Side::Inside; };
+
+    for (int i = 0; i < n; ++i) {
+        // An interior point at T with no inside neighbour: a graze from
+        // outside, the ray never enters (hit.h). With inside on both sides
+        // it is an Exit and an Enter at this one t, from the loop below.
+        if (b[i].side == Side::AtT && !isEnd(i) && !inside(i - 1) && !inside(i + 1))
+            emit(b[i].u, HitKind::Touch);
+        if (i + 1 == n) break;
+        const Break &lo = b[i], &hi = b[i + 1];
+        if (lo.side == Side::Inside && hi.side == Side::AtT)
+            emit(hi.u, HitKind::Exit);
+        else if (lo.side == Side::AtT && hi.side == Side::Inside)
+            emit(lo.u, HitKind::Enter);
+        else if (lo.side != Side::AtT && hi.side != Side::AtT && lo.side != hi.side)
+            // Flat to within rounding, yet clear of T at both ends on different
+            // sides: the crossing is anywhere in the span, mid-span will do
+            // (the ends decide the sides, the neighbours read them alike).
+            emit(flat ? 0.5 : refineCrossing(g, lo.u, lo.g, hi.u, hi.g),
+                 hi.side == Side::Inside ? HitKind::Enter : HitKind::Exit);
     }
     return out;
 }

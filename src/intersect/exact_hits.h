@@ -9,20 +9,29 @@
 // Each crossing is then refined by Newton steps safeguarded by bisection
 // inside its bracket, which cannot leave the bracket or stall.
 //
+// Each break (an end or an extremum) gets a side, with values within rounding
+// of T at T (hit.h). A run of consecutive breaks at T is one point at T: g is
+// monotone between breaks, so it stays within rounding of T across the run;
+// a double root that rounding moved an ulp inside the span, or split into two
+// extrema, is one point, and an end in the run stands for it. A crossing next
+// to a point at T lies exactly on it, so a touch from inside at a face is the
+// previous cube's Exit at tOut and this cube's Enter at tIn (one double), not
+// a root of rounding noise refined to ~1e-9 away.
+//
 // Degenerate cases and what they give:
 // - flat span (g constant to within rounding, e.g. the cube equal to T
-//   everywhere, or a ray along a level line): no hits, unless rounding put
-//   its two ends on different sides (a sliver past an edge where F = T): then
-//   one crossing mid-span, so the sides stay consistent from cube to cube;
+//   everywhere, or a ray along a level line): no hits, unless its two ends
+//   are clear of T on different sides (a sliver past an edge): then one
+//   crossing mid-span, so the sides stay consistent from cube to cube;
 // - a near-zero leading coefficient: the derivative's roots come from the
 //   stable quadratic formula, whose large root lands outside [0, 1] instead of
 //   dividing by ~0, so the cubic degenerates to a quadratic or line smoothly;
-// - values equal to T at the ends: sides are decided by "> T", so a span that
-//   starts at T and rises reports an Enter at tIn, one that falls to T reports
-//   an Exit at tOut, and a span that only touches T at an end reports nothing;
-// - a local extremum whose value is within RayCubic::tolerance() of T, with
-//   the ray on the same side before and after it: one Touch there (hit.h),
-//   never an Enter/Exit pair split by rounding.
+// - values at T at the ends: a span that starts at T and rises reports an
+//   Enter at tIn, one that falls to T an Exit at tOut, and a span that only
+//   touches T at an end reports nothing;
+// - a local extremum at T with no inside neighbour: one Touch there; with
+//   inside on both sides: an Exit and an Enter at its t (hit.h), never a pair
+//   split by rounding.
 #pragma once
 
 #include "intersect/cube_corners.h"

@@ -8,11 +8,30 @@
 // an Exit at t means inside just before t and outside at t, so t lies in
 // (tIn, tOut]. Adjacent cubes therefore never report the same crossing twice.
 //
-// A Touch is a graze: the field reaches T at a local extremum along the ray
-// without the ray changing side (from below it stays outside; from above it
-// is outside only at that one point). Only the exact finder sees touches.
-// Touches do not change side, so parity counts (cut caps) skip them; a
-// renderer may draw them as silhouette points or ignore them.
+// "Equal to T" is decided within rounding: a value of g = F - T within a few
+// ulps of the corner magnitudes (ray_cubic.h: RayCubic::tolerance inside a
+// span, endTolerance at its ends) is at T, so outside. At a span end the
+// tolerance comes from the corners of the face, edge or corner the end lies
+// on, which the neighbouring cube reads too, so both put the shared point on
+// the same side. A crossing next to a point at T lies exactly on it.
+//
+// Touches, the same in every finder and so in the hit buffer:
+// - from outside (f <= T around a point where f = T: a graze): no crossing.
+//   The exact finder reports a Touch there when the point is inside the span
+//   (a double root of the cubic); parity counts (cut caps) skip Touches, and
+//   a renderer may draw them as silhouette points or ignore them.
+// - from inside (f >= T around it: the ray leaves the solid at one point and
+//   comes back): an Exit and an Enter at bitwise the same t, Exit first. On a
+//   face, edge or corner that is the previous cube's Exit at its tOut and the
+//   next cube's Enter at its tIn, the same double; inside a span, both at the
+//   extremum. Rounding of o + t d can make a ray pass within ulps of a touch
+//   point through sliver cubes whose ends all read T; the pair then brackets
+//   those few ulps of t.
+//
+// Faces: the domain is a closed box (traverse/clip.h). A ray lying in a face
+// between two cubes belongs to the cube above it, one lying in the domain's
+// upper face to the last cube, so the crossings of the trilinear surface on a
+// face are reported once, on every face, the upper ones included.
 #pragma once
 
 #include <openvdb/math/Vec3.h>

@@ -30,6 +30,8 @@ LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r)
     if (!spanSegment(r, s.in, s.out)) return s;
     s.fIn = faceExactTrilinear(c, s.in);
     s.fOut = faceExactTrilinear(c, s.out);
+    s.rangeIn = endRange(c, s.in);
+    s.rangeOut = endRange(c, s.out);
     s.valid = true;
     return s;
 }
@@ -38,13 +40,18 @@ CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T)
 {
     CubeHits out;
     if (!s.valid) return out;
-    const bool inIn = s.fIn > T, inOut = s.fOut > T;
-    if (inIn == inOut) return out;
+    // Sides as the exact finder reads the ends (hit.h): an end at T within
+    // rounding is outside, and a crossing next to it lies exactly on it.
+    const Side in = sideOf(s.fIn - T, s.rangeIn.tolerance(T));
+    const Side outSide = sideOf(s.fOut - T, s.rangeOut.tolerance(T));
+    if ((in == Side::Inside) == (outSide == Side::Inside)) return out;
     // The sides differ, so fOut != fIn, and |T − fIn| <= |fOut − fIn| holds for
     // the rounded differences too (rounding is monotone): the ratio is in [0, 1].
-    const double w = std::clamp((T - s.fIn) / (s.fOut - s.fIn), 0.0, 1.0);
+    const double w = in == Side::AtT        ? 0.0
+                     : outSide == Side::AtT ? 1.0
+                                            : std::clamp((T - s.fIn) / (s.fOut - s.fIn), 0.0, 1.0);
     const double t = std::clamp(r.tIn + w * (r.tOut - r.tIn), r.tIn, r.tOut);
-    out.push({t, s.in + w * (s.out - s.in), inOut ? HitKind::Enter : HitKind::Exit});
+    out.push({t, s.in + w * (s.out - s.in), outSide == Side::Inside ? HitKind::Enter : HitKind::Exit});
     return out;
 }
 
@@ -56,7 +63,9 @@ CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
         LinearSpan s;
         if (spanSegment(r, s.in, s.out)) {
             s.fIn = last_.fOut;
+            s.rangeIn = last_.rangeOut;
             s.fOut = faceExactTrilinear(c, s.out);
+            s.rangeOut = endRange(c, s.out);
             s.valid = true;
             ++carried_;
         }

@@ -2,7 +2,10 @@
 // exit point β, each the bilinear interpolation of the face the ray crosses
 // there (the trilinear interpolant on a face is that face's bilinear one). The
 // span is transverse when α and β lie on different sides of T, and the single
-// hit is γ = α + (β − α)(T − F(α)) / (F(β) − F(α)).
+// hit is γ = α + (β − α)(T − F(α)) / (F(β) − F(α)); sides as the exact finder
+// reads the ends (hit.h: within rounding of T is at T, outside), and a hit
+// next to an end at T lies exactly on it, so a touch from inside at a face is
+// an Exit and an Enter at one t.
 //
 // Its flaw, kept on purpose because it is the paper's: a ray that enters and
 // leaves the surface inside one cube has F(α) and F(β) on the same side and
@@ -20,6 +23,7 @@
 #include "intersect/cube_corners.h"
 #include "intersect/cube_ray.h"
 #include "intersect/hit.h"
+#include "intersect/ray_cubic.h"
 
 namespace isocut {
 
@@ -27,6 +31,7 @@ namespace isocut {
 // the faces by spanSegment); valid is false for an empty or non-finite span.
 struct LinearSpan {
     double fIn = 0, fOut = 0;
+    EndRange rangeIn, rangeOut;  // the corners α and β read (ray_cubic.h)
     openvdb::math::Vec3d in{0.0}, out{0.0};
     bool valid = false;
 };

@@ -17,6 +17,31 @@ bool RayCubic::flat() const
     return std::abs(c[1]) <= tol && std::abs(c[2]) <= tol && std::abs(c[3]) <= tol;
 }
 
+EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p)
+{
+    EndRange r{INFINITY, -INFINITY};
+    for (int b = 0; b < 8; ++b) {
+        bool reads = true;
+        for (int a = 0; a < 3; ++a) reads = reads && (((b >> a) & 1) ? p[a] != 0 : p[a] != 1);
+        if (reads) {
+            r.lo = std::min(r.lo, double(c.v[b]));
+            r.hi = std::max(r.hi, double(c.v[b]));
+        }
+    }
+    return r;
+}
+
+double EndRange::tolerance(double T) const
+{
+    // The same magnitude RayCubic::tolerance() uses, over the corners read.
+    return 64 * DBL_EPSILON * std::max(std::abs(lo - T), std::abs(hi - T));
+}
+
+double endTolerance(const CubeCorners& c, openvdb::math::Vec3d p, double T)
+{
+    return endRange(c, p).tolerance(T);
+}
+
 RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T)
 {
     // Each corner's trilinear weight is a product of three factors linear in u
@@ -46,6 +71,8 @@ RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::m
         g.atExit += v * ((bx ? Q.x() : 1 - Q.x()) * (by ? Q.y() : 1 - Q.y()) * (bz ? Q.z() : 1 - Q.z()));
         g.scale = std::max(g.scale, std::abs(v));
     }
+    g.tolIn = endTolerance(corners, P, T);
+    g.tolOut = endTolerance(corners, Q, T);
     return g;
 }
 

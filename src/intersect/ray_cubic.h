@@ -16,6 +16,8 @@
 
 #include <openvdb/math/Vec3.h>
 
+#include <cstdint>
+
 namespace isocut {
 
 struct RayCubic {
@@ -26,6 +28,9 @@ struct RayCubic {
     double atExit = 0;
     // max |corner - T|: the magnitude every rounding error below is relative to.
     double scale = 0;
+    // The tolerances of c[0] and atExit (endTolerance): what makes an end's
+    // value "at T", decided alike by the cubes that share the end point.
+    double tolIn = 0, tolOut = 0;
 
     double operator()(double u) const { return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]; }
     double derivative(double u) const { return (3 * c[3] * u + 2 * c[2]) * u + c[1]; }
@@ -37,6 +42,33 @@ struct RayCubic {
     // coefficients are all below tolerance().
     bool flat() const;
 };
+
+// Which side of T a value of g lies on, for the finders' crossing rules
+// (hit.h): values within tol of 0 are AtT, indistinguishable from T, which is
+// outside.
+enum class Side : std::uint8_t { Outside, AtT, Inside };
+
+inline Side sideOf(double g, double tol)
+{
+    return g > tol ? Side::Inside : g < -tol ? Side::Outside : Side::AtT;
+}
+
+// The tolerance of g at a span end p: 64 ulps of the largest |corner - T|
+// among the corners p reads (those of nonzero trilinear weight). p lies on a
+// face, edge or corner, and those corners are that face's, edge's or
+// corner's, which the neighbouring cube sharing p reads too: both cubes
+// compute the same value of g at p (bitwise, see rayCubic) and the same
+// tolerance, so they put p on the same side even when it rounds to within a
+// few ulps of T (a lattice-corner ray through a face point where F = T).
+double endTolerance(const CubeCorners& c, openvdb::math::Vec3d p, double T);
+
+// The range of the corners an end point reads, for finders that ask one
+// span about several thresholds: tolerance(T) is endTolerance's.
+struct EndRange {
+    double lo = 0, hi = 0;
+    double tolerance(double T) const;
+};
+EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p);
 
 // g along the segment from entry point P to exit point Q (cube-local).
 RayCubic rayCubic(const CubeCorners& c, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T);

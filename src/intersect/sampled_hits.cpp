@@ -48,17 +48,27 @@ CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int sampl
     const openvdb::math::Vec3d D = Q - P;
     const double span = r.tOut - r.tIn;
     const double h = 1.0 / samples;
+    auto emit = [&](double u, HitKind kind) {
+        out.push({std::clamp(r.tIn + u * span, r.tIn, r.tOut), P + u * D, kind});
+    };
+    // Sides as the exact finder reads them (hit.h): a sample at T within
+    // rounding is outside, and a crossing next to it lies exactly there, so
+    // a touch from inside on a sample is an Exit and an Enter at one t.
     double ua = 0, ga = g.c[0];
+    Side sa = sideOf(ga, g.tolIn);
     for (int i = 1; i <= samples; ++i) {
         const double ub = i == samples ? 1.0 : i * h;
         const double gb = i == samples ? g.atExit : g(ub);
-        if ((ga > 0) != (gb > 0)) {
-            const double u = refine(g, ua, ga, ub, gb);
-            out.push({std::clamp(r.tIn + u * span, r.tIn, r.tOut), P + u * D,
-                      gb > 0 ? HitKind::Enter : HitKind::Exit});
-        }
+        const Side sb = i == samples ? sideOf(gb, g.tolOut) : sideOf(gb, g.tolerance());
+        if (sa == Side::Inside && sb == Side::AtT)
+            emit(ub, HitKind::Exit);
+        else if (sa == Side::AtT && sb == Side::Inside)
+            emit(ua, HitKind::Enter);
+        else if (sa != Side::AtT && sb != Side::AtT && sa != sb)
+            emit(refine(g, ua, ga, ub, gb), sb == Side::Inside ? HitKind::Enter : HitKind::Exit);
         ua = ub;
         ga = gb;
+        sa = sb;
     }
     return out;
 }

@@ -4,8 +4,10 @@
 // refined by a few regula falsi steps (Illinois variant, which cannot stall at
 // one end of the bracket).
 //
-// By design it misses a pair of crossings that falls between two samples, and
-// it never reports touches; as N grows it converges toward the exact finder
+// Samples at T within rounding are outside, and a crossing next to one lies
+// exactly on it (hit.h): a touch from inside on a sample or an end is an Exit
+// and an Enter at one t. By design it misses a pair of crossings that falls
+// between two samples, and it never reports Touches; as N grows it converges toward the exact finder
 // (tests/intersect pin that). N is 1..64 (HitFinder parses it).
 #pragma once
 

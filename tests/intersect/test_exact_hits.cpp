@@ -133,7 +133,7 @@ TEST(ExactHits, FindsDoubleCrossingThatLinearMisses)
     EXPECT_TRUE(linearHits(linearSpan(d, diag), diag, 0.5).empty());
 }
 
-TEST(ExactHits, TangentTouchIsOneTouch)
+TEST(ExactHits, TangentTouchFromOutsideIsATouchFromInsideAPairAtOneT)
 {
     // 2u(1 − u) reaches T = 1/2 at u = 1/2 from below: outside throughout.
     const CubeCorners below = corners({0, 1, 1, 0, 0, 1, 1, 0});
@@ -143,12 +143,15 @@ TEST(ExactHits, TangentTouchIsOneTouch)
     EXPECT_EQ(h[0].kind, HitKind::Touch);
     EXPECT_NEAR(h[0].t, 0.5, 1e-12);
 
-    // −2u(1 − u) reaches T = −1/2 from above: inside, outside at one point,
-    // inside: a touch, not an Exit/Enter pair.
+    // −2u(1 − u) reaches T = −1/2 from above: inside, outside at one point
+    // (equal is outside), inside: an Exit and an Enter at bitwise the same t,
+    // as the linear and sampled finders give where the point lies on a face.
     const CubeCorners above = corners({0, -1, -1, 0, 0, -1, -1, 0});
     h = exactHits(above, r, -0.5);
-    ASSERT_EQ(h.size(), 1) << testing::describe(above, -0.5, r);
-    EXPECT_EQ(h[0].kind, HitKind::Touch);
+    ASSERT_EQ(h.size(), 2) << testing::describe(above, -0.5, r);
+    EXPECT_EQ(h[0].kind, HitKind::Exit);
+    EXPECT_EQ(h[1].kind, HitKind::Enter);
+    EXPECT_EQ(h[0].t, h[1].t);
     EXPECT_NEAR(h[0].t, 0.5, 1e-12);
 }
 
@@ -156,11 +159,18 @@ TEST(ExactHits, SaddleCrossingsAndTouches)
 {
     // (x − ½)(y − ½): the level set at 0 is the planes x = ½ and y = ½.
     const CubeCorners s = corners({0.25f, -0.25f, -0.25f, 0.25f, 0.25f, -0.25f, -0.25f, 0.25f});
-    // Through the saddle point along the diagonal: (u − ½)² touches 0.
+    // Through the saddle point along the diagonal: (u − ½)² touches 0 from
+    // inside: an Exit and an Enter at the saddle, at one t.
     CubeHits h = exactHits(s, segment({0, 0, 0.5}, {1, 1, 0.5}), 0.0);
+    ASSERT_EQ(h.size(), 2);
+    EXPECT_EQ(h[0].kind, HitKind::Exit);
+    EXPECT_EQ(h[1].kind, HitKind::Enter);
+    EXPECT_EQ(h[0].t, h[1].t);
+    EXPECT_NEAR(h[0].point.x(), 0.5, 1e-12);
+    // Across it, along the other diagonal, −(u − ½)² touches 0 from outside.
+    h = exactHits(s, segment({1, 0, 0.5}, {0, 1, 0.5}), 0.0);
     ASSERT_EQ(h.size(), 1);
     EXPECT_EQ(h[0].kind, HitKind::Touch);
-    EXPECT_NEAR(h[0].point.x(), 0.5, 1e-12);
     // Off the saddle point the ray crosses both planes.
     h = exactHits(s, segment({0, 0.1, 0.5}, {1, 0.7, 0.5}), 0.0);
     ASSERT_EQ(h.size(), 2);

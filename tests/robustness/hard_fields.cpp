@@ -75,6 +75,22 @@ HardField make(const std::string& name, int n, std::mt19937_64& rng)
         std::uniform_int_distribution<int> p(-2, 2);
         fill(v, [&](int, int, int) { return 1000.0f + float(p(rng)) * 0x1p-14f; });
         f.thresholds = {1000.0f, 1000.0f + 0x1p-14f};
+    } else if (name == "plateau-012") {
+        // Integer data at an integer threshold: values in {0, 1, 2} with
+        // 2^3-voxel plateaus of each, T = 1. Rays through lattice corners
+        // touch T there from outside (1 among 0s and 1s) and from inside (1
+        // among 2s), and whole faces and cubes are exactly at T.
+        std::uniform_int_distribution<int> p(0, 2);
+        fill(v, [&](int, int, int) { return float(p(rng)); });
+        std::uniform_int_distribution<int> at(0, n - 2);
+        for (int b = 0; b < n; ++b) {
+            const int x = at(rng), y = at(rng), z = at(rng);
+            const float value = float(p(rng));
+            for (int k = 0; k < 2; ++k)
+                for (int j = 0; j < 2; ++j)
+                    for (int i = 0; i < 2; ++i) v.at(x + i, y + j, z + k) = value;
+        }
+        f.thresholds = {1.0f};
     } else if (name == "negative") {
         fill(v, [&](int, int, int) { return -5.0f + 4.0f * u01(rng); });
         f.thresholds = {-3.0f};
@@ -148,18 +164,20 @@ void closeBoundary(HardField& f)
 
 HardField randomSmallField(std::uint64_t seed, int n)
 {
-    static const char* kinds[] = {"corners-at-T", "cubes-equal-T", "double-crossing", "negative",
-                                  "tiny-range",   "u16-huge",      "uniform",         "blobs"};
+    static const char* kinds[] = {"corners-at-T", "cubes-equal-T", "double-crossing",
+                                  "negative",     "tiny-range",    "u16-huge",
+                                  "uniform",      "blobs",         "plateau-012"};
     std::mt19937_64 rng(seed);
-    return make(kinds[seed % 8], n, rng);
+    return make(kinds[seed % 9], n, rng);
 }
 
 namespace {
 const char* const kOpen[] = {"corners-at-T",  "cubes-equal-T", "double-crossing", "tangent",
                              "u16-huge",      "tiny-range",    "negative",        "denormal-values",
-                             "extreme-range", "blobs",         "uniform"};
+                             "extreme-range", "blobs",         "uniform",         "plateau-012"};
 // Closed variants for the parity property (the tangent field is closed already).
-const char* const kClosed[] = {"corners-at-T", "double-crossing", "blobs", "u16-huge", "tiny-range"};
+const char* const kClosed[] = {"corners-at-T", "double-crossing", "blobs",
+                               "u16-huge",     "tiny-range",      "plateau-012"};
 }  // namespace
 
 std::vector<std::string> hardFieldNames()

@@ -81,6 +81,10 @@ std::string_view rayKindName(RayKind k)
         return "diagonal";
     case RayKind::ClippedOrSemiInfinite:
         return "clipped-or-semi-infinite";
+    case RayKind::UpperFace:
+        return "upper-face";
+    case RayKind::ThroughLattice:
+        return "through-lattice";
     default:
         return "?";
     }
@@ -199,6 +203,41 @@ HardRay hardRay(std::mt19937_64& rng, std::array<int, 3> dims, RayKind kind)
             r.tMax = r.tMin;
             break;  // empty
         }
+        break;
+    }
+    case RayKind::UpperFace: {
+        // In the plane x_a = dims_a - 1, axis-parallel or slanted in it, from
+        // outside the domain; a third of them along an upper edge.
+        const int a = integer(rng, 0, 2), b = (a + 1) % 3, c = (a + 2) % 3;
+        o[a] = dims[a] - 1;
+        d[a] = signedZero(rng);
+        const int shape = integer(rng, 0, 2);
+        if (shape == 0) {  // along an upper edge
+            o[b] = dims[b] - 1;
+            d[b] = signedZero(rng);
+            d[c] = coin(rng) ? 1.0 : -uniform(rng, 0.1, 2.0);
+            o[c] = d[c] > 0 ? -1.5 : dims[c] + 0.5;
+        } else {
+            d[b] = coin(rng) ? 1.0 : -1.0;
+            d[c] = shape == 1 ? signedZero(rng) : uniform(rng, -1.0, 1.0);
+            if (coin(rng)) o[c] = integer(rng, 0, dims[c] - 1);  // along lattice lines too
+            o[b] = d[b] > 0 ? -1.5 : dims[b] + 0.5;
+        }
+        break;
+    }
+    case RayKind::ThroughLattice: {
+        // Through a lattice corner of the domain from outside, in any
+        // direction or along a lattice direction: where integer data meets an
+        // integer T at a corner, the ray touches it there (from outside or
+        // from inside), or at a face point the rounding of o + t d puts an
+        // ulp beside it.
+        Vec3d corner;
+        for (int a = 0; a < 3; ++a) corner[a] = integer(rng, 0, dims[a] - 1);
+        if (coin(rng)) d = Vec3d(integer(rng, -3, 3), integer(rng, -3, 3), integer(rng, -3, 3));
+        if (d.lengthSqr() == 0.0) d = randomDir(rng);
+        if (coin(rng)) d *= uniform(rng, 0.1, 2.0);
+        o = corner -
+            (double(dims[0] + dims[1] + dims[2]) / std::sqrt(d.lengthSqr()) + uniform(rng, 0, 1)) * d;
         break;
     }
     default:

@@ -30,6 +30,8 @@ enum class RayKind : int {
     FarOrigin,
     Diagonal,
     ClippedOrSemiInfinite,
+    UpperFace,
+    ThroughLattice,
     Count
 };
 

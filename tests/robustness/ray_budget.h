@@ -25,8 +25,12 @@ inline constexpr std::uint64_t kRayDivisor = 20;
 inline constexpr std::uint64_t kRayDivisor = 1;
 #endif
 
-// Rays per small hard field in RayProperties (17 of them: >= 1e6 in all,
+// Rays per small hard field in RayProperties (19 of them: >= 1e6 in all,
 // plus the long field, the random small volumes and the camera rays).
 inline constexpr std::uint64_t kRaysPerField = 62000 / kRayDivisor;
+
+// Rays per class of issue 13 (upper-face rays, lattice-corner touches on
+// integer plateaus): >= 10^5 each in Release.
+inline constexpr std::uint64_t kRaysPerClass = 100000 / kRayDivisor;
 
 }  // namespace isocut::robustness

@@ -74,6 +74,20 @@ double valueTolerance(double scale, const Vec3d& localOrigin, const Vec3d& dir, 
     return scale * (kValueTolerance + 24 * kEps * m);
 }
 
+// Whether a cube-local LD point lies well inside a cube whose corners all
+// equal T (a plateau at T, where F is T exactly whatever the rounding of the
+// point): clearly outside. Well inside, 1e-9 from its faces: a crossing into
+// or out of the plateau lies on a face, and its t may round an ulp or two
+// past the point a sample finds exactly on that face.
+bool insidePlateauAtT(const CubeCorners& c, const long double p[3], double T)
+{
+    for (int b = 0; b < 8; ++b)
+        if (double(c.v[b]) != T) return false;
+    for (int a = 0; a < 3; ++a)
+        if (!(p[a] > 1e-9L && p[a] < 1 - 1e-9L)) return false;
+    return true;
+}
+
 struct RefPoint {
     double t;
     bool inside;
@@ -338,6 +352,196 @@ struct RayChecker::Impl {
         return "";
     }
 
+    // F - T at o + t d in long double, read from the cube holding the point
+    // (the domain is closed: its upper faces read its last cubes), with the
+    // cube's corners; false outside the domain.
+    bool refAt(const HardRay& r, double t, double T, long double& g, CubeCorners& c, long double local[3],
+               Vec3d& lo) const
+    {
+        const auto& d = field.volume.dims;
+        std::array<int, 3> cube;
+        for (int a = 0; a < 3; ++a) {
+            const long double x = (long double)r.ray.origin[a] + (long double)t * r.ray.dir[a];
+            if (!(x >= 0 && x <= d[a] - 1)) return false;
+            cube[a] = std::min(int(std::floor(x)), d[a] - 2);
+            local[a] = x - cube[a];
+            lo[a] = r.ray.origin[a] - cube[a];
+        }
+        c = volume.samples().corners(cube);
+        g = refValue(c, local[0], local[1], local[2], T);
+        return true;
+    }
+
+    // Crossings of surface s that put the ray inside at depth t, mod 2: an
+    // Enter at t is outside at t, an Exit at t too (hit.h).
+    static int stateAt(const std::vector<SurfaceHit>& hits, int s, double t)
+    {
+        int n = 0;
+        for (const SurfaceHit& h : hits)
+            if (h.surface == s &&
+                ((h.kind == HitKind::Enter && h.t < t) || (h.kind == HitKind::Exit && h.t <= t)))
+                ++n;
+        return n & 1;
+    }
+
+    // Property 6, brute force along the ray, independent of the traversal:
+    // the exact finder's crossings up to a depth are odd exactly where the
+    // long-double reference says the point is inside, relative between two
+    // clear samples on every ray, and absolutely (from 0 at the start) on
+    // rays from outside a closed field. Samples at T within rounding impose
+    // nothing; a point that reads only corners equal to T (a plateau at T)
+    // is clearly outside.
+    std::string checkBruteParity(const std::vector<SurfaceHit>& hits, const HardRay& r)
+    {
+        const auto& d = field.volume.dims;
+        long double t0 = r.tMin, t1 = r.tMax;
+        for (int a = 0; a < 3; ++a) {
+            const long double o = r.ray.origin[a], v = r.ray.dir[a], hi = d[a] - 1;
+            if (v == 0) {
+                if (!(o >= 0 && o <= hi)) return "";
+                continue;
+            }
+            long double a0 = (0 - o) / v, a1 = (hi - o) / v;
+            if (a0 > a1) std::swap(a0, a1);
+            t0 = std::max(t0, a0);
+            t1 = std::min(t1, a1);
+        }
+        if (!(t0 < t1) || !std::isfinite(double(t0)) || !std::isfinite(double(t1))) return "";
+        const long double len = (t1 - t0) * std::sqrt((long double)r.ray.dir.lengthSqr());
+        const int K = int(std::clamp(len * 8.0L, 16.0L, 600.0L));
+        const bool absolute = parityApplies(r);
+        for (int s = 0; s < int(field.thresholds.size()); ++s) {
+            const double T = field.thresholds[std::size_t(s)];
+            bool havePrev = absolute;
+            bool prevInside = false;
+            double prevT = -std::numeric_limits<double>::infinity();
+            int prevState = 0;
+            for (int k = 0; k < K; ++k) {
+                const double t = double(t0 + (t1 - t0) * ((long double)k + 0.5L) / K);
+                long double g, local[3];
+                CubeCorners c;
+                Vec3d lo;
+                if (!refAt(r, t, T, g, c, local, lo)) continue;
+                // A sample on a hit's very t cannot be ordered against it (a
+                // root just past a face rounds onto the face's t).
+                if (std::any_of(hits.begin(), hits.end(), [&](const SurfaceHit& h) { return h.t == t; }))
+                    continue;
+                const double scale = cornerScale(c, T);
+                const double tol = 10 * valueTolerance(scale, lo, r.ray.dir, t);
+                // Cubes beyond double's resolution (corners 12 orders of
+                // magnitude apart around T, extreme-range) impose nothing.
+                double smallest = INFINITY;
+                for (int b = 0; b < 8; ++b)
+                    if (double(c.v[b]) != T) smallest = std::min(smallest, std::fabs(double(c.v[b]) - T));
+                if (smallest < 1e-12 * scale) {
+                    havePrev = false;
+                    continue;
+                }
+                bool inside;
+                if (g > tol)
+                    inside = true;
+                else if (g < -tol || (g == 0 && insidePlateauAtT(c, local, T)))
+                    inside = false;
+                else
+                    continue;
+                const int state = stateAt(hits, s, t);
+                ++stats.bruteSamples;
+                if (havePrev && ((state != prevState) != (inside != prevInside))) {
+                    char buf[260];
+                    std::snprintf(buf, sizeof buf,
+                                  "exact finder: crossing parity of surface %d in (%a, %a] is %d, the "
+                                  "long-double reference goes from %s to %s%s",
+                                  s, prevT, t, state ^ prevState, prevInside ? "inside" : "outside",
+                                  inside ? "inside" : "outside",
+                                  std::isfinite(prevT) ? "" : " (from outside the closed field)");
+                    std::string e = buf;
+                    for (const SurfaceHit& h : hits)
+                        if (h.surface == s) e += "\n  " + describeHit(h);
+                    return e;
+                }
+                havePrev = true;
+                prevInside = inside;
+                prevState = state;
+                prevT = t;
+            }
+        }
+        return "";
+    }
+
+    // Property 7, touches: a touch of T from inside (f >= T around a point
+    // where f = T) is an Exit and an Enter at one t, bitwise; one from
+    // outside gives no crossing. So an Exit and the next Enter closer than
+    // 1e-6 cube units must be at the same t unless the reference dips
+    // clearly below T between them, and an Enter followed that closely by an
+    // Exit needs the reference clearly above T between them. Pairs within
+    // 1e-11 cube units are counted (ulpPairs), not failed: that is the
+    // rounding of the points themselves (o + t d, and spanSegment's 1e-12
+    // snap onto faces), where a ray passes within ulps of a touch point
+    // through sliver cubes whose every end reads T (the pair brackets them),
+    // or crosses a sliver of the solid thinner than that (extreme-range,
+    // u16-huge, denormal values).
+    std::string checkTouchPairs(const std::vector<SurfaceHit>& hits, const char* name, const HardRay& r)
+    {
+        const double speed = std::sqrt(r.ray.dir.lengthSqr());
+        for (int s = 0; s < int(field.thresholds.size()); ++s) {
+            const double T = field.thresholds[std::size_t(s)];
+            const SurfaceHit* prev = nullptr;
+            for (const SurfaceHit& h : hits) {
+                if (h.surface != s || h.kind == HitKind::Touch) continue;
+                if (prev && prev->kind != h.kind && (h.t - prev->t) * speed <= 1e-6) {
+                    const bool fromInside = prev->kind == HitKind::Exit;
+                    if (fromInside && h.t == prev->t) {
+                        ++stats.touchPairs;
+                    } else if ((h.t - prev->t) * speed <= 1e-11) {
+                        ++stats.ulpPairs;
+                    } else {
+                        long double extreme = fromInside ? INFINITY : -INFINITY;
+                        double scale = 0, smallest = INFINITY;
+                        // Nine samples and every face crossed between them
+                        // (where F has its kinks).
+                        std::vector<double> ts;
+                        for (int k = 0; k <= 8; ++k) ts.push_back(prev->t + (h.t - prev->t) * k / 8.0);
+                        for (const CubeSpan& sp : spansFlat)
+                            if (sp.tIn > prev->t && sp.tIn < h.t) ts.push_back(sp.tIn);
+                        for (const double t : ts) {
+                            long double g, local[3];
+                            CubeCorners c;
+                            Vec3d lo;
+                            if (!refAt(r, t, T, g, c, local, lo)) continue;
+                            scale = std::max(scale, cornerScale(c, T));
+                            for (int b = 0; b < 8; ++b)
+                                if (double(c.v[b]) != T)
+                                    smallest = std::min(smallest, std::fabs(double(c.v[b]) - T));
+                            extreme = fromInside ? std::min(extreme, g) : std::max(extreme, g);
+                        }
+                        // The reference never crosses T between them (it may
+                        // reach it), where the finder's arithmetic resolves
+                        // the corners: not where values 1e12 apart meet in
+                        // one cube (extreme-range), whose rounding in double
+                        // is larger than the smaller values.
+                        const bool resolved = smallest >= 1e-12 * scale;
+                        if (resolved && (fromInside ? extreme > 0 : extreme < 0)) {
+                            char buf[300];
+                            std::snprintf(buf, sizeof buf,
+                                          "%s: %s at %a and %s at %a (%g cube units apart), the reference "
+                                          "stays %s T between them (extreme %Lg, scale %g): a touch of T "
+                                          "from %s must give %s",
+                                          name, kindName(prev->kind), prev->t, kindName(h.kind), h.t,
+                                          (h.t - prev->t) * speed, fromInside ? "above" : "below", extreme,
+                                          scale, fromInside ? "inside" : "outside",
+                                          fromInside ? "an Exit and an Enter at one t" : "no crossing");
+                            std::string e = buf;
+                            for (const SurfaceHit& x : hits) e += "\n  " + describeHit(x);
+                            return e;
+                        }
+                    }
+                }
+                prev = &h;
+            }
+        }
+        return "";
+    }
+
     template <class F>
     std::string traceBoth(RayTracer<F>& a, RayTracer<F>& b, const HardRay& r, const char* name, bool exact,
                           int slot)
@@ -369,7 +573,10 @@ struct RayChecker::Impl {
                        describeHit(hitsB[i]);
         stats.hits[slot] += hitsA.size();
         if (std::string e = checkHits(hitsA, name, exact, r); !e.empty()) return e;
-        return exact ? checkReference(hitsA, r) : "";
+        if (std::string e = checkTouchPairs(hitsA, name, r); !e.empty()) return e;
+        if (!exact) return "";
+        if (std::string e = checkReference(hitsA, r); !e.empty()) return e;
+        return checkBruteParity(hitsA, r);
     }
 
     std::string check(const HardRay& r)

@@ -23,6 +23,19 @@
 //  5. Parity (closed fields, rays entering from outside the domain and
 //     leaving it): every finder's crossings per surface are even, starting
 //     with an Enter.
+//  6. Crossing parity against brute force (exact finder): long-double samples
+//     of F along the ray's whole segment in the closed domain, independent of
+//     the traversal; between two clear samples the crossings are odd exactly
+//     when the sides differ, and on rays from outside a closed field the
+//     crossings up to a depth are odd exactly where the sample is inside. A
+//     point well inside a cube whose corners all equal T (a plateau at T) is
+//     clearly outside. Catches rays that see nothing (upper faces) and lone crossings.
+//  7. Touches (every finder): an Exit and the next Enter within 1e-6 cube
+//     units are at one t unless the reference reaches T between them; an
+//     Enter and an Exit that close need the reference to reach T between
+//     them. Pairs within 1e-11 (the rounding of the points) are counted, not
+//     failed, and cubes whose corners differ from T by more than 12 orders of
+//     magnitude (beyond double's resolution) are exempt.
 //
 // A failure returns a description followed by the replay text (replay.h).
 #pragma once
@@ -47,6 +60,9 @@ struct PropertyStats {
     std::uint64_t referencePairs = 0;   // clear point pairs the reference compared
     std::uint64_t parityRays = 0;       // rays the parity property applied to
     std::uint64_t endAttributions = 0;  // Enter at tOut or Exit at tIn (rounded onto the span's other end)
+    std::uint64_t bruteSamples = 0;     // clear long-double samples property 6 compared
+    std::uint64_t touchPairs = 0;       // Exit and Enter at one t (touches from inside)
+    std::uint64_t ulpPairs = 0;         // crossing pairs within 1e-11 cube units (rounding)
     std::uint64_t kinds[int(RayKind::Count)] = {};
 };
 

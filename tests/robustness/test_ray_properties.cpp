@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace isocut::robustness {
 namespace {
@@ -18,14 +19,17 @@ constexpr std::uint64_t kSeed = 20240607;
 std::string summary(const RayChecker& c)
 {
     const PropertyStats& s = c.stats();
-    char buf[400];
+    char buf[600];
     std::snprintf(buf, sizeof buf,
                   "%-22s %8llu rays, %9llu cubes, hits exact/linear/sampled %llu/%llu/%llu, %llu touches, "
-                  "%llu reference pairs, %llu parity rays, %llu end attributions",
+                  "%llu reference pairs, %llu parity rays, %llu end attributions, %llu brute samples, "
+                  "%llu touch pairs at one t, %llu a few ulps apart",
                   c.field().name.c_str(), (unsigned long long)s.rays, (unsigned long long)s.cubes,
                   (unsigned long long)s.hits[0], (unsigned long long)s.hits[1], (unsigned long long)s.hits[2],
                   (unsigned long long)s.touches, (unsigned long long)s.referencePairs,
-                  (unsigned long long)s.parityRays, (unsigned long long)s.endAttributions);
+                  (unsigned long long)s.parityRays, (unsigned long long)s.endAttributions,
+                  (unsigned long long)s.bruteSamples, (unsigned long long)s.touchPairs,
+                  (unsigned long long)s.ulpPairs);
     return buf;
 }
 
@@ -115,6 +119,62 @@ TEST(RayProperties, ExactFinderFindsEveryReferenceRootInSmallRandomVolumes)
     std::printf("%llu rays through %d random volumes, %llu reference pairs\n", (unsigned long long)rays,
                 volumes, (unsigned long long)pairs);
     EXPECT_GT(pairs, rays);
+}
+
+// Issue 13's classes, 10^5 rays each in Release (ray_budget.h): rays lying
+// in the domain's upper faces and edges on open fields (they must see the
+// surface crossing the face, as rays in the lower faces do: property 6), and
+// rays through lattice corners of the {0, 1, 2}, T = 1 plateau field, open
+// and closed, where integer data touches T from outside and from inside
+// (properties 6 and 7, absolute parity on the closed one).
+TEST(RayProperties, UpperFacesAndLatticeTouchesOnIntegerPlateaus)
+{
+    const auto fields = hardFields(kSeed);
+    auto field = [&](const std::string& name) -> const HardField& {
+        for (const HardField& f : fields)
+            if (f.name == name) return f;
+        throw std::runtime_error("no field " + name);
+    };
+    struct Class {
+        RayKind kind;
+        std::vector<std::string> fields;
+    };
+    const Class classes[] = {
+        {RayKind::UpperFace, {"plateau-012", "saddle", "corners-at-T", "blobs"}},
+        {RayKind::ThroughLattice, {"plateau-012", "plateau-012-closed"}},
+    };
+    for (const Class& c : classes) {
+        const std::uint64_t perField = kRaysPerClass / c.fields.size();
+        std::uint64_t rays = 0, samples = 0, pairs = 0;
+        for (const std::string& name : c.fields) {
+            RayChecker checker(field(name));
+            std::mt19937_64 rng(kSeed + std::uint64_t(c.kind) * 7919);
+            int failures = 0;
+            for (std::uint64_t i = 0; i < perField && failures < 3; ++i) {
+                const HardRay r = hardRay(rng, checker.field().volume.dims, c.kind);
+                const std::string e = checker.check(r);
+                if (!e.empty()) {
+                    ADD_FAILURE() << "field " << name << ", " << rayKindName(c.kind) << " ray " << i << ": "
+                                  << e;
+                    ++failures;
+                }
+            }
+            const PropertyStats& s = checker.stats();
+            std::printf("%s %s\n", rayKindName(c.kind).data(), summary(checker).c_str());
+            EXPECT_GT(s.hits[0], 0u) << name;
+            rays += s.rays;
+            samples += s.bruteSamples;
+            pairs += s.touchPairs;
+            if (name == "plateau-012-closed") {
+                EXPECT_GT(s.parityRays, perField / 2);
+            }
+        }
+        EXPECT_GE(rays, kRaysPerClass - c.fields.size()) << rayKindName(c.kind);
+        EXPECT_GT(samples, rays) << rayKindName(c.kind);
+        if (c.kind == RayKind::ThroughLattice) {
+            EXPECT_GT(pairs, 0u) << "touches from inside at one t";
+        }
+    }
 }
 
 TEST(RayProperties, ProbeRaysAgreeAndStayFinite)
