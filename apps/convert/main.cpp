@@ -4,6 +4,7 @@
 #include "transverse/converted_file.h"
 #include "util/error.h"
 #include "util/format.h"
+#include "util/limits.h"
 #include "util/progress.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
@@ -70,7 +71,7 @@ int main(int argc, char** argv)
         "  isocut-convert ../shared/volumes/nucleon/nucleon.nrrd -T 100\n"};
     app.get_formatter()->column_width(34);
 
-    std::string input, genSpec, output, format, type = "u8", endian = "little", gridName;
+    std::string input, genSpec, output, format, type, endian, gridName, inside;
     std::vector<float> thresholds;
     std::vector<long long> dims, sliceDims;
     std::vector<double> spacing;
@@ -95,8 +96,9 @@ int main(int argc, char** argv)
     app.add_option("--dims", dims, "Raw: dimensions X,Y,Z (x fastest in the file)")
         ->delimiter(',')
         ->expected(3);
-    app.add_option("--type", type, "Raw: voxel type u8 i8 u16 i16 u32 i32 f32 f64")->capture_default_str();
-    app.add_option("--endian", endian, "Raw: byte order little|big")->capture_default_str();
+    app.add_option("--type", type,
+                   "Raw: voxel type u8 i8 u16 i16 u32 i32 f32 f64 (default: the file name's, else u8)");
+    app.add_option("--endian", endian, "Raw: byte order little|big (default little)");
     app.add_option("--offset", offset, "Raw: header bytes to skip")->capture_default_str();
     app.add_option("--slice-dims", sliceDims, "Stanford: slice size X,Y (default 256,256)")
         ->delimiter(',')
@@ -106,6 +108,9 @@ int main(int argc, char** argv)
         ->delimiter(',')
         ->expected(3);
     app.add_option("--grid", gridName, "VDB: the float grid to read (default 'density', else the first)");
+    app.add_option("--inside", inside,
+                   "Which side of T is the solid: above (fog, CT) or below (level sets); default: below "
+                   "for a VDB level set, else above");
     app.add_option("--replace-nonfinite", replace,
                    "Replace NaN/Inf voxels by this value instead of refusing");
     app.add_option("--bins", bins, "Histogram bins in the summary")
@@ -144,18 +149,12 @@ int main(int argc, char** argv)
             VolumeRequest req;
             req.path = input;
             req.format = format;
-            if (!dims.empty()) {
-                req.raw.dims = {dims[0], dims[1], dims[2]};
-                req.raw.type = parseVoxelType(type);
-                req.raw.order = parseByteOrder(endian);
-                req.raw.headerBytes = offset;
-            } else if (type != "u8" || endian != "little" || offset != 0) {
-                // Layout from the file name, with the user's type/order/offset when given.
-                if (auto named = rawLayoutFromName(input)) req.raw = *named;
-                req.raw.type = parseVoxelType(type);
-                req.raw.order = parseByteOrder(endian);
-                req.raw.headerBytes = offset;
-            }
+            // What the flags state; the rest from the file name (openVolume's rule,
+            // which isocut-render and isocut-view follow too).
+            if (!dims.empty()) req.raw.dims = {dims[0], dims[1], dims[2]};
+            if (!type.empty()) req.rawType = parseVoxelType(type);
+            if (!endian.empty()) req.rawOrder = parseByteOrder(endian);
+            req.raw.headerBytes = offset;
             if (!sliceDims.empty()) {
                 req.stanford.width = int(sliceDims[0]);
                 req.stanford.height = int(sliceDims[1]);
@@ -163,18 +162,20 @@ int main(int argc, char** argv)
             req.stanford.slices = slices;
             if (!spacing.empty()) req.spacing = std::array<double, 3>{spacing[0], spacing[1], spacing[2]};
             req.gridName = gridName;
+            req.inside = inside;
             req.replaceNonFinite = replace;
             density = openVolume(req);
             source = fs::path(input).filename().string();
             if (output.empty()) output = fs::path(input).stem().string() + ".vdb";
-            if (thresholds.empty())
-                throw Error("no threshold: give one or more -T VALUE (the histogram below "
-                            "--help shows how; e.g. CThead skin 600, bone 1250)");
         }
+        checkSurfaceCount(thresholds.size(), "-T");
         if (!spacing.empty() && !genSpec.empty()) {
             throw Error("--spacing applies to files; for generated volumes use the spec's spacing= key");
         }
         const double tRead = secondsSince(t0);
+        // Thresholds of the field as held (a level set's T is -T: open_volume.h).
+        std::vector<float> held;
+        for (float T : thresholds) held.push_back(thresholdFor(*density, T));
 
         t0 = Clock::now();
         const ValueStats stats = valueStats(*density, bins);
@@ -183,7 +184,7 @@ int main(int argc, char** argv)
         const openvdb::CoordBBox voxels = density->evalActiveVoxelBoundingBox();
         const std::uint64_t cubeCount = domain.empty() ? 0 : domain.volume();
 
-        if (!quiet) {
+        if (!quiet || thresholds.empty()) {
             const auto d = voxels.dim();
             const auto s = density->voxelSize();
             std::printf("input      %s\n", source.c_str());
@@ -191,10 +192,24 @@ int main(int argc, char** argv)
                         withCommas(voxels.volume()).c_str(), withCommas(stats.count).c_str());
             std::printf("spacing    %g %g %g\n", s[0], s[1], s[2]);
             std::printf("values     min %g  max %g  mean %g\n", stats.min, stats.max, stats.mean);
-            std::printf("histogram  (%zu bins, voxel counts)\n", stats.bins.size());
-            printHistogram(stats, thresholds);
+            if (insideBelow(*density))
+                std::printf("inside     below T (a level set): held as -phi, thresholds are of phi\n");
+            std::printf("histogram  (%zu bins, voxel counts%s)\n", stats.bins.size(),
+                        insideBelow(*density) ? ", of -phi" : "");
+            printHistogram(stats, held);
         }
-        for (float T : thresholds)
+        if (thresholds.empty()) {
+            // After the summary, so the histogram the message points to is there.
+            std::string msg = "no threshold: give one or more -T VALUE (the histogram above shows the "
+                              "values; e.g. CThead skin 600, bone 1250)";
+            if (const auto s = suggestThreshold(*density)) {
+                char buf[64];
+                std::snprintf(buf, sizeof buf, "%g", thresholdFor(*density, s->value));
+                msg += "; suggested: -T " + std::string(buf) + ", " + s->why;
+            }
+            throw Error(msg);
+        }
+        for (float T : held)
             if (!(T >= stats.min && T < stats.max))
                 std::fprintf(stderr,
                              "isocut-convert: warning: threshold %g lies outside the value range [%g, %g]: "
@@ -205,7 +220,7 @@ int main(int argc, char** argv)
         std::vector<openvdb::MaskGrid::Ptr> masks;
         {
             Progress progress("classify", std::max<std::uint64_t>(1, cubeCount / 512));
-            masks = classifyTransverse(*density, thresholds, &progress);
+            masks = classifyTransverse(*density, held, &progress);
         }
         const double tClassify = secondsSince(t0);
 

@@ -88,9 +88,12 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
                         withCommas(buffer.hitCount()).c_str(), megabytes(buffer.size()).c_str());
         if (!saveBuffer.empty()) std::printf("saved      %s\n", saveBuffer.c_str());
     }
+    // One style for every image: only the cuts differ between them.
+    const ExtractSettings settings(vol, opts);
+    CutImage img;
     for (const Job& job : jobs) {
         t0 = Clock::now();
-        const CutImage img = extractImage(vol, buffer, prepared.camera, job.cuts, opts);
+        extractImage(buffer, prepared.camera, job.cuts, settings, img);
         const double tExtract = secondsSince(t0);
         const fs::path out = job.name.empty() ? imagePath : named(imagePath, job.name);
         writePng(out, img.colour);
@@ -125,6 +128,8 @@ int main(int argc, char** argv)
     app.add_option("--volume", overrides.volume,
                    "Volume file instead of the scene's (any format isocut-convert reads)");
     app.add_option("-g,--generate", overrides.generate, "Generated volume instead, e.g. torus:res=128");
+    app.add_option("--grid", overrides.grid,
+                   "VDB: the float grid to read (default 'density', else the first float grid)");
     app.add_option("-T,--threshold", overrides.thresholds,
                    "Surface threshold(s); replace the scene's surfaces");
     app.add_option("--finder", overrides.finder,

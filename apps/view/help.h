@@ -18,6 +18,7 @@ Keys
   tab      select the next cut          delete  delete the selected cut
   m        keep <-> carve (selected)    1..9    toggle surface N for the selected cut
   k        caps on/off                  t       translucency on/off
+  shift+k  caps coloured by surface <-> by density
   r        reset the view               p       panel on/off
   s        screenshot (PNG + the scene it shows, in --out)
   ctrl+s   save the scene (--save)

@@ -39,10 +39,12 @@ int main(int argc, char** argv)
             "  xvfb-run -a isocut-view scene.json --script volumes/scripts/session.txt --out shots\n\n") +
         view::kHelp + "\n"};
     app.get_formatter()->column_width(30);
-    std::string input, generateSpec, size, scriptFile, outDir = ".", saveFile = "isocut-view-scene.json";
+    std::string input, generateSpec, grid, size, scriptFile, outDir = ".",
+                                                             saveFile = "isocut-view-scene.json";
     std::vector<double> thresholds;
     app.add_option("input", input, "Scene file (.json) or volume file");
     app.add_option("-g,--generate", generateSpec, "Generated volume instead, e.g. torus:res=128");
+    app.add_option("--grid", grid, "VDB: the float grid to read (default 'density', else the first)");
     app.add_option("-T,--threshold", thresholds, "Surface threshold(s); replace the scene's surfaces");
     app.add_option("--size", size, "Image size WxH (the window adds the panel)");
     app.add_option("--script", scriptFile, "Replay input events from FILE, write its screenshots, exit");
@@ -62,6 +64,7 @@ int main(int argc, char** argv)
         }
         SceneOverrides overrides;
         overrides.generate = generateSpec;
+        overrides.grid = grid;
         overrides.thresholds = thresholds;
         if (!size.empty()) {
             const auto [w, h] = parseImageSize(size);

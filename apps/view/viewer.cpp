@@ -101,6 +101,12 @@ class Viewer {
     Camera castCamera_;         // its camera (a preview's is smaller)
     bool preview_ = false;
     CutImage image_;
+    // The extraction settings of the last frame and what they were built from:
+    // rebuilt when looks, lights, effects or the cast change, not per frame.
+    std::optional<ExtractSettings> settings_;
+    Scene settingsScene_;
+    glm::dvec3 settingsEye_{0.0};
+    const ExtractSettings& settingsFor(const CastOptions& o);
     bool dirty_ = false;
     std::string status_;
 
@@ -185,6 +191,7 @@ void Viewer::takeCast()
         return;
     }
     if (f->result->buffer.width() == 0) return;  // cancelled
+    settings_.reset();                           // they point into the old cast's volume
     cast_ = std::move(*f->result);
     prepared_ = cast_->prepared;
     castCamera_ = f->camera;
@@ -194,6 +201,21 @@ void Viewer::takeCast()
     dirty_ = true;
 }
 
+const ExtractSettings& Viewer::settingsFor(const CastOptions& o)
+{
+    // Everything options() reads but the cuts: the scene and the eye (point
+    // lights at the eye); a new cast resets them (takeCast).
+    Scene key = scene_;
+    key.cuts.clear();
+    if (!settings_ || key != settingsScene_ || camera_.eye != settingsEye_ ||
+        o.depth != settings_->style().depth) {
+        settings_.emplace(*cast_->prepared->volume, o);
+        settingsScene_ = std::move(key);
+        settingsEye_ = camera_.eye;
+    }
+    return *settings_;
+}
+
 void Viewer::extractNow()
 {
     if (!cast_) return;
@@ -201,7 +223,7 @@ void Viewer::extractNow()
     const auto t0 = Clock::now();
     try {
         CastOptions o = options();
-        image_ = extractImage(*cast_->prepared->volume, cast_->buffer, castCamera_, o.cuts, o);
+        extractImage(cast_->buffer, castCamera_, o.cuts, settingsFor(o), image_);
     } catch (const Error& e) {
         status_ = e.what();
         return;
@@ -375,7 +397,15 @@ void Viewer::key(int key, int mods)
         }
         break;
     case GLFW_KEY_K:
-        scene_.effects.caps = !scene_.effects.caps;
+        if (mods & kModShift) {
+            // Cap colour: the surface's, or the density at the face.
+            auto& c = scene_.effects.capColor;
+            c = c == EffectsSpec::CapColor::Density ? EffectsSpec::CapColor::Surface
+                                                    : EffectsSpec::CapColor::Density;
+            scene_.effects.caps = true;
+        } else {
+            scene_.effects.caps = !scene_.effects.caps;
+        }
         // Caps need each hit's surface and crossing: recast when the buffer lacks them.
         if (cast_ && !cast_->buffer.layout().has(Channel::SurfaceKind)) recast();
         dirty_ = true;
@@ -495,7 +525,10 @@ void Viewer::benchDrag(int count)
                 camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER),
                 cast_->buffer.hitCount(),
                 double(cast_->buffer.hitCount()) / double(cast_->buffer.pixelCount()),
-                scene_.effects.caps ? "on" : "off", t[0], t[1], t[2], e[0], e[1], u[0], u[1], d[0], d[1]);
+                !scene_.effects.caps                                        ? "off"
+                : scene_.effects.capColor == EffectsSpec::CapColor::Density ? "on (density colour)"
+                                                                            : "on (surface colour)",
+                t[0], t[1], t[2], e[0], e[1], u[0], u[1], d[0], d[1]);
 }
 
 bool Viewer::stepScript()

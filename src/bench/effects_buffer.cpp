@@ -18,6 +18,8 @@ std::vector<std::vector<Cell>> bufferEffectRows(const BenchDataset& d, const Cam
     translucent.looks = {SurfaceLook{{0.95f, 0.8f, 0.7f}, 0.5f}};
     CastOptions caps = plain;
     caps.caps = true;
+    CastOptions densityCaps = caps;
+    densityCaps.capColour = CapColour::Density;
 
     struct Row {
         std::string name;
@@ -28,7 +30,8 @@ std::vector<std::vector<Cell>> bufferEffectRows(const BenchDataset& d, const Cam
     std::vector<Row> rows{{"cast buffer (every hit: depth + intensity)", plain, {}, {}, {}},
                           {"cast buffer + stored normals (relighting)", normals, {}, {}, {}},
                           {"cast buffer + translucency (compositing at extraction)", translucent, {}, {}, {}},
-                          {"cast buffer + caps (surface and crossing stored)", caps, {}, {}, {}}};
+                          {"cast buffer + caps (surface and crossing stored)", caps, {}, {}, {}},
+                          {"cast buffer + caps coloured by density (Fig. 7 style)", densityCaps, {}, {}, {}}};
     std::vector<std::function<void()>> casts;
     for (Row& r : rows) casts.push_back([&] { r.buffer = castBuffer(*d.volume, cam, r.o); });
     const auto tc = timeSideBySide(repeats, casts);

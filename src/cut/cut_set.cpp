@@ -28,8 +28,9 @@ SurfaceMask surfaceMask(std::span<const int> surfaces)
 {
     SurfaceMask m = 0;
     for (int s : surfaces) {
-        if (s < 0 || s > 63)
-            throw Error("cut surfaces: surface index " + std::to_string(s) + " is outside 0..63");
+        if (s < 0 || s >= kMaxSurfaces)
+            throw Error("cut surfaces: surface index " + std::to_string(s) + " is outside 0.." +
+                        std::to_string(kMaxSurfaces - 1));
         m |= SurfaceMask(1) << s;
     }
     return m;
@@ -58,7 +59,7 @@ CutSet::CutSet(std::vector<CutPlane> planes) : planes_(std::move(planes))
     // Surfaces the same planes apply to share a group.
     std::map<std::uint64_t, int> groupOfKey;
     std::vector<std::uint64_t> keys;
-    for (int s = 0; s < 64; ++s) {
+    for (int s = 0; s < kMaxSurfaces; ++s) {
         std::uint64_t key = 0;
         for (std::size_t i = 0; i < planes_.size(); ++i)
             if ((planes_[i].surfaces >> s) & 1u) key |= std::uint64_t(1) << i;

@@ -16,6 +16,8 @@
 // works those groups out once.
 #pragma once
 
+#include "util/limits.h"
+
 #include <glm/vec3.hpp>
 
 #include <array>
@@ -27,11 +29,12 @@ namespace isocut {
 
 enum class CutMode : std::uint8_t { Keep, Carve };
 
-using SurfaceMask = std::uint64_t;  // bit s = surface s (hitbuffer/hit_layout.h: at most 64)
+using SurfaceMask = std::uint64_t;  // bit s = surface s, s < kMaxSurfaces
+static_assert(kMaxSurfaces <= 64, "a SurfaceMask holds one bit per surface");
 inline constexpr SurfaceMask kAllSurfaces = ~SurfaceMask(0);
 
 // The mask of the listed surface indices; throws isocut::Error for an index
-// outside 0..63.
+// outside 0..kMaxSurfaces-1.
 SurfaceMask surfaceMask(std::span<const int> surfaces);
 
 struct CutPlane {
@@ -62,7 +65,7 @@ class CutSet {
 
     int groupCount() const { return int(groups_.size()); }
     int groupOf(int surface) const { return groupOf_[std::size_t(surface)]; }
-    const std::array<std::uint8_t, 64>& groupTable() const { return groupOf_; }
+    const std::array<std::uint8_t, kMaxSurfaces>& groupTable() const { return groupOf_; }
     const std::vector<int>& keepPlanes(int group) const { return groups_[std::size_t(group)]; }
 
     // A removed interval: the planes of one region that apply to some groups.
@@ -74,7 +77,7 @@ class CutSet {
 
   private:
     std::vector<CutPlane> planes_;
-    std::array<std::uint8_t, 64> groupOf_{};
+    std::array<std::uint8_t, kMaxSurfaces> groupOf_{};
     std::vector<std::vector<int>> groups_;  // keep planes per group
     std::vector<Interval> intervals_;
 };

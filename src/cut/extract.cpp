@@ -49,7 +49,10 @@ struct SampleHits {
 
     int size() const { return int(hits.size()); }
     float depth(int i) const { return hits[std::size_t(i)].depth; }
-    int surface(int i) const { return surfaceKind ? hits[std::size_t(i)].surface & 63 : 0; }
+    int surface(int i) const
+    {
+        return surfaceKind ? surfaceOf(packSurfaceKind(hits[std::size_t(i)].surface, Crossing::Enter)) : 0;
+    }
     Crossing crossing(int i) const { return surfaceKind ? hits[std::size_t(i)].crossing : Crossing::Enter; }
     std::uint8_t intensity(int i) const { return hits[std::size_t(i)].intensity; }
     std::uint32_t normal(int i) const { return hits[std::size_t(i)].normal; }
@@ -66,7 +69,7 @@ struct Face {
 
 // Surfaces whose solid the ray is in, most recently entered last.
 struct InsideStack {
-    std::array<std::uint8_t, 64> s;
+    std::array<std::uint8_t, kMaxSurfaces> s;
     int n = 0;
 
     void remove(int surface)
@@ -139,7 +142,7 @@ CutShader::CutShader(const CutView& view, const ExtractStyle& style, HitLayout l
         throw Error("extract: the buffer has no intensity channel (cast with shading, or relight)");
     if (style.texture && !layout.has(Channel::Texture))
         throw Error("extract: texture colours need the buffer's texture channel");
-    for (std::size_t s = 0; s < 64; ++s) {
+    for (std::size_t s = 0; s < std::size_t(kMaxSurfaces); ++s) {
         const SurfaceLook look = s < style.surfaces.size() ? style.surfaces[s] : SurfaceLook{};
         colour_[s] = toRgb8(look.colour);
         opacity_[s] = std::clamp(look.opacity, 0.0f, 1.0f);

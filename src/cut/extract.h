@@ -119,8 +119,8 @@ class CutShader {
     const CutView& view_;
     const ExtractStyle& style_;
     HitLayout layout_;
-    std::array<Rgb8, 64> colour_{};
-    std::array<float, 64> opacity_{};
+    std::array<Rgb8, kMaxSurfaces> colour_{};
+    std::array<float, kMaxSurfaces> opacity_{};
     bool plain_;      // colour = surface colour x stored intensity
     bool composite_;  // caps or translucency
 };

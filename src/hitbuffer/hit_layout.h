@@ -23,6 +23,8 @@
 // pixel) are reported in HitBuffer::size().
 #pragma once
 
+#include "util/limits.h"
+
 #include <cstdint>
 
 namespace isocut {
@@ -41,16 +43,17 @@ inline constexpr std::uint32_t kAllChannels = 0xFu;
 // change side and is skipped by cap parity.
 enum class Crossing : std::uint8_t { Enter = 0, Exit = 1, Touch = 2 };
 
-// Surface ids fit the low 6 bits of the surfaceKind byte.
-inline constexpr int kMaxSurfaces = 64;
+// Surface ids fit the low 6 bits of the surfaceKind byte (kMaxSurfaces, util/limits.h).
+static_assert(kMaxSurfaces == 64, "surface ids are packed into 6 bits");
+inline constexpr unsigned kSurfaceBits = unsigned(kMaxSurfaces) - 1;
 
 inline constexpr std::uint8_t packSurfaceKind(int surface, Crossing crossing)
 {
-    return static_cast<std::uint8_t>((unsigned(surface) & 63u) | (unsigned(crossing) << 6));
+    return static_cast<std::uint8_t>((unsigned(surface) & kSurfaceBits) | (unsigned(crossing) << 6));
 }
 inline constexpr int surfaceOf(std::uint8_t surfaceKind)
 {
-    return surfaceKind & 63;
+    return int(surfaceKind & kSurfaceBits);
 }
 inline constexpr Crossing crossingOf(std::uint8_t surfaceKind)
 {

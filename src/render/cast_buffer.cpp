@@ -102,9 +102,24 @@ CutImage extractImage(const RenderVolume& volume, const HitBuffer& buffer, const
 void extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
                   const CutSet& cuts, const CastOptions& o, CutImage& out)
 {
+    extractImage(buffer, camera, cuts, ExtractSettings(volume, o), out);
+}
+
+ExtractSettings::ExtractSettings(const RenderVolume& volume, const CastOptions& options)
+    : setup_(std::make_shared<const ShadingSetup>(volume, options))
+{
+}
+
+const ExtractStyle& ExtractSettings::style() const
+{
+    return setup_->style;
+}
+
+void extractImage(const HitBuffer& buffer, const Camera& camera, const CutSet& cuts,
+                  const ExtractSettings& settings, CutImage& out)
+{
     const CutView view(camera, cuts);
-    const ShadingSetup setup(volume, o);
-    extract(buffer, view, setup.style, out);
+    extract(buffer, view, settings.style(), out);
 }
 
 }  // namespace isocut

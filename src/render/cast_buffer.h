@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 
 namespace isocut {
 
@@ -34,6 +35,22 @@ struct CastControl {
 HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const CastOptions& options,
                      BufferStats* stats = nullptr, const CastControl& control = {});
 
+struct ShadingSetup;
+
+// Everything an extraction needs besides the buffer, the camera and the cuts:
+// the prepared lights and the style (looks, effects, the density caps' colour
+// map). A caller extracting many cuts with the same settings (a dragged cut,
+// the cut sets of one scene) builds it once per change of settings, not per
+// image. It refers to the volume, which must outlive it; immutable, shareable.
+class ExtractSettings {
+  public:
+    ExtractSettings(const RenderVolume& volume, const CastOptions& options);
+    const ExtractStyle& style() const;
+
+  private:
+    std::shared_ptr<const ShadingSetup> setup_;
+};
+
 // The image of cut set `cuts` from a buffer cast with `camera` and `options`
 // (looks, background, lights for relighting and caps, effects), by depth
 // comparisons only.
@@ -43,5 +60,8 @@ CutImage extractImage(const RenderVolume& volume, const HitBuffer& buffer, const
 // size is right).
 void extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
                   const CutSet& cuts, const CastOptions& options, CutImage& out);
+// The same with settings built beforehand.
+void extractImage(const HitBuffer& buffer, const Camera& camera, const CutSet& cuts,
+                  const ExtractSettings& settings, CutImage& out);
 
 }  // namespace isocut

@@ -1,5 +1,7 @@
 #include "render/render_volume.h"
 
+#include "util/limits.h"
+
 #include "camera/framing.h"
 #include "render/auto_traversal.h"
 #include "transverse/classify.h"
@@ -12,6 +14,7 @@
 #include <openvdb/tools/Dense.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace isocut {
@@ -60,6 +63,7 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
     : density_(std::move(density))
 {
     if (thresholds.empty()) throw Error("no surface to render: give at least one threshold");
+    checkSurfaceCount(thresholds.size(), "render");
     const auto masks = classifyTransverse(*density_, thresholds);
     for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s], {}});
     finish();
@@ -72,6 +76,7 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
     const std::vector<float> want = thresholds.empty() ? have : thresholds;
     if (want.empty())
         throw Error("no surface to render: the file has no transverse masks and no threshold was given");
+    checkSurfaceCount(want.size(), "render");
     std::vector<float> missing;
     for (float T : want)
         if (std::find(have.begin(), have.end(), T) == have.end()) missing.push_back(T);
@@ -123,6 +128,25 @@ WorldBox RenderVolume::worldBox() const
     b.lo = lo;
     b.hi = hi;
     return b;
+}
+
+ValueRange RenderVolume::densityCapRange() const
+{
+    std::call_once(capRange_->once, [&] {
+        const float lo = surfaces_.front().threshold;
+        std::vector<float> above;
+        const std::size_t stride = std::max<std::size_t>(1, samples_.values.size() / 1000000);
+        for (std::size_t i = 0; i < samples_.values.size(); i += stride)
+            if (samples_.values[i] > lo) above.push_back(samples_.values[i]);
+        float hi = lo + 1;
+        if (!above.empty()) {
+            auto nth = above.begin() + std::ptrdiff_t(above.size() * 99 / 100);
+            std::nth_element(above.begin(), nth, above.end());
+            hi = std::max(hi, *nth);
+        }
+        capRange_->range = ValueRange{lo, hi};
+    });
+    return capRange_->range;
 }
 
 std::size_t RenderVolume::bytes() const

@@ -8,6 +8,7 @@
 
 #include "render/dense_samples.h"
 #include "render/render_settings.h"
+#include "shade/colour_map.h"
 #include "transverse/cube_bits.h"
 
 #include <glm/mat3x3.hpp>
@@ -16,6 +17,7 @@
 #include <openvdb/openvdb.h>
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace isocut {
@@ -71,6 +73,13 @@ class RenderVolume {
     // The world box of the voxel domain (for framing a default view).
     WorldBox worldBox() const;
 
+    // What density-coloured caps map to the ends of the colour map: surface
+    // 0's threshold up to the 99th percentile of the values above it (so a
+    // few bright outliers do not darken the whole face). A property of the
+    // volume, found by one scan of the samples on first use and kept: an
+    // extraction (a frame of a dragged cut) never pays it. Thread-safe.
+    ValueRange densityCapRange() const;
+
     // Bytes held (dense samples + bits + masks), for the benchmarks.
     std::size_t bytes() const;
 
@@ -86,6 +95,11 @@ class RenderVolume {
     glm::dmat4 worldToIndex_{1.0}, indexToWorld_{1.0};
     glm::dmat3 gradientToWorld_{1.0};
     TraversalKind autoTraversal_ = TraversalKind::Flat;
+    struct LazyRange {
+        std::once_flag once;
+        ValueRange range;
+    };
+    std::shared_ptr<LazyRange> capRange_ = std::make_shared<LazyRange>();
 };
 
 }  // namespace isocut

@@ -1,7 +1,9 @@
 #include "render/scene_overrides.h"
 
 #include "render/render_settings.h"
+#include "scene/palette.h"
 #include "util/error.h"
+#include "util/limits.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -29,10 +31,13 @@ void applyOverrides(Scene& scene, const SceneOverrides& o)
         scene.volume = VolumeSpec{};
         scene.volume.generate = o.generate;
     }
+    if (!o.grid.empty()) scene.volume.grid = o.grid;
     if (!o.thresholds.empty()) {
+        checkSurfaceCount(o.thresholds.size(), "-T");
         std::vector<SurfaceSpec> surfaces;
         for (std::size_t s = 0; s < o.thresholds.size(); ++s) {
             SurfaceSpec spec = s < scene.surfaces.size() ? scene.surfaces[s] : SurfaceSpec{};
+            if (s >= scene.surfaces.size()) spec.color = surfaceColour(s);
             spec.threshold = o.thresholds[s];
             surfaces.push_back(spec);
         }

@@ -14,6 +14,7 @@ namespace isocut {
 struct SceneOverrides {
     std::string volume;              // a volume file instead of the scene's
     std::string generate;            // a generator spec instead
+    std::string grid;                // the VDB grid to read ("" = the scene's, else density or the first)
     std::vector<double> thresholds;  // replace the surfaces' thresholds (keeping their looks)
     std::string finder;              // linear | exact | sampled:N
     std::string traversal;           // flat | hdda | auto
@@ -22,7 +23,9 @@ struct SceneOverrides {
     bool noShading = false;
 };
 
-// Throws isocut::Error naming the flag and the accepted forms.
+// Surfaces the flags add get the palette's colours (scene/palette.h), so
+// several -T surfaces can be told apart. Throws isocut::Error naming the flag
+// and the accepted forms, or the limit (kMaxSurfaces) when -T is given more often.
 void applyOverrides(Scene& scene, const SceneOverrides& o);
 
 // "300x200" → {300, 200}; throws isocut::Error unless 1 <= W, H <= 16384.

@@ -6,6 +6,7 @@
 #include "scene/scene_file.h"
 #include "transverse/converted_file.h"
 #include "util/error.h"
+#include "util/limits.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
 #include "volume/open_volume.h"
@@ -31,6 +32,7 @@ OpenedVolume openSceneVolume(const VolumeSpec& v)
     if (!v.generate.empty()) {
         const GeneratorSpec g = parseGeneratorSpec(v.generate);
         out.density = makeDensityGrid(generate(g));
+        applyInside(*out.density, v.inside);
         out.defaultThreshold = g.threshold;
         out.source = g.source;
         return out;
@@ -47,16 +49,15 @@ OpenedVolume openSceneVolume(const VolumeSpec& v)
     req.path = v.path;
     req.format = v.format;
     req.gridName = v.grid;
+    req.inside = v.inside;
     if (v.replaceNonfinite) req.replaceNonFinite = float(*v.replaceNonfinite);
     const std::string format = v.format.empty() ? volumeFormatFor(v.path) : v.format;
     if (format == "raw") {
-        if (v.raw.dims != std::array<int, 3>{0, 0, 0}) {
-            req.raw.dims = {v.raw.dims[0], v.raw.dims[1], v.raw.dims[2]};
-        } else if (auto named = rawLayoutFromName(v.path)) {
-            req.raw = *named;
-        }
-        req.raw.type = parseVoxelType(v.raw.type);
-        req.raw.order = parseByteOrder(v.raw.endian);
+        // What the scene states; the rest from the file name (openVolume's rule,
+        // the one isocut-convert's flags follow too).
+        req.raw.dims = {v.raw.dims[0], v.raw.dims[1], v.raw.dims[2]};
+        if (!v.raw.type.empty()) req.rawType = parseVoxelType(v.raw.type);
+        req.rawOrder = parseByteOrder(v.raw.endian);
         req.raw.headerBytes = v.raw.offset;
         req.raw.spacing = v.raw.spacing;
     } else if (format == "stanford") {
@@ -64,13 +65,16 @@ OpenedVolume openSceneVolume(const VolumeSpec& v)
         req.stanford.height = v.stanford.dims[1];
         req.stanford.spacing = v.stanford.spacing;
     }
-    if (format == "vdb" && v.grid.empty()) {
-        // A converted file brings its masks along; any other .vdb is read as a volume.
-        ConvertedVolume cv = readConverted(v.path);
+    if (format == "vdb") {
+        // A converted file brings its masks along (with its "density" grid).
+        ConvertedVolume cv = readConverted(v.path, v.grid, req.replaceNonFinite);
+        const bool wasBelow = insideBelow(*cv.density);
+        applyInside(*cv.density, v.inside);
         out.density = cv.density;
-        out.masks = cv.masks;
-        const auto Ts = cv.thresholds();
-        if (!Ts.empty()) out.defaultThreshold = Ts.front();
+        // Masks classified on the other side of the field are not these surfaces.
+        if (insideBelow(*cv.density) == wasBelow) out.masks = cv.masks;
+        const auto Ts = ConvertedVolume{cv.density, out.masks}.thresholds();
+        if (!Ts.empty()) out.defaultThreshold = thresholdFor(*out.density, Ts.front());
     } else {
         out.density = openVolume(req);
     }
@@ -220,11 +224,16 @@ PreparedScene prepareScene(const Scene& scene)
                         "].threshold");
         }
     }
+    checkSurfaceCount(p.thresholds.size(), "scene");
+    // Thresholds are of the field as the file holds it; a level set is held
+    // negated (volume/open_volume.h: applyInside), so its T is -T here.
+    std::vector<float> held;
+    for (float T : p.thresholds) held.push_back(thresholdFor(*opened.density, T));
     if (!opened.masks.empty()) {
         ConvertedVolume cv{opened.density, opened.masks};
-        p.volume = std::make_shared<const RenderVolume>(cv, p.thresholds);
+        p.volume = std::make_shared<const RenderVolume>(cv, held);
     } else {
-        p.volume = std::make_shared<const RenderVolume>(opened.density, p.thresholds);
+        p.volume = std::make_shared<const RenderVolume>(opened.density, held);
     }
     p.camera = sceneCamera(scene.camera, *p.volume);
 
@@ -245,6 +254,7 @@ PreparedScene prepareScene(const Scene& scene)
             spec.path = t.path;
             spec.generate.clear();
             spec.format.clear();
+            spec.inside = "above";  // a texture's values are coloured as the file holds them
             grid = openSceneVolume(spec).density;
         }
         auto samples = std::make_shared<const DenseSamples>(denseSamples(*grid));

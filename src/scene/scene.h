@@ -12,6 +12,7 @@
 #pragma once
 
 #include "scene/hit_finder_spec.h"
+#include "scene/palette.h"
 
 #include <glm/vec3.hpp>
 
@@ -28,7 +29,8 @@ namespace isocut {
 // RawLayout, which the scene module cannot include (it pulls in OpenVDB).
 struct RawSpec {
     std::array<int, 3> dims{0, 0, 0};  // x fastest; all 0 = from a "name_XxYxZ_type.raw" file name
-    std::string type = "uint8";        // a voxel type name volume/voxel_type.h knows
+    std::string type;                  // a voxel type name volume/voxel_type.h knows; "" = the
+                                       // file name's ("name_XxYxZ_uint16.raw"), else uint8
     std::string endian = "little";     // little | big
     std::uint64_t offset = 0;          // bytes skipped before the first voxel
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
@@ -52,7 +54,11 @@ struct StanfordSpec {
 struct VolumeSpec {
     std::filesystem::path path;
     std::string format;  // "" = infer from the file; raw stanford nrrd vdb tiff
-    std::string grid;    // VDB grid name; "" = the reader's choice
+    std::string grid;    // VDB grid name; "" = "density", else the first float grid
+    // Which side of T is the solid: "above" (value > T, fog volumes and CT),
+    // "below" (value < T, as in a level set), "" = below for a VDB level set,
+    // above for everything else. "below" is read as the negated field.
+    std::string inside;
     RawSpec raw;
     StanfordSpec stanford;
     std::optional<double> replaceNonfinite;  // nothing = NaN/Inf voxels are an error
@@ -62,9 +68,9 @@ struct VolumeSpec {
 };
 
 struct SurfaceSpec {
-    std::optional<double> threshold;  // nothing = the volume's default threshold
-    glm::dvec3 color{0.9, 0.85, 0.75};
-    double opacity = 1.0;  // 1 = opaque
+    std::optional<double> threshold;      // nothing = the volume's default threshold
+    glm::dvec3 color = surfaceColour(0);  // a scene's surface i without one: surfaceColour(i)
+    double opacity = 1.0;                 // 1 = opaque
     std::string name;
 
     bool operator==(const SurfaceSpec&) const = default;

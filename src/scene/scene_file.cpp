@@ -31,8 +31,10 @@ constexpr std::string_view kCapColors[] = {"surface", "density"};
 // Names other modules implement: volume/ the formats and voxel types, shade/
 // the colour maps. Checked here so that a typo is reported with its path.
 constexpr std::string_view kFormats[] = {"", "raw", "stanford", "nrrd", "vdb", "tiff"};
-constexpr std::string_view kRawTypes[] = {"uint8",  "int8",  "uint16",  "int16",
+// "" = the type the file name states ("name_XxYxZ_uint16.raw"), else uint8.
+constexpr std::string_view kRawTypes[] = {"",       "uint8", "int8",    "uint16", "int16",
                                           "uint32", "int32", "float32", "float64"};
+constexpr std::string_view kInsides[] = {"", "above", "below"};
 constexpr std::string_view kEndians[] = {"little", "big"};
 constexpr std::string_view kColormaps[] = {"viridis", "gray", "hot", "coolwarm"};
 
@@ -136,11 +138,12 @@ StanfordSpec readStanford(const JsonReader& r)
 
 VolumeSpec readVolume(const JsonReader& r, const fs::path& baseDir)
 {
-    r.expectObject({"path", "format", "grid", "raw", "stanford", "replace_nonfinite", "generate"});
+    r.expectObject({"path", "format", "grid", "inside", "raw", "stanford", "replace_nonfinite", "generate"});
     VolumeSpec v;
     field(r, "path", v.path, [](const JsonReader& x) { return fs::path(x.string()); });
     field(r, "format", v.format, [](const JsonReader& x) { return oneOfString(x, kFormats); });
     field(r, "grid", v.grid, [](const JsonReader& x) { return x.string(); });
+    field(r, "inside", v.inside, [](const JsonReader& x) { return oneOfString(x, kInsides); });
     field(r, "raw", v.raw, readRaw);
     field(r, "stanford", v.stanford, readStanford);
     optionalField(r, "replace_nonfinite", v.replaceNonfinite, [](const JsonReader& x) { return x.number(); });
@@ -154,10 +157,11 @@ VolumeSpec readVolume(const JsonReader& r, const fs::path& baseDir)
     return v;
 }
 
-SurfaceSpec readSurface(const JsonReader& r)
+SurfaceSpec readSurface(const JsonReader& r, std::size_t index)
 {
     r.expectObject({"threshold", "color", "opacity", "name"});
     SurfaceSpec s;
+    s.color = surfaceColour(index);
     optionalField(r, "threshold", s.threshold, [](const JsonReader& x) { return x.number(); });
     field(r, "color", s.color, unitColor);
     field(r, "opacity", s.opacity, [](const JsonReader& x) { return x.numberIn(0.0, 1.0); });
@@ -307,8 +311,11 @@ Scene readScene(const JsonReader& r, const fs::path& baseDir, const fs::path& ou
     field(r, "volume", s.volume, [&](const JsonReader& x) { return readVolume(x, baseDir); });
     field(r, "surfaces", s.surfaces, [](const JsonReader& x) {
         if (x.arraySize() == 0) x.fail("at least one surface is required");
+        if (x.arraySize() > std::size_t(kMaxSurfaces))
+            x.fail(std::to_string(x.arraySize()) + " surfaces, at most " + std::to_string(kMaxSurfaces) +
+                   " (surface ids are 6 bits)");
         std::vector<SurfaceSpec> out;
-        for (std::size_t i = 0; i < x.arraySize(); ++i) out.push_back(readSurface(x.element(i)));
+        for (std::size_t i = 0; i < x.arraySize(); ++i) out.push_back(readSurface(x.element(i), i));
         return out;
     });
     field(r, "camera", s.camera, readCamera);
@@ -481,6 +488,7 @@ std::string sceneToJson(const Scene& s)
     vol["path"] = v.path.string();
     vol["format"] = v.format;
     vol["grid"] = v.grid;
+    vol["inside"] = v.inside;
     vol["raw"] = {{"dims", v.raw.dims},     {"type", v.raw.type},       {"endian", v.raw.endian},
                   {"offset", v.raw.offset}, {"spacing", v.raw.spacing}, {"gzip", v.raw.gzip}};
     vol["stanford"] = {{"dims", v.stanford.dims}, {"spacing", v.stanford.spacing}};

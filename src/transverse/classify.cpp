@@ -1,5 +1,7 @@
 #include "transverse/classify.h"
 
+#include "util/limits.h"
+
 #include "volume/density_grid.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -108,6 +110,7 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
                                                        std::span<const float> thresholds, Progress* progress)
 {
     initOpenVDB();
+    checkSurfaceCount(thresholds.size(), "classify");
     const std::size_t nT = thresholds.size();
     std::vector<openvdb::MaskGrid::Ptr> masks(nT);
     for (std::size_t s = 0; s < nT; ++s) {

@@ -4,6 +4,7 @@
 #include "util/error.h"
 #include "volume/density_grid.h"
 #include "volume/value_stats.h"
+#include "volume/vdb_reader.h"
 
 #include <algorithm>
 
@@ -54,26 +55,31 @@ void writeConverted(const std::filesystem::path& path, ConvertedVolume& volume, 
     });
 }
 
-ConvertedVolume readConverted(const std::filesystem::path& path)
+ConvertedVolume readConverted(const std::filesystem::path& path, const std::string& gridName,
+                              std::optional<float> replaceNonFinite)
 {
     initOpenVDB();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw Error("'" + path.string() + "': no such file");
     ConvertedVolume out;
+    // The density as every reader takes it ("density", else the first float
+    // grid), so a converted file and any other .vdb open alike.
+    out.density = readVdb(path, gridName, replaceNonFinite);
+    // Masks were classified from the file's "density" grid; another grid has none.
+    if (out.density->getMetadata<openvdb::StringMetadata>("isocut_source_grid")) return out;
     try {
         openvdb::io::File file(path.string());
         file.open(false);
-        openvdb::GridPtrVecPtr grids = file.getGrids();
-        file.close();
         std::vector<std::pair<std::size_t, openvdb::MaskGrid::Ptr>> masks;
-        for (auto& g : *grids) {
-            const std::string name = g->getName();
-            if (name == "density") out.density = openvdb::gridPtrCast<openvdb::FloatGrid>(g);
-            if (auto m = openvdb::gridPtrCast<openvdb::MaskGrid>(g); m && name.rfind("transverse", 0) == 0) {
-                const std::size_t idx = name == "transverse" ? 0 : std::stoul(name.substr(11));
-                masks.emplace_back(idx, m);
-            }
+        for (auto name = file.beginName(); name != file.endName(); ++name) {
+            if (name.gridName().rfind("transverse", 0) != 0) continue;
+            auto m = openvdb::gridPtrCast<openvdb::MaskGrid>(file.readGrid(name.gridName()));
+            if (!m) continue;
+            const std::string n = name.gridName();
+            const std::size_t idx = n == "transverse" ? 0 : std::stoul(n.substr(11));
+            masks.emplace_back(idx, m);
         }
+        file.close();
         std::sort(masks.begin(), masks.end(), [](auto& a, auto& b) { return a.first < b.first; });
         for (auto& [i, m] : masks) out.masks.push_back(m);
     } catch (const openvdb::Exception& e) {
@@ -81,7 +87,6 @@ ConvertedVolume readConverted(const std::filesystem::path& path)
     } catch (const std::logic_error&) {
         throw Error("'" + path.string() + "': malformed transverse grid name");
     }
-    if (!out.density) throw Error("'" + path.string() + "': no float grid named 'density'");
     return out;
 }
 

@@ -10,6 +10,7 @@
 #include <openvdb/openvdb.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,13 @@ struct ConvertedVolume {
 void writeConverted(const std::filesystem::path& path, ConvertedVolume& volume, const std::string& source,
                     const std::string& version);
 
-// Reads a file written by writeConverted (or any .vdb with a "density" grid:
-// masks are then absent). Throws isocut::Error naming the file on failure.
-ConvertedVolume readConverted(const std::filesystem::path& path);
+// Reads a file written by writeConverted, or any other .vdb: the density is
+// grid gridName, or with "" the grid "density", else the first float grid
+// (volume/vdb_reader.h, the rule every app follows); masks come along only
+// with the "density" grid they were classified from. Throws isocut::Error
+// naming the file on failure.
+ConvertedVolume readConverted(const std::filesystem::path& path, const std::string& gridName = "",
+                              std::optional<float> replaceNonFinite = std::nullopt);
 
 std::string maskGridName(std::size_t surfaceIndex);
 

@@ -79,22 +79,26 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         if (req.spacing)
             throw Error(req.path.string() +
                         ": a VDB file carries its own transform; --spacing does not apply");
-        return readVdb(req.path, req.gridName, req.replaceNonFinite);
+        openvdb::FloatGrid::Ptr grid = readVdb(req.path, req.gridName, req.replaceNonFinite);
+        applyInside(*grid, req.inside);
+        return grid;
     }
 
     DenseVolume v;
     if (format == "raw") {
         RawLayout layout = req.raw;
+        const std::optional<RawLayout> named = rawLayoutFromName(req.path);
         if (layout.dims == std::array<long long, 3>{0, 0, 0}) {
-            const std::optional<RawLayout> named = rawLayoutFromName(req.path);
             if (!named)
                 throw Error(
                     req.path.string() +
                     ": a raw volume needs its dims and voxel type (e.g. --dims 256 256 113 --type u16), "
                     "or a name like volume_256x256x113_uint16.raw");
             layout.dims = named->dims;
-            layout.type = named->type;
         }
+        if (named) layout.type = named->type;
+        if (req.rawType) layout.type = *req.rawType;
+        if (req.rawOrder) layout.order = *req.rawOrder;
         v = readRaw(req.path, layout, req.replaceNonFinite);
     } else if (format == "stanford") {
         const std::optional<fs::path> prefix = stanfordPrefix(req.path);
@@ -109,7 +113,42 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
                     "'; formats: raw, stanford, nrrd, tiff, vdb");
     }
     if (req.spacing) v.spacing = *req.spacing;
-    return makeDensityGrid(v);
+    openvdb::FloatGrid::Ptr grid = makeDensityGrid(v);
+    applyInside(*grid, req.inside);
+    return grid;
+}
+
+namespace {
+constexpr const char* kInsideMeta = "isocut_inside";
+}
+
+bool insideBelow(const openvdb::GridBase& grid)
+{
+    const auto m = grid.getMetadata<openvdb::StringMetadata>(kInsideMeta);
+    return m && m->value() == "below";
+}
+
+void applyInside(openvdb::FloatGrid& grid, const std::string& inside)
+{
+    if (!inside.empty() && inside != "above" && inside != "below")
+        throw Error("inside '" + inside + "': expected \"above\" or \"below\" (or \"\" for the grid's own)");
+    const bool held = insideBelow(grid);
+    const bool want =
+        inside.empty() ? held || grid.getGridClass() == openvdb::GRID_LEVEL_SET : inside == "below";
+    if (want != held) {
+        // Every value, active or not, tiles and background: inactive regions of a
+        // level set (its interior tiles) must flip side with the band.
+        for (auto it = grid.tree().beginValueAll(); it; ++it) it.setValue(-*it);
+        grid.tree().root().setBackground(-grid.background(), false);
+    }
+    if (want) {
+        grid.insertMeta(kInsideMeta, openvdb::StringMetadata("below"));
+        // Negated, it is no longer a signed distance that OpenVDB's level-set
+        // tools could take at its word.
+        grid.setGridClass(openvdb::GRID_UNKNOWN);
+    } else {
+        grid.removeMeta(kInsideMeta);
+    }
 }
 
 std::string volumeFormatsHelp()

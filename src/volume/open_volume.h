@@ -20,13 +20,21 @@ struct VolumeRequest {
     std::filesystem::path path;
     // "raw", "stanford", "nrrd", "tiff", "vdb"; "" infers it (volumeFormatFor).
     std::string format;
-    // Raw files: dims and type. When dims are all 0 they are taken from an
-    // Open SciVis style name, "name_<X>x<Y>x<Z>_<type>.raw" (rawLayoutFromName).
+    // Raw files, one rule for every app: what the caller states (a flag, the
+    // scene) wins; what it leaves unstated comes from an Open SciVis style name,
+    // "name_<X>x<Y>x<Z>_<type>.raw" (rawLayoutFromName); then the defaults.
+    // Dims all 0 = unstated. raw.type and raw.order are only those defaults:
+    // a stated type or byte order goes in rawType, rawOrder.
     RawLayout raw;
+    std::optional<VoxelType> rawType;
+    std::optional<ByteOrder> rawOrder;
     // Stanford slice sets: slice size, count (0 = count the files), spacing.
     StanfordLayout stanford;
     // VDB: the grid to read ("" = "density", else the first float grid).
     std::string gridName;
+    // Which side of T is inside: "above", "below" or "" (below for a VDB
+    // level set, above otherwise). See applyInside.
+    std::string inside;
     // NaN/Inf voxels are refused unless this replaces them.
     std::optional<float> replaceNonFinite;
     // Replaces the spacing the file states or the layout gives (not for VDB).
@@ -43,7 +51,25 @@ std::string volumeFormatFor(const std::filesystem::path& path);
 // name does not follow that pattern (little-endian, as that collection is).
 std::optional<RawLayout> rawLayoutFromName(const std::filesystem::path& path);
 
-// Reads the volume. Throws isocut::Error (naming the file) for every problem
+// The rest of isocut knows one convention, inside is value > T (intersect/hit.h).
+// A field whose solid lies below T (a level set: negative inside) is therefore
+// held negated, -F, with the metadata isocut_inside = "below" saying so, and a
+// threshold T of the original field is the threshold -T of the held one
+// (thresholdFor). inside: "above", "below", or "" = keep what the grid says:
+// below for grid class "level set" or a grid already held negated, else above.
+// Idempotent: a grid read back from a converted file is not negated twice.
+// Throws isocut::Error for any other word.
+void applyInside(openvdb::FloatGrid& grid, const std::string& inside);
+// Whether grid is held negated (applyInside made it so).
+bool insideBelow(const openvdb::GridBase& grid);
+// The held field's threshold for a threshold T of the original field, and back
+// (the same map: a negation).
+inline float thresholdFor(const openvdb::GridBase& grid, float T)
+{
+    return insideBelow(grid) ? -T : T;
+}
+
+// Reads the volume (applyInside included). Throws isocut::Error (naming the file) for every problem
 // with the input, including raw files without dims.
 openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& request);
 

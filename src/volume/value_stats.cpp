@@ -1,9 +1,12 @@
 #include "volume/value_stats.h"
 
+#include "volume/open_volume.h"
+
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
 namespace isocut {
@@ -75,6 +78,50 @@ ValueStats valueStats(const openvdb::FloatGrid& grid, int binCount)
     s.count = range.n;
     s.bins = scan(grid, s.bins.size(), s.min, double(s.max) - double(s.min)).bins;
     return s;
+}
+
+std::optional<ThresholdSuggestion> suggestThreshold(const openvdb::FloatGrid& grid)
+{
+    if (insideBelow(grid) || grid.getGridClass() == openvdb::GRID_LEVEL_SET)
+        return ThresholdSuggestion{0.0f, "a level set: its zero crossing"};
+    const ValueStats st = valueStats(grid, 64);
+    const std::vector<std::uint64_t>& h = st.bins;
+    const int n = int(h.size());
+    if (st.count == 0 || !(st.max > st.min)) return std::nullopt;
+    // Modes: bins above their left neighbour and not below their right one.
+    std::vector<int> modes;
+    for (int b = 0; b < n; ++b)
+        if (h[std::size_t(b)] > 0 && (b == 0 || h[std::size_t(b)] > h[std::size_t(b - 1)]) &&
+            (b + 1 == n || h[std::size_t(b)] >= h[std::size_t(b + 1)]))
+            modes.push_back(b);
+    if (modes.size() < 2) return std::nullopt;
+    std::sort(modes.begin(), modes.end(),
+              [&](int a, int b) { return h[std::size_t(a)] > h[std::size_t(b)]; });
+    const int a = std::min(modes[0], modes[1]), b = std::max(modes[0], modes[1]);
+    if (b - a < 2) return std::nullopt;
+    std::uint64_t least = h[std::size_t(a + 1)];
+    for (int i = a + 1; i < b; ++i) least = std::min(least, h[std::size_t(i)]);
+    int bestStart = a + 1, bestLen = 0;
+    for (int i = a + 1; i < b;) {
+        if (h[std::size_t(i)] != least) {
+            ++i;
+            continue;
+        }
+        int j = i;
+        while (j < b && h[std::size_t(j)] == least) ++j;
+        if (j - i > bestLen) {
+            bestStart = i;
+            bestLen = j - i;
+        }
+        i = j;
+    }
+    const double w = (double(st.max) - st.min) / double(n);
+    const double mid = st.min + w * (double(bestStart) + double(bestLen) / 2.0);
+    auto centre = [&](int bin) { return st.min + w * (bin + 0.5); };
+    char why[160];
+    std::snprintf(why, sizeof why, "the valley between the two largest histogram modes (near %g and %g)",
+                  centre(a), centre(b));
+    return ThresholdSuggestion{float(mid), why};
 }
 
 }  // namespace isocut

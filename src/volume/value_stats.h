@@ -6,6 +6,8 @@
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace isocut {
@@ -18,5 +20,18 @@ struct ValueStats {
 };
 
 ValueStats valueStats(const openvdb::FloatGrid& grid, int binCount = 16);
+
+// A threshold to suggest to a user who gave none: printed, never applied.
+struct ThresholdSuggestion {
+    float value = 0;
+    std::string why;
+};
+
+// A level set (class "level set", or held negated: open_volume.h) suggests 0,
+// its zero crossing. Otherwise, as for CT-like data, the valley between the
+// two largest modes of a fine (64-bin) histogram: the middle of the widest run
+// of least-filled bins between them. Nothing when the histogram has fewer
+// than two modes.
+std::optional<ThresholdSuggestion> suggestThreshold(const openvdb::FloatGrid& grid);
 
 }  // namespace isocut
