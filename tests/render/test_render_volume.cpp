@@ -1,6 +1,10 @@
 #include "camera/framing.h"
 #include "render/render_volume.h"
+#include "util/error.h"
+#include "util/limits.h"
 #include "volume/density_grid.h"
+#include "volume/generate.h"
+#include "volume/generate_spec.h"
 
 #include <gtest/gtest.h>
 
@@ -69,4 +73,27 @@ TEST(RenderVolume, UnionCoversEverySurface)
                 for (const auto& s : vol.surfaces()) any |= s.bits.test(x, y, z);
                 ASSERT_EQ(vol.unionBits().test(x, y, z), any);
             }
+}
+
+TEST(RenderVolume, RefusesMoreSurfacesThanIdsCanName)
+{
+    const auto grid = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=8")));
+    std::vector<float> Ts(std::size_t(kMaxSurfaces) + 1, 0.5f);
+    EXPECT_THROW(RenderVolume(grid, Ts), Error);
+}
+
+TEST(RenderVolume, DensityCapRangeIsTheThresholdToThe99thPercentileAbove)
+{
+    // Values 0..999 along x (one row): above T = 99.5 are 100..999, whose 99th
+    // percentile (index 891 of 900 sorted values) is 991.
+    DenseVolume v;
+    v.dims = {1000, 2, 2};
+    v.values.resize(4000);
+    for (int i = 0; i < 4000; ++i) v.values[std::size_t(i)] = float(i % 1000);
+    const RenderVolume vol(makeDensityGrid(v), {99.5f});
+    const ValueRange r = vol.densityCapRange();
+    EXPECT_EQ(r.lo, 99.5f);
+    // 3600 values above, sorted in fours: element 3564 is value 100 + 3564 / 4 = 991.
+    EXPECT_EQ(r.hi, 991.0f);
+    EXPECT_EQ(vol.densityCapRange().hi, r.hi);  // kept, not recomputed differently
 }

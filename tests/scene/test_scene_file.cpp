@@ -19,7 +19,8 @@ const char* kFullScene = R"({
   "volume": {
     "path": "/data/head/CThead",
     "format": "stanford",
-    "grid": "density",
+    "grid": "phi",
+    "inside": "below",
     "raw": { "dims": [64, 32, 16], "type": "uint16", "endian": "big", "offset": 128,
              "spacing": [0.5, 0.5, 1.25], "gzip": true },
     "stanford": { "dims": [128, 64], "spacing": [1, 1, 3] },
@@ -106,6 +107,9 @@ TEST(SceneFile, FullSceneReadsEveryField)
 {
     const Scene s = parseScene(kFullScene, "full.json");
     EXPECT_EQ(s.volume.path, fs::path("/data/head/CThead"));
+    EXPECT_EQ(s.volume.grid, "phi");
+    EXPECT_EQ(s.volume.inside, "below");
+    EXPECT_EQ(s.volume.raw.type, "uint16");
     EXPECT_EQ(s.volume.raw.dims, (std::array<int, 3>{64, 32, 16}));
     EXPECT_EQ(s.volume.raw.offset, 128u);
     EXPECT_TRUE(s.volume.raw.gzip);
@@ -348,4 +352,40 @@ TEST(SceneFile, MissingFileIsAnError)
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("missing.json"), std::string::npos) << e.what();
     }
+}
+
+TEST(SceneFile, SurfacesWithoutColourTakeThePaletteInOrder)
+{
+    const Scene s = parseScene(R"({"surfaces": [{"threshold": 1}, {"threshold": 2}, {"color": [1, 0, 0]},
+                                                {"threshold": 4}]})",
+                               "scene.json");
+    ASSERT_EQ(s.surfaces.size(), 4u);
+    EXPECT_EQ(s.surfaces[0].color, kSurfacePalette[0]);
+    EXPECT_EQ(s.surfaces[1].color, kSurfacePalette[1]);
+    EXPECT_EQ(s.surfaces[2].color, glm::dvec3(1, 0, 0));
+    EXPECT_EQ(s.surfaces[3].color, kSurfacePalette[3]);
+    EXPECT_NE(s.surfaces[0].color, s.surfaces[1].color);
+    // Saved, the colours are written out and come back the same.
+    EXPECT_EQ(parseScene(sceneToJson(s), "saved.json"), s);
+    // Every id below the limit has its own colour.
+    for (std::size_t a = 0; a < std::size_t(kMaxSurfaces); ++a)
+        for (std::size_t b = 0; b < a; ++b) EXPECT_NE(surfaceColour(a), surfaceColour(b)) << a << " " << b;
+}
+
+TEST(SceneFile, MoreSurfacesThanTheLimitAreRefused)
+{
+    std::string surfaces;
+    for (int i = 0; i < kMaxSurfaces; ++i) surfaces += std::string(i ? "," : "") + "{}";
+    EXPECT_EQ(parseScene("{\"surfaces\": [" + surfaces + "]}", "s.json").surfaces.size(),
+              std::size_t(kMaxSurfaces));
+    EXPECT_EQ(errorOf("{\"surfaces\": [" + surfaces + ",{}]}"),
+              "scene.json: /surfaces: 65 surfaces, at most 64 (surface ids are 6 bits)");
+}
+
+TEST(SceneFile, RawTypeDefaultsToTheFileNameAndInsideIsChecked)
+{
+    EXPECT_EQ(Scene{}.volume.raw.type, "");
+    EXPECT_EQ(Scene{}.volume.inside, "");
+    EXPECT_EQ(parseScene(R"({"volume": {"raw": {"type": ""}}})", "s.json").volume.raw.type, "");
+    EXPECT_NE(errorOf(R"({"volume": {"inside": "outside"}})").find("/volume/inside"), std::string::npos);
 }
