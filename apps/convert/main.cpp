@@ -204,7 +204,8 @@ int main(int argc, char** argv)
                               "values; e.g. CThead skin 600, bone 1250)";
             if (const auto s = suggestThreshold(*density)) {
                 char buf[64];
-                std::snprintf(buf, sizeof buf, "%g", thresholdFor(*density, s->value));
+                // + 0 prints a level set's -0 as 0.
+                std::snprintf(buf, sizeof buf, "%g", thresholdFor(*density, s->value) + 0.0f);
                 msg += "; suggested: -T " + std::string(buf) + ", " + s->why;
             }
             throw Error(msg);
