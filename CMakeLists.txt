@@ -18,6 +18,9 @@ set(ISOCUT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,unde
 if(ISOCUT_SANITIZE)
   add_compile_options(-fsanitize=${ISOCUT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${ISOCUT_SANITIZE})
+  if(ISOCUT_SANITIZE MATCHES "undefined" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/ubsan-ignore.txt)
+  endif()
 endif()
 
 include(cmake/BuildSpeed.cmake)

@@ -50,7 +50,9 @@ namespace {
 
 template <AnalyticField F> void fill(const F& field, DenseVolume& v)
 {
-    const auto [nx, ny, nz] = v.dims;
+    // Plain variables, not a structured binding: clang before 16 cannot
+    // capture bindings in a lambda (the ASan build uses clang 14).
+    const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
     const auto o = v.origin;
     const auto h = v.spacing;
     tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {

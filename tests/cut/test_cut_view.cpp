@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <deque>
+
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -30,7 +32,10 @@ CutPlane carve(glm::dvec3 p, glm::dvec3 n, int region = 0)
 // (0, 0, 10) along -z, so t is 10 - z.
 RayCut axisRay(std::vector<CutPlane> planes)
 {
-    return CutView(perspectiveCamera(1, 1), CutSet(std::move(planes))).ray(0, 0);
+    // A RayCut points into its CutView's tables (cut/ray_cut.h), so each view
+    // lives as long as the test program (a deque never moves its elements).
+    static std::deque<CutView> views;
+    return views.emplace_back(perspectiveCamera(1, 1), CutSet(std::move(planes))).ray(0, 0);
 }
 
 TEST(CutSet, RefusesBadPlanesNamingTheIndex)

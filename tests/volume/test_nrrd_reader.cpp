@@ -64,7 +64,7 @@ TEST(NrrdReader, DetachedRawAndGzipRelativeToTheHeader)
               "data file: data/v.raw\n");
     // ramp(…, 100) goes below 0; as u16 those wrap, so compare with the wrapped values.
     std::vector<double> wrapped;
-    for (double x : values) wrapped.push_back(double(std::uint16_t(x)));
+    for (double x : values) wrapped.push_back(double(std::uint16_t(std::int64_t(x))));
     expectValues(readNrrd(dir / "hdr" / "v.nhdr"), wrapped);
 
     writeBytes(dir / "hdr" / "d.raw.gz", gzipBytes(encode<double>(values, ByteOrder::Big)));

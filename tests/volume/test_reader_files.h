@@ -17,6 +17,7 @@
 #include <functional>
 #include <initializer_list>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace isocut::testing {
@@ -46,7 +47,13 @@ template <typename T> ByteVec encode(const std::vector<double>& values, ByteOrde
 {
     ByteVec out;
     for (double x : values) {
-        const T v = T(x);
+        // Integers wrap (through int64, which holds every test value; a
+        // double out of T's range converted directly is undefined).
+        T v;
+        if constexpr (std::is_integral_v<T>)
+            v = T(static_cast<std::int64_t>(x));
+        else
+            v = T(x);
         unsigned char b[sizeof(T)];
         std::memcpy(b, &v, sizeof(T));
         if (order != nativeByteOrder()) std::reverse(b, b + sizeof(T));
