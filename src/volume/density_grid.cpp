@@ -3,7 +3,11 @@
 #include <tbb/blocked_range3d.h>
 #include <tbb/parallel_for.h>
 
+#include <bit>
+#include <cstdint>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 namespace isocut {
 
@@ -13,7 +17,39 @@ void initOpenVDB()
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v)
+namespace {
+
+bool sameBits(float a, float b)
+{
+    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
+}
+
+// A level-1 internal node (16^3 tiles of 8^3) whose tiles are all active and
+// bitwise one value becomes one 128^3 tile. openvdb::tools::prune would
+// compare with a tolerance, under which +0 equals -0; a read must return the
+// very bits of the file. Root-level (4096^3) merging is left out: no dense
+// file is that large.
+void mergeConstantNodes(openvdb::FloatTree& tree)
+{
+    using Node1 = openvdb::FloatTree::RootNodeType::ChildNodeType::ChildNodeType;
+    std::vector<const Node1*> nodes;
+    std::as_const(tree).getNodes(nodes);
+    std::vector<std::pair<openvdb::Coord, float>> merged;
+    for (const Node1* node : nodes) {
+        if (!node->getChildMask().isOff() || !node->getValueMask().isOn()) continue;
+        auto it = node->cbeginValueAll();
+        const float first = *it;
+        bool constant = true;
+        for (; it && constant; ++it) constant = sameBits(*it, first);
+        if (constant) merged.emplace_back(node->origin(), first);
+    }
+    // After the scan: addTile deletes the node it replaces.
+    for (const auto& [origin, value] : merged) tree.addTile(2, origin, value, true);
+}
+
+}  // namespace
+
+openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks constant)
 {
     initOpenVDB();
     using LeafT = openvdb::FloatTree::LeafNodeType;
@@ -28,23 +64,52 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v)
     if (v.voxelCount() == 0) return grid;
 
     // Build leaves in parallel straight from the dense array, then hand them to
-    // the tree serially (addLeaf is not thread-safe).
+    // the tree serially (addLeaf is not thread-safe). A block becomes a tile
+    // only when it lies wholly inside the volume: a partial block's outside
+    // voxels are inactive, and the active voxels are the domain.
     const int n[3] = {(v.dims[0] + 7) / 8, (v.dims[1] + 7) / 8, (v.dims[2] + 7) / 8};
-    std::vector<LeafT*> leaves(std::size_t(n[0]) * n[1] * n[2], nullptr);
+    const std::size_t blocks = std::size_t(n[0]) * n[1] * n[2];
+    std::vector<LeafT*> leaves(blocks, nullptr);
+    std::vector<float> tileValue(blocks, 0.f);
     tbb::parallel_for(tbb::blocked_range3d<int>(0, n[2], 0, n[1], 0, n[0]), [&](const auto& r) {
         for (int bz = r.pages().begin(); bz != r.pages().end(); ++bz)
             for (int by = r.rows().begin(); by != r.rows().end(); ++by)
                 for (int bx = r.cols().begin(); bx != r.cols().end(); ++bx) {
                     const openvdb::Coord o(bx * 8, by * 8, bz * 8);
+                    const openvdb::Coord e(std::min(o.x() + 8, v.dims[0]), std::min(o.y() + 8, v.dims[1]),
+                                           std::min(o.z() + 8, v.dims[2]));
+                    const std::size_t idx = (std::size_t(bz) * n[1] + by) * n[0] + bx;
+                    if (constant == ConstantBlocks::Tiles && e == o + openvdb::Coord(8)) {
+                        const float first = v.at(o.x(), o.y(), o.z());
+                        bool uniform = true;
+                        for (int z = o.z(); z < e.z() && uniform; ++z)
+                            for (int y = o.y(); y < e.y() && uniform; ++y)
+                                for (int x = o.x(); x < e.x() && uniform; ++x)
+                                    uniform = sameBits(v.at(x, y, z), first);
+                        if (uniform) {
+                            tileValue[idx] = first;
+                            continue;
+                        }
+                    }
                     auto* leaf = new LeafT(o, range.min, false);
-                    for (int z = o.z(); z < std::min(o.z() + 8, v.dims[2]); ++z)
-                        for (int y = o.y(); y < std::min(o.y() + 8, v.dims[1]); ++y)
-                            for (int x = o.x(); x < std::min(o.x() + 8, v.dims[0]); ++x)
+                    for (int z = o.z(); z < e.z(); ++z)
+                        for (int y = o.y(); y < e.y(); ++y)
+                            for (int x = o.x(); x < e.x(); ++x)
                                 leaf->setValueOn(openvdb::Coord(x, y, z), v.at(x, y, z));
-                    leaves[(std::size_t(bz) * n[1] + by) * n[0] + bx] = leaf;
+                    leaves[idx] = leaf;
                 }
     });
-    for (LeafT* leaf : leaves) grid->tree().addLeaf(leaf);
+    for (std::size_t idx = 0; idx < blocks; ++idx) {
+        if (leaves[idx]) {
+            grid->tree().addLeaf(leaves[idx]);
+        } else {
+            const int bx = int(idx % std::size_t(n[0])),
+                      by = int(idx / std::size_t(n[0]) % std::size_t(n[1])),
+                      bz = int(idx / (std::size_t(n[0]) * std::size_t(n[1])));
+            grid->tree().addTile(1, openvdb::Coord(bx * 8, by * 8, bz * 8), tileValue[idx], true);
+        }
+    }
+    if (constant == ConstantBlocks::Tiles) mergeConstantNodes(grid->tree());
     return grid;
 }
 

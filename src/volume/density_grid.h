@@ -12,10 +12,20 @@ namespace isocut {
 // Calls openvdb::initialize() once; every entry point that touches grids calls it.
 void initOpenVDB();
 
+// How makeDensityGrid stores 8^3 blocks whose voxels all hold one value.
+enum class ConstantBlocks {
+    Tiles,   // an active tile (merged into 128^3 tiles where a whole node is one value)
+    Leaves,  // a leaf like any other block: the layout before pruning, for comparisons
+};
+
 // Every voxel of v becomes an active voxel (even those equal to the background,
 // so the active bounding box is exactly [0, dims-1]: the volume's domain).
-// The background is v's minimum value.
-openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v);
+// The background is v's minimum value. Constant blocks (CT air, MRI
+// background) become active tiles, so they cost a tile rather than a leaf;
+// only bitwise-equal values count as constant (+0 and -0 stay apart), so every
+// value read is the one in v, and the domain is unchanged.
+openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v,
+                                        ConstantBlocks constant = ConstantBlocks::Tiles);
 
 // Index box of the cubes a grid defines: every cube whose eight corners lie in
 // the grid's active voxel bounding box. Empty (CoordBBox()) when there are none.

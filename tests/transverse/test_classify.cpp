@@ -2,6 +2,7 @@
 #include "transverse/cube_flag.h"
 #include "volume/density_grid.h"
 
+#include "support/constant_regions.h"
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
@@ -129,6 +130,40 @@ TEST(Classify, SparseGridWithTilesAndBackground)
         const auto mask = classifyTransverse(*grid, T);
         EXPECT_EQ(activeSet(*mask), bruteForce(*grid, T)) << "T=" << T;
     }
+}
+
+// Constant blocks stored as tiles classify exactly as when they are leaves:
+// cubes straddling a tile's face are found, cubes inside one never are.
+TEST(Classify, PrunedGridGivesTheMasksOfTheUnprunedOne)
+{
+    const DenseVolume v = isocut::testing::constantRegionsVolume();
+    const auto pruned = makeDensityGrid(v);
+    const auto leaves = makeDensityGrid(v, ConstantBlocks::Leaves);
+    ASSERT_LT(pruned->tree().leafCount(), leaves->tree().leafCount());
+    ASSERT_EQ(cubeDomain(*pruned), cubeDomain(*leaves));
+    // 0: the air's own value; 1000: the metal's; 500 between them.
+    const std::vector<float> Ts = {0.f, 500.f, 1000.f, 999.5f, 1198.f};
+    const auto a = classifyTransverse(*pruned, Ts);
+    const auto b = classifyTransverse(*leaves, Ts);
+    const CoordBBox dom = cubeDomain(*leaves);
+    for (std::size_t s = 0; s < Ts.size(); ++s) {
+        auto accA = a[s]->getConstAccessor();
+        auto accB = b[s]->getConstAccessor();
+        std::uint64_t differ = 0, on = 0;
+        for (auto it = dom.begin(); it; ++it) {
+            differ += accA.isValueOn(*it) != accB.isValueOn(*it);
+            on += accB.isValueOn(*it);
+        }
+        EXPECT_EQ(differ, 0u) << "T=" << Ts[s];
+        EXPECT_EQ(a[s]->activeVoxelCount(), on) << "T=" << Ts[s];  // nothing outside the domain
+        EXPECT_GT(on, 0u) << "T=" << Ts[s];
+    }
+    EXPECT_EQ(activeSet(*a[1]), bruteForce(*leaves, 500.f));
+    // The metal block [8,40)^3 against the air: its faces' cubes, not its inside.
+    EXPECT_TRUE(a[1]->tree().isValueOn(Coord(7, 20, 20)));
+    EXPECT_TRUE(a[1]->tree().isValueOn(Coord(39, 39, 39)));
+    EXPECT_FALSE(a[1]->tree().isValueOn(Coord(20, 20, 20)));
+    EXPECT_FALSE(a[1]->tree().isValueOn(Coord(6, 20, 20)));
 }
 
 TEST(Classify, SeveralThresholdsInOnePassEqualOneByOne)
