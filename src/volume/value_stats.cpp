@@ -3,11 +3,13 @@
 #include "volume/open_volume.h"
 
 #include <openvdb/tree/LeafManager.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 namespace isocut {
 
@@ -40,13 +42,23 @@ struct Partial {
     }
 };
 
-// One pass over active values: leaves in parallel, tiles serially (few).
-// With binCount 0 only the range, sum and count are gathered.
+// One pass over active values and active tiles, each tile counting for its
+// voxels: a pruned grid (air as tiles) costs its leaves, not its domain.
+// Leaves and the 8^3 tiles of the lowest internal nodes (the many) in
+// parallel; the larger tiles serially (few). With binCount 0 only the range,
+// sum and count are gathered.
 Partial scan(const openvdb::FloatGrid& grid, std::size_t binCount, float mn, double width)
 {
-    const openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(grid.tree());
+    using Root = openvdb::FloatTree::RootNodeType;
+    using Node2 = Root::ChildNodeType;
+    using Node1 = Node2::ChildNodeType;
     Partial init;
     init.bins.assign(binCount, 0);
+    auto join = [](Partial a, const Partial& b) {
+        a.join(b);
+        return a;
+    };
+    const openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(grid.tree());
     Partial total = tbb::parallel_reduce(
         leaves.leafRange(), init,
         [&](const auto& range, Partial p) {
@@ -54,13 +66,25 @@ Partial scan(const openvdb::FloatGrid& grid, std::size_t binCount, float mn, dou
                 for (auto it = leaf->cbeginValueOn(); it; ++it) p.add(*it, 1, mn, width);
             return p;
         },
-        [](Partial a, const Partial& b) {
-            a.join(b);
-            return a;
-        });
-    auto tiles = grid.tree().cbeginValueOn();
-    tiles.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);
-    for (; tiles; ++tiles) total.add(*tiles, tiles.getVoxelCount(), mn, width);
+        join);
+
+    std::vector<const Node1*> nodes1;
+    grid.tree().getNodes(nodes1);
+    total.join(tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, nodes1.size()), init,
+        [&](const tbb::blocked_range<std::size_t>& r, Partial p) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                for (auto it = nodes1[i]->cbeginValueOn(); it; ++it)
+                    p.add(*it, Node1::ChildNodeType::NUM_VOXELS, mn, width);
+            return p;
+        },
+        join));
+
+    std::vector<const Node2*> nodes2;
+    grid.tree().getNodes(nodes2);
+    for (const Node2* node : nodes2)
+        for (auto it = node->cbeginValueOn(); it; ++it) total.add(*it, Node1::NUM_VOXELS, mn, width);
+    for (auto it = grid.tree().root().cbeginValueOn(); it; ++it) total.add(*it, Node2::NUM_VOXELS, mn, width);
     return total;
 }
 

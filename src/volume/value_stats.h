@@ -1,6 +1,8 @@
 // Value range and histogram of a density grid's active values: what the
 // converter prints so a user can pick a threshold, and what warns when a
-// threshold lies outside the data (no surface).
+// threshold lies outside the data (no surface). Read from the tree, active
+// leaf voxels and active tiles of every level (a tile counts for its voxel
+// count), never from a dense copy of the domain.
 #pragma once
 
 #include <openvdb/openvdb.h>
