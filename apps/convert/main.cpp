@@ -192,6 +192,11 @@ int main(int argc, char** argv)
                         withCommas(voxels.volume()).c_str(), withCommas(stats.count).c_str());
             std::printf("spacing    %g %g %g\n", s[0], s[1], s[2]);
             std::printf("values     min %g  max %g  mean %g\n", stats.min, stats.max, stats.mean);
+            // Constant blocks are tiles (volume/density_grid.h): air costs a tile, not a leaf.
+            std::printf("memory     density grid %s (%s leaf nodes, %s active tiles)\n",
+                        megabytes(density->memUsage()).c_str(),
+                        withCommas(density->tree().leafCount()).c_str(),
+                        withCommas(density->tree().activeTileCount()).c_str());
             if (insideBelow(*density))
                 std::printf("inside     below T (a level set): held as -phi, thresholds are of phi\n");
             std::printf("histogram  (%zu bins, voxel counts%s)\n", stats.bins.size(),
@@ -234,10 +239,11 @@ int main(int argc, char** argv)
             for (std::size_t s = 0; s < masks.size(); ++s) {
                 const std::uint64_t n = masks[s]->activeVoxelCount();
                 std::printf(
-                    "surface    T=%g: %s transverse cubes (%.3f%% of %s), %s leaf nodes  [grid '%s']\n",
+                    "surface    T=%g: %s transverse cubes (%.3f%% of %s), %s leaf nodes, %s  [grid '%s']\n",
                     thresholds[s], withCommas(n).c_str(),
                     cubeCount ? 100.0 * double(n) / double(cubeCount) : 0.0, withCommas(cubeCount).c_str(),
-                    withCommas(masks[s]->tree().leafCount()).c_str(), maskGridName(s).c_str());
+                    withCommas(masks[s]->tree().leafCount()).c_str(), megabytes(masks[s]->memUsage()).c_str(),
+                    maskGridName(s).c_str());
             }
             const double mvox = tClassify > 0 ? double(voxels.volume()) / tClassify / 1e6 : 0.0;
             std::printf(

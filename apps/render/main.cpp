@@ -30,6 +30,16 @@ double secondsSince(Clock::time_point t)
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// What the renderer holds for the volume, so a user sees where memory goes
+// (the dense copy follows the domain, the grid and masks the data).
+void printMemory(const RenderVolume& vol)
+{
+    const RenderMemory m = vol.memory();
+    std::printf("memory     %s: dense samples %s, bits %s, masks %s, grid %s\n", megabytes(m.total()).c_str(),
+                megabytes(m.samples).c_str(), megabytes(m.bits).c_str(), megabytes(m.masks).c_str(),
+                megabytes(m.grid).c_str());
+}
+
 // With cut sets (or a buffer to save or reopen): one cast into the
 // intersection buffer, then every image — the scene's own cuts, then each cut
 // set — extracted from it by comparisons alone.
@@ -74,6 +84,7 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
                     vol.surfaceCount() > 1 ? "s" : "");
         for (float T : prepared.thresholds) std::printf(" %g", T);
         std::printf(")\n");
+        printMemory(vol);
         const double pixels = double(buffer.pixelCount());
         if (loadBuffer.empty())
             std::printf(
@@ -218,6 +229,7 @@ int main(int argc, char** argv)
                         vol.surfaceCount() > 1 ? "s" : "");
             for (float T : prepared.thresholds) std::printf(" %g", T);
             std::printf(")\n");
+            printMemory(vol);
             std::printf("render     %dx%d, finder %s, traversal %s, normals %s%s\n", prepared.camera.width,
                         prepared.camera.height, opts.finder.name().c_str(),
                         traversalName(s.traversalUsed).c_str(), normalMethodName(opts.normals).c_str(),

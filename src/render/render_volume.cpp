@@ -154,11 +154,19 @@ ValueRange RenderVolume::densityCapRange() const
     return capRange_->range;
 }
 
-std::size_t RenderVolume::bytes() const
+RenderMemory RenderVolume::memory() const
 {
-    std::size_t n = samples_.values.size() * sizeof(float) + unionBits_.bytes() + unionMask_->memUsage();
-    for (const auto& s : surfaces_) n += s.bits.bytes() + s.mask->memUsage();
-    return n;
+    RenderMemory m;
+    m.samples = samples_.values.size() * sizeof(float);
+    // With one surface the union is a copy of its bits, held beside them.
+    m.bits = unionBits_.bytes();
+    m.masks = std::size_t(unionMask_->memUsage());
+    for (const auto& s : surfaces_) {
+        m.bits += s.bits.bytes();
+        m.masks += std::size_t(s.mask->memUsage());
+    }
+    m.grid = std::size_t(density_->memUsage());
+    return m;
 }
 
 }  // namespace isocut

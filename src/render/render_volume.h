@@ -26,6 +26,15 @@ struct ConvertedVolume;
 struct WorldBox;
 class HierarchicalDda;
 
+// What a RenderVolume holds, in bytes, by part.
+struct RenderMemory {
+    std::size_t samples = 0;  // the dense float copy of the domain
+    std::size_t bits = 0;     // CubeBits, per surface and their union
+    std::size_t masks = 0;    // transverse MaskGrids, per surface and their union
+    std::size_t grid = 0;     // the density grid (its memUsage)
+    std::size_t total() const { return samples + bits + masks + grid; }
+};
+
 struct RenderSurface {
     float threshold = 0;
     openvdb::MaskGrid::Ptr mask;
@@ -80,8 +89,9 @@ class RenderVolume {
     // extraction (a frame of a dragged cut) never pays it. Thread-safe.
     ValueRange densityCapRange() const;
 
-    // Bytes held (dense samples + bits + masks), for the benchmarks.
-    std::size_t bytes() const;
+    // Bytes held, by part; bytes() is their total.
+    RenderMemory memory() const;
+    std::size_t bytes() const { return memory().total(); }
 
   private:
     void finish();

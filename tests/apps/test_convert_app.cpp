@@ -68,7 +68,16 @@ TEST(ConvertApp, GeneratedVolumeEndToEnd)
         const std::string count = isocut::withCommas(mask->activeVoxelCount());
         EXPECT_NE(r.out.find((s == 0 ? "T=0: " : "T=0.1: ") + count + " transverse cubes"), std::string::npos)
             << r.out;
+        EXPECT_NE(r.out.find(isocut::withCommas(mask->tree().leafCount()) + " leaf nodes, " +
+                             isocut::megabytes(mask->memUsage()) + "  [grid"),
+                  std::string::npos)
+            << r.out;
     }
+    EXPECT_NE(r.out.find("memory     density grid " + isocut::megabytes(grid->memUsage()) + " (" +
+                         isocut::withCommas(grid->tree().leafCount()) + " leaf nodes, " +
+                         isocut::withCommas(grid->tree().activeTileCount()) + " active tiles)"),
+              std::string::npos)
+        << r.out;
     EXPECT_EQ(fileCount(dir), 1u);  // no temporary left beside it
 }
 
@@ -97,6 +106,14 @@ TEST(ConvertApp, CThead)
     EXPECT_EQ(cv.density->voxelSize(), openvdb::Vec3d(1, 1, 2));
     const auto mask = isocut::classifyTransverse(*cv.density, 600.f);
     EXPECT_TRUE(cv.masks[0]->tree().hasSameTopology(mask->tree()));
+    // The air is tiles: fewer leaves than the 32 x 32 x 15 blocks of the volume.
+    const auto leaves = cv.density->tree().leafCount();
+    EXPECT_LT(leaves, 32u * 32u * 15u);
+    EXPECT_NE(r.out.find("memory     density grid "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(" + isocut::withCommas(leaves) + " leaf nodes, " +
+                         isocut::withCommas(cv.density->tree().activeTileCount()) + " active tiles)"),
+              std::string::npos)
+        << r.out;
 }
 
 TEST(ConvertApp, BadInputIsRefusedCleanly)

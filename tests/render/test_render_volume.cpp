@@ -1,4 +1,5 @@
 #include "camera/framing.h"
+#include "render/cast_image.h"
 #include "render/render_volume.h"
 #include "util/error.h"
 #include "util/limits.h"
@@ -6,7 +7,11 @@
 #include "volume/generate.h"
 #include "volume/generate_spec.h"
 
+#include "support/constant_regions.h"
+
 #include <gtest/gtest.h>
+
+#include <cstring>
 
 using namespace isocut;
 
@@ -96,4 +101,49 @@ TEST(RenderVolume, DensityCapRangeIsTheThresholdToThe99thPercentileAbove)
     // 3600 values above, sorted in fours: element 3564 is value 100 + 3564 / 4 = 991.
     EXPECT_EQ(r.hi, 991.0f);
     EXPECT_EQ(vol.densityCapRange().hi, r.hi);  // kept, not recomputed differently
+}
+
+// Constant blocks held as tiles: the renderer reads the same samples and draws
+// the same pixels as from a grid of leaves only, and its memory shows the
+// smaller grid.
+TEST(RenderVolume, PrunedGridRendersTheImagesOfTheUnprunedOne)
+{
+    const DenseVolume v = isocut::testing::constantRegionsVolume();
+    const std::vector<float> Ts = {500.f, 1000.f};
+    const RenderVolume pruned(makeDensityGrid(v), Ts);
+    const RenderVolume leaves(makeDensityGrid(v, ConstantBlocks::Leaves), Ts);
+    ASSERT_LT(pruned.density().tree().leafCount(), leaves.density().tree().leafCount());
+
+    const DenseSamples& a = pruned.samples();
+    const DenseSamples& b = leaves.samples();
+    ASSERT_EQ(a.dims, b.dims);
+    ASSERT_EQ(a.origin, b.origin);
+    EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(float)), 0);
+    EXPECT_EQ(pruned.unionBits().words(), leaves.unionBits().words());
+
+    Camera cam;
+    cam.width = cam.height = 80;
+    cam = frameBox(cam, pruned.worldBox(), {0.6, -0.5, 0.7});
+    for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+        CastOptions o;
+        o.traversal = t;
+        o.depth = true;
+        const CastImage ia = castImage(pruned, cam, o);
+        const CastImage ib = castImage(leaves, cam, o);
+        EXPECT_GT(ia.stats.hits, 0u);
+        EXPECT_EQ(ia.colour, ib.colour) << traversalName(t);
+        ASSERT_EQ(ia.depth.data.size(), ib.depth.data.size());
+        EXPECT_EQ(
+            std::memcmp(ia.depth.data.data(), ib.depth.data.data(), ia.depth.data.size() * sizeof(float)), 0)
+            << traversalName(t);
+    }
+
+    const RenderMemory m = pruned.memory(), n = leaves.memory();
+    EXPECT_EQ(m.grid, pruned.density().memUsage());
+    EXPECT_EQ(m.samples, std::size_t(v.voxelCount()) * sizeof(float));
+    EXPECT_EQ(m.total(), m.samples + m.bits + m.masks + m.grid);
+    EXPECT_EQ(pruned.bytes(), m.total());
+    EXPECT_LT(m.grid, n.grid);
+    EXPECT_EQ(m.samples, n.samples);
+    EXPECT_EQ(m.bits, n.bits);
 }
