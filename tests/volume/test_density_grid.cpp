@@ -3,11 +3,14 @@
 #include "test_reader_files.h"
 #include "volume/density_grid.h"
 #include "volume/open_volume.h"
+#include "volume/stanford_reader.h"
 
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <chrono>
 #include <cstdint>
+#include <cstdio>
 
 namespace isocut {
 namespace {
@@ -122,6 +125,42 @@ TEST(DensityGrid, ARawFileWithAirOpensPrunedWithItsOwnValues)
         for (int y = 0; y < v.dims[1]; ++y)
             for (int x = 0; x < v.dims[0]; ++x)
                 differ += acc.getValue(Coord(x, y, z)) != float(std::uint16_t(values[v.index(x, y, z)]));
+    EXPECT_EQ(differ, 0u);
+}
+
+// CThead's air as tiles, measured beside the unpruned layout in one run: the
+// grid's memUsage and leaves (asserted) and the build time (printed only).
+TEST(DensityGrid, CTheadAirBecomesTiles)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(dir);
+    StanfordLayout layout;
+    layout.spacing = {1, 1, 2};
+    const DenseVolume v = readStanford(dir / "CThead" / "CThead", layout);
+    auto timed = [&](ConstantBlocks c, double& ms) {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto g = makeDensityGrid(v, c);
+        ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        return g;
+    };
+    double msLeaves = 0, msTiles = 0;
+    const auto leaves = timed(ConstantBlocks::Leaves, msLeaves);
+    const auto pruned = timed(ConstantBlocks::Tiles, msTiles);
+    std::printf("[ memory ] CThead density grid: unpruned %zu leaves, %llu bytes, built in %.1f ms; "
+                "pruned %zu leaves, %llu active tiles, %llu bytes, built in %.1f ms\n",
+                std::size_t(leaves->tree().leafCount()), static_cast<unsigned long long>(leaves->memUsage()),
+                msLeaves, std::size_t(pruned->tree().leafCount()),
+                static_cast<unsigned long long>(pruned->tree().activeTileCount()),
+                static_cast<unsigned long long>(pruned->memUsage()), msTiles);
+    EXPECT_EQ(leaves->tree().leafCount(), 32u * 32u * 15u);
+    EXPECT_LT(pruned->tree().leafCount(), leaves->tree().leafCount());
+    EXPECT_LT(pruned->memUsage(), leaves->memUsage());
+    EXPECT_EQ(pruned->activeVoxelCount(), v.voxelCount());
+    auto acc = pruned->getConstAccessor();
+    std::uint64_t differ = 0;
+    for (int z = 0; z < v.dims[2]; ++z)
+        for (int y = 0; y < v.dims[1]; ++y)
+            for (int x = 0; x < v.dims[0]; ++x)
+                differ += bits(acc.getValue(Coord(x, y, z))) != bits(v.at(x, y, z));
     EXPECT_EQ(differ, 0u);
 }
 
