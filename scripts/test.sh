@@ -3,7 +3,7 @@
 #   1. the Release build and its whole suite (ctest), the long robustness runs
 #      and the bench and app tests included;
 #   2. the suite again under AddressSanitizer + UndefinedBehaviorSanitizer
-#      (build-asan/, clang), less what only needs to run once (below), and the
+#      (build-asan/, clang; the robustness properties on fewer rays), and the
 #      libFuzzer targets built in the same tree, each for a bounded time over
 #      its seed corpus (scripts/fuzz.sh);
 #   3. the renderer's TBB-parallel tests and the viewer's cast worker under
@@ -66,15 +66,13 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYP
 cmake --build build-asan -j "$jobs"
 
 stage "AddressSanitizer + UBSan tests"
-# What runs once, in Release above, not again here (docs/TESTING.md):
-# test_apps runs the apps as a user does, mostly waiting on OpenVDB and
-# OpenImageIO I/O the sanitizers cannot see into; the robustness properties
-# run here on a twentieth of the rays (ray_budget.h).
+# The robustness properties run here on a twentieth of the rays (ray_budget.h):
+# their long runs are the Release stage's.
 asan() {
     ASAN_OPTIONS=detect_leaks=$1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         ctest --test-dir build-asan --output-on-failure -j "$jobs" "${@:2}"
 }
-asan 1 -E 'ViewSession|^RenderApp\.|^ConvertApp\.'
+asan 1 -E ViewSession
 # The viewer's GL sessions: memory errors and UB are checked, leaks are not —
 # Mesa's llvmpipe is dlopen'ed and unloaded at exit, and LeakSanitizer reports
 # its allocations from modules it can no longer name (so no suppression can
