@@ -19,7 +19,15 @@ if(ISOCUT_SANITIZE)
   add_compile_options(-fsanitize=${ISOCUT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${ISOCUT_SANITIZE})
   if(ISOCUT_SANITIZE MATCHES "undefined" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/ubsan-ignore.txt)
+    # A copy in the build tree, named relative to it where every compile runs
+    # there (Ninja): ccache leaves this option's path as it is, so an absolute
+    # one would key the cache to one clone (cmake/BuildSpeed.cmake).
+    configure_file(cmake/ubsan-ignore.txt ubsan-ignore.txt COPYONLY)
+    if(CMAKE_GENERATOR MATCHES "Ninja")
+      add_compile_options(-fsanitize-ignorelist=ubsan-ignore.txt)
+    else()
+      add_compile_options(-fsanitize-ignorelist=${CMAKE_BINARY_DIR}/ubsan-ignore.txt)
+    endif()
   endif()
 endif()
 

@@ -20,12 +20,14 @@ if(ISOCUT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
         ${ISOCUT_CCACHE_PROGRAM})
     message(STATUS "isocut: compiling through ${ISOCUT_CCACHE_PROGRAM}")
     # What ccache needs to cache compiles that use a precompiled header: GCC
-    # must name the .gch in its preprocessed output, clang must leave the
-    # build time out of the .pch.
+    # must name the .gch in its preprocessed output. Clang's .pch records the
+    # absolute path of the tree it was built in, and ccache hashes it, so in a
+    # fresh clone every file using it would miss: clang trees under ccache go
+    # without one (measured: a warm cache then serves them all).
     if(ISOCUT_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       add_compile_options(-fpch-preprocess)
-    elseif(ISOCUT_PCH AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-      add_compile_options(-Xclang -fno-pch-timestamp)
+    elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      set(ISOCUT_PCH_OFF_FOR_CCACHE ON)
     endif()
   endif()
 endif()
@@ -39,7 +41,7 @@ set(ISOCUT_PCH_HEADERS <openvdb/openvdb.h> <tbb/parallel_for.h> <tbb/blocked_ran
 # later calls reuse that one (their flags match: same options, sanitizers, build
 # type), so it is compiled once per build tree rather than once per target.
 function(isocut_pch target)
-  if(NOT ISOCUT_PCH)
+  if(NOT ISOCUT_PCH OR ISOCUT_PCH_OFF_FOR_CCACHE)
     return()
   endif()
   get_property(_owner GLOBAL PROPERTY ISOCUT_PCH_OWNER)
