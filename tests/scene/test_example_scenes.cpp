@@ -11,7 +11,10 @@ using namespace isocut;
 
 namespace {
 
-fs::path scenesDir() { return isocut::testing::sourceDir() / "volumes" / "scenes"; }
+fs::path scenesDir()
+{
+    return isocut::testing::sourceDir() / "volumes" / "scenes";
+}
 
 }  // namespace
 
