@@ -19,14 +19,22 @@ bool RayCubic::flat() const
 
 EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p)
 {
+    // Corner b has zero weight at p when p lies on the face opposite it along
+    // some axis: on u_a = 0 the corners with bit a set, on u_a = 1 those
+    // without. A mask rather than a test per corner and axis: this runs twice
+    // per cube on every finder's hot path.
+    constexpr unsigned kWithBit[3] = {0xAA, 0xCC, 0xF0};  // corners b with bit a set
+    unsigned reads = 0xFF;
+    for (int a = 0; a < 3; ++a) {
+        if (p[a] == 0) reads &= ~kWithBit[a];
+        if (p[a] == 1) reads &= kWithBit[a];
+    }
     EndRange r{INFINITY, -INFINITY};
     for (int b = 0; b < 8; ++b) {
-        bool reads = true;
-        for (int a = 0; a < 3; ++a) reads = reads && (((b >> a) & 1) ? p[a] != 0 : p[a] != 1);
-        if (reads) {
-            r.lo = std::min(r.lo, double(c.v[b]));
-            r.hi = std::max(r.hi, double(c.v[b]));
-        }
+        const double v = c.v[b];
+        const bool read = (reads >> b) & 1u;
+        r.lo = read ? std::min(r.lo, v) : r.lo;
+        r.hi = read ? std::max(r.hi, v) : r.hi;
     }
     return r;
 }
