@@ -14,15 +14,11 @@
 #include <fstream>
 
 namespace fs = std::filesystem;
+using isocut::testing::fileCount;
 using isocut::testing::runApp;
 using isocut::testing::scratchDir;
 
 namespace {
-
-std::size_t fileCount(const fs::path& dir)
-{
-    return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
-}
 
 void writeBytes(const fs::path& p, std::size_t n, unsigned char value = 7)
 {

@@ -11,17 +11,13 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using isocut::testing::fileCount;
 using isocut::testing::runApp;
 using isocut::testing::scratchDir;
 
 namespace {
 
 const std::string kSmallVolume = "sphere:res=12";
-
-std::size_t fileCount(const fs::path& dir)
-{
-    return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
-}
 
 void writeText(const fs::path& p, const std::string& text)
 {

@@ -13,6 +13,11 @@ namespace isocut::testing {
 
 namespace fs = std::filesystem;
 
+std::size_t fileCount(const fs::path& dir)
+{
+    return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
 bool inCI()
 {
     const char* ci = std::getenv("CI");

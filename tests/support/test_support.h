@@ -16,6 +16,9 @@ std::filesystem::path sharedVolumes();
 // A fresh empty directory under the system temp dir, unique per test.
 std::filesystem::path scratchDir();
 
+// How many entries dir holds (the apps' tests: a refusal writes nothing).
+std::size_t fileCount(const std::filesystem::path& dir);
+
 // The repository root (for volumes/, scenes, golden images).
 std::filesystem::path sourceDir();
 

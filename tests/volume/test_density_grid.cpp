@@ -26,6 +26,18 @@ std::uint32_t bits(float f)
 
 // Every voxel of the volume and of a margin around it: the same bits and the
 // same active state in both grids.
+// Independently of any other grid: each voxel of g holds v's bits.
+void expectHoldsVolume(const openvdb::FloatGrid& g, const DenseVolume& v)
+{
+    auto acc = g.getConstAccessor();
+    std::uint64_t differ = 0;
+    for (int z = 0; z < v.dims[2]; ++z)
+        for (int y = 0; y < v.dims[1]; ++y)
+            for (int x = 0; x < v.dims[0]; ++x)
+                differ += bits(acc.getValue(Coord(x, y, z))) != bits(v.at(x, y, z));
+    EXPECT_EQ(differ, 0u);
+}
+
 void expectSameVoxels(const openvdb::FloatGrid& a, const openvdb::FloatGrid& b, const CoordBBox& box)
 {
     auto accA = a.getConstAccessor();
@@ -65,15 +77,10 @@ TEST(DensityGrid, ConstantBlocksBecomeTilesThatCostLessAndReadTheSameBits)
     EXPECT_EQ(bits(pruned->background()), bits(leaves->background()));
 
     // Independently of the unpruned grid: each voxel holds the volume's bits.
-    auto acc = pruned->getConstAccessor();
-    std::uint64_t differ = 0;
-    for (int z = 0; z < v.dims[2]; ++z)
-        for (int y = 0; y < v.dims[1]; ++y)
-            for (int x = 0; x < v.dims[0]; ++x)
-                differ += bits(acc.getValue(Coord(x, y, z))) != bits(v.at(x, y, z));
-    EXPECT_EQ(differ, 0u);
+    expectHoldsVolume(*pruned, v);
     expectSameVoxels(*pruned, *leaves, CoordBBox(Coord(-9), hi + Coord(9)));
 
+    const auto acc = pruned->getConstAccessor();
     // Where the tiles are: the metal block and the air are 8^3 tiles, the air
     // node beside the ball one 128^3 tile (depth 1 = a tile of the 4096^3
     // node), the block with the -0 a leaf.
@@ -155,13 +162,7 @@ TEST(DensityGrid, CTheadAirBecomesTiles)
     EXPECT_LT(pruned->tree().leafCount(), leaves->tree().leafCount());
     EXPECT_LT(pruned->memUsage(), leaves->memUsage());
     EXPECT_EQ(pruned->activeVoxelCount(), v.voxelCount());
-    auto acc = pruned->getConstAccessor();
-    std::uint64_t differ = 0;
-    for (int z = 0; z < v.dims[2]; ++z)
-        for (int y = 0; y < v.dims[1]; ++y)
-            for (int x = 0; x < v.dims[0]; ++x)
-                differ += bits(acc.getValue(Coord(x, y, z))) != bits(v.at(x, y, z));
-    EXPECT_EQ(differ, 0u);
+    expectHoldsVolume(*pruned, v);
 }
 
 }  // namespace isocut
