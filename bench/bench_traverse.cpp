@@ -58,7 +58,7 @@ template <class Traversal> void run(benchmark::State& state, const Scene& s, Tra
 void BM_Flat(benchmark::State& state, const char* spec)
 {
     const Scene& s = scene(spec);
-    FlatDda t(s.d.volume->unionBits());
+    FlatDda t(s.d.volume->flatBits());
     run(state, s, t);
 }
 

@@ -31,13 +31,14 @@ double secondsSince(Clock::time_point t)
 }
 
 // What the renderer holds for the volume, so a user sees where memory goes
-// (the dense copy follows the domain, the grid and masks the data).
+// (the grid and masks follow the data; only the flat traversal's bits, built
+// when it is used, follow the domain).
 void printMemory(const RenderVolume& vol)
 {
     const RenderMemory m = vol.memory();
-    std::printf("memory     %s: dense samples %s, bits %s, masks %s, grid %s\n", megabytes(m.total()).c_str(),
-                megabytes(m.samples).c_str(), megabytes(m.bits).c_str(), megabytes(m.masks).c_str(),
-                megabytes(m.grid).c_str());
+    std::printf("memory     %s: grid %s, masks %s, flat bits %s\n", megabytes(m.total()).c_str(),
+                megabytes(m.grid).c_str(), megabytes(m.masks).c_str(),
+                m.flatBits ? megabytes(m.flatBits).c_str() : "none (not used)");
 }
 
 // With cut sets (or a buffer to save or reopen): one cast into the
@@ -162,10 +163,16 @@ int main(int argc, char** argv)
                    "Reopen a saved .ibuf instead of casting (it must match the scene and camera)");
     app.add_flag("--direct", direct,
                  "Cast each image directly (the paper's 'cast image'), even when the scene has cut sets");
+    double flatBudgetMb = double(kDefaultFlatBitsBudget >> 20);
+    app.add_option(
+           "--flat-budget", flatBudgetMb,
+           "MB the flat traversal's dense bit volume may take; past it flat is refused (default 1024)")
+        ->check(CLI::PositiveNumber);
     app.add_flag("-q,--quiet", quiet, "Print only errors");
     CLI11_PARSE(app, argc, argv);
 
     try {
+        setFlatBitsBudget(std::size_t(flatBudgetMb * double(1 << 20)));
         auto t0 = Clock::now();
         Scene scene;
         if (!sceneFile.empty()) scene = loadScene(sceneFile, fs::current_path());

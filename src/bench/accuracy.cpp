@@ -31,11 +31,12 @@ constexpr double kPi = 3.14159265358979323846;
 // of crossings closer together than 1/256 of a cube.
 double trilinearFirstCrossing(const RenderVolume& v, const IndexRay& ray, double T)
 {
-    const FlatDda dda(v.unionBits());
+    const FlatDda dda(v.flatBits());
+    SampleReader samples(v.samples());
     double found = kInf;
     int state = -1;  // inside-ness at the previous sample; -1 = none yet
     dda.traverse(ray, [&](const CubeSpan& s) {
-        const CubeCorners c = v.samples().corners(s.cube);
+        const CubeCorners c = samples.corners(s.cube);
         const openvdb::math::Vec3d o = ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]);
         auto inside = [&](double t) { return trilinear(c, o + ray.dir * t) > T ? 1 : 0; };
         constexpr int N = 256;
@@ -131,7 +132,7 @@ std::vector<Measured> measureFinder(const BenchDataset& d, const Camera& cam, co
                 for (int k = 0; k < 2; ++k) {
                     // The shaded normal is -gradient carried to world space.
                     const openvdb::math::Vec3d gi = indexGradient(
-                        v.samples(), k == 0 ? NormalMethod::Paper : NormalMethod::Analytic, first);
+                        tracer.samples(), k == 0 ? NormalMethod::Paper : NormalMethod::Analytic, first);
                     const glm::dvec3 n = -(v.gradientToWorld() * glm::dvec3(gi.x(), gi.y(), gi.z()));
                     m.angle[k] = angleDeg(n, outward);
                 }

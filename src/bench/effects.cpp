@@ -7,6 +7,7 @@
 #include "bench/effects_buffer.h"
 #include "bench/suite.h"
 #include "render/render_volume.h"
+#include "volume/value_stats.h"
 
 namespace isocut {
 
@@ -28,13 +29,9 @@ std::vector<Table> runEffects(const BenchOptions& opt)
     CastOptions analytic = shaded;
     analytic.normals = NormalMethod::Analytic;
     CastOptions textured = shaded;
-    const auto range = [&] {
-        const auto& v = one.volume->samples().values;
-        auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-        return std::pair<float, float>(*lo, *hi);
-    }();
+    const ValueStats range = valueStats(one.volume->density(), 1);
     textured.texture = TextureMap{&one.volume->samples(), one.volume->worldToIndex(), ColourMapId::Viridis,
-                                  range.first, range.second};
+                                  range.min, range.max};
     CastOptions allHits = bare;
     allHits.hitCount = true;
 
@@ -44,7 +41,8 @@ std::vector<Table> runEffects(const BenchOptions& opt)
         CastOptions o;
         double bytes;  // extra bytes over the bare cast's volume
     };
-    const double texBytes = double(one.volume->samples().values.size() * sizeof(float));
+    // A texture is another grid of the same extent; here the density itself.
+    const double texBytes = double(one.volume->density().memUsage());
     const double pixels = double(image) * image;
     std::vector<Effect> effects{
         {"bare cast (first hit, no shading)", &one, bare, 0},

@@ -15,25 +15,26 @@ namespace isocut {
 
 namespace {
 
-// The volume's dense samples resampled trilinearly to factor times as many
+// The volume's density resampled trilinearly to factor times as many
 // voxels per axis (spacing divided by factor, the same world box).
 DenseVolume upsample(const RenderVolume& v, int factor)
 {
-    const DenseSamples& s = v.samples();
+    const TreeSamples& s = v.samples();
+    const auto& origin = s.origin();
     DenseVolume out;
-    for (int a = 0; a < 3; ++a) out.dims[a] = (s.dims[a] - 1) * factor + 1;
+    for (int a = 0; a < 3; ++a) out.dims[a] = (s.dims()[a] - 1) * factor + 1;
     const glm::dmat4& m = v.indexToWorld();
     for (int a = 0; a < 3; ++a) {
         out.spacing[a] = m[a][a] / factor;
-        out.origin[a] = m[3][a] + m[a][a] * s.origin[a];
+        out.origin[a] = m[3][a] + m[a][a] * origin[a];
     }
     out.values.resize(out.voxelCount());
     tbb::parallel_for(0, out.dims[2], [&](int k) {
+        SampleReader r(s);
         for (int j = 0; j < out.dims[1]; ++j)
             for (int i = 0; i < out.dims[0]; ++i)
-                out.at(i, j, k) =
-                    s.trilinear(s.origin[0] + double(i) / factor, s.origin[1] + double(j) / factor,
-                                s.origin[2] + double(k) / factor);
+                out.at(i, j, k) = r.trilinear(origin[0] + double(i) / factor, origin[1] + double(j) / factor,
+                                              origin[2] + double(k) / factor);
     });
     out.source = "up-sampled x" + std::to_string(factor);
     return out;
@@ -109,7 +110,7 @@ std::vector<Table> runScaling(const BenchOptions& opt)
         const BenchDataset up = datasetFromVolume(ctName + " up-sampled x2", upsample(*ct.volume, 2),
                                                   ct.thresholds, ct.viewFrom, ct.up);
         for (const BenchDataset* d : {&ct, &up}) {
-            const auto dims = d->volume->samples().dims;
+            const auto dims = d->volume->samples().dims();
             const double voxels = double(dims[0]) * dims[1] * dims[2];
             const Timing tc = timeRepeats(
                 std::max(1, repeats / 2), [&] { classifyTransverse(d->volume->density(), d->thresholds[0]); },

@@ -5,6 +5,7 @@
 #include "traverse/hierarchical_dda.h"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 namespace isocut {
@@ -14,10 +15,11 @@ namespace {
 // Probe rays for the `auto` traversal: 3 directions x 6 x 6 rays, each
 // slanted off one axis, from outside the domain across it. View-independent,
 // and cheap (about a hundred rays, no hit finding: ~0.1-0.2 ms).
-std::vector<IndexRay> probeRays(const CubeBits& bits)
+std::vector<IndexRay> probeRays(const CubeBox& box)
 {
-    const auto o = bits.origin();
-    const auto n = bits.dims();
+    const auto o = box.lo;
+    const std::array<int, 3> n{box.hi[0] - box.lo[0] + 1, box.hi[1] - box.lo[1] + 1,
+                               box.hi[2] - box.lo[2] + 1};
     std::vector<IndexRay> rays;
     for (int a = 0; a < 3; ++a) {
         const int b = (a + 1) % 3, c = (a + 2) % 3;
@@ -51,11 +53,18 @@ TraversalKind chooseTraversal(const RenderVolume& volume)
     // same choice is also within 5% of the better one for all-hit casts). The
     // counts come from probe rays through the mask, so the rule sees the
     // mask's layout rather than a proxy such as its occupancy.
-    const FlatDda flat(volume.unionBits());
+    // The flat traversal needs a dense bit volume over the whole box: worth
+    // weighing only while it stays small beside the data (half the grid's
+    // memory, and within its budget), or memory would follow the box.
+    const std::size_t bits = volume.flatBitsBytes();
+    if (volume.cubeBox().empty() || bits > volume.flatBitsBudget() ||
+        bits > std::size_t(volume.density().memUsage()) / 2)
+        return TraversalKind::Hierarchical;
+    const FlatDda flat(volume.flatBits());
     HierarchicalDda hdda(volume.hierarchical());
     TraversalCounters f, h;
     const auto first = [](const CubeSpan&) { return false; };
-    const std::vector<IndexRay> probes = probeRays(volume.unionBits());
+    const std::vector<IndexRay> probes = probeRays(volume.cubeBox());
     for (const IndexRay& r : probes) {
         f += flat.traverse(r, first);
         h += hdda.traverse(r, first);

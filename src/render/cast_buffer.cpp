@@ -49,7 +49,7 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
             }
             auto& tracer = tracers.local();
             Tally& tally = tallies.local();
-            SampleMaker maker(volume, o, setup);
+            SampleMaker maker(volume, o, setup, tracer.samples());
             HitBufferBuilder::Chunk chunk = builder.chunk();
             for (int y = r.rows().begin(); y != r.rows().end(); ++y)
                 for (int x = r.cols().begin(); x != r.cols().end(); ++x) {

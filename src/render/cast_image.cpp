@@ -48,7 +48,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
         tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 16, 0, width, 16), [&](const auto& r) {
             auto& tracer = tracers.local();
             Tally& tally = tallies.local();
-            SampleMaker maker(volume, o, setup);
+            SampleMaker maker(volume, o, setup, tracer.samples());
             for (int y = r.rows().begin(); y != r.rows().end(); ++y)
                 for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
                     const Ray world = view.rays().pixelRay(x, y);

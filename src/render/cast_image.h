@@ -30,13 +30,13 @@
 namespace isocut {
 
 class RenderVolume;
-struct DenseSamples;
+class TreeSamples;
 
 // A second field mapped onto the surfaces through a colour map (the paper's
 // temperature on a pressure surface): sampled trilinearly at the hit's world
 // point, in the texture grid's own index space.
 struct TextureMap {
-    const DenseSamples* samples = nullptr;
+    const TreeSamples* samples = nullptr;
     glm::dmat4 worldToIndex{1.0};
     ColourMapId map{};
     float lo = 0, hi = 1;

@@ -29,7 +29,7 @@ ShadingSetup::ShadingSetup(const RenderVolume& volume, const CastOptions& o)
     style.depth = o.depth;
     if (o.caps && o.capColour == CapColour::Density) {
         // The cut face coloured by the density there: one trilinear lookup.
-        const DenseSamples* samples = &volume.samples();
+        const TreeSamples* samples = &volume.samples();
         const glm::dmat4 toIndex = volume.worldToIndex();
         // The range is the volume's, found once (RenderVolume::densityCapRange).
         const ValueRange range = volume.densityCapRange();

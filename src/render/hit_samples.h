@@ -34,8 +34,10 @@ struct ShadingSetup {
 
 class SampleMaker {
   public:
-    SampleMaker(const RenderVolume& volume, const CastOptions& o, const ShadingSetup& setup)
-        : volume_(volume), o_(o), phong_(setup.phong), layout_(setup.layout)
+    // samples: the calling thread's reader of volume's density (its tracer's).
+    SampleMaker(const RenderVolume& volume, const CastOptions& o, const ShadingSetup& setup,
+                SampleReader& samples)
+        : volume_(volume), o_(o), phong_(setup.phong), layout_(setup.layout), samples_(samples)
     {
     }
 
@@ -76,9 +78,9 @@ class SampleMaker {
         return glm::dvec3(volume_.indexToWorld() * glm::dvec4(p.x(), p.y(), p.z(), 1.0));
     }
     // The outward unit world normal (the gradient points inward, to higher values).
-    glm::vec3 worldNormal(const SurfaceHit& hit, const glm::dvec3& worldDir) const
+    glm::vec3 worldNormal(const SurfaceHit& hit, const glm::dvec3& worldDir)
     {
-        const openvdb::math::Vec3d g = indexGradient(volume_.samples(), o_.normals, hit);
+        const openvdb::math::Vec3d g = indexGradient(samples_, o_.normals, hit);
         const glm::dvec3 gw = volume_.gradientToWorld() * glm::dvec3(g.x(), g.y(), g.z());
         const double len = glm::length(gw);
         if (!(len > 1e-300) || !std::isfinite(len)) return glm::vec3(-worldDir);
@@ -89,6 +91,7 @@ class SampleMaker {
     const CastOptions& o_;
     const BlinnPhong& phong_;
     HitLayout layout_;
+    SampleReader& samples_;
 };
 
 }  // namespace isocut

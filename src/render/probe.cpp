@@ -30,7 +30,7 @@ std::vector<ProbeHit> probeRays(const RenderVolume& volume, std::span<const Inde
             auto& tracer = tracers.local();
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 tracer.trace(rays[i], [&](const SurfaceHit& h) {
-                    const openvdb::math::Vec3d g = indexGradient(volume.samples(), options.normals, h);
+                    const openvdb::math::Vec3d g = indexGradient(tracer.samples(), options.normals, h);
                     perRay[i].push_back({i, h.t, h.indexPoint(), surfaceNormal(g, rays[i].dir), h.surface});
                     return true;
                 });

@@ -6,8 +6,8 @@
 //
 // A template over the finder type (withFinder picks it once per tile) and the
 // sink; one RayTracer per thread (finders keep per-ray state, the
-// hierarchical traversal a ValueAccessor). Include from .cpp files only: it
-// pulls in OpenVDB through the hierarchical traversal.
+// hierarchical traversal and the sample reader ValueAccessors and caches).
+// Include from .cpp files only: it pulls in OpenVDB.
 #pragma once
 
 #include "intersect/cube_ray.h"
@@ -28,13 +28,18 @@ template <class Finder> class RayTracer {
   public:
     // traversal must be Flat or Hierarchical (resolve Auto before).
     RayTracer(const RenderVolume& volume, TraversalKind traversal, const Finder& finder)
-        : volume_(&volume), finders_(volume.surfaceCount(), finder)
+        : volume_(&volume), samples_(volume.samples()), finders_(volume.surfaceCount(), finder)
     {
         if (traversal == TraversalKind::Hierarchical)
             hierarchical_.emplace(volume.hierarchical());
         else
-            flat_.emplace(volume.unionBits());
+            flat_.emplace(volume.flatBits());
+        if (volume.surfaceCount() > 1)
+            for (const auto& s : volume.surfaces()) masks_.emplace_back(s.mask->tree());
     }
+
+    // The tracer's reader of the density (for normals at the hits it found).
+    SampleReader& samples() { return samples_; }
 
     template <class Sink>
     TraversalCounters trace(const IndexRay& ray, Sink&& sink, double tMin = 0.0,
@@ -50,7 +55,7 @@ template <class Finder> class RayTracer {
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
     {
         const auto& surfaces = volume_->surfaces();
-        const CubeCorners corners = volume_->samples().corners(span.cube);
+        const CubeCorners corners = samples_.corners(span.cube);
         const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
                          span.tIn, span.tOut};
         const int n = int(surfaces.size());
@@ -62,7 +67,8 @@ template <class Finder> class RayTracer {
         // Several surfaces: gather this cube's hits of each, then emit by t.
         hits_.clear();
         for (int s = 0; s < n; ++s) {
-            if (!surfaces[std::size_t(s)].bits.test(span.cube[0], span.cube[1], span.cube[2])) continue;
+            if (!masks_[std::size_t(s)].isValueOn(openvdb::Coord(span.cube[0], span.cube[1], span.cube[2])))
+                continue;
             for (const Hit& h :
                  finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold)))
                 hits_.push_back(SurfaceHit{h.t, s, h.kind, span.cube, h.point});
@@ -76,6 +82,10 @@ template <class Finder> class RayTracer {
     }
 
     const RenderVolume* volume_;
+    SampleReader samples_;
+    // Per surface, its transverse cubes (several surfaces only): the mask's
+    // leaves, one bit per cube, no dense copy.
+    std::vector<openvdb::tree::ValueAccessor<const openvdb::MaskTree, false>> masks_;
     std::optional<FlatDda> flat_;
     std::optional<HierarchicalDda> hierarchical_;
     std::vector<Finder> finders_;

@@ -11,7 +11,6 @@
 #include "volume/density_grid.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
-#include <openvdb/tools/Dense.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -21,28 +20,13 @@ namespace isocut {
 
 namespace {
 
-// Dense copies above this many voxels would rather use a tree sampler, which
-// isocut does not have yet: say so instead of exhausting memory.
-constexpr std::uint64_t kMaxDenseVoxels = std::uint64_t(1) << 31;
+std::atomic<std::size_t> flatBudget{kDefaultFlatBitsBudget};
 
 }  // namespace
 
-DenseSamples denseSamples(const openvdb::FloatGrid& grid)
+void setFlatBitsBudget(std::size_t bytes)
 {
-    DenseSamples s;
-    const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
-    if (box.empty()) return s;
-    if (box.volume() > kMaxDenseVoxels)
-        throw Error("volume domain of " + std::to_string(box.volume()) +
-                    " voxels is too large for the renderer's dense samples (limit 2^31)");
-    s.origin = {box.min().x(), box.min().y(), box.min().z()};
-    s.dims = {box.dim().x(), box.dim().y(), box.dim().z()};
-    s.values.resize(std::size_t(box.volume()));
-    // OpenVDB's LayoutXYZ keeps strides for y and z: x varies fastest, as in
-    // isocut. (Its default, LayoutZYX, is z fastest like its leaf nodes.)
-    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, s.values.data());
-    openvdb::tools::copyToDense(grid, dense);
-    return s;
+    flatBudget = bytes;
 }
 
 glm::dmat4 indexToWorldMatrix(const openvdb::GridBase& grid)
@@ -65,7 +49,7 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
     if (thresholds.empty()) throw Error("no surface to render: give at least one threshold");
     checkSurfaceCount(thresholds.size(), "render");
     const auto masks = classifyTransverse(*density_, thresholds);
-    for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s], {}});
+    for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s]});
     finish();
 }
 
@@ -88,7 +72,7 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
             mask = converted.masks[std::size_t(it - have.begin())];
         else
             mask = computed[std::size_t(std::find(missing.begin(), missing.end(), T) - missing.begin())];
-        surfaces_.push_back({T, mask, {}});
+        surfaces_.push_back({T, mask});
     }
     finish();
 }
@@ -96,21 +80,17 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
 void RenderVolume::finish()
 {
     initOpenVDB();
-    samples_ = denseSamples(*density_);
+    flat_->budget = flatBudget;
+    samples_ = std::make_shared<const TreeSamples>(density_);
     const openvdb::CoordBBox cubes = cubeDomain(*density_);
     unionMask_ = openvdb::MaskGrid::create();
     unionMask_->setTransform(density_->transform().copy());
-    for (auto& s : surfaces_) {
-        s.bits = toCubeBits(*s.mask, cubes);
-        unionMask_->tree().topologyUnion(s.mask->tree());
-    }
-    unionBits_ = surfaces_.size() == 1 ? surfaces_[0].bits : toCubeBits(*unionMask_, cubes);
-    // The same domain as the CubeBits, so both traversals close the same faces.
-    CubeBox domain;
+    for (auto& s : surfaces_) unionMask_->tree().topologyUnion(s.mask->tree());
+    // The same domain for both traversals, so both close the same faces.
     if (!cubes.empty())
-        domain = CubeBox{{cubes.min().x(), cubes.min().y(), cubes.min().z()},
-                         {cubes.max().x(), cubes.max().y(), cubes.max().z()}};
-    hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_, domain);
+        cubeBox_ = CubeBox{{cubes.min().x(), cubes.min().y(), cubes.min().z()},
+                           {cubes.max().x(), cubes.max().y(), cubes.max().z()}};
+    hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_, cubeBox_);
 
     indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);
@@ -118,14 +98,46 @@ void RenderVolume::finish()
     autoTraversal_ = chooseTraversal(*this);
 }
 
+std::size_t RenderVolume::flatBitsBytes() const
+{
+    if (cubeBox_.empty()) return 0;
+    std::uint64_t n = 1;
+    for (int a = 0; a < 3; ++a) n *= std::uint64_t(cubeBox_.hi[a] - cubeBox_.lo[a] + 1);
+    return std::size_t((n + 63) / 64 * sizeof(std::uint64_t));
+}
+
+const CubeBits& RenderVolume::flatBits() const
+{
+    std::call_once(flat_->once, [&] {
+        const std::size_t need = flatBitsBytes();
+        if (need > flat_->budget) {
+            const auto mb = [](std::size_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
+            std::string dims;
+            for (int a = 0; a < 3; ++a)
+                dims += (a ? "x" : "") + std::to_string(cubeBox_.hi[a] - cubeBox_.lo[a] + 1);
+            throw Error("the flat traversal needs a dense bit volume of " + mb(need) + " (" + dims +
+                        " cubes), over its budget of " + mb(flat_->budget) +
+                        ": use the hierarchical traversal (hdda or auto), which reads the VDB tree, or raise "
+                        "the budget (--flat-budget)");
+        }
+        if (!cubeBox_.empty())
+            flat_->bits = toCubeBits(*unionMask_, openvdb::CoordBBox(openvdb::Coord(cubeBox_.lo.data()),
+                                                                     openvdb::Coord(cubeBox_.hi.data())));
+        flat_->builtBytes = flat_->bits.bytes();
+    });
+    return flat_->bits;
+}
+
 WorldBox RenderVolume::worldBox() const
 {
     WorldBox b;
-    if (samples_.values.empty()) return b;
+    if (samples_->empty()) return b;
+    const auto& o = samples_->origin();
+    const auto& d = samples_->dims();
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int c = 0; c < 8; ++c) {
         glm::dvec3 p;
-        for (int a = 0; a < 3; ++a) p[a] = samples_.origin[a] + ((c >> a) & 1 ? samples_.dims[a] - 1 : 0);
+        for (int a = 0; a < 3; ++a) p[a] = o[a] + ((c >> a) & 1 ? d[a] - 1 : 0);
         const glm::dvec3 w(indexToWorld_ * glm::dvec4(p, 1.0));
         lo = glm::min(lo, w);
         hi = glm::max(hi, w);
@@ -138,16 +150,35 @@ WorldBox RenderVolume::worldBox() const
 ValueRange RenderVolume::densityCapRange() const
 {
     std::call_once(capRange_->once, [&] {
+        // Values above surface 0's threshold, from the tree: leaf voxels
+        // (active or not: the values a cut face can show) and tiles, each
+        // tile weighted by its voxel count. Never a pass over the domain.
         const float lo = surfaces_.front().threshold;
-        std::vector<float> above;
-        const std::size_t stride = std::max<std::size_t>(1, samples_.values.size() / 1000000);
-        for (std::size_t i = 0; i < samples_.values.size(); i += stride)
-            if (samples_.values[i] > lo) above.push_back(samples_.values[i]);
+        const openvdb::FloatTree& tree = density_->tree();
+        const std::uint64_t leafVoxels = tree.leafCount() * openvdb::FloatTree::LeafNodeType::SIZE;
+        const std::uint64_t stride = std::max<std::uint64_t>(1, leafVoxels / 1000000);
+        std::vector<std::pair<float, std::uint64_t>> above;  // value, voxels it stands for
+        std::uint64_t i = 0;
+        for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
+            const float* v = leaf->buffer().data();
+            for (openvdb::Index n = 0; n < openvdb::FloatTree::LeafNodeType::SIZE; ++n, ++i)
+                if (i % stride == 0 && v[n] > lo) above.emplace_back(v[n], stride);
+        }
+        for (auto it = tree.cbeginValueAll(); it; ++it)
+            if (!it.isVoxelValue() && *it > lo) above.emplace_back(*it, it.getVoxelCount());
         float hi = lo + 1;
         if (!above.empty()) {
-            auto nth = above.begin() + std::ptrdiff_t(above.size() * 99 / 100);
-            std::nth_element(above.begin(), nth, above.end());
-            hi = std::max(hi, *nth);
+            std::sort(above.begin(), above.end());
+            std::uint64_t total = 0, run = 0;
+            for (const auto& a : above) total += a.second;
+            const std::uint64_t want = total * 99 / 100;
+            for (const auto& a : above) {
+                run += a.second;
+                if (run > want) {
+                    hi = std::max(hi, a.first);
+                    break;
+                }
+            }
         }
         capRange_->range = ValueRange{lo, hi};
     });
@@ -157,15 +188,10 @@ ValueRange RenderVolume::densityCapRange() const
 RenderMemory RenderVolume::memory() const
 {
     RenderMemory m;
-    m.samples = samples_.values.size() * sizeof(float);
-    // With one surface the union is a copy of its bits, held beside them.
-    m.bits = unionBits_.bytes();
-    m.masks = std::size_t(unionMask_->memUsage());
-    for (const auto& s : surfaces_) {
-        m.bits += s.bits.bytes();
-        m.masks += std::size_t(s.mask->memUsage());
-    }
     m.grid = std::size_t(density_->memUsage());
+    m.masks = std::size_t(unionMask_->memUsage());
+    for (const auto& s : surfaces_) m.masks += std::size_t(s.mask->memUsage());
+    m.flatBits = flat_->builtBytes;
     return m;
 }
 

@@ -1,21 +1,28 @@
 // Everything a renderer reads about a volume, built once per volume and
-// threshold set and shared read-only by every thread: the density as dense
-// samples, per surface its threshold, transverse mask and CubeBits, the union
-// of all surfaces' cubes (one traversal finds every surface's hits), and the
-// transforms between world and index space — the one place where OpenVDB's
-// transform becomes GLM matrices for the camera side.
+// threshold set and shared read-only by every thread: the density, read
+// straight from the grid's tree (render/tree_samples.h), per surface its
+// threshold and transverse mask, the union of all surfaces' cubes (one
+// traversal finds every surface's hits), and the transforms between world
+// and index space — the one place where OpenVDB's transform becomes GLM
+// matrices for the camera side.
+//
+// Memory follows the data, not its bounding box: nothing is dense except the
+// flat traversal's bit volume, the paper's comparison, which is built on the
+// first flat cast and only within a budget (flatBitsBudget).
 #pragma once
 
-#include "render/dense_samples.h"
 #include "render/render_settings.h"
+#include "render/tree_samples.h"
 #include "shade/colour_map.h"
 #include "transverse/cube_bits.h"
+#include "traverse/cube_box.h"
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <openvdb/openvdb.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -28,22 +35,23 @@ class HierarchicalDda;
 
 // What a RenderVolume holds, in bytes, by part.
 struct RenderMemory {
-    std::size_t samples = 0;  // the dense float copy of the domain
-    std::size_t bits = 0;     // CubeBits, per surface and their union
-    std::size_t masks = 0;    // transverse MaskGrids, per surface and their union
-    std::size_t grid = 0;     // the density grid (its memUsage)
-    std::size_t total() const { return samples + bits + masks + grid; }
+    std::size_t grid = 0;      // the density grid (its memUsage)
+    std::size_t masks = 0;     // transverse MaskGrids, per surface and their union
+    std::size_t flatBits = 0;  // the flat traversal's CubeBits, once built (0 before)
+    std::size_t total() const { return grid + masks + flatBits; }
 };
 
 struct RenderSurface {
     float threshold = 0;
     openvdb::MaskGrid::Ptr mask;
-    CubeBits bits;
 };
 
-// The grid's active voxel box as dense samples (throws isocut::Error when it
-// is too large to hold densely).
-DenseSamples denseSamples(const openvdb::FloatGrid& grid);
+// What the flat traversal's bits may take unless told otherwise: 1 GiB.
+constexpr std::size_t kDefaultFlatBitsBudget = std::size_t(1) << 30;
+
+// The budget volumes built from now on take (a process-wide setting, like
+// the thread count: the apps set it from --flat-budget before opening).
+void setFlatBitsBudget(std::size_t bytes);
 
 // The grid's linear transform as a GLM matrix: world = M * index.
 glm::dmat4 indexToWorldMatrix(const openvdb::GridBase& grid);
@@ -57,13 +65,24 @@ class RenderVolume {
     RenderVolume(const ConvertedVolume& converted, const std::vector<float>& thresholds);
 
     const openvdb::FloatGrid& density() const { return *density_; }
-    const DenseSamples& samples() const { return samples_; }
+    // The density as the hit finders and normals read it (one SampleReader per thread).
+    const TreeSamples& samples() const { return *samples_; }
     const std::vector<RenderSurface>& surfaces() const { return surfaces_; }
     std::size_t surfaceCount() const { return surfaces_.size(); }
 
     // Union of every surface's transverse cubes: what the traversals walk.
-    const CubeBits& unionBits() const { return unionBits_; }
     const openvdb::MaskGrid& unionMask() const { return *unionMask_; }
+    // The box of cubes the masks were classified over (cubeDomain): both
+    // traversals close its faces.
+    const CubeBox& cubeBox() const { return cubeBox_; }
+
+    // The union as the flat traversal's dense bit volume, built on first use
+    // (thread-safe). Throws isocut::Error, saying why and what to do instead,
+    // when it would take more than flatBitsBudget() bytes.
+    const CubeBits& flatBits() const;
+    // Bytes the flat bits take (or would take once built).
+    std::size_t flatBitsBytes() const;
+    std::size_t flatBitsBudget() const { return flat_->budget; }
     // A hierarchical traversal over the union mask, to copy once per thread.
     const HierarchicalDda& hierarchical() const { return *hierarchical_; }
 
@@ -85,7 +104,8 @@ class RenderVolume {
     // What density-coloured caps map to the ends of the colour map: surface
     // 0's threshold up to the 99th percentile of the values above it (so a
     // few bright outliers do not darken the whole face). A property of the
-    // volume, found by one scan of the samples on first use and kept: an
+    // volume, found by one pass over the tree's leaves and tiles on first use
+    // (never over the whole domain) and kept: an
     // extraction (a frame of a dragged cut) never pays it. Thread-safe.
     ValueRange densityCapRange() const;
 
@@ -97,10 +117,17 @@ class RenderVolume {
     void finish();
 
     openvdb::FloatGrid::Ptr density_;
-    DenseSamples samples_;
+    std::shared_ptr<const TreeSamples> samples_;
     std::vector<RenderSurface> surfaces_;
-    CubeBits unionBits_;
     openvdb::MaskGrid::Ptr unionMask_;
+    CubeBox cubeBox_;
+    struct LazyBits {
+        std::once_flag once;
+        CubeBits bits;
+        std::atomic<std::size_t> builtBytes{0};  // memory() may ask while another thread builds
+        std::size_t budget = 0;
+    };
+    std::shared_ptr<LazyBits> flat_ = std::make_shared<LazyBits>();
     std::shared_ptr<const HierarchicalDda> hierarchical_;
     glm::dmat4 worldToIndex_{1.0}, indexToWorld_{1.0};
     glm::dmat3 gradientToWorld_{1.0};

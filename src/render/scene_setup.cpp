@@ -257,7 +257,7 @@ PreparedScene prepareScene(const Scene& scene)
             spec.inside = "above";  // a texture's values are coloured as the file holds them
             grid = openSceneVolume(spec).density;
         }
-        auto samples = std::make_shared<const DenseSamples>(denseSamples(*grid));
+        auto samples = std::make_shared<const TreeSamples>(grid);
         TextureMap map;
         map.samples = samples.get();
         map.worldToIndex = glm::inverse(indexToWorldMatrix(*grid));

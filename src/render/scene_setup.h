@@ -7,7 +7,7 @@
 
 #include "camera/camera.h"
 #include "render/cast_image.h"
-#include "render/dense_samples.h"
+#include "render/tree_samples.h"
 #include "scene/scene.h"
 
 #include <memory>
@@ -23,7 +23,7 @@ struct PreparedScene {
     std::vector<float> thresholds;  // per surface, resolved
     Camera camera;
     CastOptions cast;  // cast.texture points into textureSamples
-    std::shared_ptr<const DenseSamples> textureSamples;
+    std::shared_ptr<const TreeSamples> textureSamples;
     std::string source;  // where the volume came from, for summaries
 };
 

@@ -79,7 +79,7 @@ TEST(RenderApp, SmallSceneRenders)
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_GT(fs::file_size(dir / "out.png"), 0u);
     EXPECT_GT(fs::file_size(dir / "d.exr"), 0u);
-    for (const char* part : {"memory     ", "dense samples ", "bits ", "masks ", "grid "})
+    for (const char* part : {"memory     ", "grid ", "masks ", "flat bits "})
         EXPECT_NE(r.out.find(part), std::string::npos) << part << " in " << r.out;
 
     writeText(dir / "rays.txt", "# a ray along x through the centre\n-5 5.5 5.5 1 0 0\n");

@@ -100,7 +100,7 @@ TEST(Datasets, AbsentFilesGiveALabelledGeneratedStandIn)
     EXPECT_FALSE(d.real);
     EXPECT_NE(d.source.find("stand-in"), std::string::npos);
     ASSERT_TRUE(d.volume);
-    EXPECT_GT(d.volume->unionBits().count(), 0u);
+    EXPECT_GT(d.volume->flatBits().count(), 0u);
     EXPECT_THROW(paperDataset("teapot", dir), Error);
 }
 
@@ -112,7 +112,7 @@ TEST(Datasets, RealCTheadHasTheReadmeThresholdAndSpacing)
     ASSERT_EQ(d.thresholds.size(), 2u);
     EXPECT_EQ(d.thresholds[0], 600.f);
     EXPECT_EQ(d.thresholds[1], 1250.f);
-    const auto dims = d.volume->samples().dims;
+    const auto dims = d.volume->samples().dims();
     EXPECT_EQ(dims[0], 256);
     EXPECT_EQ(dims[2], 113);
     EXPECT_DOUBLE_EQ(d.volume->indexToWorld()[2][2], 2.0);  // slices twice as far apart
@@ -152,7 +152,7 @@ TEST(MaskStats, CountsMatchTheVolume)
     const BenchDataset d = generatedDataset("sphere:res=32,r=0.3");
     const MaskStats m = maskStats(*d.volume);
     EXPECT_EQ(m.cubes, 31u * 31u * 31u);
-    EXPECT_EQ(m.transverse, d.volume->unionBits().count());
+    EXPECT_EQ(m.transverse, d.volume->flatBits().count());
     EXPECT_EQ(m.blocks, 4u * 4u * 4u);
     EXPECT_GT(m.leaves, 0u);
     EXPECT_LE(m.leaves, m.blocks);

@@ -8,6 +8,7 @@
 #include "volume/generate_spec.h"
 
 #include "support/constant_regions.h"
+#include "support/dense_copy.h"
 
 #include <gtest/gtest.h>
 
@@ -32,16 +33,16 @@ openvdb::FloatGrid::Ptr rampGrid(std::array<int, 3> dims, std::array<double, 3> 
 
 }  // namespace
 
-TEST(RenderVolume, DenseSamplesAreTheGridValuesXFastest)
+TEST(RenderVolume, SamplesAreTheGridValues)
 {
     const auto grid = rampGrid({11, 7, 5}, {1, 1, 1});
     const RenderVolume vol(grid, {50.f});
-    const DenseSamples& s = vol.samples();
-    EXPECT_EQ(s.dims, (std::array<int, 3>{11, 7, 5}));
+    EXPECT_EQ(vol.samples().dims(), (std::array<int, 3>{11, 7, 5}));
+    SampleReader s(vol.samples());
     auto acc = grid->getConstAccessor();
     for (int k = 0; k < 5; ++k)
         for (int j = 0; j < 7; ++j)
-            for (int i = 0; i < 11; ++i) ASSERT_EQ(s.at(i, j, k), acc.getValue(openvdb::Coord(i, j, k)));
+            for (int i = 0; i < 11; ++i) ASSERT_EQ(s.value(i, j, k), acc.getValue(openvdb::Coord(i, j, k)));
     const CubeCorners c = s.corners({3, 2, 1});
     for (int b = 0; b < 8; ++b)
         EXPECT_EQ(c.v[b], acc.getValue(openvdb::Coord(3 + (b & 1), 2 + ((b >> 1) & 1), 1 + ((b >> 2) & 1))));
@@ -63,21 +64,60 @@ TEST(RenderVolume, TransformsFollowTheSpacingAndOrigin)
     EXPECT_EQ(box.hi, glm::dvec3(5, 9, 23));
 }
 
-TEST(RenderVolume, UnionCoversEverySurface)
+TEST(RenderVolume, UnionCoversEverySurfaceAndTheFlatBitsAreTheUnion)
 {
     const RenderVolume vol(rampGrid({20, 6, 4}, {1, 1, 1}), {5.5f, 12.5f, 30000.f});
     ASSERT_EQ(vol.surfaceCount(), 3u);
     std::uint64_t sum = 0;
-    for (const auto& s : vol.surfaces()) sum += s.bits.count();
+    for (const auto& s : vol.surfaces()) sum += s.mask->activeVoxelCount();
     EXPECT_GT(sum, 0u);
-    const auto dims = vol.unionBits().dims();
+    const CubeBits& bits = vol.flatBits();
+    EXPECT_EQ(vol.memory().flatBits, bits.bytes());
+    EXPECT_EQ(bits.bytes(), vol.flatBitsBytes());
+    const auto dims = bits.dims();
+    ASSERT_EQ(dims, (std::array<int, 3>{19, 5, 3}));
     for (int z = 0; z < dims[2]; ++z)
         for (int y = 0; y < dims[1]; ++y)
             for (int x = 0; x < dims[0]; ++x) {
                 bool any = false;
-                for (const auto& s : vol.surfaces()) any |= s.bits.test(x, y, z);
-                ASSERT_EQ(vol.unionBits().test(x, y, z), any);
+                for (const auto& s : vol.surfaces()) any |= s.mask->tree().isValueOn(openvdb::Coord(x, y, z));
+                ASSERT_EQ(vol.unionMask().tree().isValueOn(openvdb::Coord(x, y, z)), any);
+                ASSERT_EQ(bits.test(x, y, z), any);
             }
+}
+
+// Past its budget the flat traversal is refused with a message that says
+// what to do instead, and auto does not pick it; hdda renders as before.
+TEST(RenderVolume, FlatBitsOverTheirBudgetAreRefusedAndAutoAvoidsThem)
+{
+    const auto grid = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=48")));
+    setFlatBitsBudget(1000);  // bytes: far less than 47^3 bits
+    const RenderVolume small(grid, {0.5f});
+    setFlatBitsBudget(kDefaultFlatBitsBudget);
+    EXPECT_EQ(small.flatBitsBudget(), 1000u);
+    EXPECT_GT(small.flatBitsBytes(), 1000u);
+    EXPECT_EQ(small.autoTraversal(), TraversalKind::Hierarchical);
+    try {
+        small.flatBits();
+        ADD_FAILURE() << "flat bits over budget were built";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("budget"), std::string::npos) << m;
+        EXPECT_NE(m.find("47x47x47 cubes"), std::string::npos) << m;
+        EXPECT_NE(m.find("hdda"), std::string::npos) << m;
+    }
+    Camera cam;
+    cam.width = cam.height = 32;
+    cam = frameBox(cam, small.worldBox(), {0.6, -0.5, 0.7});
+    CastOptions o;
+    o.traversal = TraversalKind::Flat;
+    EXPECT_THROW(castImage(small, cam, o), Error);
+    o.traversal = TraversalKind::Auto;
+    const CastImage a = castImage(small, cam, o);
+    const RenderVolume roomy(grid, {0.5f});
+    o.traversal = TraversalKind::Flat;
+    EXPECT_EQ(a.colour, castImage(roomy, cam, o).colour);
+    EXPECT_EQ(small.memory().flatBits, 0u);
 }
 
 TEST(RenderVolume, RefusesMoreSurfacesThanIdsCanName)
@@ -114,12 +154,11 @@ TEST(RenderVolume, PrunedGridRendersTheImagesOfTheUnprunedOne)
     const RenderVolume leaves(makeDensityGrid(v, ConstantBlocks::Leaves), Ts);
     ASSERT_LT(pruned.density().tree().leafCount(), leaves.density().tree().leafCount());
 
-    const DenseSamples& a = pruned.samples();
-    const DenseSamples& b = leaves.samples();
+    const isocut::testing::DenseCopy a(pruned.density()), b(leaves.density());
     ASSERT_EQ(a.dims, b.dims);
     ASSERT_EQ(a.origin, b.origin);
     EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(float)), 0);
-    EXPECT_EQ(pruned.unionBits().words(), leaves.unionBits().words());
+    EXPECT_EQ(pruned.flatBits().words(), leaves.flatBits().words());
 
     Camera cam;
     cam.width = cam.height = 80;
@@ -140,10 +179,10 @@ TEST(RenderVolume, PrunedGridRendersTheImagesOfTheUnprunedOne)
 
     const RenderMemory m = pruned.memory(), n = leaves.memory();
     EXPECT_EQ(m.grid, pruned.density().memUsage());
-    EXPECT_EQ(m.samples, std::size_t(v.voxelCount()) * sizeof(float));
-    EXPECT_EQ(m.total(), m.samples + m.bits + m.masks + m.grid);
+    EXPECT_EQ(m.total(), m.grid + m.masks + m.flatBits);
     EXPECT_EQ(pruned.bytes(), m.total());
     EXPECT_LT(m.grid, n.grid);
-    EXPECT_EQ(m.samples, n.samples);
-    EXPECT_EQ(m.bits, n.bits);
+    EXPECT_EQ(m.flatBits, n.flatBits);
+    // Nothing dense but the flat bits: everything else is the tree's.
+    EXPECT_LT(m.total(), m.grid + m.masks + std::size_t(v.voxelCount()) / 8 + 64);
 }

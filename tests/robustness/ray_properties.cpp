@@ -100,6 +100,7 @@ struct RefPoint {
 struct RayChecker::Impl {
     HardField field;
     RenderVolume volume;
+    SampleReader samples;
     FlatDda flat;
     HierarchicalDda hier;
     RayTracer<ExactFinder> exactFlat, exactHier;
@@ -115,8 +116,9 @@ struct RayChecker::Impl {
     std::vector<std::size_t> hitSpans;
 
     explicit Impl(const HardField& f)
-        : field(f), volume(makeDensityGrid(f.volume), f.thresholds), flat(volume.unionBits()),
-          hier(volume.hierarchical()), exactFlat(volume, TraversalKind::Flat, ExactFinder{}),
+        : field(f), volume(makeDensityGrid(f.volume), f.thresholds), samples(volume.samples()),
+          flat(volume.flatBits()), hier(volume.hierarchical()),
+          exactFlat(volume, TraversalKind::Flat, ExactFinder{}),
           exactHier(volume, TraversalKind::Hierarchical, ExactFinder{}),
           linearFlat(volume, TraversalKind::Flat, LinearFinder{}),
           linearHier(volume, TraversalKind::Hierarchical, LinearFinder{}),
@@ -227,7 +229,7 @@ struct RayChecker::Impl {
                 return where + buf;
             }
             const double T = field.thresholds[std::size_t(h.surface)];
-            const CubeCorners c = volume.samples().corners(h.cube);
+            const CubeCorners c = samples.corners(h.cube);
             if (exact) {
                 const Vec3d lo = r.ray.origin - Vec3d(h.cube[0], h.cube[1], h.cube[2]);
                 const double tol = valueTolerance(cornerScale(c, T), lo, r.ray.dir, h.t);
@@ -239,7 +241,7 @@ struct RayChecker::Impl {
                     return where + buf;
                 }
                 for (NormalMethod m : {NormalMethod::Paper, NormalMethod::Analytic})
-                    if (!finite3(indexGradient(volume.samples(), m, h))) return where + "non-finite normal";
+                    if (!finite3(indexGradient(samples, m, h))) return where + "non-finite normal";
                 if (h.kind == HitKind::Touch) ++stats.touches;
             }
             if (h.kind == HitKind::Touch) continue;
@@ -274,7 +276,7 @@ struct RayChecker::Impl {
             refPoints.clear();
             for (std::size_t k = 0; k < spansFlat.size(); ++k) {
                 const CubeSpan& span = spansFlat[k];
-                const CubeCorners c = volume.samples().corners(span.cube);
+                const CubeCorners c = samples.corners(span.cube);
                 const Vec3d lo = r.ray.origin - Vec3d(span.cube[0], span.cube[1], span.cube[2]);
                 long double P[3], Q[3];
                 for (int a = 0; a < 3; ++a) {
@@ -367,7 +369,9 @@ struct RayChecker::Impl {
             local[a] = x - cube[a];
             lo[a] = r.ray.origin[a] - cube[a];
         }
-        c = volume.samples().corners(cube);
+        // From the field's own dense voxels, not the renderer's reader.
+        for (int k = 0; k < 8; ++k)
+            c.v[k] = field.volume.at(cube[0] + (k & 1), cube[1] + ((k >> 1) & 1), cube[2] + ((k >> 2) & 1));
         g = refValue(c, local[0], local[1], local[2], T);
         return true;
     }
