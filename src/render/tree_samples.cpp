@@ -70,14 +70,16 @@ void SampleReader::fill(Entry& e, int ox, int oy, int oz)
     }
 }
 
-CubeCorners SampleReader::cornersAcrossLeaves(const std::array<int, 3>& c)
+void SampleReader::fetch(Block& b, int i)
 {
-    // The cube's corners reach into the next leaf along each axis where its
-    // local coordinate is 7: two, four or eight leaves.
-    CubeCorners out;
-    for (int b = 0; b < 8; ++b)
-        out.v[b] = value(c[0] + (b & 1), c[1] + ((b >> 1) & 1), c[2] + ((b >> 2) & 1));
-    return out;
+    const LeafView& v = leaf(b.x + 8 * (i & 1), b.y + 8 * ((i >> 1) & 1), b.z + 8 * ((i >> 2) & 1));
+    if (v.mask) {
+        b.v[i] = v;
+    } else {
+        b.tile[i] = *v.p;
+        b.v[i] = LeafView{&b.tile[i], 0u};
+    }
+    b.have |= 1u << i;
 }
 
 CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
@@ -116,28 +118,33 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
             oneLeaf &= side[a][i] == 0;
         }
     }
-    if (oneLeaf) {  // 125 of 512 cubes: sixty-four loads from one buffer
-        const LeafView& v = leaf(base[0], base[1], base[2]);
-        for (int k = 0; k < 4; ++k)
-            for (int j = 0; j < 4; ++j)
-                for (int i = 0; i < 4; ++i)
-                    n.v[k][j][i] = v.p[(part[0][i] | part[1][j] | part[2][k]) & v.mask];
-        return n;
-    }
-    LeafView views[8];
-    for (int b = 0; b < 8; ++b) {
-        const bool need =
-            ((b & 1) <= side[0][3]) && (((b >> 1) & 1) <= side[1][3]) && (((b >> 2) & 1) <= side[2][3]);
-        if (need)
-            views[b] =
-                leaf(base[0] + 8 * (b & 1), base[1] + 8 * ((b >> 1) & 1), base[2] + 8 * ((b >> 2) & 1));
-    }
-    for (int k = 0; k < 4; ++k)
+    Block& blk = block(neighbourhood_, base[0], base[1], base[2]);
+    if (oneLeaf) {  // 125 of 512 cubes: sixteen runs of four along z in one buffer
+        const LeafView& v = view(blk, 0);
+        if (!v.mask) {
+            std::fill_n(&n.v[0][0][0], 64, *v.p);
+            return n;
+        }
         for (int j = 0; j < 4; ++j)
             for (int i = 0; i < 4; ++i) {
-                const LeafView& v = views[side[0][i] | (side[1][j] << 1) | (side[2][k] << 2)];
-                n.v[k][j][i] = v.p[(part[0][i] | part[1][j] | part[2][k]) & v.mask];
+                const float* q = v.p + (part[0][i] | part[1][j] | part[2][0]);
+                for (int k = 0; k < 4; ++k) n.v[k][j][i] = q[k];
             }
+        return n;
+    }
+    // The leaves the 4x4x4 voxels reach (two to eight), then plain reads.
+    for (int b = 0; b < 8; ++b)
+        if ((b & 1) <= side[0][3] && ((b >> 1) & 1) <= side[1][3] && ((b >> 2) & 1) <= side[2][3]) view(blk, b);
+    const LeafView* views = blk.v;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const int xy = side[0][i] | (side[1][j] << 1);
+            const std::uint32_t o = part[0][i] | part[1][j];
+            for (int k = 0; k < 4; ++k) {
+                const LeafView& v = views[xy | (side[2][k] << 2)];
+                n.v[k][j][i] = v.p[(o | part[2][k]) & v.mask];
+            }
+        }
     return n;
 }
 

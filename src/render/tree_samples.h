@@ -64,7 +64,7 @@ class TreeSamples {
 class SampleReader {
   public:
     explicit SampleReader(const TreeSamples& samples);
-    // A copy is a fresh reader of the same samples (the cache is per object).
+    // A copy is a fresh reader of the same samples (the caches are per object).
     SampleReader(const SampleReader& other) : SampleReader(*other.samples_) {}
     SampleReader& operator=(const SampleReader&) = delete;
 
@@ -80,8 +80,9 @@ class SampleReader {
     CubeCorners corners(const std::array<int, 3>& c)
     {
         const int lx = c[0] & 7, ly = c[1] & 7, lz = c[2] & 7;
-        const LeafView& v = leaf(c[0] - lx, c[1] - ly, c[2] - lz);
+        Block& k = block(corners_, c[0] - lx, c[1] - ly, c[2] - lz);
         if (lx != 7 && ly != 7 && lz != 7) {  // all eight in one leaf (343 of 512 cubes)
+            const LeafView& v = view(k, 0);
             if (!v.mask) {
                 const float t = *v.p;
                 return CubeCorners{{t, t, t, t, t, t, t, t}};
@@ -89,7 +90,15 @@ class SampleReader {
             const float* q = v.p + ((lx << 6) | (ly << 3) | lz);
             return CubeCorners{{q[0], q[64], q[8], q[72], q[1], q[65], q[9], q[73]}};
         }
-        return cornersAcrossLeaves(c);
+        // Where a local coordinate is 7 the corners reach into the next leaf
+        // along that axis: two, four or eight leaves.
+        CubeCorners out;
+        for (int b = 0; b < 8; ++b) {
+            const int x = lx + (b & 1), y = ly + ((b >> 1) & 1), z = lz + ((b >> 2) & 1);
+            const LeafView& v = view(k, (x >> 3) | ((y >> 3) << 1) | ((z >> 3) << 2));
+            out.v[b] = v.p[offset(x, y, z) & v.mask];
+        }
+        return out;
     }
 
     // The cube's 4x4x4 neighbourhood, with the sides where the domain ends
@@ -112,6 +121,16 @@ class SampleReader {
         float tile = 0;
     };
     static constexpr int kEntries = 256;
+    // The 2x2x2 leaves from a leaf origin, fetched as they are needed (have:
+    // one bit per leaf): a cube's corners and neighbourhood read from these
+    // views, so consecutive cubes of a ray cost no cache lookups. A tile's
+    // value is copied in (the entry it came from may be refilled).
+    struct Block {
+        int x = 1, y = 0, z = 0;  // origin of leaf 0; x = 1 marks it empty
+        unsigned have = 0;
+        LeafView v[8];
+        float tile[8] = {};
+    };
 
     static std::uint32_t offset(int x, int y, int z)
     {
@@ -120,16 +139,31 @@ class SampleReader {
     const LeafView& leaf(int ox, int oy, int oz)
     {
         if (last_->x == ox && last_->y == oy && last_->z == oz) return last_->view;
-        const unsigned h =
-            (unsigned(ox >> 3) * 73856093u ^ unsigned(oy >> 3) * 19349663u ^ unsigned(oz >> 3) * 83492791u) &
-            unsigned(kEntries - 1);
+        const unsigned h = (unsigned(ox >> 3) * 73856093u ^ unsigned(oy >> 3) * 19349663u ^
+                            unsigned(oz >> 3) * 83492791u) &
+                           unsigned(kEntries - 1);
         Entry& e = cache_[h];
         if (e.x != ox || e.y != oy || e.z != oz) fill(e, ox, oy, oz);
         last_ = &e;
         return e.view;
     }
+    static Block& block(Block& b, int ox, int oy, int oz)
+    {
+        if (b.x != ox || b.y != oy || b.z != oz) {
+            b.x = ox;
+            b.y = oy;
+            b.z = oz;
+            b.have = 0;
+        }
+        return b;
+    }
+    const LeafView& view(Block& b, int i)
+    {
+        if (!((b.have >> i) & 1u)) fetch(b, i);
+        return b.v[i];
+    }
+    void fetch(Block& b, int i);
     void fill(Entry& e, int ox, int oy, int oz);
-    CubeCorners cornersAcrossLeaves(const std::array<int, 3>& c);
 
     const TreeSamples* samples_;
     // Not registered with the tree (IsSafe = false): readers live in threads
@@ -138,6 +172,7 @@ class SampleReader {
     std::unique_ptr<std::array<Entry, kEntries>> entries_;
     std::array<Entry, kEntries>& cache_;
     Entry* last_;
+    Block corners_, neighbourhood_;
 };
 
 }  // namespace isocut
