@@ -5,14 +5,13 @@
 #pragma once
 
 #include "intersect/normals.h"
-#include "render/tree_samples.h"
 #include "render/render_settings.h"
 #include "render/surface_hit.h"
+#include "render/tree_samples.h"
 
 namespace isocut {
 
-inline openvdb::math::Vec3d indexGradient(SampleReader& samples, NormalMethod method,
-                                          const SurfaceHit& hit)
+inline openvdb::math::Vec3d indexGradient(SampleReader& samples, NormalMethod method, const SurfaceHit& hit)
 {
     if (method == NormalMethod::Paper) return paperGradient(samples.neighbourhood(hit.cube), hit.local);
     return trilinearGradient(samples.corners(hit.cube), hit.local);

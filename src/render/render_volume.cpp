@@ -83,9 +83,13 @@ void RenderVolume::finish()
     flat_->budget = flatBudget;
     samples_ = std::make_shared<const TreeSamples>(density_);
     const openvdb::CoordBBox cubes = cubeDomain(*density_);
-    unionMask_ = openvdb::MaskGrid::create();
-    unionMask_->setTransform(density_->transform().copy());
-    for (auto& s : surfaces_) unionMask_->tree().topologyUnion(s.mask->tree());
+    if (surfaces_.size() == 1) {
+        unionMask_ = surfaces_[0].mask;  // the union of one: shared, not copied
+    } else {
+        unionMask_ = openvdb::MaskGrid::create();
+        unionMask_->setTransform(density_->transform().copy());
+        for (auto& s : surfaces_) unionMask_->tree().topologyUnion(s.mask->tree());
+    }
     // The same domain for both traversals, so both close the same faces.
     if (!cubes.empty())
         cubeBox_ = CubeBox{{cubes.min().x(), cubes.min().y(), cubes.min().z()},
@@ -189,8 +193,8 @@ RenderMemory RenderVolume::memory() const
 {
     RenderMemory m;
     m.grid = std::size_t(density_->memUsage());
-    m.masks = std::size_t(unionMask_->memUsage());
     for (const auto& s : surfaces_) m.masks += std::size_t(s.mask->memUsage());
+    if (unionMask_ != surfaces_.front().mask) m.masks += std::size_t(unionMask_->memUsage());
     m.flatBits = flat_->builtBytes;
     return m;
 }

@@ -134,7 +134,8 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
     }
     // The leaves the 4x4x4 voxels reach (two to eight), then plain reads.
     for (int b = 0; b < 8; ++b)
-        if ((b & 1) <= side[0][3] && ((b >> 1) & 1) <= side[1][3] && ((b >> 2) & 1) <= side[2][3]) view(blk, b);
+        if ((b & 1) <= side[0][3] && ((b >> 1) & 1) <= side[1][3] && ((b >> 2) & 1) <= side[2][3])
+            view(blk, b);
     const LeafView* views = blk.v;
     for (int j = 0; j < 4; ++j)
         for (int i = 0; i < 4; ++i) {

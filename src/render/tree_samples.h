@@ -139,9 +139,9 @@ class SampleReader {
     const LeafView& leaf(int ox, int oy, int oz)
     {
         if (last_->x == ox && last_->y == oy && last_->z == oz) return last_->view;
-        const unsigned h = (unsigned(ox >> 3) * 73856093u ^ unsigned(oy >> 3) * 19349663u ^
-                            unsigned(oz >> 3) * 83492791u) &
-                           unsigned(kEntries - 1);
+        const unsigned h =
+            (unsigned(ox >> 3) * 73856093u ^ unsigned(oy >> 3) * 19349663u ^ unsigned(oz >> 3) * 83492791u) &
+            unsigned(kEntries - 1);
         Entry& e = cache_[h];
         if (e.x != ox || e.y != oy || e.z != oz) fill(e, ox, oy, oz);
         last_ = &e;
