@@ -48,7 +48,9 @@ int main(int argc, char** argv)
         {"traversal", "Flat DDA against hierarchical DDA: datasets, sparsity and size sweeps", runTraversal},
         {"accuracy", "Hit finders and normals against trilinear and analytic surfaces", runAccuracy},
         {"effects", "Time and bytes of each effect against the bare cast", runEffects},
-        {"scaling", "Time against image and volume size, fitted exponents", runScaling},
+        {"scaling", "Time against image and volume size, fitted exponents (sparse extents included)", runScaling},
+        {"sparse", "Memory and time against a sparse volume's extent: level-set spheres R = 100 .. 2000",
+         runSparseScaling},
     };
     std::vector<CLI::App*> subs;
     for (const Suite& s : suites) subs.push_back(app.add_subcommand(s.name, s.help));
@@ -73,7 +75,9 @@ int main(int argc, char** argv)
             std::printf("Note: load average %.2f > 1.5 at the start: the machine is busy, expect noise.\n\n",
                         loadAverage1());
         for (std::size_t i = 0; i < suites.size(); ++i) {
-            if (!subs[i]->parsed() && !all->parsed()) continue;
+            // `all` runs the sparse sweep once, inside scaling.
+            const bool inAll = all->parsed() && std::string(suites[i].name) != "sparse";
+            if (!subs[i]->parsed() && !inAll) continue;
             const auto t0 = std::chrono::steady_clock::now();
             const std::vector<Table> tables = suites[i].run(opt);
             if (opt.status && tty) std::fputs("\r\033[K", stderr);

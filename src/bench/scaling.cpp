@@ -128,7 +128,9 @@ std::vector<Table> runScaling(const BenchOptions& opt)
                          Cell::number(double(st[0].traversal.cubesVisited) / rays, 3)});
         }
     }
-    return {images, volumes};
+    std::vector<Table> out{images, volumes};
+    for (Table& t : runSparseScaling(opt)) out.push_back(std::move(t));
+    return out;
 }
 
 }  // namespace isocut

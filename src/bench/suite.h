@@ -8,7 +8,8 @@
 //   traversal  flat DDA against hierarchical DDA, per dataset and on sweeps
 //   accuracy   every hit finder and normal method against known surfaces
 //   effects    what each rendering effect costs over the bare cast
-//   scaling    time against image size and volume size, fitted exponents
+//   scaling    time against image size and volume size, fitted exponents;
+//              memory and time against a sparse volume's extent
 #pragma once
 
 #include "bench/table.h"
@@ -39,5 +40,7 @@ std::vector<Table> runTraversal(const BenchOptions& options);
 std::vector<Table> runAccuracy(const BenchOptions& options);
 std::vector<Table> runEffects(const BenchOptions& options);
 std::vector<Table> runScaling(const BenchOptions& options);
+// Level-set spheres of growing radius (part of runScaling).
+std::vector<Table> runSparseScaling(const BenchOptions& options);
 
 }  // namespace isocut
