@@ -608,6 +608,12 @@ void Viewer::drawPanel()
                         double(b.hitCount()) / double(b.pixelCount()), double(b.size()) / 1e6,
                         b.bytesPerHit());
         }
+        if (prepared_) {
+            // What the volume holds: the tree's memory, not its bounding box's.
+            const RenderMemory m = prepared_->volume->memory();
+            ImGui::Text("volume %.1f MB: grid %.1f, masks %.1f, flat bits %.1f", double(m.total()) / 1e6,
+                        double(m.grid) / 1e6, double(m.masks) / 1e6, double(m.flatBits) / 1e6);
+        }
         {
             // Hit finder and traversal change the hits: a recast.
             const std::string finder = toString(scene_.hitFinder);
