@@ -68,7 +68,10 @@ std::filesystem::path siblingApp(const char* name)
     return std::filesystem::exists(p) ? p : std::filesystem::path{};
 }
 
-double mb(double bytes) { return bytes / double(1 << 20); }
+double mb(double bytes)
+{
+    return bytes / double(1 << 20);
+}
 
 }  // namespace
 
@@ -86,10 +89,10 @@ std::vector<Table> runSparseScaling(const BenchOptions& opt)
 
     Table t;
     t.name = "scaling_sparse";
-    t.title = "Sparse extents: level-set spheres (createLevelSetSphere, half width 3), " + std::to_string(image) +
-              "² casts";
-    t.columns = {"R",          "box voxels",     "active voxels", "grid MB",   "renderer MB", "renderer/grid",
-                 "read s",     "open s",         "open/read",     "cast ms",   "peak RSS MB", "peak/grid"};
+    t.title = "Sparse extents: level-set spheres (createLevelSetSphere, half width 3), " +
+              std::to_string(image) + "² casts";
+    t.columns = {"R",      "box voxels", "active voxels", "grid MB", "renderer MB", "renderer/grid",
+                 "read s", "open s",     "open/read",     "cast ms", "peak RSS MB", "peak/grid"};
     std::vector<double> active, box, memory, cast, extent;
     for (double R : radii) {
         opt.say("scaling: level-set sphere R = " + std::to_string(int(R)));
@@ -97,18 +100,19 @@ std::vector<Table> runSparseScaling(const BenchOptions& opt)
         std::uint64_t activeVoxels = 0;
         double gridBytes = 0;
         {
-            auto grid = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(float(R), openvdb::Vec3f(0.f), 1.f,
-                                                                                  3.f);
+            auto grid = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(
+                float(R), openvdb::Vec3f(0.f), 1.f, 3.f);
             grid->setName("density");
             activeVoxels = grid->activeVoxelCount();
             gridBytes = double(grid->memUsage());
             openvdb::io::File f(file.string());
             f.write({grid});
         }
-        // OpenVDB reading the file, as any tool would: the baseline of open.
+        // OpenVDB reading the whole file (no delayed loading, as isocut reads
+        // it: every leaf is touched anyway): the baseline of open.
         const double tRead = secondsOf([&] {
             openvdb::io::File f(file.string());
-            f.open();
+            f.open(false);
             auto g = f.readGrid("density");
             f.close();
         });
@@ -149,14 +153,16 @@ std::vector<Table> runSparseScaling(const BenchOptions& opt)
                peak ? Cell::number(double(peak) / gridBytes, 3) : Cell::missing()});
     }
     std::filesystem::remove_all(dir);
-    t.notes = {"fitted exponents: renderer memory ~ active voxels^" + Cell::number(fittedExponent(active, memory), 3).text +
-                   ", ~ box voxels^" + Cell::number(fittedExponent(box, memory), 3).text + "; cast time ~ extent^" +
-                   Cell::number(fittedExponent(extent, cast), 3).text + ", ~ active voxels^" +
-                   Cell::number(fittedExponent(active, cast), 3).text + ".",
-               "open: openVolume (OpenVDB's read, the level set turned inside-out) + RenderVolume (classification, "
-               "auto traversal); read: OpenVDB's io::File::readGrid alone. Peak RSS: isocut-render rendering the "
-               "file at the same size, a child process (its own peak, with the image and the process's fixed "
-               "cost)."};
+    t.notes = {
+        "fitted exponents: renderer memory ~ active voxels^" +
+            Cell::number(fittedExponent(active, memory), 3).text + ", ~ box voxels^" +
+            Cell::number(fittedExponent(box, memory), 3).text + "; cast time ~ extent^" +
+            Cell::number(fittedExponent(extent, cast), 3).text + ", ~ active voxels^" +
+            Cell::number(fittedExponent(active, cast), 3).text + ".",
+        "open: openVolume (OpenVDB's read, the level set turned inside-out) + RenderVolume (classification, "
+        "auto traversal); read: OpenVDB's io::File::readGrid alone. Peak RSS: isocut-render rendering the "
+        "file at the same size, a child process (its own peak, with the image and the process's fixed "
+        "cost)."};
     return {t};
 }
 

@@ -29,6 +29,37 @@ int floorToLeaf(int v)
     return v & ~(kLeafDim - 1);
 }
 
+// The extent of a lower internal node (128^3): the unit regions are skipped in.
+constexpr int kNodeDim = int(openvdb::FloatTree::RootNodeType::ChildNodeType::ChildNodeType::DIM);
+
+int floorToNode(int v)
+{
+    return v & ~(kNodeDim - 1);
+}
+
+// Whether every block of the 128^3 region at s is certainly uniform: the
+// blocks read s and the first voxels of its seven upper neighbours, so when
+// each of those eight regions is one value (a tile above the 128^3 node
+// level, or the background: no node of that level or below) on the same side
+// of each threshold, no cube there is transverse.
+bool uniformRegion(const openvdb::FloatGrid::ConstAccessor& acc, const Coord& s, std::span<const float> Ts)
+{
+    float value[8];
+    for (int d = 0; d < 8; ++d) {
+        const Coord c = s + Coord((d & 1) * kNodeDim, ((d >> 1) & 1) * kNodeDim, ((d >> 2) & 1) * kNodeDim);
+        // Depth -1 (background) or 0..1: a value for the whole 128^3 region
+        // or more; 2 and 3 mean a lower node holds tiles or leaves there.
+        if (acc.getValueDepth(c) > 1) return false;
+        value[d] = acc.getValue(c);
+    }
+    for (float T : Ts) {
+        const bool in0 = value[0] > T;
+        for (int d = 1; d < 8; ++d)
+            if ((value[d] > T) != in0) return false;
+    }
+    return true;
+}
+
 // The 9^3 voxel values a block of 8^3 cubes reads, gathered from the (up to)
 // eight density leaves it overlaps, or from the tiles/background where a leaf
 // is absent.
@@ -122,38 +153,58 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
     const CoordBBox domain = cubeDomain(density);
     if (domain.empty() || nT == 0) return masks;
 
-    const Coord b0(floorToLeaf(domain.min().x()), floorToLeaf(domain.min().y()),
-                   floorToLeaf(domain.min().z()));
-    const int nb[3] = {(domain.max().x() - b0.x()) / kLeafDim + 1, (domain.max().y() - b0.y()) / kLeafDim + 1,
-                       (domain.max().z() - b0.z()) / kLeafDim + 1};
-    const std::size_t blocks = std::size_t(nb[0]) * nb[1] * nb[2];
+    // Blocks are visited by 128^3 region (a lower internal node's extent): a
+    // region whose blocks read only constant regions of 128^3 or more (tiles
+    // of the upper levels, the background) on one side of every threshold is
+    // skipped whole, so a sparse volume costs its nodes, not its bounding box.
+    const Coord s0(floorToNode(domain.min().x()), floorToNode(domain.min().y()),
+                   floorToNode(domain.min().z()));
+    const int ns[3] = {(domain.max().x() - s0.x()) / kNodeDim + 1, (domain.max().y() - s0.y()) / kNodeDim + 1,
+                       (domain.max().z() - s0.z()) / kNodeDim + 1};
+    const std::size_t regions = std::size_t(ns[0]) * ns[1] * ns[2];
 
     using LeafLists = std::vector<std::vector<MaskLeaf*>>;
     tbb::enumerable_thread_specific<LeafLists> found([nT] { return LeafLists(nT); });
     tbb::enumerable_thread_specific<openvdb::FloatGrid::ConstAccessor> accessors(
         [&density] { return density.getConstAccessor(); });
 
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 16),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          auto& acc = accessors.local();
-                          auto& out = found.local();
-                          BlockValues values;
-                          for (std::size_t n = r.begin(); n != r.end(); ++n) {
-                              const int bx = int(n % nb[0]), by = int((n / nb[0]) % nb[1]),
-                                        bz = int(n / (std::size_t(nb[0]) * nb[1]));
-                              const Coord o = b0 + Coord(bx * kLeafDim, by * kLeafDim, bz * kLeafDim);
-                              int lo[3], hi[3];
-                              for (int a = 0; a < 3; ++a) {
-                                  lo[a] = std::max(0, domain.min()[a] - o[a]);
-                                  hi[a] = std::min(kLeafDim, domain.max()[a] - o[a] + 1);
-                              }
-                              if (!values.gather(acc, o, thresholds)) continue;
-                              for (std::size_t s = 0; s < nT; ++s)
-                                  if (MaskLeaf* leaf = classifyBlock(values, o, thresholds[s], lo, hi))
-                                      out[s].push_back(leaf);
-                          }
-                          if (progress) progress->advance(r.size());
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, regions, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+            auto& acc = accessors.local();
+            auto& out = found.local();
+            BlockValues values;
+            std::size_t visited = 0;
+            for (std::size_t n = r.begin(); n != r.end(); ++n) {
+                const Coord s = s0 + Coord(int(n % ns[0]) * kNodeDim, int((n / ns[0]) % ns[1]) * kNodeDim,
+                                           int(n / (std::size_t(ns[0]) * ns[1])) * kNodeDim);
+                // Blocks of s and their range of block origins within the domain.
+                int first[3], last[3];
+                for (int a = 0; a < 3; ++a) {
+                    first[a] = std::max(s[a], floorToLeaf(domain.min()[a]));
+                    last[a] = std::min(s[a] + kNodeDim - kLeafDim, floorToLeaf(domain.max()[a]));
+                }
+                const std::size_t count = std::size_t((last[0] - first[0]) / kLeafDim + 1) *
+                                          std::size_t((last[1] - first[1]) / kLeafDim + 1) *
+                                          std::size_t((last[2] - first[2]) / kLeafDim + 1);
+                visited += count;
+                if (uniformRegion(acc, s, thresholds)) continue;
+                for (int z = first[2]; z <= last[2]; z += kLeafDim)
+                    for (int y = first[1]; y <= last[1]; y += kLeafDim)
+                        for (int x = first[0]; x <= last[0]; x += kLeafDim) {
+                            const Coord o(x, y, z);
+                            int lo[3], hi[3];
+                            for (int a = 0; a < 3; ++a) {
+                                lo[a] = std::max(0, domain.min()[a] - o[a]);
+                                hi[a] = std::min(kLeafDim, domain.max()[a] - o[a] + 1);
+                            }
+                            if (!values.gather(acc, o, thresholds)) continue;
+                            for (std::size_t t = 0; t < nT; ++t)
+                                if (MaskLeaf* leaf = classifyBlock(values, o, thresholds[t], lo, hi))
+                                    out[t].push_back(leaf);
+                        }
+            }
+            if (progress) progress->advance(visited);
+        });
 
     for (auto& lists : found)
         for (std::size_t s = 0; s < nT; ++s)

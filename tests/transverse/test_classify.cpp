@@ -132,6 +132,26 @@ TEST(Classify, SparseGridWithTilesAndBackground)
     }
 }
 
+// Regions of 128^3 are skipped whole when every block in them reads constant
+// values on one side: two touching 128^3 tiles on opposite sides (a face of
+// transverse cubes with no leaf near it), tiles against the background, and
+// empty regions in a domain widened by a far voxel.
+TEST(Classify, WholeNodeTilesOnOppositeSidesMeetInTransverseCubes)
+{
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(-1.f);
+    auto& tree = grid->tree();
+    tree.addTile(2, Coord(0, 0, 0), 1.f, true);    // inside for T = 0.5
+    tree.addTile(2, Coord(128, 0, 0), 0.f, true);  // outside, but not the background
+    tree.setValueOn(Coord(300, 140, 141), 2.f);
+    for (float T : {-1.f, 0.f, 0.5f}) {
+        const auto mask = classifyTransverse(*grid, T);
+        const auto expected = bruteForce(*grid, T);
+        EXPECT_EQ(activeSet(*mask), expected) << "T=" << T;
+        if (T == 0.5f) EXPECT_TRUE(expected.count(Coord(127, 5, 5)));  // the tile-tile face
+    }
+}
+
 // Constant blocks stored as tiles classify exactly as when they are leaves:
 // cubes straddling a tile's face are found, cubes inside one never are.
 TEST(Classify, PrunedGridGivesTheMasksOfTheUnprunedOne)
