@@ -172,13 +172,48 @@ def scaling(results, out):
     save(fig, out, "scaling")
 
 
+def sparse(results, out):
+    rows = read(results, "scaling_sparse")
+    if not rows:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    ax = axes[0]
+    for key, label in [("renderer MB", "renderer (grid + masks)"), ("grid MB", "grid memUsage"),
+                       ("peak RSS MB", "isocut-render peak RSS")]:
+        ax.plot([num(r, "active voxels") for r in rows], [num(r, key) for r in rows], marker="o", label=label)
+    box = [num(r, "box voxels") * 4 / 2**20 for r in rows]
+    ax.plot([num(r, "active voxels") for r in rows], box, linestyle="--", color="gray",
+            label="a dense float copy of the box")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("active voxels (level-set sphere's narrow band)")
+    ax.set_ylabel("MB")
+    ax.set_title("memory follows the surface, not the box")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    ax.errorbar([num(r, "R") for r in rows], [num(r, "cast ms") for r in rows], yerr=err(rows, "cast ms"),
+                marker="o", capsize=2, label="cast 1024²")
+    ax.plot([num(r, "R") for r in rows], [num(r, "open s") * 1e3 for r in rows], marker="s", label="open")
+    ax.plot([num(r, "R") for r in rows], [num(r, "read s") * 1e3 for r in rows], marker="^",
+            label="OpenVDB read alone")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("sphere radius R (voxels)")
+    ax.set_ylabel("ms")
+    ax.set_title("time against extent")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out, "scaling_sparse")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--results", default="bench/results")
     p.add_argument("--out", default="docs/figures")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling):
+    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse):
         fn(a.results, a.out)
 
 

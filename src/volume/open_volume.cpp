@@ -7,6 +7,8 @@
 #include "volume/tiff_reader.h"
 #include "volume/vdb_reader.h"
 
+#include <openvdb/tree/LeafManager.h>
+
 #include <cctype>
 #include <regex>
 
@@ -138,7 +140,15 @@ void applyInside(openvdb::FloatGrid& grid, const std::string& inside)
     if (want != held) {
         // Every value, active or not, tiles and background: inactive regions of a
         // level set (its interior tiles) must flip side with the band.
-        for (auto it = grid.tree().beginValueAll(); it; ++it) it.setValue(-*it);
+        // Leaves in parallel (every voxel of the buffer), then the tiles.
+        using LeafT = openvdb::FloatTree::LeafNodeType;
+        openvdb::tree::LeafManager<openvdb::FloatTree>(grid.tree()).foreach ([](LeafT& leaf, std::size_t) {
+            float* v = leaf.buffer().data();
+            for (openvdb::Index i = 0; i < LeafT::SIZE; ++i) v[i] = -v[i];
+        });
+        auto tiles = grid.tree().beginValueAll();
+        tiles.setMaxDepth(tiles.getLeafDepth() - 1);
+        for (; tiles; ++tiles) tiles.setValue(-*tiles);
         grid.tree().root().setBackground(-grid.background(), false);
     }
     if (want) {

@@ -4,10 +4,13 @@
 #include "volume/density_grid.h"
 
 #include <openvdb/io/GridDescriptor.h>
+#include <openvdb/tree/LeafManager.h>
+#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace isocut {
@@ -166,12 +169,50 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
 
 void handleNonFinite(openvdb::FloatGrid& grid, std::optional<float> replacement, const std::string& what)
 {
-    std::uint64_t count = 0;
+    // Leaf voxels (active or not) in parallel, one pass; then the tiles of
+    // every level, which are few. "First" is the first in the tree's leaf
+    // order (ascending offset within a leaf), else the first tile.
+    using LeafT = openvdb::FloatTree::LeafNodeType;
+    openvdb::tree::LeafManager<openvdb::FloatTree> leaves(grid.tree());
+    struct Found {
+        std::uint64_t count = 0;
+        std::size_t leaf = std::numeric_limits<std::size_t>::max();
+        openvdb::Index offset = 0;
+    };
+    const auto join = [](Found a, const Found& b) {
+        a.count += b.count;
+        if (b.leaf < a.leaf) {
+            a.leaf = b.leaf;
+            a.offset = b.offset;
+        }
+        return a;
+    };
+    const Found inLeaves = tbb::parallel_reduce(
+        leaves.leafRange(), Found{},
+        [&](const openvdb::tree::LeafManager<openvdb::FloatTree>::LeafRange& range, Found f) {
+            for (auto it = range.begin(); it; ++it) {
+                const float* v = it->buffer().data();
+                for (openvdb::Index i = 0; i < LeafT::SIZE; ++i) {
+                    if (std::isfinite(v[i])) continue;
+                    if (it.pos() < f.leaf) {
+                        f.leaf = it.pos();
+                        f.offset = i;
+                    }
+                    ++f.count;
+                }
+            }
+            return f;
+        },
+        join);
+    std::uint64_t count = inLeaves.count;
     openvdb::Coord first;
-    for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
-        if (std::isfinite(*it)) continue;
-        if (count == 0) first = it.getCoord();
-        count += it.isVoxelValue() ? 1 : it.getVoxelCount();
+    if (inLeaves.count) first = leaves.leaf(inLeaves.leaf).offsetToGlobalCoord(inLeaves.offset);
+    auto tiles = grid.tree().cbeginValueAll();
+    tiles.setMaxDepth(tiles.getLeafDepth() - 1);
+    for (; tiles; ++tiles) {
+        if (std::isfinite(*tiles)) continue;
+        if (count == 0) first = tiles.getCoord();
+        count += tiles.getVoxelCount();
     }
     const bool badBackground = !std::isfinite(grid.background());
     if (count == 0 && !badBackground) return;
@@ -188,9 +229,17 @@ void handleNonFinite(openvdb::FloatGrid& grid, std::optional<float> replacement,
         os << "; pass --replace-nonfinite VALUE to replace them";
         throw Error(os.str());
     }
-    for (auto it = grid.tree().beginValueAll(); it; ++it)
-        if (!std::isfinite(*it)) it.setValue(*replacement);
-    if (badBackground) grid.tree().root().setBackground(*replacement, false);
+    const float r = *replacement;
+    leaves.foreach ([r](LeafT& leaf, std::size_t) {
+        float* v = leaf.buffer().data();
+        for (openvdb::Index i = 0; i < LeafT::SIZE; ++i)
+            if (!std::isfinite(v[i])) v[i] = r;
+    });
+    auto set = grid.tree().beginValueAll();
+    set.setMaxDepth(set.getLeafDepth() - 1);
+    for (; set; ++set)
+        if (!std::isfinite(*set)) set.setValue(r);
+    if (badBackground) grid.tree().root().setBackground(r, false);
 }
 
 }  // namespace isocut
