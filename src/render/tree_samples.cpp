@@ -72,7 +72,8 @@ void SampleReader::fill(Entry& e, int ox, int oy, int oz)
 
 void SampleReader::fetch(Block& b, int i)
 {
-    const LeafView& v = leaf(b.x + 8 * (i & 1), b.y + 8 * ((i >> 1) & 1), b.z + 8 * ((i >> 2) & 1));
+    const int dx = i % 3 - 1, dy = (i / 3) % 3 - 1, dz = i / 9 - 1;
+    const LeafView& v = leaf(b.x + 8 * dx, b.y + 8 * dy, b.z + 8 * dz);
     if (v.mask) {
         b.v[i] = v;
     } else {
@@ -103,24 +104,24 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
                 }
         return n;
     }
-    // Per axis, the four voxels c-1 .. c+2 lie in one leaf or in two (the
-    // leaf of c-1 and the next): which one, and the offset part within it.
-    const int base[3] = {(c[0] - 1) & ~7, (c[1] - 1) & ~7, (c[2] - 1) & ~7};
+    // Per axis, the four voxels c-1 .. c+2 lie in the cube's leaf or reach
+    // into the one below or above it: which (-1..1), and the offset part.
+    const int centre[3] = {c[0] & ~7, c[1] & ~7, c[2] & ~7};
     std::uint32_t part[3][4];
-    int side[3][4];
-    bool oneLeaf = true;
+    int rel[3][4];
     for (int a = 0; a < 3; ++a) {
         const int shift = a == 0 ? 6 : a == 1 ? 3 : 0;
         for (int i = 0; i < 4; ++i) {
             const int v = c[a] - 1 + i;
-            side[a][i] = (v - base[a]) >> 3;
+            rel[a][i] = (v - centre[a]) >> 3;  // arithmetic: -1, 0 or 1
             part[a][i] = std::uint32_t(v & 7) << shift;
-            oneLeaf &= side[a][i] == 0;
         }
     }
-    Block& blk = block(neighbourhood_, base[0], base[1], base[2]);
-    if (oneLeaf) {  // 125 of 512 cubes: sixteen runs of four along z in one buffer
-        const LeafView& v = view(blk, 0);
+    Block& blk = block(near_, centre[0], centre[1], centre[2]);
+    if (rel[0][0] == 0 && rel[0][3] == 0 && rel[1][0] == 0 && rel[1][3] == 0 && rel[2][0] == 0 &&
+        rel[2][3] == 0) {
+        // 125 of 512 cubes: sixteen runs of four along z in the cube's own leaf
+        const LeafView& v = view(blk, 13);
         if (!v.mask) {
             std::fill_n(&n.v[0][0][0], 64, *v.p);
             return n;
@@ -133,16 +134,22 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
         return n;
     }
     // The leaves the 4x4x4 voxels reach (two to eight), then plain reads.
-    for (int b = 0; b < 8; ++b)
-        if ((b & 1) <= side[0][3] && ((b >> 1) & 1) <= side[1][3] && ((b >> 2) & 1) <= side[2][3])
-            view(blk, b);
+    for (int z = rel[2][0]; z <= rel[2][3]; ++z)
+        for (int y = rel[1][0]; y <= rel[1][3]; ++y)
+            for (int x = rel[0][0]; x <= rel[0][3]; ++x) view(blk, 13 + x + 3 * y + 9 * z);
     const LeafView* views = blk.v;
+    const bool zInOne = rel[2][0] == rel[2][3];  // the common case: runs of four along z in one leaf
     for (int j = 0; j < 4; ++j)
         for (int i = 0; i < 4; ++i) {
-            const int xy = side[0][i] | (side[1][j] << 1);
+            const int xy = 13 + rel[0][i] + 3 * rel[1][j];
             const std::uint32_t o = part[0][i] | part[1][j];
+            if (zInOne && views[xy + 9 * rel[2][0]].mask) {
+                const float* q = views[xy + 9 * rel[2][0]].p + (o | part[2][0]);
+                for (int k = 0; k < 4; ++k) n.v[k][j][i] = q[k];
+                continue;
+            }
             for (int k = 0; k < 4; ++k) {
-                const LeafView& v = views[xy | (side[2][k] << 2)];
+                const LeafView& v = views[xy + 9 * rel[2][k]];
                 n.v[k][j][i] = v.p[(o | part[2][k]) & v.mask];
             }
         }
@@ -165,6 +172,18 @@ float SampleReader::trilinear(double x, double y, double z)
         if (i >= origin[a] + dims[a] - 1) i = std::max(origin[a], origin[a] + dims[a] - 2);
         i0[a] = i;
         f[a] = dims[a] > 1 ? q - i : 0.0;
+    }
+    if (dims[0] > 1 && dims[1] > 1 && dims[2] > 1) {
+        // i0 + 1 lies in the domain on every axis: the eight values are the
+        // corners of cube i0, read through a block of leaf views.
+        const CubeCorners k = cornersVia(trilinear_, {i0[0], i0[1], i0[2]});
+        const double c00 = double(k.v[0]) * (1 - f[0]) + double(k.v[1]) * f[0];
+        const double c10 = double(k.v[2]) * (1 - f[0]) + double(k.v[3]) * f[0];
+        const double c01 = double(k.v[4]) * (1 - f[0]) + double(k.v[5]) * f[0];
+        const double c11 = double(k.v[6]) * (1 - f[0]) + double(k.v[7]) * f[0];
+        const double c0 = c00 * (1 - f[1]) + c10 * f[1];
+        const double c1 = c01 * (1 - f[1]) + c11 * f[1];
+        return float(c0 * (1 - f[2]) + c1 * f[2]);
     }
     auto v = [&](int dx, int dy, int dz) {
         return double(value(std::min(i0[0] + dx, origin[0] + dims[0] - 1),

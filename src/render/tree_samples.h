@@ -77,29 +77,7 @@ class SampleReader {
     }
 
     // Corner b of cube c is voxel c + (b&1, (b>>1)&1, (b>>2)&1).
-    CubeCorners corners(const std::array<int, 3>& c)
-    {
-        const int lx = c[0] & 7, ly = c[1] & 7, lz = c[2] & 7;
-        Block& k = block(corners_, c[0] - lx, c[1] - ly, c[2] - lz);
-        if (lx != 7 && ly != 7 && lz != 7) {  // all eight in one leaf (343 of 512 cubes)
-            const LeafView& v = view(k, 0);
-            if (!v.mask) {
-                const float t = *v.p;
-                return CubeCorners{{t, t, t, t, t, t, t, t}};
-            }
-            const float* q = v.p + ((lx << 6) | (ly << 3) | lz);
-            return CubeCorners{{q[0], q[64], q[8], q[72], q[1], q[65], q[9], q[73]}};
-        }
-        // Where a local coordinate is 7 the corners reach into the next leaf
-        // along that axis: two, four or eight leaves.
-        CubeCorners out;
-        for (int b = 0; b < 8; ++b) {
-            const int x = lx + (b & 1), y = ly + ((b >> 1) & 1), z = lz + ((b >> 2) & 1);
-            const LeafView& v = view(k, (x >> 3) | ((y >> 3) << 1) | ((z >> 3) << 2));
-            out.v[b] = v.p[offset(x, y, z) & v.mask];
-        }
-        return out;
-    }
+    CubeCorners corners(const std::array<int, 3>& c) { return cornersVia(near_, c); }
 
     // The cube's 4x4x4 neighbourhood, with the sides where the domain ends
     // marked (values there are left 0).
@@ -120,17 +98,45 @@ class SampleReader {
         LeafView view;
         float tile = 0;
     };
-    static constexpr int kEntries = 256;
-    // The 2x2x2 leaves from a leaf origin, fetched as they are needed (have:
-    // one bit per leaf): a cube's corners and neighbourhood read from these
-    // views, so consecutive cubes of a ray cost no cache lookups. A tile's
-    // value is copied in (the entry it came from may be refilled).
+    // The 3x3x3 leaves around a leaf (view 13 is that leaf; view
+    // 13 + dx + 3 dy + 9 dz its neighbour at (dx, dy, dz) in -1..1), fetched
+    // as they are needed (have: one bit per view). A cube's corners and its
+    // neighbourhood both read from the block of the cube's own leaf, so
+    // consecutive cubes of a ray, and the normal at a hit just found, cost no
+    // cache lookups. A tile's value is copied in (the entry it came from may
+    // be refilled).
     struct Block {
-        int x = 1, y = 0, z = 0;  // origin of leaf 0; x = 1 marks it empty
-        unsigned have = 0;
-        LeafView v[8];
-        float tile[8] = {};
+        int x = 1, y = 0, z = 0;  // origin of the centre leaf; x = 1 marks it empty
+        std::uint32_t have = 0;
+        LeafView v[27];
+        float tile[27] = {};
     };
+
+    CubeCorners cornersVia(Block& blk, const std::array<int, 3>& c)
+    {
+        const int lx = c[0] & 7, ly = c[1] & 7, lz = c[2] & 7;
+        Block& k = block(blk, c[0] - lx, c[1] - ly, c[2] - lz);
+        if (lx != 7 && ly != 7 && lz != 7) {  // all eight in one leaf (343 of 512 cubes)
+            const LeafView& v = view(k, 13);
+            if (!v.mask) {
+                const float t = *v.p;
+                return CubeCorners{{t, t, t, t, t, t, t, t}};
+            }
+            const float* q = v.p + ((lx << 6) | (ly << 3) | lz);
+            return CubeCorners{{q[0], q[64], q[8], q[72], q[1], q[65], q[9], q[73]}};
+        }
+        // Where a local coordinate is 7 the corners reach into the next leaf
+        // along that axis: two, four or eight leaves.
+        CubeCorners out;
+        for (int b = 0; b < 8; ++b) {
+            const int x = lx + (b & 1), y = ly + ((b >> 1) & 1), z = lz + ((b >> 2) & 1);
+            const LeafView& v = view(k, 13 + (x >> 3) + 3 * (y >> 3) + 9 * (z >> 3));
+            out.v[b] = v.p[offset(x, y, z) & v.mask];
+        }
+        return out;
+    }
+
+    static constexpr int kEntries = 256;
 
     static std::uint32_t offset(int x, int y, int z)
     {
@@ -172,7 +178,7 @@ class SampleReader {
     std::unique_ptr<std::array<Entry, kEntries>> entries_;
     std::array<Entry, kEntries>& cache_;
     Entry* last_;
-    Block corners_, neighbourhood_;
+    Block near_, trilinear_;
 };
 
 }  // namespace isocut
