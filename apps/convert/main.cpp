@@ -191,6 +191,7 @@ int main(int argc, char** argv)
             std::printf("dims       %d x %d x %d  (%s voxels, %s active)\n", d.x(), d.y(), d.z(),
                         withCommas(voxels.volume()).c_str(), withCommas(stats.count).c_str());
             std::printf("spacing    %g %g %g\n", s[0], s[1], s[2]);
+            std::printf("transform  %s\n", describeTransform(*density).c_str());
             std::printf("values     min %g  max %g  mean %g\n", stats.min, stats.max, stats.mean);
             // Constant blocks are tiles (volume/density_grid.h): air costs a tile, not a leaf.
             std::printf("memory     density grid %s (%s leaf nodes, %s active tiles)\n",

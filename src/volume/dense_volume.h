@@ -3,7 +3,10 @@
 // OpenVDB so readers and generators compile fast and test without it.
 //
 // Conventions (docs/ARCHITECTURE.md): voxel (i,j,k) sits at index-space point
-// (i,j,k); x varies fastest in `values`; world = origin + spacing * index.
+// (i,j,k); x varies fastest in `values`; world = origin + sum over a of
+// index[a] * spacing[a] * axes[a]: axes[a] is the unit world direction of index
+// axis a (the direction cosines of DICOM, NIfTI, MetaImage, VTK). The identity
+// (the default) is the plain origin + spacing * index of headerless formats.
 #pragma once
 
 #include <array>
@@ -18,6 +21,7 @@ struct DenseVolume {
     std::array<int, 3> dims{0, 0, 0};
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
     std::array<double, 3> origin{0.0, 0.0, 0.0};
+    std::array<std::array<double, 3>, 3> axes{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
     std::vector<float> values;  // dims[0] * dims[1] * dims[2], x fastest
     std::string source;         // where it came from, for metadata and messages
 

@@ -5,7 +5,9 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstdio>
 #include <mutex>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -49,6 +51,25 @@ void mergeConstantNodes(openvdb::FloatTree& tree)
 
 }  // namespace
 
+openvdb::math::Transform::Ptr transformOf(const DenseVolume& v)
+{
+    const bool axisAligned = v.axes == DenseVolume{}.axes;
+    if (axisAligned) {
+        // The scale + translate map OpenVDB simplifies to (what it always was).
+        auto xform = openvdb::math::Transform::createLinearTransform(
+            openvdb::math::scale<openvdb::Mat4d>(openvdb::Vec3d(v.spacing[0], v.spacing[1], v.spacing[2])));
+        xform->postTranslate(openvdb::Vec3d(v.origin[0], v.origin[1], v.origin[2]));
+        return xform;
+    }
+    // OpenVDB multiplies row vectors (world = index * M): row a is index axis
+    // a's world step, spacing[a] * axes[a]; the last row is the origin.
+    openvdb::Mat4d m = openvdb::Mat4d::identity();
+    for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) m(a, c) = v.spacing[a] * v.axes[a][c];
+    for (int c = 0; c < 3; ++c) m(3, c) = v.origin[c];
+    return openvdb::math::Transform::createLinearTransform(m);
+}
+
 openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks constant)
 {
     initOpenVDB();
@@ -57,10 +78,7 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks con
     auto grid = openvdb::FloatGrid::create(range.min);
     grid->setName("density");
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-    auto xform = openvdb::math::Transform::createLinearTransform(
-        openvdb::math::scale<openvdb::Mat4d>(openvdb::Vec3d(v.spacing[0], v.spacing[1], v.spacing[2])));
-    xform->postTranslate(openvdb::Vec3d(v.origin[0], v.origin[1], v.origin[2]));
-    grid->setTransform(xform);
+    grid->setTransform(transformOf(v));
     if (v.voxelCount() == 0) return grid;
 
     // Build leaves in parallel straight from the dense array, then hand them to
@@ -127,6 +145,24 @@ std::array<double, 3> spacingOf(const openvdb::GridBase& grid)
 {
     const openvdb::Vec3d s = grid.voxelSize();
     return {s[0], s[1], s[2]};
+}
+
+std::string describeTransform(const openvdb::GridBase& grid)
+{
+    std::ostringstream os;
+    if (!grid.transform().isLinear()) {
+        os << "non-linear (" << grid.transform().mapType() << ")";
+        return os.str();
+    }
+    const openvdb::Mat4d m = grid.transform().baseMap()->getAffineMap()->getMat4();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "origin (%g, %g, %g)", m(3, 0), m(3, 1), m(3, 2));
+    os << buf;
+    for (int a = 0; a < 3; ++a) {
+        std::snprintf(buf, sizeof buf, "; %c step (%g, %g, %g)", "ijk"[a], m(a, 0), m(a, 1), m(a, 2));
+        os << buf;
+    }
+    return os.str();
 }
 
 }  // namespace isocut

@@ -1,11 +1,15 @@
 // The boundary between dense samples and OpenVDB: every volume becomes an
-// openvdb::FloatGrid named "density" whose transform carries the voxel spacing
-// (and origin). This header pulls in OpenVDB; include it only where grids are used.
+// openvdb::FloatGrid named "density" whose transform is the volume's full
+// index → world affine: origin, spacing and axis directions (an oblique scan's
+// orientation included). This header pulls in OpenVDB; include it only where grids are used.
 #pragma once
 
 #include "volume/dense_volume.h"
 
 #include <openvdb/openvdb.h>
+
+#include <array>
+#include <string>
 
 namespace isocut {
 
@@ -17,6 +21,10 @@ enum class ConstantBlocks {
     Tiles,   // an active tile (merged into 128^3 tiles where a whole node is one value)
     Leaves,  // a leaf like any other block: the layout before pruning, for comparisons
 };
+
+// The grid transform of v: world = origin + sum_a index[a] * spacing[a] * axes[a]
+// (a plain scale + translation when the axes are the identity).
+openvdb::math::Transform::Ptr transformOf(const DenseVolume& v);
 
 // Every voxel of v becomes an active voxel (even those equal to the background,
 // so the active bounding box is exactly [0, dims-1]: the volume's domain).
@@ -33,5 +41,9 @@ openvdb::CoordBBox cubeDomain(const openvdb::FloatGrid& density);
 
 // The voxel spacing of a grid (its transform's voxel size).
 std::array<double, 3> spacingOf(const openvdb::GridBase& grid);
+
+// One line for summaries: "origin (x, y, z); i step (..); j step (..); k step (..)",
+// the world position of voxel (0,0,0) and the world step of each index axis.
+std::string describeTransform(const openvdb::GridBase& grid);
 
 }  // namespace isocut
