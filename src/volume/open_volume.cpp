@@ -3,9 +3,12 @@
 #include "util/error.h"
 #include "volume/density_grid.h"
 #include "volume/geometry_check.h"
+#include "volume/metaimage_reader.h"
 #include "volume/nrrd_reader.h"
 #include "volume/tiff_reader.h"
 #include "volume/vdb_reader.h"
+#include "volume/vti_reader.h"
+#include "volume/vtk_legacy_reader.h"
 
 #include <cctype>
 #include <regex>
@@ -15,6 +18,8 @@ namespace isocut {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr const char* kFormats = "raw, stanford, nrrd, tiff, vdb, mha, vti, vtk";
 
 std::string lower(std::string s)
 {
@@ -39,6 +44,9 @@ std::string volumeFormatFor(const fs::path& path)
     if (ext == ".nrrd" || ext == ".nhdr") return "nrrd";
     if (ext == ".vdb") return "vdb";
     if (ext == ".tif" || ext == ".tiff") return "tiff";
+    if (ext == ".mha" || ext == ".mhd") return "mha";
+    if (ext == ".vti") return "vti";
+    if (ext == ".vtk") return "vtk";
     if (stanfordPrefix(path)) return "stanford";
     std::error_code ec;
     if (fs::is_directory(path, ec)) {
@@ -49,8 +57,8 @@ std::string volumeFormatFor(const fs::path& path)
     }
     if (!fs::exists(path, ec))
         throw Error(path.string() + ": no such file (nor a slice set " + path.string() + ".1, .2, ...)");
-    throw Error(path.string() +
-                ": cannot tell the volume format from the name; name it (raw, stanford, nrrd, tiff, vdb)");
+    throw Error(path.string() + ": cannot tell the volume format from the name; name it (" +
+                std::string(kFormats) + ")");
 }
 
 std::optional<RawLayout> rawLayoutFromName(const fs::path& path)
@@ -105,14 +113,20 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
     } else if (format == "nrrd") {
         v = readNrrd(req.path, req.replaceNonFinite);
+    } else if (format == "mha" || format == "mhd" || format == "metaimage") {
+        v = readMetaImage(req.path, req.replaceNonFinite);
+    } else if (format == "vti") {
+        v = readVti(req.path, req.replaceNonFinite);
+    } else if (format == "vtk") {
+        v = readVtkLegacy(req.path, req.replaceNonFinite);
     } else if (format == "tiff") {
         v = readTiffStack(tiffFiles(req.path), req.spacing.value_or(std::array<double, 3>{1, 1, 1}),
                           req.replaceNonFinite);
     } else {
-        throw Error(req.path.string() + ": unknown volume format '" + req.format +
-                    "'; formats: raw, stanford, nrrd, tiff, vdb");
+        throw Error(req.path.string() + ": unknown volume format '" + req.format + "'; formats: " + kFormats);
     }
     if (req.spacing) v.spacing = *req.spacing;
+    checkAxes(v.axes, req.path.string());
     openvdb::FloatGrid::Ptr grid = makeDensityGrid(v);
     applyInside(*grid, req.inside);
     return grid;
@@ -165,6 +179,11 @@ std::string volumeFormatsHelp()
            "  nrrd      .nrrd .nhdr: attached or detached header; raw, gzip or ascii encoding\n"
            "  tiff      .tif .tiff: multi-page TIFF, a directory of TIFFs, or a pattern dir/slice_*.tif\n"
            "            (pages in name order); single channel 8/16/32-bit or float\n"
+           "  mha       .mha .mhd: MetaImage, attached or detached (.raw, .zraw) data, zlib; origin,\n"
+           "            spacing and TransformMatrix become the grid transform\n"
+           "  vti       .vti: VTK XML ImageData, ascii / base64 / appended data, zlib blocks; Origin,\n"
+           "            Spacing, Direction kept\n"
+           "  vtk       .vtk: legacy VTK STRUCTURED_POINTS, ASCII or BINARY scalars\n"
            "  vdb       .vdb: an OpenVDB float or double grid (--grid NAME; default \"density\", else\n"
            "            the first float grid), transform kept\n"
            "NaN/Inf voxels are refused unless --replace-nonfinite VALUE is given.\n";

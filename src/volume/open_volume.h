@@ -18,7 +18,8 @@ namespace isocut {
 
 struct VolumeRequest {
     std::filesystem::path path;
-    // "raw", "stanford", "nrrd", "tiff", "vdb"; "" infers it (volumeFormatFor).
+    // "raw", "stanford", "nrrd", "tiff", "vdb", "mha", "vti", "vtk"; "" infers
+    // it (volumeFormatFor).
     std::string format;
     // Raw files, one rule for every app: what the caller states (a flag, the
     // scene) wins; what it leaves unstated comes from an Open SciVis style name,
@@ -42,9 +43,9 @@ struct VolumeRequest {
 };
 
 // The format a path is read as: .raw .raw.gz .bin .bin.gz → "raw"; .nrrd .nhdr →
-// "nrrd"; .vdb → "vdb"; .tif .tiff, a directory of them or a pattern → "tiff";
-// "dir/CThead", "dir/CThead.*" or "dir/CThead.7" with dir/CThead.1 present →
-// "stanford". Throws isocut::Error naming the path when none fits.
+// "nrrd"; .vdb → "vdb"; .mha .mhd → "mha"; .vti → "vti"; .vtk → "vtk"; .tif .tiff, a directory of them or a
+// pattern → "tiff"; "dir/CThead", "dir/CThead.*" or "dir/CThead.7" with dir/CThead.1 present → "stanford".
+// Throws isocut::Error naming the path when none fits.
 std::string volumeFormatFor(const std::filesystem::path& path);
 
 // "hydrogen_atom_128x128x128_uint8.raw" → dims 128³, type u8; nullopt when the
