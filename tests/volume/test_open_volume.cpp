@@ -39,6 +39,10 @@ TEST(OpenVolume, InfersFormatsFromPaths)
     EXPECT_EQ(volumeFormatFor(dir / "a.tif"), "tiff");
     EXPECT_EQ(volumeFormatFor(dir / "s*.tiff"), "tiff");
     EXPECT_EQ(volumeFormatFor(dir / "CT"), "stanford");
+    EXPECT_EQ(volumeFormatFor(dir / "a.mha"), "mha");
+    EXPECT_EQ(volumeFormatFor(dir / "a.MHD"), "mha");
+    EXPECT_EQ(volumeFormatFor(dir / "a.vti"), "vti");
+    EXPECT_EQ(volumeFormatFor(dir / "a.vtk"), "vtk");
     EXPECT_EQ(volumeFormatFor(fs::path((dir / "CT").string() + ".*")), "stanford");
     expectError([&] { volumeFormatFor(dir / "MR"); }, {"MR", "no such file"});
     writeText(dir / "notes.txt", "x");
@@ -116,7 +120,7 @@ TEST(OpenVolume, NrrdStanfordAndUnknownFormat)
     EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));
 
     req.format = "pgm";
-    expectError([&] { openVolume(req); }, {"pgm", "raw, stanford, nrrd, tiff, vdb"});
+    expectError([&] { openVolume(req); }, {"pgm", "raw, stanford, nrrd, tiff, vdb, mha, vti, vtk"});
 }
 
 TEST(OpenVolume, VdbRefusesSpacingAndKeepsItsTransform)
@@ -141,8 +145,42 @@ TEST(OpenVolume, VdbRefusesSpacingAndKeepsItsTransform)
 TEST(OpenVolume, HelpNamesEveryFormat)
 {
     const std::string help = volumeFormatsHelp();
-    for (const char* word : {"raw", "stanford", "nrrd", "tiff", "vdb", ".nhdr", "--replace-nonfinite", "u16"})
+    for (const char* word : {"raw", "stanford", "nrrd", "tiff", "vdb", ".nhdr", "--replace-nonfinite", "u16",
+                             "mha", ".mhd", "vti", "vtk"})
         EXPECT_NE(help.find(word), std::string::npos) << word;
+}
+
+// An oblique MetaImage: its TransformMatrix, spacing and offset are the grid's
+// index → world map, and a forced --format reads a misnamed file.
+TEST(OpenVolume, ObliqueMetaImageBecomesTheGridTransform)
+{
+    const fs::path dir = scratchDir();
+    const double c = 0.6, s = 0.8;  // a rotation about z
+    writeText(dir / "o.data", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementSpacing = 1 2 3\n"
+                              "Offset = 10 20 30\nTransformMatrix = 0.6 0.8 0 -0.8 0.6 0 0 0 1\n"
+                              "ElementDataFile = LOCAL\n\x01\x02\x03\x04\x05\x06\x07\x08");
+    VolumeRequest req;
+    req.path = dir / "o.data";
+    expectError([&] { openVolume(req); }, {"o.data", "cannot tell the volume format"});
+    req.format = "mha";
+    const auto g = openVolume(req);
+    EXPECT_EQ(g->tree().getValue(openvdb::Coord(1, 1, 1)), 8.0f);
+    const openvdb::Vec3d w = g->indexToWorld(openvdb::Vec3d(1, 1, 1));
+    // origin + 1 * 1 * (c, s, 0) + 1 * 2 * (-s, c, 0) + 1 * 3 * (0, 0, 1)
+    EXPECT_NEAR(w.x(), 10 + c - 2 * s, 1e-12);
+    EXPECT_NEAR(w.y(), 20 + s + 2 * c, 1e-12);
+    EXPECT_NEAR(w.z(), 33, 1e-12);
+    const openvdb::Vec3d i = g->worldToIndex(w);
+    EXPECT_NEAR((i - openvdb::Vec3d(1, 1, 1)).length(), 0, 1e-12);
+    EXPECT_NEAR(spacingOf(*g)[1], 2, 1e-12);
+    EXPECT_NE(describeTransform(*g).find("j step (-1.6, 1.2, 0)"), std::string::npos)
+        << describeTransform(*g);
+    // --spacing replaces the spacing and keeps the directions.
+    req.spacing = std::array<double, 3>{1, 1, 1};
+    const auto h = openVolume(req);
+    const openvdb::Vec3d wj = h->indexToWorld(openvdb::Vec3d(0, 1, 0));
+    EXPECT_NEAR(wj.x(), 10 - s, 1e-12);
+    EXPECT_NEAR(wj.y(), 20 + c, 1e-12);
 }
 
 TEST(OpenVolume, RealDatasetsThroughOneEntryPoint)
@@ -169,6 +207,19 @@ TEST(OpenVolume, RealDatasetsThroughOneEntryPoint)
     req = {};
     req.path = dir / "nucleon" / "nucleon.nrrd";
     EXPECT_EQ(openVolume(req)->activeVoxelCount(), openvdb::Index64(41) * 41 * 41);
+
+    req = {};
+    req.path = dir / "mha" / "HeadMRVolume.mhd";
+    g = openVolume(req);
+    EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
+              openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(47, 61, 41)));
+    EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{4, 4, 4}));
+
+    req = {};
+    req.path = dir / "vti" / "headsq.vti";
+    g = openVolume(req);
+    EXPECT_EQ(activeRange(*g), std::make_pair(0.0f, 4095.0f));
+    EXPECT_EQ(g->indexToWorld(openvdb::Vec3d(0, 0, 0)), openvdb::Vec3d(0, 0, 1));
 
     req = {};
     req.path = dir / "vdb" / "sphere.vdb";
