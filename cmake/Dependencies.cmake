@@ -26,6 +26,16 @@ foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
 endforeach()
 
 find_package(ZLIB REQUIRED)
+
+# niftilib (libnifti2-dev). Debian 12's NIFTIConfig.cmake names /usr/lib/libznz.so.3.0.0
+# and /usr/lib/libnifti2.so.2.1.0, without the multiarch directory the files are in,
+# so the headers and libraries are found directly.
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+add_library(isocut_nifti INTERFACE IMPORTED)
+target_include_directories(isocut_nifti SYSTEM INTERFACE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(isocut_nifti INTERFACE ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

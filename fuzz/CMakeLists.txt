@@ -28,6 +28,10 @@ set(_reader_sources volume/file_bytes.cpp volume/gzip.cpp volume/voxel_type.cpp 
 isocut_fuzzer(raw SOURCES ${_reader_sources} LIBS ZLIB::ZLIB)
 isocut_fuzzer(nrrd SOURCES ${_reader_sources} volume/nrrd_reader.cpp LIBS ZLIB::ZLIB)
 isocut_fuzzer(stanford SOURCES ${_reader_sources} volume/stanford_reader.cpp LIBS ZLIB::ZLIB)
+isocut_fuzzer(metaimage SOURCES ${_reader_sources} volume/header_text.cpp volume/metaimage_reader.cpp LIBS ZLIB::ZLIB)
+isocut_fuzzer(vti SOURCES ${_reader_sources} volume/header_text.cpp volume/base64.cpp volume/vti_reader.cpp
+              LIBS ZLIB::ZLIB)
+isocut_fuzzer(vtk SOURCES ${_reader_sources} volume/header_text.cpp volume/vtk_legacy_reader.cpp LIBS ZLIB::ZLIB)
 isocut_fuzzer(scene SOURCES scene/scene_file.cpp scene/json_reader.cpp scene/hit_finder_spec.cpp util/atomic_file.cpp
               LIBS nlohmann_json::nlohmann_json glm::glm)
 isocut_fuzzer(ibuf SOURCES hitbuffer/ibuf_file.cpp hitbuffer/hit_buffer.cpp util/atomic_file.cpp)

@@ -20,7 +20,7 @@ build="${ISOCUT_FUZZ_BUILD:-$root/build-fuzz}"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(raw nrrd stanford scene ibuf hits); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(raw nrrd stanford metaimage vti vtk scene ibuf hits); fi
 
 if [ ! -f "$build/build.ninja" ]; then
     cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \

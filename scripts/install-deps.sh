@@ -9,6 +9,7 @@ packages=(
   libopenimageio-dev openimageio-tools
   libglfw3-dev libglm-dev libgl-dev libopengl-dev libimgui-dev
   libcli11-dev nlohmann-json3-dev
+  libnifti2-dev libgdcm-dev  # NIfTI through niftilib, DICOM through GDCM (volume/)
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 mesa-utils
   clang libclang-rt-14-dev clang-format

@@ -4,6 +4,7 @@
 #include "volume/density_grid.h"
 #include "volume/geometry_check.h"
 #include "volume/metaimage_reader.h"
+#include "volume/nifti_reader.h"
 #include "volume/nrrd_reader.h"
 #include "volume/tiff_reader.h"
 #include "volume/vdb_reader.h"
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kFormats = "raw, stanford, nrrd, tiff, vdb, mha, vti, vtk";
+constexpr const char* kFormats = "raw, stanford, nrrd, tiff, vdb, nifti, mha, vti, vtk";
 
 std::string lower(std::string s)
 {
@@ -44,6 +45,9 @@ std::string volumeFormatFor(const fs::path& path)
     if (ext == ".nrrd" || ext == ".nhdr") return "nrrd";
     if (ext == ".vdb") return "vdb";
     if (ext == ".tif" || ext == ".tiff") return "tiff";
+    if (ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img" || ext == ".hdr.gz" ||
+        ext == ".img.gz")
+        return "nifti";
     if (ext == ".mha" || ext == ".mhd") return "mha";
     if (ext == ".vti") return "vti";
     if (ext == ".vtk") return "vtk";
@@ -83,6 +87,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     const std::string format = req.format.empty() ? volumeFormatFor(req.path) : lower(req.format);
     if (req.spacing) checkGeometry(*req.spacing, {0, 0, 0}, req.path.string() + " (requested spacing)");
 
+    if (req.frame && format != "nifti" && format != "nii")
+        throw Error(req.path.string() + ": --frame picks a volume of a 4-D NIfTI file; this is " + format);
     if (format == "vdb") {
         if (req.spacing)
             throw Error(req.path.string() +
@@ -113,6 +119,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
     } else if (format == "nrrd") {
         v = readNrrd(req.path, req.replaceNonFinite);
+    } else if (format == "nifti" || format == "nii") {
+        v = readNifti(req.path, req.frame, req.replaceNonFinite);
     } else if (format == "mha" || format == "mhd" || format == "metaimage") {
         v = readMetaImage(req.path, req.replaceNonFinite);
     } else if (format == "vti") {
@@ -179,6 +187,8 @@ std::string volumeFormatsHelp()
            "  nrrd      .nrrd .nhdr: attached or detached header; raw, gzip or ascii encoding\n"
            "  tiff      .tif .tiff: multi-page TIFF, a directory of TIFFs, or a pattern dir/slice_*.tif\n"
            "            (pages in name order); single channel 8/16/32-bit or float\n"
+           "  nifti     .nii .nii.gz .hdr/.img: NIfTI-1/2 through niftilib; sform, else qform, as the\n"
+           "            grid transform (RAS+ mm); scl_slope/inter applied; --frame N of a 4-D file\n"
            "  mha       .mha .mhd: MetaImage, attached or detached (.raw, .zraw) data, zlib; origin,\n"
            "            spacing and TransformMatrix become the grid transform\n"
            "  vti       .vti: VTK XML ImageData, ascii / base64 / appended data, zlib blocks; Origin,\n"

@@ -232,12 +232,18 @@ Bytes arrayBytes(const Stream& st, std::size_t pos, std::size_t w, bool zlib, By
     const Bytes head = st.take(pos, headBytes);
     std::vector<std::uint64_t> sizes(blocks);
     std::uint64_t compressed = 0;
+    const std::size_t dataPos = pos + st.encodedLength(headBytes);
+    const std::size_t left = dataPos > st.size ? 0 : st.size - dataPos;
+    const std::size_t available = st.base64 ? left / 4 * 3 : left;
     for (std::size_t i = 0; i < blocks; ++i) {
         sizes[i] = word(head, 3 + i, w, order);
         compressed += sizes[i];
-        if (compressed > st.size) throw Error(st.what + ": the compressed block sizes exceed the data");
+        if (compressed > available)
+            throw Error(st.what + ": the data is cut short: its first " + std::to_string(i + 1) +
+                        " compressed blocks need " + std::to_string(compressed) + " bytes, the file holds " +
+                        std::to_string(available) + " after the header");
     }
-    const Bytes packed = st.take(pos + st.encodedLength(headBytes), std::size_t(compressed));
+    const Bytes packed = st.take(dataPos, std::size_t(compressed));
     Bytes out;
     out.reserve(expected);
     std::size_t at = 0;
@@ -315,10 +321,9 @@ DenseVolume readVti(const fs::path& path, std::optional<float> replaceNonFinite)
     const std::string what = file + ": <ImageData>";
     const auto whole = integersText(required(*image, "WholeExtent", file), 6, what + " WholeExtent");
     const auto extent = integersText(required(*pieces[0], "Extent", file), 6, file + ": <Piece> Extent");
-    if (extent != whole)
-        throw Error(file +
-                    ": the piece's Extent differs from the WholeExtent; only a piece covering the whole "
-                    "image is read");
+    for (long long e : whole)
+        if (e < -(1LL << 40) || e > (1LL << 40))
+            throw Error(what + " WholeExtent: " + std::to_string(e) + " is out of range");
     std::array<long long, 3> dims{};
     for (int a = 0; a < 3; ++a) {
         dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
@@ -327,6 +332,10 @@ DenseVolume readVti(const fs::path& path, std::optional<float> replaceNonFinite)
                         std::to_string(whole[2 * a]) + " to " + std::to_string(whole[2 * a + 1]) +
                         " (no points)");
     }
+    if (extent != whole)
+        throw Error(file +
+                    ": the piece's Extent differs from the WholeExtent; only a piece covering the whole "
+                    "image is read");
     DenseVolume v;
     if (const std::string* s = image->get("Spacing")) {
         const auto sp = realsText(*s, 3, what + " Spacing");

@@ -1,0 +1,20 @@
+// The VTK XML image data reader: the whole input is a .vti file (XML header,
+// inline or appended data, raw, base64 or zlib blocks).
+#include "fuzz_support.h"
+#include "volume/vti_reader.h"
+
+#include <cmath>
+
+using namespace isocut;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+    const auto file = fuzz::writeFile("v.vti", data, size);
+    fuzz::expectOnlyErrors([&] {
+        const DenseVolume v = readVti(file);
+        ISOCUT_FUZZ_CHECK(v.values.size() == v.voxelCount());
+        for (int a = 0; a < 3; ++a) ISOCUT_FUZZ_CHECK(v.dims[a] >= 1 && v.spacing[a] > 0);
+        for (float x : v.values) ISOCUT_FUZZ_CHECK(std::isfinite(x));
+    });
+    return 0;
+}
