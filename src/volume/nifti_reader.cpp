@@ -7,6 +7,7 @@
 #include <nifti2_io.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -32,8 +33,10 @@ void quietNifti()
     std::call_once(once, [] { nifti_set_debug_level(0); });
 }
 
-// Why niftilib refused the header: read it raw (no checks) and say what is wrong.
-[[noreturn]] void diagnose(const std::string& file, const char* name)
+// The header as it is in the file (niftilib's checks off), for what niftilib
+// would refuse silently or repair: a missing magic, sizes < 1 (which it reads
+// as 1). Throws isocut::Error saying what is wrong; returns when nothing is.
+void checkRawHeader(const std::string& file, const char* name)
 {
     int version = 0;
     void* raw = nifti_read_header(name, &version, 0);
@@ -41,14 +44,31 @@ void quietNifti()
         throw Error(file + ": not a NIfTI-1 or NIfTI-2 header (too short, no 'n+1'/'ni1'/'n+2' magic, or "
                            "unreadable)");
     long long dim[8];
+    bool magic = false;
     if (version == 2) {
         const auto* h = static_cast<nifti_2_header*>(raw);
         for (int a = 0; a < 8; ++a) dim[a] = h->dim[a];
+        magic = std::memcmp(h->magic, "n+2", 4) == 0 || std::memcmp(h->magic, "ni2", 4) == 0;
     } else {
         const auto* h = static_cast<nifti_1_header*>(raw);
         for (int a = 0; a < 8; ++a) dim[a] = h->dim[a];
+        magic = std::memcmp(h->magic, "n+1", 4) == 0 || std::memcmp(h->magic, "ni1", 4) == 0;
     }
     std::free(raw);
+    // Unswapped: a header of the other byte order shows dim[0] out of 1 .. 7.
+    if (dim[0] < 1 || dim[0] > 7) {
+        for (long long& d : dim) {
+            if (version == 2) {
+                auto u = std::uint64_t(d), r = std::uint64_t(0);
+                for (int k = 0; k < 8; ++k, u >>= 8) r = (r << 8) | (u & 0xff);
+                d = (long long)r;
+            } else {
+                const auto u = std::uint16_t(d);
+                d = std::int16_t(std::uint16_t((u >> 8) | (u << 8)));
+            }
+        }
+    }
+    if (!magic) throw Error(file + ": not a NIfTI-1 or NIfTI-2 header (no 'n+1'/'ni1'/'n+2'/'ni2' magic)");
     if (dim[0] < 1 || dim[0] > 7)
         throw Error(file + ": dim[0] (the number of dimensions) is " + std::to_string(dim[0]) +
                     "; it must be 1 .. 7");
@@ -56,8 +76,6 @@ void quietNifti()
         if (dim[a] < 1)
             throw Error(file + ": dim[" + std::to_string(a) + "] is " + std::to_string(dim[a]) +
                         "; every size must be at least 1");
-    throw Error(file + ": niftilib refuses the NIfTI-" + std::to_string(version) +
-                " header (inconsistent fields, or the data file is missing)");
 }
 
 // nifti datatype → a float decoder of native-order samples (niftilib swaps).
@@ -100,8 +118,11 @@ DenseVolume readNifti(const fs::path& path, std::optional<long long> frame,
     quietNifti();
     const std::string file = path.string();
     (void)fileSize(path);  // the usual messages for a missing file or a directory
+    checkRawHeader(file, file.c_str());
     ImagePtr nim(nifti_image_read(file.c_str(), 0));
-    if (!nim) diagnose(file, file.c_str());
+    if (!nim)
+        throw Error(file +
+                    ": niftilib refuses the NIfTI header (inconsistent fields, or the data file is missing)");
 
     const long long ndim = nim->dim[0];
     if (ndim < 3)
@@ -133,17 +154,26 @@ DenseVolume readNifti(const fs::path& path, std::optional<long long> frame,
     const std::array<long long, 3> dims{nim->dim[1], nim->dim[2], nim->dim[3]};
     const std::size_t count = checkedVoxelCount(dims, std::size_t(nim->nbyper), file);
 
-    // One 3-D brick: every index of axes 1..3, frame t of axis 4.
-    int64_t pick[8] = {0, -1, -1, -1, ndim >= 4 ? t : -1, -1, -1, -1};
-    void* data = nullptr;
-    const int64_t got = nifti_read_collapsed_image(nim.get(), pick, &data);
-    std::unique_ptr<void, decltype(&std::free)> owned(data, &std::free);
-    if (got < 0 || std::size_t(got) != count * std::size_t(nim->nbyper))
-        throw Error(file + ": the image data is cut short or unreadable: " + std::to_string(count) +
-                    " voxels of " + std::to_string(nim->nbyper) + " bytes expected at offset " +
-                    std::to_string(nim->iname_offset) +
-                    (nim->iname && std::strcmp(nim->iname, nim->fname) != 0 ? std::string(" of ") + nim->iname
-                                                                            : std::string()));
+    // Data cut short: for an uncompressed data file the size says so up front
+    // (with both numbers); niftilib's own read reports it for gzip.
+    const std::size_t total = std::size_t(nim->nvox) * std::size_t(nim->nbyper);
+    const std::string dataFile = nim->iname ? nim->iname : file;
+    const bool gz = dataFile.size() > 3 && dataFile.compare(dataFile.size() - 3, 3, ".gz") == 0;
+    if (!gz) {
+        const std::uint64_t have = fileSize(dataFile);
+        const std::uint64_t need = std::uint64_t(nim->iname_offset) + total;
+        if (have < need)
+            throw Error(dataFile + ": holds " + std::to_string(have) + " bytes; the header needs " +
+                        std::to_string(need) + " (" + std::to_string(nim->nvox) + " voxels of " +
+                        std::to_string(nim->nbyper) + " bytes from offset " +
+                        std::to_string(nim->iname_offset) + "): the data is cut short");
+    }
+    if (nifti_image_load(nim.get()) != 0 || !nim->data)
+        throw Error(dataFile + ": the image data is cut short or unreadable (" + std::to_string(nim->nvox) +
+                    " voxels of " + std::to_string(nim->nbyper) + " bytes from offset " +
+                    std::to_string(nim->iname_offset) + ")");
+    const auto* data =
+        static_cast<const unsigned char*>(nim->data) + std::size_t(t) * count * std::size_t(nim->nbyper);
     DenseVolume v;
     v.dims = {int(dims[0]), int(dims[1]), int(dims[2])};
     v.values.resize(count);

@@ -39,6 +39,9 @@ TEST(OpenVolume, InfersFormatsFromPaths)
     EXPECT_EQ(volumeFormatFor(dir / "a.tif"), "tiff");
     EXPECT_EQ(volumeFormatFor(dir / "s*.tiff"), "tiff");
     EXPECT_EQ(volumeFormatFor(dir / "CT"), "stanford");
+    EXPECT_EQ(volumeFormatFor(dir / "a.nii"), "nifti");
+    EXPECT_EQ(volumeFormatFor(dir / "a.nii.gz"), "nifti");
+    EXPECT_EQ(volumeFormatFor(dir / "a.hdr"), "nifti");
     EXPECT_EQ(volumeFormatFor(dir / "a.mha"), "mha");
     EXPECT_EQ(volumeFormatFor(dir / "a.MHD"), "mha");
     EXPECT_EQ(volumeFormatFor(dir / "a.vti"), "vti");
@@ -120,7 +123,7 @@ TEST(OpenVolume, NrrdStanfordAndUnknownFormat)
     EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));
 
     req.format = "pgm";
-    expectError([&] { openVolume(req); }, {"pgm", "raw, stanford, nrrd, tiff, vdb, mha, vti, vtk"});
+    expectError([&] { openVolume(req); }, {"pgm", "raw, stanford, nrrd, tiff, vdb, nifti, mha, vti, vtk"});
 }
 
 TEST(OpenVolume, VdbRefusesSpacingAndKeepsItsTransform)
@@ -214,6 +217,14 @@ TEST(OpenVolume, RealDatasetsThroughOneEntryPoint)
     EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
               openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(47, 61, 41)));
     EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{4, 4, 4}));
+
+    req = {};
+    req.path = dir / "nifti" / "MNI152_2009_template.nii.gz";
+    g = openVolume(req);
+    EXPECT_EQ(g->indexToWorld(openvdb::Vec3d(0, 0, 0)), openvdb::Vec3d(-96, -132, -78));
+    EXPECT_EQ(activeRange(*g), std::make_pair(0.0f, 1570.0f));
+    req.frame = 1;
+    expectError([&] { openVolume(req); }, {"MNI152", "frame 1 is out of range", "1 volume"});
 
     req = {};
     req.path = dir / "vti" / "headsq.vti";
