@@ -36,6 +36,19 @@ find_library(ZNZ_LIBRARY znz REQUIRED)
 add_library(isocut_nifti INTERFACE IMPORTED)
 target_include_directories(isocut_nifti SYSTEM INTERFACE ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isocut_nifti INTERFACE ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
+# GDCM (libgdcm-dev). Its GDCMConfig.cmake works for the libraries but warns
+# about every tool of libgdcm-tools that is not installed, so the headers and
+# the libraries isocut uses are found directly.
+find_path(GDCM_INCLUDE_DIR gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
+find_library(GDCM_MSFF_LIBRARY gdcmMSFF REQUIRED)
+find_library(GDCM_DSED_LIBRARY gdcmDSED REQUIRED)
+find_library(GDCM_COMMON_LIBRARY gdcmCommon REQUIRED)
+find_library(GDCM_DICT_LIBRARY gdcmDICT REQUIRED)
+add_library(isocut_gdcm INTERFACE IMPORTED)
+target_include_directories(isocut_gdcm SYSTEM INTERFACE ${GDCM_INCLUDE_DIR})
+target_link_libraries(isocut_gdcm INTERFACE ${GDCM_MSFF_LIBRARY} ${GDCM_DICT_LIBRARY} ${GDCM_DSED_LIBRARY}
+                                            ${GDCM_COMMON_LIBRARY})
+
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

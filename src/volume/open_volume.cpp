@@ -2,6 +2,7 @@
 
 #include "util/error.h"
 #include "volume/density_grid.h"
+#include "volume/dicom_reader.h"
 #include "volume/geometry_check.h"
 #include "volume/metaimage_reader.h"
 #include "volume/nifti_reader.h"
@@ -12,6 +13,8 @@
 #include "volume/vtk_legacy_reader.h"
 
 #include <cctype>
+#include <cstring>
+#include <fstream>
 #include <regex>
 
 namespace isocut {
@@ -20,12 +23,33 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kFormats = "raw, stanford, nrrd, tiff, vdb, nifti, mha, vti, vtk";
+constexpr const char* kFormats = "raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk";
 
 std::string lower(std::string s)
 {
     for (char& c : s) c = char(std::tolower((unsigned char)c));
     return s;
+}
+
+// A DICOM Part 10 file ("DICM" at byte 128), or a directory holding one.
+bool looksLikeDicom(const fs::path& path)
+{
+    std::error_code ec;
+    const auto isDicm = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        char buf[132] = {};
+        in.read(buf, sizeof buf);
+        return in.gcount() == 132 && std::memcmp(buf + 128, "DICM", 4) == 0;
+    };
+    if (fs::is_regular_file(path, ec)) return isDicm(path);
+    if (!fs::is_directory(path, ec)) return false;
+    int looked = 0;
+    for (const auto& e : fs::directory_iterator(path, ec)) {
+        if (!e.is_regular_file(ec)) continue;
+        if (isDicm(e.path())) return true;
+        if (++looked == 8) break;
+    }
+    return false;
 }
 
 // The extension with a trailing .gz kept: "a.raw.gz" → ".raw.gz".
@@ -49,6 +73,7 @@ std::string volumeFormatFor(const fs::path& path)
         ext == ".img.gz")
         return "nifti";
     if (ext == ".mha" || ext == ".mhd") return "mha";
+    if (ext == ".dcm" || ext == ".dicom") return "dicom";
     if (ext == ".vti") return "vti";
     if (ext == ".vtk") return "vtk";
     if (stanfordPrefix(path)) return "stanford";
@@ -59,6 +84,7 @@ std::string volumeFormatFor(const fs::path& path)
             if (x == ".tif" || x == ".tiff") return "tiff";
         }
     }
+    if (looksLikeDicom(path)) return "dicom";
     if (!fs::exists(path, ec))
         throw Error(path.string() + ": no such file (nor a slice set " + path.string() + ".1, .2, ...)");
     throw Error(path.string() + ": cannot tell the volume format from the name; name it (" +
@@ -87,6 +113,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     const std::string format = req.format.empty() ? volumeFormatFor(req.path) : lower(req.format);
     if (req.spacing) checkGeometry(*req.spacing, {0, 0, 0}, req.path.string() + " (requested spacing)");
 
+    if (!req.series.empty() && format != "dicom" && format != "dcm")
+        throw Error(req.path.string() + ": --series picks a DICOM series; this is " + format);
     if (req.frame && format != "nifti" && format != "nii")
         throw Error(req.path.string() + ": --frame picks a volume of a 4-D NIfTI file; this is " + format);
     if (format == "vdb") {
@@ -119,6 +147,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
     } else if (format == "nrrd") {
         v = readNrrd(req.path, req.replaceNonFinite);
+    } else if (format == "dicom" || format == "dcm") {
+        v = readDicom(req.path, req.series, req.replaceNonFinite);
     } else if (format == "nifti" || format == "nii") {
         v = readNifti(req.path, req.frame, req.replaceNonFinite);
     } else if (format == "mha" || format == "mhd" || format == "metaimage") {
@@ -187,6 +217,9 @@ std::string volumeFormatsHelp()
            "  nrrd      .nrrd .nhdr: attached or detached header; raw, gzip or ascii encoding\n"
            "  tiff      .tif .tiff: multi-page TIFF, a directory of TIFFs, or a pattern dir/slice_*.tif\n"
            "            (pages in name order); single channel 8/16/32-bit or float\n"
+           "  dicom     a directory of DICOM files, or one file of the series (through GDCM): slices\n"
+           "            sorted by position, --series UID|INDEX (default: the file's, else the largest),\n"
+           "            rescale applied (HU), world = the patient's LPS coordinates in mm\n"
            "  nifti     .nii .nii.gz .hdr/.img: NIfTI-1/2 through niftilib; sform, else qform, as the\n"
            "            grid transform (RAS+ mm); scl_slope/inter applied; --frame N of a 4-D file\n"
            "  mha       .mha .mhd: MetaImage, attached or detached (.raw, .zraw) data, zlib; origin,\n"

@@ -18,7 +18,7 @@ namespace isocut {
 
 struct VolumeRequest {
     std::filesystem::path path;
-    // "raw", "stanford", "nrrd", "tiff", "vdb", "nifti", "mha", "vti", "vtk"; "" infers
+    // "raw", "stanford", "nrrd", "tiff", "vdb", "dicom", "nifti", "mha", "vti", "vtk"; "" infers
     // it (volumeFormatFor).
     std::string format;
     // Raw files, one rule for every app: what the caller states (a flag, the
@@ -38,6 +38,8 @@ struct VolumeRequest {
     std::string inside;
     // NaN/Inf voxels are refused unless this replaces them.
     std::optional<float> replaceNonFinite;
+    // DICOM: the series (SeriesInstanceUID or index; "" = the file's, else the largest).
+    std::string series;
     // NIfTI 4-D files: the volume to read (0-based); required when there are several.
     std::optional<long long> frame;
     // Replaces the spacing the file states or the layout gives (not for VDB).
@@ -45,9 +47,10 @@ struct VolumeRequest {
 };
 
 // The format a path is read as: .raw .raw.gz .bin .bin.gz → "raw"; .nrrd .nhdr →
-// "nrrd"; .vdb → "vdb"; .nii .nii.gz .hdr .img → "nifti"; .mha .mhd → "mha"; .vti → "vti"; .vtk → "vtk"; .tif
-// .tiff, a directory of them or a pattern → "tiff"; "dir/CThead", "dir/CThead.*" or "dir/CThead.7" with
-// dir/CThead.1 present → "stanford". Throws isocut::Error naming the path when none fits.
+// "nrrd"; .vdb → "vdb"; .dcm, a DICOM file (DICM magic) or a directory of them → "dicom"; .nii .nii.gz .hdr
+// .img → "nifti"; .mha .mhd → "mha"; .vti → "vti"; .vtk → "vtk"; .tif .tiff, a directory of them or a pattern
+// → "tiff"; "dir/CThead", "dir/CThead.*" or "dir/CThead.7" with dir/CThead.1 present → "stanford". Throws
+// isocut::Error naming the path when none fits.
 std::string volumeFormatFor(const std::filesystem::path& path);
 
 // "hydrogen_atom_128x128x128_uint8.raw" → dims 128³, type u8; nullopt when the
