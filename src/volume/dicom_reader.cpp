@@ -6,8 +6,10 @@
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 #include <gdcmPixelFormat.h>
+#include <gdcmReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
+#include <gdcmTrace.h>
 
 #include <algorithm>
 #include <array>
@@ -189,6 +191,7 @@ void decodeSlice(const gdcm::Image& image, const std::vector<char>& buffer, std:
 
 std::vector<DicomSeriesInfo> listDicomSeries(const fs::path& path)
 {
+    gdcm::Trace::WarningOff();
     Scan s;
     scan(path, s);
     std::map<std::string, std::vector<std::string>> members;
@@ -197,6 +200,9 @@ std::vector<DicomSeriesInfo> listDicomSeries(const fs::path& path)
 
 DenseVolume readDicom(const fs::path& path, const std::string& series, std::optional<float> replaceNonFinite)
 {
+    // GDCM prints its warnings to stderr; isocut says what is wrong itself.
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::DebugOff();
     Scan s;
     scan(path, s);
     std::map<std::string, std::vector<std::string>> members;
@@ -351,7 +357,29 @@ DenseVolume readDicom(const fs::path& path, const std::string& series, std::opti
             throw Error(what + ": mixed sizes: " + f + " is " + std::to_string(w) + " x " +
                         std::to_string(h));
         }
-        std::vector<char> buffer(image.GetBufferLength());
+        // GDCM reads a file cut short in its pixel data with only a warning
+        // (the missing tail left as zeros): for native (not encapsulated) data,
+        // the element must end within the file.
+        const gdcm::Tag pixelData(0x7fe0, 0x0010);
+        if (!reader.GetFile().GetDataSet().FindDataElement(pixelData))
+            throw Error(f + ": no Pixel Data (7FE0,0010)");
+        const std::size_t need = image.GetBufferLength();
+        const gdcm::TransferSyntax& ts = reader.GetFile().GetHeader().GetDataSetTransferSyntax();
+        if (!ts.IsEncapsulated()) {
+            // What the elements declare (preamble and meta header: GetFullLength; the data set)
+            // against the file's size.
+            const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+            const std::uint64_t declared =
+                std::uint64_t(reader.GetFile().GetHeader().GetFullLength()) +
+                std::uint64_t(ts.IsExplicit() ? ds.GetLength<gdcm::ExplicitDataElement>()
+                                              : ds.GetLength<gdcm::ImplicitDataElement>());
+            const std::uint64_t size = fs::file_size(f);
+            if (declared > size)
+                throw Error(f + ": the file is cut short: its elements declare " + std::to_string(declared) +
+                            " bytes, the file holds " + std::to_string(size) +
+                            " (the pixel data is incomplete)");
+        }
+        std::vector<char> buffer(need);
         if (!image.GetBuffer(buffer.data()))
             throw Error(f + ": GDCM cannot decode its pixel data (truncated or corrupt)");
         decodeSlice(image, buffer, width * height, v.values.data() + k * width * height, f);

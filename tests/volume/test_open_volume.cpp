@@ -123,7 +123,8 @@ TEST(OpenVolume, NrrdStanfordAndUnknownFormat)
     EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{1, 1, 2}));
 
     req.format = "pgm";
-    expectError([&] { openVolume(req); }, {"pgm", "raw, stanford, nrrd, tiff, vdb, nifti, mha, vti, vtk"});
+    expectError([&] { openVolume(req); },
+                {"pgm", "raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk"});
 }
 
 TEST(OpenVolume, VdbRefusesSpacingAndKeepsItsTransform)
@@ -217,6 +218,21 @@ TEST(OpenVolume, RealDatasetsThroughOneEntryPoint)
     EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
               openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(47, 61, 41)));
     EXPECT_EQ(spacingOf(*g), (std::array<double, 3>{4, 4, 4}));
+
+    EXPECT_EQ(volumeFormatFor(dir / "dicom_ct"), "dicom");          // a directory of DICOM files
+    EXPECT_EQ(volumeFormatFor(dir / "dicom_ct" / "I10"), "dicom");  // one file, by its DICM magic
+    req = {};
+    req.path = dir / "dicom_ct" / "I10";
+    g = openVolume(req);
+    EXPECT_EQ(g->evalActiveVoxelBoundingBox(),
+              openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(511, 511, 27)));
+    EXPECT_EQ(activeRange(*g), std::make_pair(-1024.0f, 782.0f));
+    req.series = "7";
+    expectError([&] { openVolume(req); }, {"no series '7'", "STD BRAIN 5MM"});
+    req.series.clear();
+    req.path = dir / "nucleon" / "nucleon.nrrd";
+    req.series = "0";
+    expectError([&] { openVolume(req); }, {"--series picks a DICOM series"});
 
     req = {};
     req.path = dir / "nifti" / "MNI152_2009_template.nii.gz";
