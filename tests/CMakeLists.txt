@@ -24,7 +24,7 @@ isocut_test(shade DEPS isocut_shade)
 isocut_test(image DEPS isocut_image)
 
 # The apps end to end (they run the built executables).
-isocut_test(apps DEPS isocut_transverse)
+isocut_test(apps DEPS isocut_transverse isocut_image)
 if(TARGET test_apps)
   add_dependencies(test_apps isocut-convert)
   add_dependencies(test_apps isocut-render)

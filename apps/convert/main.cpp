@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 namespace fs = std::filesystem;
 using namespace isocut;
@@ -83,7 +84,8 @@ int main(int argc, char** argv)
     app.add_option(
         "input", input,
         "Volume file: raw (.raw/.bin[.gz]), Stanford slice prefix (dir/CThead), NRRD (.nrrd/.nhdr), "
-        "VDB (.vdb), TIFF (.tif/.tiff, multi-page or a directory). Omit it and -g for the "
+        "VDB (.vdb), TIFF (.tif/.tiff, multi-page or a directory), DICOM (a directory or one file of the "
+        "series), NIfTI (.nii/.nii.gz/.hdr), MetaImage (.mha/.mhd), VTK (.vti/.vtk). Omit it and -g for the "
         "embedded default volume (" +
             std::string(kDefaultVolume) + ")");
     app.add_option("-g,--generate", genSpec,
@@ -92,7 +94,15 @@ int main(int argc, char** argv)
                    "Threshold of a surface; repeat for several surfaces (default for generated volumes: "
                    "the field's own)");
     app.add_option("-o,--output", output, "Output .vdb (default: <input name>.vdb in the current directory)");
-    app.add_option("--format", format, "Force the input format: raw, stanford, nrrd, tiff, vdb");
+    app.add_option("--format", format,
+                   "Force the input format: raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk");
+    std::string series;
+    std::optional<long long> frame;
+    app.add_option("--series", series,
+                   "DICOM: the series to read, by SeriesInstanceUID or index (default: the named file's, "
+                   "else the largest; the list is printed when there are several)");
+    app.add_option("--frame", frame,
+                   "NIfTI 4-D: the volume to read (0-based; required when there are several)");
     app.add_option("--dims", dims, "Raw: dimensions X,Y,Z (x fastest in the file)")
         ->delimiter(',')
         ->expected(3);
@@ -162,6 +172,8 @@ int main(int argc, char** argv)
             req.stanford.slices = slices;
             if (!spacing.empty()) req.spacing = std::array<double, 3>{spacing[0], spacing[1], spacing[2]};
             req.gridName = gridName;
+            req.series = series;
+            req.frame = frame;
             req.inside = inside;
             req.replaceNonFinite = replace;
             density = openVolume(req);

@@ -139,6 +139,13 @@ int main(int argc, char** argv)
     app.add_option("--volume", overrides.volume,
                    "Volume file instead of the scene's (any format isocut-convert reads)");
     app.add_option("-g,--generate", overrides.generate, "Generated volume instead, e.g. torus:res=128");
+    app.add_option("--format", overrides.format,
+                   "Force the input format: raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk");
+    app.add_option("--series", overrides.series,
+                   "DICOM: the series to read, by SeriesInstanceUID or index (default: the named file's, "
+                   "else the largest; the list is printed when there are several)");
+    app.add_option("--frame", overrides.frame,
+                   "NIfTI 4-D: the volume to read (0-based; required when there are several)");
     app.add_option("--grid", overrides.grid,
                    "VDB: the float grid to read (default 'density', else the first float grid)");
     app.add_option("-T,--threshold", overrides.thresholds,

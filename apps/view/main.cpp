@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <optional>
 
 namespace fs = std::filesystem;
 using namespace isocut;
@@ -45,6 +46,15 @@ int main(int argc, char** argv)
     app.add_option("input", input, "Scene file (.json) or volume file");
     app.add_option("-g,--generate", generateSpec, "Generated volume instead, e.g. torus:res=128");
     app.add_option("--grid", grid, "VDB: the float grid to read (default 'density', else the first)");
+    std::string format, series;
+    std::optional<long long> frame;
+    app.add_option("--format", format,
+                   "Force the input format: raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk");
+    app.add_option("--series", series,
+                   "DICOM: the series to read, by SeriesInstanceUID or index (default: the named file's, "
+                   "else the largest; the list is printed when there are several)");
+    app.add_option("--frame", frame,
+                   "NIfTI 4-D: the volume to read (0-based; required when there are several)");
     app.add_option("-T,--threshold", thresholds, "Surface threshold(s); replace the scene's surfaces");
     app.add_option("--size", size, "Image size WxH (the window adds the panel)");
     app.add_option("--script", scriptFile, "Replay input events from FILE, write its screenshots, exit");
@@ -65,6 +75,9 @@ int main(int argc, char** argv)
         SceneOverrides overrides;
         overrides.generate = generateSpec;
         overrides.grid = grid;
+        overrides.format = format;
+        overrides.series = series;
+        overrides.frame = frame;
         overrides.thresholds = thresholds;
         if (!size.empty()) {
             const auto [w, h] = parseImageSize(size);

@@ -32,6 +32,9 @@ void applyOverrides(Scene& scene, const SceneOverrides& o)
         scene.volume.generate = o.generate;
     }
     if (!o.grid.empty()) scene.volume.grid = o.grid;
+    if (!o.format.empty()) scene.volume.format = o.format;
+    if (!o.series.empty()) scene.volume.series = o.series;
+    if (o.frame) scene.volume.frame = o.frame;
     if (!o.thresholds.empty()) {
         checkSurfaceCount(o.thresholds.size(), "-T");
         std::vector<SurfaceSpec> surfaces;

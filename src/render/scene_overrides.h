@@ -6,6 +6,7 @@
 
 #include "scene/scene.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ struct SceneOverrides {
     std::string volume;              // a volume file instead of the scene's
     std::string generate;            // a generator spec instead
     std::string grid;                // the VDB grid to read ("" = the scene's, else density or the first)
+    std::string format;              // force the volume format ("" = the scene's, else inferred)
+    std::string series;              // DICOM series (UID or index; "" = the scene's)
+    std::optional<long long> frame;  // NIfTI 4-D frame (nothing = the scene's)
     std::vector<double> thresholds;  // replace the surfaces' thresholds (keeping their looks)
     std::string finder;              // linear | exact | sampled:N
     std::string traversal;           // flat | hdda | auto

@@ -51,6 +51,8 @@ OpenedVolume openSceneVolume(const VolumeSpec& v)
     req.gridName = v.grid;
     req.inside = v.inside;
     if (v.replaceNonfinite) req.replaceNonFinite = float(*v.replaceNonfinite);
+    req.series = v.series;
+    req.frame = v.frame;
     const std::string format = v.format.empty() ? volumeFormatFor(v.path) : v.format;
     if (format == "raw") {
         // What the scene states; the rest from the file name (openVolume's rule,

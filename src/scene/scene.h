@@ -53,7 +53,7 @@ struct StanfordSpec {
 // be rendered on its own.
 struct VolumeSpec {
     std::filesystem::path path;
-    std::string format;  // "" = infer from the file; raw stanford nrrd vdb tiff
+    std::string format;  // "" = infer from the file; raw stanford nrrd vdb tiff dicom nifti mha vti vtk
     std::string grid;    // VDB grid name; "" = "density", else the first float grid
     // Which side of T is the solid: "above" (value > T, fog volumes and CT),
     // "below" (value < T, as in a level set), "" = below for a VDB level set,
@@ -63,6 +63,8 @@ struct VolumeSpec {
     StanfordSpec stanford;
     std::optional<double> replaceNonfinite;  // nothing = NaN/Inf voxels are an error
     std::string generate;                    // generator spec, e.g. "torus:res=128"
+    std::string series;              // DICOM: SeriesInstanceUID or index; "" = the file's, else the largest
+    std::optional<long long> frame;  // NIfTI 4-D: the volume to read (0-based)
 
     bool operator==(const VolumeSpec&) const = default;
 };

@@ -30,7 +30,8 @@ constexpr std::string_view kCapColors[] = {"surface", "density"};
 
 // Names other modules implement: volume/ the formats and voxel types, shade/
 // the colour maps. Checked here so that a typo is reported with its path.
-constexpr std::string_view kFormats[] = {"", "raw", "stanford", "nrrd", "vdb", "tiff"};
+constexpr std::string_view kFormats[] = {"",      "raw",   "stanford", "nrrd", "vdb", "tiff",
+                                         "dicom", "nifti", "mha",      "vti",  "vtk"};
 // "" = the type the file name states ("name_XxYxZ_uint16.raw"), else uint8.
 constexpr std::string_view kRawTypes[] = {"",       "uint8", "int8",    "uint16", "int16",
                                           "uint32", "int32", "float32", "float64"};
@@ -138,7 +139,8 @@ StanfordSpec readStanford(const JsonReader& r)
 
 VolumeSpec readVolume(const JsonReader& r, const fs::path& baseDir)
 {
-    r.expectObject({"path", "format", "grid", "inside", "raw", "stanford", "replace_nonfinite", "generate"});
+    r.expectObject({"path", "format", "grid", "inside", "raw", "stanford", "replace_nonfinite", "generate",
+                    "series", "frame"});
     VolumeSpec v;
     field(r, "path", v.path, [](const JsonReader& x) { return fs::path(x.string()); });
     field(r, "format", v.format, [](const JsonReader& x) { return oneOfString(x, kFormats); });
@@ -148,6 +150,9 @@ VolumeSpec readVolume(const JsonReader& r, const fs::path& baseDir)
     field(r, "stanford", v.stanford, readStanford);
     optionalField(r, "replace_nonfinite", v.replaceNonfinite, [](const JsonReader& x) { return x.number(); });
     field(r, "generate", v.generate, [](const JsonReader& x) { return x.string(); });
+    field(r, "series", v.series, [](const JsonReader& x) { return x.string(); });
+    optionalField(r, "frame", v.frame,
+                  [](const JsonReader& x) { return (long long)x.integer(0, 1LL << 40); });
     if (!v.path.empty() && !v.generate.empty()) r.fail("'path' and 'generate' are mutually exclusive");
     // Raw dims are all given or all 0 (taken from the file name).
     const auto zeros = std::count(v.raw.dims.begin(), v.raw.dims.end(), 0);
@@ -494,6 +499,8 @@ std::string sceneToJson(const Scene& s)
     vol["stanford"] = {{"dims", v.stanford.dims}, {"spacing", v.stanford.spacing}};
     vol["replace_nonfinite"] = orNull(v.replaceNonfinite, [](double x) { return ordered_json(x); });
     vol["generate"] = v.generate;
+    vol["series"] = v.series;
+    vol["frame"] = orNull(v.frame, [](long long x) { return ordered_json(x); });
     j["volume"] = std::move(vol);
 
     j["surfaces"] = ordered_json::array();

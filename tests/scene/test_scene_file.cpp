@@ -389,3 +389,20 @@ TEST(SceneFile, RawTypeDefaultsToTheFileNameAndInsideIsChecked)
     EXPECT_EQ(parseScene(R"({"volume": {"raw": {"type": ""}}})", "s.json").volume.raw.type, "");
     EXPECT_NE(errorOf(R"({"volume": {"inside": "outside"}})").find("/volume/inside"), std::string::npos);
 }
+
+TEST(SceneFile, VolumeFormatSeriesAndFrame)
+{
+    const Scene s = parseScene(
+        R"({"volume": {"path": "/data/ct", "format": "dicom", "series": "1.2.840.1", "frame": 3}})",
+        "s.json");
+    EXPECT_EQ(s.volume.format, "dicom");
+    EXPECT_EQ(s.volume.series, "1.2.840.1");
+    EXPECT_EQ(s.volume.frame, 3);
+    EXPECT_EQ(parseScene(sceneToJson(s), "saved.json"), s);
+    EXPECT_EQ(Scene{}.volume.frame, std::nullopt);
+    for (const char* f : {"nifti", "mha", "vti", "vtk"})
+        EXPECT_EQ(
+            parseScene(std::string(R"({"volume": {"format": ")") + f + R"("}})", "s.json").volume.format, f);
+    EXPECT_NE(errorOf(R"({"volume": {"format": "dcm4"}})").find("/volume/format"), std::string::npos);
+    EXPECT_NE(errorOf(R"({"volume": {"frame": -1}})").find("/volume/frame"), std::string::npos);
+}
