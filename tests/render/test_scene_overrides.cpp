@@ -43,3 +43,22 @@ TEST(SceneOverrides, GridAndSurfaceLimit)
     applyOverrides(scene, many);
     EXPECT_EQ(scene.surfaces.size(), std::size_t(kMaxSurfaces));
 }
+
+TEST(SceneOverrides, FormatSeriesAndFrameReachTheVolume)
+{
+    Scene scene;
+    scene.volume.series = "2";
+    SceneOverrides o;
+    o.volume = "/data/ct";
+    o.format = "dicom";
+    applyOverrides(scene, o);
+    EXPECT_EQ(scene.volume.format, "dicom");
+    EXPECT_EQ(scene.volume.series, "");  // a new --volume starts from defaults
+    o = {};
+    o.series = "1.2.3";
+    o.frame = 4;
+    applyOverrides(scene, o);
+    EXPECT_EQ(scene.volume.format, "dicom");  // unstated: the scene's
+    EXPECT_EQ(scene.volume.series, "1.2.3");
+    EXPECT_EQ(scene.volume.frame, 4);
+}
