@@ -4,6 +4,9 @@
 
 #include <gdcmAnonymizer.h>
 #include <gdcmAttribute.h>
+#include <gdcmImageChangeTransferSyntax.h>
+#include <gdcmImageReader.h>
+#include <gdcmImageWriter.h>
 #include <gdcmReader.h>
 #include <gdcmTag.h>
 #include <gdcmWriter.h>
@@ -238,6 +241,41 @@ TEST_F(DicomReader, AnObliqueSeriesBecomesItsTransform)
     const std::array<std::array<double, 3>, 3> want{{{c, 0, -s}, {0, 1, 0}, {s, 0, c}}};
     for (int a = 0; a < 3; ++a)
         for (int k = 0; k < 3; ++k) EXPECT_NEAR(v.axes[a][k], want[a][k], 1e-9) << a << " " << k;
+}
+
+TEST_F(DicomReader, CompressedTransferSyntaxesDecodeThroughGdcm)
+{
+    // The first 3 slices rewritten RLE Lossless and JPEG Lossless by GDCM read as the originals do.
+    for (const gdcm::TransferSyntax::TSType ts :
+         {gdcm::TransferSyntax::RLELossless, gdcm::TransferSyntax::JPEGLosslessProcess14_1}) {
+        const fs::path dir = scratchDir() / "compressed";
+        fs::create_directories(dir);
+        for (std::size_t k = 0; k < 3; ++k) {
+            gdcm::ImageReader r;
+            r.SetFileName(slices_[k].file.c_str());
+            ASSERT_TRUE(r.Read());
+            gdcm::ImageChangeTransferSyntax change;
+            change.SetTransferSyntax(ts);
+            change.SetInput(r.GetImage());
+            ASSERT_TRUE(change.Change());
+            gdcm::ImageWriter w;
+            w.SetFile(r.GetFile());
+            w.SetImage(change.GetOutput());
+            w.SetFileName(named(dir, "c", k).c_str());
+            ASSERT_TRUE(w.Write());
+            // Really compressed (encapsulated), not written back natively.
+            EXPECT_LT(fs::file_size(named(dir, "c", k)), fs::file_size(slices_[k].file) * 9 / 10) << ts;
+        }
+        const DenseVolume v = readDicom(dir);
+        ASSERT_EQ(v.dims, (std::array<int, 3>{512, 512, 3}));
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::vector<std::uint16_t> raw = pixels(fileBytes(slices_[k].file));
+            for (std::size_t n = 0; n < raw.size(); ++n)
+                ASSERT_EQ(v.values[k * raw.size() + n], float(int(raw[n] & 0x0fff) - 1024))
+                    << ts << " " << k << " " << n;
+        }
+        fs::remove_all(dir);
+    }
 }
 
 TEST_F(DicomReader, TwoSeriesInOneFolder)

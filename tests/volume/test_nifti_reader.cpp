@@ -166,6 +166,13 @@ TEST(NiftiReader, FourDFramesAndHdrImgPairs)
     for (std::size_t i = 0; i < 24; ++i) ASSERT_EQ(v.values[i], float(values[48 + i])) << i;
     expectError([&] { readNifti(dir / "t.nii", 3); }, {"t.nii", "frame 3", "0 .. 2"});
 
+    // 4-D with a single volume reads without --frame.
+    N1 one;
+    one.dim = {4, 4, 3, 2, 1, 1, 1, 1};
+    writeBytes(dir / "one.nii",
+               concat(one.header(ByteOrder::Little), encode<std::int16_t>(ramp(24), ByteOrder::Little)));
+    EXPECT_EQ(readNifti(dir / "one.nii").values.size(), 24u);
+
     // A pair: magic ni1, vox_offset 0, the samples in the .img.
     N1 p;
     p.magic = "ni1\0";
