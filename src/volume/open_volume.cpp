@@ -2,14 +2,21 @@
 
 #include "util/error.h"
 #include "volume/density_grid.h"
+#include "volume/dicom_reader.h"
 #include "volume/geometry_check.h"
+#include "volume/metaimage_reader.h"
+#include "volume/nifti_reader.h"
 #include "volume/nrrd_reader.h"
 #include "volume/tiff_reader.h"
 #include "volume/vdb_reader.h"
+#include "volume/vti_reader.h"
+#include "volume/vtk_legacy_reader.h"
 
 #include <openvdb/tree/LeafManager.h>
 
 #include <cctype>
+#include <cstring>
+#include <fstream>
 #include <regex>
 
 namespace isocut {
@@ -18,10 +25,33 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr const char* kFormats = "raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk";
+
 std::string lower(std::string s)
 {
     for (char& c : s) c = char(std::tolower((unsigned char)c));
     return s;
+}
+
+// A DICOM Part 10 file ("DICM" at byte 128), or a directory holding one.
+bool looksLikeDicom(const fs::path& path)
+{
+    std::error_code ec;
+    const auto isDicm = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        char buf[132] = {};
+        in.read(buf, sizeof buf);
+        return in.gcount() == 132 && std::memcmp(buf + 128, "DICM", 4) == 0;
+    };
+    if (fs::is_regular_file(path, ec)) return isDicm(path);
+    if (!fs::is_directory(path, ec)) return false;
+    int looked = 0;
+    for (const auto& e : fs::directory_iterator(path, ec)) {
+        if (!e.is_regular_file(ec)) continue;
+        if (isDicm(e.path())) return true;
+        if (++looked == 8) break;
+    }
+    return false;
 }
 
 // The extension with a trailing .gz kept: "a.raw.gz" → ".raw.gz".
@@ -41,6 +71,13 @@ std::string volumeFormatFor(const fs::path& path)
     if (ext == ".nrrd" || ext == ".nhdr") return "nrrd";
     if (ext == ".vdb") return "vdb";
     if (ext == ".tif" || ext == ".tiff") return "tiff";
+    if (ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img" || ext == ".hdr.gz" ||
+        ext == ".img.gz")
+        return "nifti";
+    if (ext == ".mha" || ext == ".mhd") return "mha";
+    if (ext == ".dcm" || ext == ".dicom") return "dicom";
+    if (ext == ".vti") return "vti";
+    if (ext == ".vtk") return "vtk";
     if (stanfordPrefix(path)) return "stanford";
     std::error_code ec;
     if (fs::is_directory(path, ec)) {
@@ -49,10 +86,11 @@ std::string volumeFormatFor(const fs::path& path)
             if (x == ".tif" || x == ".tiff") return "tiff";
         }
     }
+    if (looksLikeDicom(path)) return "dicom";
     if (!fs::exists(path, ec))
         throw Error(path.string() + ": no such file (nor a slice set " + path.string() + ".1, .2, ...)");
-    throw Error(path.string() +
-                ": cannot tell the volume format from the name; name it (raw, stanford, nrrd, tiff, vdb)");
+    throw Error(path.string() + ": cannot tell the volume format from the name; name it (" +
+                std::string(kFormats) + ")");
 }
 
 std::optional<RawLayout> rawLayoutFromName(const fs::path& path)
@@ -77,6 +115,10 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     const std::string format = req.format.empty() ? volumeFormatFor(req.path) : lower(req.format);
     if (req.spacing) checkGeometry(*req.spacing, {0, 0, 0}, req.path.string() + " (requested spacing)");
 
+    if (!req.series.empty() && format != "dicom" && format != "dcm")
+        throw Error(req.path.string() + ": --series picks a DICOM series; this is " + format);
+    if (req.frame && format != "nifti" && format != "nii")
+        throw Error(req.path.string() + ": --frame picks a volume of a 4-D NIfTI file; this is " + format);
     if (format == "vdb") {
         if (req.spacing)
             throw Error(req.path.string() +
@@ -107,14 +149,24 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
     } else if (format == "nrrd") {
         v = readNrrd(req.path, req.replaceNonFinite);
+    } else if (format == "dicom" || format == "dcm") {
+        v = readDicom(req.path, req.series, req.replaceNonFinite);
+    } else if (format == "nifti" || format == "nii") {
+        v = readNifti(req.path, req.frame, req.replaceNonFinite);
+    } else if (format == "mha" || format == "mhd" || format == "metaimage") {
+        v = readMetaImage(req.path, req.replaceNonFinite);
+    } else if (format == "vti") {
+        v = readVti(req.path, req.replaceNonFinite);
+    } else if (format == "vtk") {
+        v = readVtkLegacy(req.path, req.replaceNonFinite);
     } else if (format == "tiff") {
         v = readTiffStack(tiffFiles(req.path), req.spacing.value_or(std::array<double, 3>{1, 1, 1}),
                           req.replaceNonFinite);
     } else {
-        throw Error(req.path.string() + ": unknown volume format '" + req.format +
-                    "'; formats: raw, stanford, nrrd, tiff, vdb");
+        throw Error(req.path.string() + ": unknown volume format '" + req.format + "'; formats: " + kFormats);
     }
     if (req.spacing) v.spacing = *req.spacing;
+    checkAxes(v.axes, req.path.string());
     openvdb::FloatGrid::Ptr grid = makeDensityGrid(v);
     applyInside(*grid, req.inside);
     return grid;
@@ -175,6 +227,16 @@ std::string volumeFormatsHelp()
            "  nrrd      .nrrd .nhdr: attached or detached header; raw, gzip or ascii encoding\n"
            "  tiff      .tif .tiff: multi-page TIFF, a directory of TIFFs, or a pattern dir/slice_*.tif\n"
            "            (pages in name order); single channel 8/16/32-bit or float\n"
+           "  dicom     a directory of DICOM files, or one file of the series (through GDCM): slices\n"
+           "            sorted by position, --series UID|INDEX (default: the file's, else the largest),\n"
+           "            rescale applied (HU), world = the patient's LPS coordinates in mm\n"
+           "  nifti     .nii .nii.gz .hdr/.img: NIfTI-1/2 through niftilib; sform, else qform, as the\n"
+           "            grid transform (RAS+ mm); scl_slope/inter applied; --frame N of a 4-D file\n"
+           "  mha       .mha .mhd: MetaImage, attached or detached (.raw, .zraw) data, zlib; origin,\n"
+           "            spacing and TransformMatrix become the grid transform\n"
+           "  vti       .vti: VTK XML ImageData, ascii / base64 / appended data, zlib blocks; Origin,\n"
+           "            Spacing, Direction kept\n"
+           "  vtk       .vtk: legacy VTK STRUCTURED_POINTS, ASCII or BINARY scalars\n"
            "  vdb       .vdb: an OpenVDB float or double grid (--grid NAME; default \"density\", else\n"
            "            the first float grid), transform kept\n"
            "NaN/Inf voxels are refused unless --replace-nonfinite VALUE is given.\n";
