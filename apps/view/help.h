@@ -19,11 +19,11 @@ Keys
   m        keep <-> carve (selected)    1..9    toggle surface N for the selected cut
   k        caps on/off                  t       translucency on/off
   shift+k  caps coloured by surface <-> by density
-  r        reset the view               p       panel on/off
+  r        reset the view               F2, p   panel on/off (the image fills the rest)
   s        screenshot (PNG + the scene it shows, in --out)
   ctrl+s   save the scene (--save)
   F1, h    this help                    esc, q  quit
-Views recast in the background (quarter resolution first); cuts, colours,
+Resizing the window recasts at the new size. Views recast in the background (quarter resolution first); cuts, colours,
 opacity and lights are extractions from the hit buffer, shown the same frame.)";
 
 }  // namespace isocut::view

@@ -8,6 +8,7 @@
 #include "render/scene_overrides.h"
 #include "scene/scene_file.h"
 #include "util/error.h"
+#include "viewer/default_scene.h"
 #include "viewer/script.h"
 
 #define GLFW_INCLUDE_NONE
@@ -32,7 +33,7 @@ int main(int argc, char** argv)
         std::string(
             "isocut-view: render isosurfaces and cut into them in real time.\n\n"
             "Give a scene file (docs/SCENE.md), a volume file with thresholds, or nothing\n"
-            "(the embedded default volume).\n\n"
+            "(the embedded nested spheres, two surfaces, a corner carved away, caps on).\n\n"
             "Examples:\n"
             "  isocut-view volumes/scenes/cthead.json\n"
             "  isocut-view cthead.vdb -T 600 -T 1250\n"
@@ -55,7 +56,9 @@ int main(int argc, char** argv)
     try {
         view::ViewerOptions o;
         Scene& scene = o.scene;
-        if (!input.empty()) {
+        if (input.empty() && generateSpec.empty()) {
+            scene = defaultViewerScene();
+        } else if (!input.empty()) {
             if (fs::path(input).extension() == ".json") {
                 scene = loadScene(input, fs::current_path());
             } else {

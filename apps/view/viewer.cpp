@@ -12,6 +12,7 @@
 #include "util/error.h"
 #include "viewer/cast_worker.h"
 #include "viewer/cut_editing.h"
+#include "viewer/layout.h"
 
 #define GLFW_INCLUDE_GLEXT
 #include <GLFW/glfw3.h>
@@ -71,6 +72,9 @@ class Viewer {
   private:
     void openWindow();
     void closeWindow();
+    void relayout();                  // the render area after a window or panel change
+    bool resizeWindow(int w, int h);  // script: false when the window did not take the size
+    void drawHint();
     void frame();
     void drawPanel();
     bool stepScript();  // false once the script has ended
@@ -113,7 +117,9 @@ class Viewer {
     GLFWwindow* window_ = nullptr;
     std::unique_ptr<ImageQuad> quad_;
     int winW_ = 0, winH_ = 0;
+    ViewLayout layout_;
     bool help_ = false, panel_ = true, quit_ = false;
+    bool hint_ = true;  // the one-line hint over the image, until the first interaction
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -310,6 +316,7 @@ void Viewer::mouseMove(double x, double y)
 
 void Viewer::mouseButton(MouseButton b, bool press, int mods)
 {
+    if (press && overImage(mouse_.x, mouse_.y)) hint_ = false;
     if (!press) {
         const Drag was = drag_;
         drag_ = Drag::None;
@@ -337,6 +344,7 @@ void Viewer::mouseButton(MouseButton b, bool press, int mods)
 
 void Viewer::scroll(double dy)
 {
+    hint_ = false;
     camera_ = zoom(camera_, std::pow(0.9, dy));
     recast();
 }
@@ -349,6 +357,7 @@ void Viewer::key(int key, int mods)
         cutsChanged();
     };
     const bool haveSel = selected_ >= 0 && selected_ < int(scene_.cuts.size());
+    hint_ = false;
     switch (key) {
     case GLFW_KEY_ESCAPE:
     case GLFW_KEY_Q:
@@ -358,8 +367,10 @@ void Viewer::key(int key, int mods)
     case GLFW_KEY_H:
         help_ = !help_;
         break;
+    case GLFW_KEY_F2:
     case GLFW_KEY_P:
         panel_ = !panel_;
+        relayout();
         break;
     case GLFW_KEY_C:
         addCuts({planeFacingViewer(camera_, pointUnderMouse())});
@@ -581,6 +592,13 @@ bool Viewer::stepScript()
         case K::BenchDrag:
             benchDrag(e.count);
             break;
+        case K::Resize:
+            if (!resizeWindow(int(e.x), int(e.y))) {
+                std::fprintf(stderr, "isocut-view: script line %d: the window did not become %dx%d\n", e.line,
+                             int(e.x), int(e.y));
+                ++scriptFailures_;
+            }
+            break;
         case K::Quit:
             return false;
         }
@@ -591,8 +609,8 @@ bool Viewer::stepScript()
 void Viewer::drawPanel()
 {
     if (panel_) {
-        ImGui::SetNextWindowPos(ImVec2(float(camera_.width), 0));
-        ImGui::SetNextWindowSize(ImVec2(float(opt_.panelWidth), float(winH_)));
+        ImGui::SetNextWindowPos(ImVec2(float(layout_.panelX), 0));
+        ImGui::SetNextWindowSize(ImVec2(float(layout_.panelWidth), float(winH_)));
         ImGui::Begin("isocut", nullptr,
                      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
         const auto st = worker_.status();
@@ -725,20 +743,21 @@ void Viewer::drawPanel()
 
 void Viewer::frame()
 {
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    if (fw > 0 && fh > 0 && (fw != winW_ || fh != winH_)) {
+        winW_ = fw;
+        winH_ = fh;
+        relayout();
+    }
     takeCast();
     if (dirty_) extractNow();
     glViewport(0, 0, winW_, winH_);
     glClearColor(0.12f, 0.12f, 0.14f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+    // Until the cast at a new size arrives, the last one is stretched over the area.
     quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    drawPanel();
-    ImGui::Render();
-    glViewport(0, 0, winW_, winH_);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    if (!pendingShot_.empty()) {
+    const auto shoot = [&] {
         try {
             screenshot(pendingShot_);
         } catch (const Error& e) {
@@ -746,7 +765,19 @@ void Viewer::frame()
             ++scriptFailures_;
         }
         pendingShot_.clear();
-    }
+    };
+    // An image shot is the rendered image alone, before any overlay: what
+    // isocut-render gives for the saved scene. A window shot has everything.
+    if (!pendingShot_.empty() && !windowShot_) shoot();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    drawPanel();
+    drawHint();
+    ImGui::Render();
+    glViewport(0, 0, winW_, winH_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!pendingShot_.empty()) shoot();
     glfwSwapBuffers(window_);
     for (GLenum err; (err = glGetError()) != GL_NO_ERROR;) {
         std::fprintf(stderr, "isocut-view: GL error 0x%x\n", err);
@@ -780,9 +811,10 @@ void Viewer::openWindow()
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the image is shown 1:1
-    winW_ = camera_.width + opt_.panelWidth;
-    winH_ = std::max(camera_.height, 480);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);  // the render area follows (relayout)
+    const WindowSize size = windowFor(camera_.width, camera_.height, panel_, opt_.panelWidth);
+    winW_ = size.width;
+    winH_ = size.height;
     window_ = glfwCreateWindow(winW_, winH_, "isocut-view", nullptr, nullptr);
     if (!window_) {
         glfwTerminate();
@@ -792,6 +824,7 @@ void Viewer::openWindow()
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(opt_.scripted ? 0 : 1);
     glfwGetFramebufferSize(window_, &winW_, &winH_);
+    layout_ = layoutFor(winW_, winH_, panel_, opt_.panelWidth);
     quad_ = std::make_unique<ImageQuad>();
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -813,6 +846,47 @@ void Viewer::openWindow()
     }
     ImGui_ImplGlfw_InitForOpenGL(window_, !opt_.scripted);
     ImGui_ImplOpenGL3_Init("#version 330");
+}
+
+void Viewer::relayout()
+{
+    layout_ = layoutFor(winW_, winH_, panel_, opt_.panelWidth);
+    if (layout_.imageWidth == camera_.width && layout_.imageHeight == camera_.height) return;
+    for (Camera* c : {&camera_, &home_, &dragCamera_}) {
+        c->width = layout_.imageWidth;
+        c->height = layout_.imageHeight;
+    }
+    recast();  // the worker's preview at the new size comes first
+}
+
+bool Viewer::resizeWindow(int w, int h)
+{
+    glfwSetWindowSize(window_, w, h);
+    for (int i = 0; i < 300; ++i) {
+        glfwWaitEventsTimeout(0.01);
+        int fw = 0, fh = 0;
+        glfwGetFramebufferSize(window_, &fw, &fh);
+        if (fw == w && fh == h) {
+            winW_ = fw;
+            winH_ = fh;
+            relayout();
+            return true;
+        }
+    }
+    return false;
+}
+
+void Viewer::drawHint()
+{
+    if (!hint_) return;
+    const char* text = "c  cut      b  box corner      h  help      drag  turn";
+    const ImVec2 size = ImGui::CalcTextSize(text);
+    const float pad = 6.0f;
+    const float x = std::max(0.0f, 0.5f * (float(camera_.width) - size.x) - pad), y = 8.0f;
+    ImDrawList* d = ImGui::GetForegroundDrawList();
+    d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 170),
+                     4.0f);
+    d->AddText(ImVec2(x + pad, y + pad), IM_COL32(235, 235, 235, 255), text);
 }
 
 void Viewer::closeWindow()

@@ -194,6 +194,13 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             e.count = line.count(1);
             if (e.count < 1) line.fail("bench-drag needs at least 1 drag");
             push(ScriptEvent::Kind::BenchDrag);
+        } else if (cmd == "resize") {
+            line.expectCount(3, 3, "resize W H");
+            e.x = line.count(1);
+            e.y = line.count(2);
+            if (e.x < 1 || e.y < 1 || e.x > 8192 || e.y > 8192)
+                line.fail("a window of " + words[1] + "x" + words[2] + " pixels (1..8192 each)");
+            push(ScriptEvent::Kind::Resize);
         } else if (cmd == "quit") {
             line.expectCount(1, 1, "quit");
             push(ScriptEvent::Kind::Quit);

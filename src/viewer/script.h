@@ -20,6 +20,8 @@
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
+//   resize W H                    the window to W x H pixels (the render area follows;
+//                                 the viewer waits until the window has that size)
 //   quit
 //
 // Key codes are GLFW's (printable keys are their upper-case ASCII), so the
@@ -53,10 +55,11 @@ struct ScriptEvent {
         WindowShot,
         SaveScene,
         BenchDrag,
+        Resize,
         Quit
     };
     Kind kind = Kind::Wait;
-    double x = 0, y = 0;  // Move: window pixels; Scroll: y = wheel steps
+    double x = 0, y = 0;  // Move: window pixels; Scroll: y = wheel steps; Resize: W, H
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code

@@ -144,3 +144,68 @@ TEST(ViewSession, BadScriptIsRefusedBeforeAnyWindow)
     EXPECT_EQ(s.exitCode, 1);
     EXPECT_NE(s.err.find("bad.txt:2: unknown command 'fly'"), std::string::npos) << s.err;
 }
+
+TEST(ViewSession, TheRenderAreaFollowsTheWindowAndThePanelHides)
+{
+    // Opened with a 200x150 image beside the 340-pixel panel; every shot is
+    // the render area at the size the window gives it, equal to isocut-render
+    // of the scene saved with it at that size.
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "resize.txt";
+    std::ofstream(script)
+        << "wait-cast\nscreenshot opened\n"
+           "resize 740 420\nwait-cast\nscreenshot wider\n"
+           "key f2\nwait-cast\nscreenshot nopanel\n"
+           "resize 300 260\nwait-cast\nscreenshot smaller\n"
+           "key f2\nresize 600 300\nwait-cast\nscreenshot panelagain\nwindow-shot window\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "200x150", "--script", script.string(), "--out", dir.string()}, dir);
+    checkSession(dir, script, s);
+    const std::pair<std::string, std::pair<int, int>> sizes[] = {
+        {"opened", {200, 150}},  {"wider", {400, 420}},      {"nopanel", {740, 420}},
+        {"smaller", {300, 260}}, {"panelagain", {260, 300}}, {"window", {600, 300}}};
+    for (const auto& [name, wh] : sizes) {
+        SCOPED_TRACE(name);
+        const Rgb8Image shot = readRgb8(dir / (name + ".png"));
+        EXPECT_EQ(shot.width, wh.first);
+        EXPECT_EQ(shot.height, wh.second);
+    }
+}
+
+TEST(ViewSession, NoArgumentsOpenTheNestedSpheresCutOpenInTwoColours)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "first.txt";
+    std::ofstream(script)
+        << "wait-cast\nscreenshot first\nwindow-shot hint\nkey k\nwait-cast\nscreenshot nocaps\n"
+           "window-shot nohint\nquit\n";
+    const Session s =
+        runViewer({"--size", "240x240", "--script", script.string(), "--out", dir.string()}, dir);
+    checkSession(dir, script, s);
+    // The first image shows both surfaces: ivory (palette 0) and red (palette 1)
+    // pixels, the red ones on the caps of the carved corner.
+    const Rgb8Image first = readRgb8(dir / "first.png");
+    std::size_t ivory = 0, red = 0;
+    for (int y = 0; y < first.height; ++y)
+        for (int x = 0; x < first.width; ++x) {
+            const std::uint8_t* p = first.pixel(x, y);
+            const int r = p[0], g = p[1], b = p[2];
+            if (r > 60 && r > 2 * g && r > 2 * b) ++red;
+            if (r > 60 && g > r * 8 / 10 && b > r * 6 / 10 && b < g) ++ivory;
+        }
+    EXPECT_GT(red, 400u);
+    EXPECT_GT(ivory, 4000u);
+    // The hint is over the first window shot and gone after the first key.
+    const Rgb8Image hint = readRgb8(dir / "hint.png"), nohint = readRgb8(dir / "nohint.png");
+    ASSERT_EQ(hint.width, 240 + 340);
+    std::size_t bright = 0;  // the hint's light text on its dark band, in the image's top rows
+    for (int y = 8; y < 30; ++y)
+        for (int x = 0; x < 240; ++x) bright += hint.pixel(x, y)[1] > 200 && nohint.pixel(x, y)[1] < 100;
+    EXPECT_GT(bright, 20u);
+    const Rgb8Image shot = readRgb8(dir / "first.png");
+    std::size_t sameAsShot = 0;  // the image region of the window shot under the hint is the image
+    for (int y = 40; y < 240; ++y)
+        for (int x = 0; x < 240; ++x)
+            sameAsShot += std::equal(shot.pixel(x, y), shot.pixel(x, y) + 3, hint.pixel(x, y));
+    EXPECT_EQ(sameAsShot, std::size_t(200 * 240));
+}
