@@ -13,6 +13,7 @@
 #include "viewer/cast_worker.h"
 #include "viewer/cut_editing.h"
 #include "viewer/layout.h"
+#include "viewer/pick.h"
 
 #define GLFW_INCLUDE_GLEXT
 #include <GLFW/glfw3.h>
@@ -75,6 +76,10 @@ class Viewer {
     void relayout();                  // the render area after a window or panel change
     bool resizeWindow(int w, int h);  // script: false when the window did not take the size
     void drawHint();
+    void updatePick();  // what is under the mouse, from the shown buffer
+    void drawPickOverlay();
+    void drawPickPanel();
+    std::vector<std::string> surfaceNames() const;
     void frame();
     void drawPanel();
     bool stepScript();  // false once the script has ended
@@ -120,6 +125,9 @@ class Viewer {
     ViewLayout layout_;
     bool help_ = false, panel_ = true, quit_ = false;
     bool hint_ = true;  // the one-line hint over the image, until the first interaction
+    Pick pick_;         // under the mouse
+    bool pickDirty_ = true;
+    double pickMs_ = 0;
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -235,6 +243,7 @@ void Viewer::extractNow()
         return;
     }
     extractMs_ = msSince(t0);
+    pickDirty_ = true;
     const auto t1 = Clock::now();
     quad_->upload(image_.colour);
     uploadMs_ = msSince(t1);
@@ -272,6 +281,7 @@ void Viewer::mouseMove(double x, double y)
 {
     const glm::dvec2 m(x, y), d = m - mouse_;
     mouse_ = m;
+    pickDirty_ = true;
     if (drag_ == Drag::None) return;
     const glm::dvec2 total = m - dragStart_;
     switch (drag_) {
@@ -592,6 +602,11 @@ bool Viewer::stepScript()
         case K::BenchDrag:
             benchDrag(e.count);
             break;
+        case K::Pick:
+            mouseMove(e.x, e.y);
+            updatePick();
+            std::printf("pick %g %g: %s\n", e.x, e.y, describe(pick_, surfaceNames()).c_str());
+            break;
         case K::Resize:
             if (!resizeWindow(int(e.x), int(e.y))) {
                 std::fprintf(stderr, "isocut-view: script line %d: the window did not become %dx%d\n", e.line,
@@ -646,6 +661,7 @@ void Viewer::drawPanel()
         }
         if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
+        drawPickPanel();
         if (ImGui::CollapsingHeader("Surfaces", ImGuiTreeNodeFlags_DefaultOpen)) {
             for (std::size_t s = 0; s < scene_.surfaces.size(); ++s) {
                 SurfaceSpec& sp = scene_.surfaces[s];
@@ -752,6 +768,7 @@ void Viewer::frame()
     }
     takeCast();
     if (dirty_) extractNow();
+    if (pickDirty_) updatePick();
     glViewport(0, 0, winW_, winH_);
     glClearColor(0.12f, 0.12f, 0.14f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
@@ -774,6 +791,7 @@ void Viewer::frame()
     ImGui::NewFrame();
     drawPanel();
     drawHint();
+    drawPickOverlay();
     ImGui::Render();
     glViewport(0, 0, winW_, winH_);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -874,6 +892,82 @@ bool Viewer::resizeWindow(int w, int h)
         }
     }
     return false;
+}
+
+std::vector<std::string> Viewer::surfaceNames() const
+{
+    std::vector<std::string> names;
+    for (std::size_t s = 0; s < scene_.surfaces.size(); ++s)
+        names.push_back(scene_.surfaces[s].name.empty() ? "surface " + std::to_string(s + 1)
+                                                        : scene_.surfaces[s].name);
+    return names;
+}
+
+void Viewer::updatePick()
+{
+    pickDirty_ = false;
+    pick_ = Pick{};
+    if (!cast_) return;
+    const HitBuffer& b = cast_->buffer;
+    const auto px = bufferPixel(mouse_, camera_.width, camera_.height, b.width(), b.height());
+    if (!px) return;
+    const auto t0 = Clock::now();
+    try {
+        const CastOptions o = options();
+        const ExtractSettings& settings = settingsFor(o);
+        const CutView view(castCamera_, o.cuts);
+        const CutShader shader(view, settings.style(), b.layout());
+        pick_ = pickPixel(b, shader, castCamera_, *cast_->prepared->volume, px->x, px->y);
+    } catch (const Error& e) {
+        status_ = std::string("pick: ") + e.what();
+    }
+    pickMs_ = msSince(t0);
+}
+
+void Viewer::drawPickOverlay()
+{
+    if (pick_.what == Pick::What::Nothing || drag_ != Drag::None || !overImage(mouse_.x, mouse_.y)) return;
+    const auto names = surfaceNames();
+    const std::string who = pick_.what == Pick::What::Surface ? names[std::size_t(pick_.surface)]
+                                                              : "cap: " + names[std::size_t(pick_.surface)] +
+                                                                    ", cut " + std::to_string(pick_.plane);
+    char line[200];
+    std::snprintf(line, sizeof line, "%s\n(%.4g, %.4g, %.4g)\ndensity %.4g  depth %.4g", who.c_str(),
+                  pick_.world.x, pick_.world.y, pick_.world.z, pick_.density, double(pick_.depth));
+    const ImVec2 size = ImGui::CalcTextSize(line);
+    const float pad = 4.0f;
+    // Beside the cursor, kept inside the image.
+    float x = float(mouse_.x) + 14.0f, y = float(mouse_.y) + 14.0f;
+    if (x + size.x + 2 * pad > float(camera_.width)) x = float(mouse_.x) - 14.0f - size.x - 2 * pad;
+    if (y + size.y + 2 * pad > float(camera_.height)) y = float(mouse_.y) - 14.0f - size.y - 2 * pad;
+    x = std::max(0.0f, x);
+    y = std::max(0.0f, y);
+    ImDrawList* d = ImGui::GetForegroundDrawList();
+    const ImVec2 m(float(mouse_.x), float(mouse_.y));  // the picked point (screenshots show no cursor)
+    d->AddCircle(m, 4.0f, IM_COL32(0, 0, 0, 220), 12, 3.0f);
+    d->AddCircle(m, 4.0f, IM_COL32(255, 230, 80, 255), 12, 1.5f);
+    d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 190),
+                     3.0f);
+    d->AddText(ImVec2(x + pad, y + pad), IM_COL32(240, 240, 240, 255), line);
+}
+
+void Viewer::drawPickPanel()
+{
+    if (!ImGui::CollapsingHeader("Pick (under the mouse)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    if (pick_.what == Pick::What::Nothing) {
+        ImGui::TextUnformatted("nothing under the mouse");
+        return;
+    }
+    const auto names = surfaceNames();
+    if (pick_.what == Pick::What::Surface)
+        ImGui::Text("%s, %s", names[std::size_t(pick_.surface)].c_str(),
+                    pick_.crossing == Crossing::Exit ? "leaving (inside face)" : "entering");
+    else
+        ImGui::Text("cap of %s on cut %d", names[std::size_t(pick_.surface)].c_str(), pick_.plane);
+    ImGui::Text("world (%.5g, %.5g, %.5g)", pick_.world.x, pick_.world.y, pick_.world.z);
+    ImGui::Text("index (%.2f, %.2f, %.2f)", pick_.index.x, pick_.index.y, pick_.index.z);
+    ImGui::Text("density %.5g   depth %.5g", pick_.density, double(pick_.depth));
+    ImGui::Text("pixel %d,%d of the buffer, %.3f ms", pick_.x, pick_.y, pickMs_);
 }
 
 void Viewer::drawHint()

@@ -194,6 +194,11 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             e.count = line.count(1);
             if (e.count < 1) line.fail("bench-drag needs at least 1 drag");
             push(ScriptEvent::Kind::BenchDrag);
+        } else if (cmd == "pick") {
+            line.expectCount(3, 3, "pick X Y");
+            e.x = line.number(1);
+            e.y = line.number(2);
+            push(ScriptEvent::Kind::Pick);
         } else if (cmd == "resize") {
             line.expectCount(3, 3, "resize W H");
             e.x = line.count(1);

@@ -20,6 +20,7 @@
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
+//   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   resize W H                    the window to W x H pixels (the render area follows;
 //                                 the viewer waits until the window has that size)
 //   quit
@@ -56,10 +57,11 @@ struct ScriptEvent {
         SaveScene,
         BenchDrag,
         Resize,
+        Pick,
         Quit
     };
     Kind kind = Kind::Wait;
-    double x = 0, y = 0;  // Move: window pixels; Scroll: y = wheel steps; Resize: W, H
+    double x = 0, y = 0;  // Move, Pick: window pixels; Scroll: y = wheel steps; Resize: W, H
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code

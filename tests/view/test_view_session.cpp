@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -208,4 +209,61 @@ TEST(ViewSession, NoArgumentsOpenTheNestedSpheresCutOpenInTwoColours)
         for (int x = 0; x < 240; ++x)
             sameAsShot += std::equal(shot.pixel(x, y), shot.pixel(x, y) + 3, hint.pixel(x, y));
     EXPECT_EQ(sameAsShot, std::size_t(200 * 240));
+}
+
+namespace {
+
+// The numbers after "world", "index", "density", "depth" in a pick line.
+std::vector<double> numbersAfter(const std::string& line, const std::string& word, int n)
+{
+    std::vector<double> v;
+    const auto at = line.find(" " + word + " ");
+    if (at == std::string::npos) return v;
+    std::istringstream in(line.substr(at + word.size() + 2));
+    for (double x; int(v.size()) < n && in >> x;) v.push_back(x);
+    return v;
+}
+
+}  // namespace
+
+TEST(ViewSession, PicksReportTheSurfaceOrCapUnderTheMouse)
+{
+    // The generated sphere (radius 0.75, value = 0.75 - |p|) with a keep cut
+    // facing the viewer through the point under the mouse, caps on.
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "pick.txt";
+    std::ofstream(script) << "wait-cast\npick 80 80\npick 2 2\nmove 80 80\nkey c\nkey k\n"
+                             "drag left 80 80 80 50 3 ctrl\nwait-cast\n"  // the cut 30 pixels deeper
+                             "pick 80 80\nmove 100 70\nwait 1\nwindow-shot overlay\nquit\n";
+    const Session s = runViewer(
+        {"-g", "sphere:res=48", "--size", "160x160", "--script", script.string(), "--out", dir.string()},
+        dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    std::istringstream in(s.out);
+    std::vector<std::string> picks;
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("pick ", 0) == 0) picks.push_back(line);
+    ASSERT_EQ(picks.size(), 3u) << s.out;
+    // The sphere's front, on its surface: |world| = 0.75, density ~ T = 0.
+    EXPECT_NE(picks[0].find("pick 80 80: surface 1 (entering)"), std::string::npos) << picks[0];
+    const auto w = numbersAfter(picks[0], "world", 3), d = numbersAfter(picks[0], "density", 1);
+    ASSERT_EQ(w.size(), 3u);
+    ASSERT_EQ(d.size(), 1u);
+    EXPECT_NEAR(std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), 0.75, 2.0 / 47);
+    EXPECT_NEAR(d[0], 0.0, 1e-3);
+    EXPECT_EQ(picks[1], "pick 2 2: nothing");
+    // The cut through the front point, moved deeper, capped: the cap lies on
+    // the same ray, further in, where the density is 0.75 - |p|.
+    EXPECT_NE(picks[2].find("pick 80 80: cap of surface 1 on cut 0"), std::string::npos) << picks[2];
+    const auto wc = numbersAfter(picks[2], "world", 3), dc = numbersAfter(picks[2], "density", 1);
+    const auto dw = numbersAfter(picks[0], "depth", 1), dwc = numbersAfter(picks[2], "depth", 1);
+    ASSERT_EQ(wc.size(), 3u);
+    ASSERT_EQ(dc.size(), 1u);
+    ASSERT_EQ(dwc.size(), 1u);
+    const double r = std::sqrt(wc[0] * wc[0] + wc[1] * wc[1] + wc[2] * wc[2]);
+    EXPECT_GT(dwc[0], dw[0] + 0.05);
+    EXPECT_GT(dc[0], 0.05);
+    EXPECT_NEAR(dc[0], 0.75 - r, 0.01);
+    const Rgb8Image shot = readRgb8(dir / "overlay.png");
+    EXPECT_EQ(shot.width, 160 + 340);
 }

@@ -40,9 +40,10 @@ TEST(Script, ParsesEveryCommand)
                                 "window-shot panel\n"
                                 "bench-drag 50\n"
                                 "resize 800 600\n"
+                                "pick 12 34.5\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 14u);
+    ASSERT_EQ(ev.size(), 15u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -73,7 +74,10 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[12].kind, Kind::Resize);
     EXPECT_EQ(ev[12].x, 800);
     EXPECT_EQ(ev[12].y, 600);
-    EXPECT_EQ(ev[13].kind, Kind::Quit);
+    EXPECT_EQ(ev[13].kind, Kind::Pick);
+    EXPECT_EQ(ev[13].x, 12);
+    EXPECT_EQ(ev[13].y, 34.5);
+    EXPECT_EQ(ev[14].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)
@@ -127,6 +131,7 @@ TEST(Script, ErrorsNameTheLineAndTheProblem)
     EXPECT_EQ(errorOf("bench-drag 0"), "s.txt:1: bench-drag needs at least 1 drag");
     EXPECT_EQ(errorOf("wait-cast now"), "s.txt:1: expected 'wait-cast'");
     EXPECT_EQ(errorOf("resize 800"), "s.txt:1: expected 'resize W H'");
+    EXPECT_EQ(errorOf("pick 1"), "s.txt:1: expected 'pick X Y'");
     EXPECT_EQ(errorOf("resize 0 600"), "s.txt:1: a window of 0x600 pixels (1..8192 each)");
     EXPECT_EQ(errorOf("resize 80.5 600"), "s.txt:1: '80.5' is not a count (a whole number >= 0)");
     EXPECT_THROW(loadScript("/nonexistent/session.txt"), Error);
