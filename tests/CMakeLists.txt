@@ -33,6 +33,7 @@ isocut_test(render PCH DEPS isocut_render)
 isocut_test(hitbuffer DEPS isocut_hitbuffer)
 isocut_test(cut DEPS isocut_cut)
 isocut_test(robustness DEPS isocut_render isocut_cut isocut_hitbuffer isocut_scene)
+isocut_test(measure DEPS isocut_measure)
 isocut_test(viewer DEPS isocut_viewer)
 
 # The viewer's scripted session under Xvfb (tests/view), when the viewer is built.

@@ -3,6 +3,7 @@
 // index-space rays as CSV.
 #include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
+#include "measure/measurement.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/probe.h"
@@ -107,6 +108,7 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
         extractImage(buffer, prepared.camera, job.cuts, settings, img);
         const double tExtract = secondsSince(t0);
         const fs::path out = job.name.empty() ? imagePath : named(imagePath, job.name);
+        drawMeasurements(img.colour, prepared.camera, scene.measurements);
         writePng(out, img.colour);
         if (opts.depth) writeExr(job.name.empty() ? depthPath : named(depthPath, job.name), img.depth);
         if (!quiet)
@@ -210,11 +212,12 @@ int main(int argc, char** argv)
         opts.depth = !depth.empty() || !scene.output.depth.empty();
         opts.hitCount = !hits.empty() || !scene.output.hits.empty();
         t0 = Clock::now();
-        const CastImage img = castImage(vol, prepared.camera, opts);
+        CastImage img = castImage(vol, prepared.camera, opts);
         const double tCast = secondsSince(t0);
 
         t0 = Clock::now();
         const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
+        drawMeasurements(img.colour, prepared.camera, scene.measurements);
         writePng(imagePath, img.colour);
         const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
         if (opts.depth) writeExr(depthPath, img.depth);

@@ -5,6 +5,7 @@
 
 #include "camera/framing.h"
 #include "image/image_file.h"
+#include "measure/measurement.h"
 #include "render/cast_buffer.h"
 #include "render/render_volume.h"
 #include "render/scene_setup.h"
@@ -79,6 +80,9 @@ class Viewer {
     void updatePick();  // what is under the mouse, from the shown buffer
     void drawPickOverlay();
     void drawPickPanel();
+    void drawMeasurePanel();
+    void drawMeasureOverlay();
+    void placeMeasurePoint();  // a click while measuring: the pick under the mouse
     std::vector<std::string> surfaceNames() const;
     void frame();
     void drawPanel();
@@ -128,6 +132,8 @@ class Viewer {
     Pick pick_;         // under the mouse
     bool pickDirty_ = true;
     double pickMs_ = 0;
+    bool measuring_ = false;                  // clicks place measurement points
+    std::optional<glm::dvec3> measureFirst_;  // the first point of the next measurement
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -238,6 +244,7 @@ void Viewer::extractNow()
     try {
         CastOptions o = options();
         extractImage(cast_->buffer, castCamera_, o.cuts, settingsFor(o), image_);
+        drawMeasurements(image_.colour, castCamera_, scene_.measurements);  // as isocut-render draws them
     } catch (const Error& e) {
         status_ = e.what();
         return;
@@ -330,6 +337,11 @@ void Viewer::mouseButton(MouseButton b, bool press, int mods)
     if (!press) {
         const Drag was = drag_;
         drag_ = Drag::None;
+        // A click (no drag) while measuring places a point; the view stays.
+        if (measuring_ && was == Drag::Orbit && glm::length(mouse_ - dragStart_) < 3.0) {
+            camera_ = dragCamera_;
+            placeMeasurePoint();
+        }
         if ((was == Drag::Orbit || was == Drag::Pan || was == Drag::Zoom) && !(camera_ == submitted_))
             recast();
         return;
@@ -430,6 +442,10 @@ void Viewer::key(int key, int mods)
         // Caps need each hit's surface and crossing: recast when the buffer lacks them.
         if (cast_ && !cast_->buffer.layout().has(Channel::SurfaceKind)) recast();
         dirty_ = true;
+        break;
+    case GLFW_KEY_D:
+        measuring_ = !measuring_;
+        measureFirst_.reset();
         break;
     case GLFW_KEY_T:
         scene_.effects.translucency = !scene_.effects.translucency;
@@ -662,6 +678,7 @@ void Viewer::drawPanel()
         if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
         drawPickPanel();
+        drawMeasurePanel();
         if (ImGui::CollapsingHeader("Surfaces", ImGuiTreeNodeFlags_DefaultOpen)) {
             for (std::size_t s = 0; s < scene_.surfaces.size(); ++s) {
                 SurfaceSpec& sp = scene_.surfaces[s];
@@ -792,6 +809,7 @@ void Viewer::frame()
     drawPanel();
     drawHint();
     drawPickOverlay();
+    drawMeasureOverlay();
     ImGui::Render();
     glViewport(0, 0, winW_, winH_);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -968,6 +986,86 @@ void Viewer::drawPickPanel()
     ImGui::Text("index (%.2f, %.2f, %.2f)", pick_.index.x, pick_.index.y, pick_.index.z);
     ImGui::Text("density %.5g   depth %.5g", pick_.density, double(pick_.depth));
     ImGui::Text("pixel %d,%d of the buffer, %.3f ms", pick_.x, pick_.y, pickMs_);
+}
+
+void Viewer::placeMeasurePoint()
+{
+    updatePick();
+    if (pick_.what == Pick::What::Nothing) {
+        status_ = "measure: nothing under the mouse";
+        return;
+    }
+    if (!measureFirst_) {
+        measureFirst_ = pick_.world;
+        return;
+    }
+    MeasurementSpec m;
+    m.a = *measureFirst_;
+    m.b = pick_.world;
+    scene_.measurements.push_back(m);
+    measureFirst_.reset();
+    std::printf("measurement %zu: %.9g\n", scene_.measurements.size(), measuredLength(m));
+    dirty_ = true;
+}
+
+void Viewer::drawMeasurePanel()
+{
+    if (!ImGui::CollapsingHeader("Measure", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    bool on = measuring_;
+    if (ImGui::Checkbox("measure (d): click two points", &on)) key(GLFW_KEY_D, 0);
+    if (measureFirst_)
+        ImGui::Text("first point (%.4g, %.4g, %.4g)", measureFirst_->x, measureFirst_->y, measureFirst_->z);
+    for (std::size_t i = 0; i < scene_.measurements.size(); ++i) {
+        const MeasurementSpec& m = scene_.measurements[i];
+        ImGui::PushID(int(1000 + i));
+        if (ImGui::SmallButton("x")) {
+            scene_.measurements.erase(scene_.measurements.begin() + std::ptrdiff_t(i));
+            dirty_ = true;
+            ImGui::PopID();
+            break;
+        }
+        ImGui::SameLine();
+        ImGui::Text("%zu  %.5g  (%.4g, %.4g, %.4g) - (%.4g, %.4g, %.4g)", i + 1, measuredLength(m), m.a.x,
+                    m.a.y, m.a.z, m.b.x, m.b.y, m.b.z);
+        ImGui::PopID();
+    }
+    if (!scene_.measurements.empty() && ImGui::Button("clear measurements")) {
+        scene_.measurements.clear();
+        dirty_ = true;
+    }
+}
+
+// The lengths beside their segments (the segments themselves are in the image).
+void Viewer::drawMeasureOverlay()
+{
+    const RayGenerator rays(camera_);
+    ImDrawList* d = ImGui::GetForegroundDrawList();
+    for (std::size_t i = 0; i < scene_.measurements.size(); ++i) {
+        const MeasurementSpec& m = scene_.measurements[i];
+        const auto a = rays.project(m.a), b = rays.project(m.b);
+        if (!a || !b) continue;
+        const glm::dvec2 mid = 0.5 * (*a + *b);
+        char text[64];
+        std::snprintf(text, sizeof text, "%zu: %.4g", i + 1, measuredLength(m));
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        const ImVec2 p(float(mid.x) + 6.0f, float(mid.y) - size.y - 6.0f);
+        d->AddRectFilled(ImVec2(p.x - 3, p.y - 2), ImVec2(p.x + size.x + 3, p.y + size.y + 2),
+                         IM_COL32(0, 0, 0, 180), 3.0f);
+        d->AddText(p, IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
+    }
+    if (measureFirst_)
+        if (const auto a = rays.project(*measureFirst_)) {
+            const ImVec2 p(float(a->x), float(a->y));
+            d->AddCircleFilled(p, 4.0f,
+                               IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255));
+            d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 1.5f);
+        }
+    if (measuring_) {
+        const char* text =
+            measureFirst_ ? "measuring: click the second point" : "measuring: click the first point";
+        d->AddText(ImVec2(8.0f, float(camera_.height) - 22.0f),
+                   IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
+    }
 }
 
 void Viewer::drawHint()

@@ -149,6 +149,7 @@ std::uint64_t bufferFingerprint(const Scene& scene, const Camera& camera)
     Scene s = scene;
     s.cuts.clear();
     s.cutSets.clear();
+    s.measurements.clear();  // drawn over the image, no part of the hits
     s.output = OutputSpec{};
     const std::string text = sceneToJson(s);
     std::uint64_t h = 1469598103934665603ull ^ fingerprint(camera);

@@ -134,6 +134,16 @@ struct CutSetSpec {
     bool operator==(const CutSetSpec&) const = default;
 };
 
+// A distance measured between two world points (the viewer places them on
+// surfaces or caps; renderers draw the segment and its ends into the image).
+struct MeasurementSpec {
+    glm::dvec3 a{0.0, 0.0, 0.0};
+    glm::dvec3 b{0.0, 0.0, 0.0};
+    std::string name;
+
+    bool operator==(const MeasurementSpec&) const = default;
+};
+
 struct TextureSpec {
     std::string grid;                            // a grid of the volume's VDB file, or
     std::filesystem::path path;                  // a second volume file
@@ -179,6 +189,7 @@ struct Scene {
     MaterialSpec material;
     std::vector<CutPlaneSpec> cuts;
     std::vector<CutSetSpec> cutSets;
+    std::vector<MeasurementSpec> measurements;
     HitFinderSpec hitFinder;
     Normals normals = Normals::Paper;
     Traversal traversal = Traversal::Auto;

@@ -306,7 +306,7 @@ OutputSpec readOutput(const JsonReader& r)
 Scene readScene(const JsonReader& r, const fs::path& baseDir, const fs::path& outputDir)
 {
     r.expectObject({"volume", "surfaces", "camera", "lights", "ambient", "material", "cuts", "cut_sets",
-                    "hit_finder", "normals", "traversal", "effects", "output"});
+                    "measurements", "hit_finder", "normals", "traversal", "effects", "output"});
     Scene s;
     field(r, "volume", s.volume, [&](const JsonReader& x) { return readVolume(x, baseDir); });
     field(r, "surfaces", s.surfaces, [](const JsonReader& x) {
@@ -346,6 +346,19 @@ Scene readScene(const JsonReader& r, const fs::path& baseDir, const fs::path& ou
             sets.push_back(std::move(set));
         }
         return sets;
+    });
+    field(r, "measurements", s.measurements, [](const JsonReader& x) {
+        std::vector<MeasurementSpec> out;
+        for (std::size_t i = 0; i < x.arraySize(); ++i) {
+            const JsonReader e = x.element(i);
+            e.expectObject({"a", "b", "name"});
+            MeasurementSpec m;
+            field(e, "a", m.a, [](const JsonReader& v) { return v.vec3(); });
+            field(e, "b", m.b, [](const JsonReader& v) { return v.vec3(); });
+            field(e, "name", m.name, [](const JsonReader& n) { return n.string(); });
+            out.push_back(std::move(m));
+        }
+        return out;
     });
     field(r, "hit_finder", s.hitFinder, [](const JsonReader& x) {
         try {
@@ -535,6 +548,9 @@ std::string sceneToJson(const Scene& s)
     j["cut_sets"] = ordered_json::array();
     for (const CutSetSpec& set : s.cutSets)
         j["cut_sets"].push_back({{"name", set.name}, {"cuts", cutsJson(set.cuts)}});
+    j["measurements"] = ordered_json::array();
+    for (const MeasurementSpec& m : s.measurements)
+        j["measurements"].push_back({{"a", vec(m.a)}, {"b", vec(m.b)}, {"name", m.name}});
     j["hit_finder"] = toString(s.hitFinder);
     j["normals"] = enumName(s.normals, kNormalMethods);
     j["traversal"] = enumName(s.traversal, kTraversals);

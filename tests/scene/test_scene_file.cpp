@@ -47,6 +47,10 @@ const char* kFullScene = R"({
     { "name": "front", "cuts": [ { "point": [1, 2, 3], "normal": [0, 0, 2], "surfaces": [1, 0] } ] },
     { "name": "none", "cuts": [] }
   ],
+  "measurements": [
+    { "a": [10, 20, 30], "b": [10, 20, 50.5], "name": "brow" },
+    { "a": [0, 0, 0], "b": [1, 1, 1] }
+  ],
   "hit_finder": "sampled:16",
   "normals": "analytic",
   "traversal": "hdda",
@@ -137,6 +141,11 @@ TEST(SceneFile, FullSceneReadsEveryField)
     EXPECT_EQ(s.cutSets[0].name, "front");
     EXPECT_EQ(s.cutSets[0].cuts[0].normal, glm::dvec3(0, 0, 2));
     EXPECT_TRUE(s.cutSets[1].cuts.empty());
+    ASSERT_EQ(s.measurements.size(), 2u);
+    EXPECT_EQ(s.measurements[0].b, glm::dvec3(10, 20, 50.5));
+    EXPECT_EQ(s.measurements[0].name, "brow");
+    EXPECT_EQ(s.measurements[1].a, glm::dvec3(0.0));
+    EXPECT_EQ(s.measurements[1].name, "");
     EXPECT_EQ(s.hitFinder, (HitFinderSpec{HitFinderSpec::Kind::Sampled, 16}));
     EXPECT_EQ(s.normals, Scene::Normals::Analytic);
     EXPECT_EQ(s.traversal, Scene::Traversal::Hdda);
@@ -163,6 +172,15 @@ TEST(SceneFile, RoundTrips)
     const Scene back = parseScene(sceneToJson(odd), "saved.json");
     EXPECT_EQ(back, odd);
     EXPECT_NE(back, Scene{});
+}
+
+TEST(SceneFile, MeasurementsAreCheckedLikeEveryField)
+{
+    EXPECT_NE(errorOf(R"({"measurements": [{"a": [0, 0, 0], "c": [1, 1, 1]}]})")
+                  .find("/measurements/0/c: unknown key"),
+              std::string::npos);
+    EXPECT_NE(errorOf(R"({"measurements": [{"a": [0, 0]}]})").find("/measurements/0/a"), std::string::npos);
+    EXPECT_NE(errorOf(R"({"measurements": {"a": [0, 0, 0]}})").find("/measurements"), std::string::npos);
 }
 
 TEST(SceneFile, SaveAndLoadFile)

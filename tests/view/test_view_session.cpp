@@ -267,3 +267,53 @@ TEST(ViewSession, PicksReportTheSurfaceOrCapUnderTheMouse)
     const Rgb8Image shot = readRgb8(dir / "overlay.png");
     EXPECT_EQ(shot.width, 160 + 340);
 }
+
+TEST(ViewSession, TwoClicksMeasureAndTheSegmentStaysOnTheVolumeAsItTurns)
+{
+    // A sphere sampled 41x41x21 over [-1, 1]^3, spacing 1:1:2 (0.05 across,
+    // 0.1 along z): two
+    // clicks while measuring ('d') join two surface points; the length printed
+    // is the world distance between the picks there, and each shot (the
+    // segment drawn into the image, then turned with the volume) equals
+    // isocut-render of the scene saved with it, measurements included.
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "measure.txt";
+    std::ofstream(script)
+        << "wait-cast\npick 62 72\npick 98 92\nkey d\n"
+           "move 62 72\npress left\nrelease left\nmove 98 92\npress left\nrelease left\n"
+           "wait-cast\nscreenshot measured\n"
+           "drag left 80 80 120 60 4\nwait-cast\nscreenshot turned\nwindow-shot panel\nquit\n";
+    const Session s = runViewer({"-g", "sphere:res=41x41x21", "--size", "160x160", "--script",
+                                 script.string(), "--out", dir.string()},
+                                dir);
+    checkSession(dir, script, s);
+    std::istringstream in(s.out);
+    std::vector<std::string> picks;
+    double length = -1;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("pick ", 0) == 0) picks.push_back(line);
+        if (line.rfind("measurement 1: ", 0) == 0) length = std::stod(line.substr(15));
+    }
+    ASSERT_EQ(picks.size(), 2u) << s.out;
+    const auto a = numbersAfter(picks[0], "world", 3), b = numbersAfter(picks[1], "world", 3);
+    ASSERT_EQ(a.size(), 3u) << picks[0];
+    ASSERT_EQ(b.size(), 3u) << picks[1];
+    const double want = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                                  (a[2] - b[2]) * (a[2] - b[2]));
+    EXPECT_GT(want, 0.2);
+    EXPECT_NEAR(length, want, 1e-4);  // the picks print 6 digits
+    const std::string saved = readAll(dir / "turned.json");
+    EXPECT_NE(saved.find("\"measurements\""), std::string::npos);
+    EXPECT_NE(saved.find("\"a\""), std::string::npos);
+    // The segment is in the image: measurement-coloured pixels in both shots.
+    for (const char* n : {"measured", "turned"}) {
+        const Rgb8Image im = readRgb8(dir / (std::string(n) + ".png"));
+        std::size_t yellow = 0;
+        for (int y = 0; y < im.height; ++y)
+            for (int x = 0; x < im.width; ++x) {
+                const std::uint8_t* p = im.pixel(x, y);
+                yellow += p[0] == 255 && p[1] == 214 && p[2] == 40;
+            }
+        EXPECT_GT(yellow, 60u) << n;
+    }
+}

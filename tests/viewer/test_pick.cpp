@@ -3,6 +3,7 @@
 // field, and a trilinear interpolation written out here from the grid's voxels.
 #include "viewer/pick.h"
 
+#include "measure/measurement.h"
 #include "render/cast_buffer.h"
 #include "render/probe.h"
 #include "render/render_volume.h"
@@ -224,4 +225,31 @@ TEST(Pick, OnCtheadsSkinWithinHalfAVoxelOfProbeMode)
             ++checked;
         }
     EXPECT_GE(checked, 30);
+}
+
+TEST(Pick, AMeasurementOnCtheadHonoursItsSpacing)
+{
+    // Two skin points picked far apart vertically (world z is the slice axis,
+    // 2 units a slice): the measured length equals the distance between probe
+    // mode's hits on the same rays with the spacing applied by hand.
+    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
+    Scene sc = loadScene(isocut::testing::sourceDir() / "volumes" / "scenes" / "cthead.json", {});
+    sc.volume.path = vols / "CThead" / "CThead";
+    sc.camera.width = sc.camera.height = 120;
+    sc.cutSets.clear();
+    const Picked s(sc);
+    const Pick a = s.pick(60, 30), b = s.pick(60, 95);
+    ASSERT_EQ(a.what, Pick::What::Surface);
+    ASSERT_EQ(b.what, Pick::What::Surface);
+    MeasurementSpec m;
+    m.a = a.world;
+    m.b = b.world;
+    const auto pa = probePixel(s, 60, 30), pb = probePixel(s, 60, 95);
+    ASSERT_FALSE(pa.empty());
+    ASSERT_FALSE(pb.empty());
+    const openvdb::Vec3d d = pa[0].point - pb[0].point;
+    const double want = std::sqrt(d.x() * d.x() + d.y() * d.y() + 4.0 * d.z() * d.z());  // spacing 1:1:2
+    EXPECT_NEAR(measuredLength(m), want, 1e-3);
+    EXPECT_GT(std::abs(d.z()), 20.0);                 // far apart along the slices
+    EXPECT_GT(measuredLength(m), d.length() + 10.0);  // not the index distance
 }
