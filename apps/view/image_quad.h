@@ -21,6 +21,7 @@ class ImageQuad {
     void draw(int x, int y, int width, int height) const;
 
     int width() const { return width_; }
+    unsigned texture() const { return texture_; }  // for ImGui::Image (the slice panel)
     int height() const { return height_; }
 
   private:

@@ -15,6 +15,7 @@
 #include "viewer/cut_editing.h"
 #include "viewer/layout.h"
 #include "viewer/pick.h"
+#include "viewer/slice.h"
 
 #define GLFW_INCLUDE_GLEXT
 #include <GLFW/glfw3.h>
@@ -28,6 +29,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <thread>
 
 namespace isocut::view {
@@ -83,6 +85,10 @@ class Viewer {
     void drawMeasurePanel();
     void drawMeasureOverlay();
     void placeMeasurePoint();  // a click while measuring: the pick under the mouse
+    void updateSlice();        // the linked slice of the selected cut, when shown and changed
+    void drawSlicePanel();
+    void slicePick(double px, double py);  // a click in the slice: that point of the plane
+    void writeSlice(const std::string& stem);
     std::vector<std::string> surfaceNames() const;
     void frame();
     void drawPanel();
@@ -134,6 +140,27 @@ class Viewer {
     double pickMs_ = 0;
     bool measuring_ = false;                  // clicks place measurement points
     std::optional<glm::dvec3> measureFirst_;  // the first point of the next measurement
+
+    // The linked slice ('l'): the selected cut's plane sampled (viewer/slice.h).
+    bool sliceShown_ = false;
+    int sliceSize_ = 300;
+    const RenderVolume* sliceVolume_ = nullptr;
+    std::unique_ptr<SliceSampler> sliceSampler_;
+    std::optional<CutPlaneSpec> sliceCut_;  // what the slice shows now
+    SliceFrame sliceFrame_;
+    std::vector<float> sliceDensity_;
+    Rgb8Image sliceImage_;
+    SliceLook sliceLook_;
+    float sliceLevel_ = 0.5f, sliceWindow_ = 1.0f;  // window/level over the density
+    float sliceLo_ = 0.0f, sliceHi_ = 1.0f;         // the sliders' range
+    bool sliceDirty_ = true, sliceAutoWindow_ = true;
+    double sliceMs_ = 0;
+    std::unique_ptr<ImageQuad> sliceQuad_;  // its texture
+    struct SlicePoint {
+        glm::dvec3 world{0.0};
+        float density = 0.0f;
+    };
+    std::optional<SlicePoint> slicePick_;
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -443,6 +470,11 @@ void Viewer::key(int key, int mods)
         if (cast_ && !cast_->buffer.layout().has(Channel::SurfaceKind)) recast();
         dirty_ = true;
         break;
+    case GLFW_KEY_L:
+        sliceShown_ = !sliceShown_;
+        if (sliceShown_ && !haveSel && !scene_.cuts.empty()) selected_ = 0;
+        sliceDirty_ = true;
+        break;
     case GLFW_KEY_D:
         measuring_ = !measuring_;
         measureFirst_.reset();
@@ -623,6 +655,20 @@ bool Viewer::stepScript()
             updatePick();
             std::printf("pick %g %g: %s\n", e.x, e.y, describe(pick_, surfaceNames()).c_str());
             break;
+        case K::SlicePick:
+            updateSlice();
+            slicePick(e.x, e.y);
+            if (slicePick_)
+                std::printf("slice-pick %g %g: world %.6g %.6g %.6g  density %.6g\n", e.x, e.y,
+                            slicePick_->world.x, slicePick_->world.y, slicePick_->world.z,
+                            double(slicePick_->density));
+            else
+                std::printf("slice-pick %g %g: nothing (no slice shown)\n", e.x, e.y);
+            break;
+        case K::SliceShot:
+            updateSlice();
+            writeSlice(e.name);
+            break;
         case K::Resize:
             if (!resizeWindow(int(e.x), int(e.y))) {
                 std::fprintf(stderr, "isocut-view: script line %d: the window did not become %dx%d\n", e.line,
@@ -679,6 +725,7 @@ void Viewer::drawPanel()
 
         drawPickPanel();
         drawMeasurePanel();
+        drawSlicePanel();
         if (ImGui::CollapsingHeader("Surfaces", ImGuiTreeNodeFlags_DefaultOpen)) {
             for (std::size_t s = 0; s < scene_.surfaces.size(); ++s) {
                 SurfaceSpec& sp = scene_.surfaces[s];
@@ -786,6 +833,7 @@ void Viewer::frame()
     takeCast();
     if (dirty_) extractNow();
     if (pickDirty_) updatePick();
+    updateSlice();
     glViewport(0, 0, winW_, winH_);
     glClearColor(0.12f, 0.12f, 0.14f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
@@ -1060,12 +1108,140 @@ void Viewer::drawMeasureOverlay()
                                IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255));
             d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 1.5f);
         }
+    if (slicePick_)
+        if (const auto a = rays.project(slicePick_->world)) {  // the slice's click, seen in 3D
+            const ImVec2 p(float(a->x), float(a->y));
+            d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 3.0f);
+            d->AddCircle(p, 5.0f, IM_COL32(80, 230, 255, 255), 12, 1.5f);
+        }
     if (measuring_) {
         const char* text =
             measureFirst_ ? "measuring: click the second point" : "measuring: click the first point";
         d->AddText(ImVec2(8.0f, float(camera_.height) - 22.0f),
                    IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
     }
+}
+
+void Viewer::updateSlice()
+{
+    if (!sliceShown_ || !cast_ || selected_ < 0 || selected_ >= int(scene_.cuts.size())) return;
+    const RenderVolume& vol = *cast_->prepared->volume;
+    if (&vol != sliceVolume_) {
+        sliceVolume_ = &vol;
+        sliceSampler_ = std::make_unique<SliceSampler>(vol);
+        sliceAutoWindow_ = true;  // the first slice sets the window to its own range
+        sliceDirty_ = true;
+    }
+    const CutPlaneSpec& cut = scene_.cuts[std::size_t(selected_)];
+    const int size = std::max(64, layout_.panelWidth - 40);
+    if (!sliceDirty_ && sliceCut_ && *sliceCut_ == cut && size == sliceSize_) return;
+    const auto t0 = Clock::now();
+    sliceSize_ = size;
+    sliceCut_ = cut;
+    sliceFrame_ = sliceFrame(cut, vol.worldBox(), size);
+    sliceSampler_->sample(sliceFrame_, sliceDensity_);
+    if (sliceAutoWindow_) {
+        // Window/level over this slice's values; the sliders reach one window beyond.
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (float v : sliceDensity_)
+            if (v == v) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+        if (lo <= hi) {
+            const float span = std::max(1e-6f, hi - lo);
+            sliceLo_ = lo - span;
+            sliceHi_ = hi + span;
+            sliceLevel_ = 0.5f * (lo + hi);
+            sliceWindow_ = span;
+        }
+        sliceAutoWindow_ = false;
+    }
+    sliceLook_.window = {sliceLevel_ - 0.5f * sliceWindow_, sliceLevel_ + 0.5f * sliceWindow_};
+    sliceLook_.thresholds.assign(cast_->prepared->thresholds.begin(), cast_->prepared->thresholds.end());
+    sliceLook_.contourColours.clear();
+    for (const SurfaceSpec& sp : scene_.surfaces)
+        sliceLook_.contourColours.push_back(
+            toRgb8(Rgb{float(sp.color.x), float(sp.color.y), float(sp.color.z)}));
+    colourSlice(sliceDensity_, size, sliceLook_, sliceImage_);
+    if (!sliceQuad_) sliceQuad_ = std::make_unique<ImageQuad>();
+    sliceQuad_->upload(sliceImage_);
+    sliceDirty_ = false;
+    sliceMs_ = msSince(t0);
+}
+
+void Viewer::slicePick(double px, double py)
+{
+    if (!sliceSampler_ || !sliceCut_ || px < 0 || py < 0 || px >= sliceSize_ || py >= sliceSize_) return;
+    SlicePoint sp;
+    sp.world = sliceFrame_.world(px, py);
+    sp.density = sliceSampler_->at(sp.world);
+    slicePick_ = sp;
+}
+
+void Viewer::writeSlice(const std::string& stem)
+{
+    if (sliceImage_.width == 0) {
+        std::fprintf(stderr, "isocut-view: slice-shot %s: no slice shown (select a cut, press l)\n",
+                     stem.c_str());
+        ++scriptFailures_;
+        return;
+    }
+    const auto png = opt_.outDir / (stem + ".png");
+    writePng(png, sliceImage_);
+    std::printf("slice %s %dx%d, %.2f ms\n", png.string().c_str(), sliceImage_.width, sliceImage_.height,
+                sliceMs_);
+}
+
+void Viewer::drawSlicePanel()
+{
+    if (!ImGui::CollapsingHeader("Slice (l: on the selected cut)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    bool on = sliceShown_;
+    if (ImGui::Checkbox("show the selected cut's slice", &on)) key(GLFW_KEY_L, 0);
+    if (!sliceShown_) return;
+    if (selected_ < 0 || !sliceQuad_ || !sliceCut_) {
+        ImGui::TextUnformatted("select a cut (tab, or add one: c x y z)");
+        return;
+    }
+    const char* maps[] = {"viridis", "gray", "hot", "coolwarm"};
+    int m = int(sliceLook_.map);
+    if (ImGui::Combo("colour map", &m, maps, 4)) {
+        sliceLook_.map = ColourMapId(m);
+        sliceDirty_ = true;
+    }
+    if (ImGui::SliderFloat("level", &sliceLevel_, sliceLo_, sliceHi_)) sliceDirty_ = true;
+    if (ImGui::SliderFloat("window", &sliceWindow_, 1e-6f * (sliceHi_ - sliceLo_), sliceHi_ - sliceLo_))
+        sliceDirty_ = true;
+    ImGui::SameLine();
+    if (ImGui::SmallButton("auto")) {
+        sliceAutoWindow_ = true;
+        sliceDirty_ = true;
+    }
+    const float s = float(sliceSize_);
+    ImGui::Image(ImTextureID(std::intptr_t(sliceQuad_->texture())), ImVec2(s, s));
+    const ImVec2 o = ImGui::GetItemRectMin();
+    if (ImGui::IsItemHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+        const ImVec2 mp = ImGui::GetMousePos();
+        slicePick(mp.x - o.x, mp.y - o.y);
+    }
+    ImDrawList* d = ImGui::GetWindowDrawList();
+    // The crosshair follows the 3D pick: its point projected onto the plane.
+    if (pick_.what != Pick::What::Nothing) {
+        const glm::dvec2 q = sliceFrame_.pixel(pick_.world);
+        if (q.x >= 0 && q.y >= 0 && q.x < s && q.y < s) {
+            const ImU32 c = IM_COL32(255, 230, 80, 230);
+            d->AddLine(ImVec2(o.x + float(q.x), o.y), ImVec2(o.x + float(q.x), o.y + s), c);
+            d->AddLine(ImVec2(o.x, o.y + float(q.y)), ImVec2(o.x + s, o.y + float(q.y)), c);
+        }
+        ImGui::Text("3D pick %.3g from the plane", sliceFrame_.distance(pick_.world));
+    }
+    if (slicePick_) {
+        const glm::dvec2 q = sliceFrame_.pixel(slicePick_->world);
+        d->AddCircle(ImVec2(o.x + float(q.x), o.y + float(q.y)), 4.0f, IM_COL32(80, 230, 255, 255), 12, 2.0f);
+        ImGui::Text("slice pick (%.4g, %.4g, %.4g)\ndensity %.5g", slicePick_->world.x, slicePick_->world.y,
+                    slicePick_->world.z, double(slicePick_->density));
+    }
+    ImGui::Text("%dx%d, %.2f ms a slice", sliceSize_, sliceSize_, sliceMs_);
 }
 
 void Viewer::drawHint()
@@ -1087,6 +1263,7 @@ void Viewer::closeWindow()
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
     quad_.reset();
+    sliceQuad_.reset();
     for (GLenum err; (err = glGetError()) != GL_NO_ERROR;) {
         std::fprintf(stderr, "isocut-view: GL error 0x%x at shutdown\n", err);
         ++glErrors_;

@@ -181,13 +181,20 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
         } else if (cmd == "wait-cast") {
             line.expectCount(1, 1, "wait-cast");
             push(ScriptEvent::Kind::WaitCast);
-        } else if (cmd == "screenshot" || cmd == "window-shot" || cmd == "save-scene") {
+        } else if (cmd == "slice-pick") {
+            line.expectCount(3, 3, "slice-pick X Y");
+            e.x = line.number(1);
+            e.y = line.number(2);
+            push(ScriptEvent::Kind::SlicePick);
+        } else if (cmd == "screenshot" || cmd == "window-shot" || cmd == "save-scene" ||
+                   cmd == "slice-shot") {
             line.expectCount(2, 2, (cmd + " NAME").c_str());
             e.name = words[1];
             if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
                 line.fail("'" + e.name + "': a file name without directories is expected");
             push(cmd == "screenshot"    ? ScriptEvent::Kind::Screenshot
                  : cmd == "window-shot" ? ScriptEvent::Kind::WindowShot
+                 : cmd == "slice-shot"  ? ScriptEvent::Kind::SliceShot
                                         : ScriptEvent::Kind::SaveScene);
         } else if (cmd == "bench-drag") {
             line.expectCount(2, 2, "bench-drag N");

@@ -21,6 +21,8 @@
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
+//   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
+//   slice-shot NAME               NAME.png of the linked slice image
 //   resize W H                    the window to W x H pixels (the render area follows;
 //                                 the viewer waits until the window has that size)
 //   quit
@@ -58,15 +60,19 @@ struct ScriptEvent {
         BenchDrag,
         Resize,
         Pick,
+        SlicePick,
+        SliceShot,
         Quit
     };
     Kind kind = Kind::Wait;
-    double x = 0, y = 0;  // Move, Pick: window pixels; Scroll: y = wheel steps; Resize: W, H
+    double
+        x = 0,
+        y = 0;  // Move, Pick: window pixels; SlicePick: slice pixels; Scroll: y = wheel steps; Resize: W, H
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code
     int count = 0;     // Wait: frames; BenchDrag: drags
-    std::string name;  // Screenshot / WindowShot / SaveScene: file stem
+    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot: file stem
     int line = 0;      // 1-based line in the script, for messages
 };
 

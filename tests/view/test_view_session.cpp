@@ -317,3 +317,40 @@ TEST(ViewSession, TwoClicksMeasureAndTheSegmentStaysOnTheVolumeAsItTurns)
         EXPECT_GT(yellow, 60u) << n;
     }
 }
+
+TEST(ViewSession, TheLinkedSliceFollowsTheSelectedCutAndPicksOnItsPlane)
+{
+    // The generated sphere (value = 0.75 - |p|) with an x cut through the
+    // centre, its slice shown ('l'): a click in the slice lands on the plane
+    // with the field's value there; dragging the cut (sideways: its normal
+    // is across the view) moves the slice with it.
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "slice.txt";
+    std::ofstream(script) << "wait-cast\nkey x\nkey l\nwait 1\nslice-pick 150 150\nslice-pick 60 200\n"
+                             "slice-shot first\nmove 80 80\ndrag left 80 80 110 80 4 ctrl\nwait 1\n"
+                             "slice-pick 150 150\nslice-shot moved\nwindow-shot window\nquit\n";
+    const Session s = runViewer(
+        {"-g", "sphere:res=48", "--size", "160x160", "--script", script.string(), "--out", dir.string()},
+        dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    std::istringstream in(s.out);
+    std::vector<std::string> picks;
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("slice-pick ", 0) == 0) picks.push_back(line);
+    ASSERT_EQ(picks.size(), 3u) << s.out;
+    for (int i = 0; i < 3; ++i) {
+        SCOPED_TRACE(picks[std::size_t(i)]);
+        const auto w = numbersAfter(picks[std::size_t(i)], "world", 3);
+        const auto d = numbersAfter(picks[std::size_t(i)], "density", 1);
+        ASSERT_EQ(w.size(), 3u);
+        ASSERT_EQ(d.size(), 1u);
+        if (i < 2) EXPECT_NEAR(w[0], 0.0, 1e-6);      // on the plane x = 0
+        if (i == 2) EXPECT_GT(std::abs(w[0]), 0.05);  // the plane moved
+        // Trilinear rounds the distance's cusp at the centre off by a few hundredths.
+        EXPECT_NEAR(d[0], 0.75 - std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), 0.05);
+    }
+    const Rgb8Image first = readRgb8(dir / "first.png"), moved = readRgb8(dir / "moved.png");
+    EXPECT_GE(first.width, 64);
+    EXPECT_EQ(first.width, first.height);
+    EXPECT_NE(first, moved);
+}

@@ -41,9 +41,11 @@ TEST(Script, ParsesEveryCommand)
                                 "bench-drag 50\n"
                                 "resize 800 600\n"
                                 "pick 12 34.5\n"
+                                "slice-pick 5 6\n"
+                                "slice-shot sl\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 15u);
+    ASSERT_EQ(ev.size(), 17u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -77,7 +79,11 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[13].kind, Kind::Pick);
     EXPECT_EQ(ev[13].x, 12);
     EXPECT_EQ(ev[13].y, 34.5);
-    EXPECT_EQ(ev[14].kind, Kind::Quit);
+    EXPECT_EQ(ev[14].kind, Kind::SlicePick);
+    EXPECT_EQ(ev[14].y, 6);
+    EXPECT_EQ(ev[15].kind, Kind::SliceShot);
+    EXPECT_EQ(ev[15].name, "sl");
+    EXPECT_EQ(ev[16].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)
