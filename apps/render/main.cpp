@@ -1,6 +1,7 @@
 // isocut-render: the offline renderer. A scene file (or flags) in; a PNG image,
 // EXR depth and hit-count images out; or, in probe mode, every hit of given
 // index-space rays as CSV.
+#include "camera/turntable.h"
 #include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
 #include "measure/measurement.h"
@@ -18,6 +19,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -120,6 +122,54 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
     return 0;
 }
 
+std::string shellQuote(const std::string& s)
+{
+    std::string r = "'";
+    for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return r + "'";
+}
+
+// N frames turned about the axis through the target, each cast directly with
+// the scene's cuts (fixed in the world, so they turn with the volume), to
+// <image>-0000.png ...; then an MP4 beside them when ffmpeg is on the PATH.
+int renderTurntable(const Scene& scene, const PreparedScene& prepared, const fs::path& imagePath, int frames,
+                    const std::string& axisName, bool quiet)
+{
+    const glm::dvec3 axis = turntableAxis(prepared.camera, axisName);
+    const auto t0 = Clock::now();
+    const fs::path dir = imagePath.parent_path();
+    const std::string stem = imagePath.stem().string(), ext = imagePath.extension().string();
+    auto frameName = [&](int k) {
+        char n[16];
+        std::snprintf(n, sizeof n, "-%04d", k);
+        return dir / (stem + n + ext);
+    };
+    for (int k = 0; k < frames; ++k) {
+        const Camera c = turntableFrame(prepared.camera, axis, k, frames);
+        CastOptions o = prepared.cast;
+        applySceneOptions(o, scene, c);  // lights at the eye follow it
+        CastImage img = castImage(*prepared.volume, c, o);
+        drawMeasurements(img.colour, c, scene.measurements);
+        writePng(frameName(k), img.colour);
+    }
+    if (!quiet)
+        std::printf("turntable  %d frames about %s in %.3f s -> %s ... %s\n", frames, axisName.c_str(),
+                    secondsSince(t0), frameName(0).string().c_str(), frameName(frames - 1).string().c_str());
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+        if (!quiet)
+            std::printf("mp4        not made: no ffmpeg on the PATH (the PNG frames are the movie)\n");
+        return 0;
+    }
+    const fs::path mp4 = dir / (stem + ".mp4");
+    const std::string cmd =
+        "ffmpeg -y -loglevel error -framerate 30 -i " + shellQuote((dir / (stem + "-%04d" + ext)).string()) +
+        " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -pix_fmt yuv420p " + shellQuote(mp4.string());
+    if (std::system(cmd.c_str()) != 0)
+        throw Error("ffmpeg failed making " + mp4.string() + " (the frames are there)");
+    if (!quiet) std::printf("mp4        %s (ffmpeg)\n", mp4.string().c_str());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -136,6 +186,8 @@ int main(int argc, char** argv)
     std::string sceneFile, output, depth, hits, raysFile, csv;
     SceneOverrides overrides;
     bool quiet = false, direct = false;
+    int scale = 1, turntable = 0;
+    std::string axis = "up";
     std::string saveBuffer, loadBuffer;
     app.add_option("scene", sceneFile, "Scene file (JSON, docs/SCENE.md)");
     app.add_option("--volume", overrides.volume,
@@ -164,6 +216,12 @@ int main(int argc, char** argv)
                    "Reopen a saved .ibuf instead of casting (it must match the scene and camera)");
     app.add_flag("--direct", direct,
                  "Cast each image directly (the paper's 'cast image'), even when the scene has cut sets");
+    app.add_option("--scale", scale,
+                   "Render at K times the scene's image size (1..16), e.g. a big screenshot");
+    app.add_option(
+        "--turntable", turntable,
+        "N frames turning about the target, to <image>-0000.png ... (and <image>.mp4 with ffmpeg)");
+    app.add_option("--axis", axis, "Turntable axis: x, y, z or up (the camera's up, default)");
     app.add_flag("-q,--quiet", quiet, "Print only errors");
     CLI11_PARSE(app, argc, argv);
 
@@ -172,6 +230,17 @@ int main(int argc, char** argv)
         Scene scene;
         if (!sceneFile.empty()) scene = loadScene(sceneFile, fs::current_path());
         applyOverrides(scene, overrides);
+        if (scale < 1 || scale > 16) throw Error("--scale " + std::to_string(scale) + ": expected 1..16");
+        if (long(scene.camera.width) * scale > 65536 || long(scene.camera.height) * scale > 65536)
+            throw Error("--scale " + std::to_string(scale) + ": the image would pass 65536 pixels a side");
+        scene.camera.width *= scale;
+        scene.camera.height *= scale;
+        if (turntable < 0 || turntable > 100000)
+            throw Error("--turntable " + std::to_string(turntable) + ": expected 1..100000 frames");
+        if (turntable > 0 && (!raysFile.empty() || !loadBuffer.empty() || !saveBuffer.empty()))
+            throw Error("--turntable renders images: not with --rays, --buffer or --load-buffer");
+        if (turntable > 0)
+            turntableAxis(Camera{}, axis == "up" ? "x" : axis);  // an unknown axis, before the load
 
         const PreparedScene prepared = prepareScene(scene);
         const RenderVolume& vol = *prepared.volume;
@@ -200,6 +269,10 @@ int main(int argc, char** argv)
             }
             return 0;
         }
+
+        if (turntable > 0)
+            return renderTurntable(scene, prepared, !output.empty() ? fs::path(output) : scene.output.image,
+                                   turntable, axis, quiet);
 
         if (saveBuffer.empty() && !scene.output.buffer.empty() && loadBuffer.empty())
             saveBuffer = scene.output.buffer;

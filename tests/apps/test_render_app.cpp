@@ -178,3 +178,61 @@ TEST(RenderApp, BadRayFile)
     writeText(dir / "inf.txt", "1 2 3 1e999 0 0\n");
     expectRefused(probe("inf.txt"), dir, "inf.txt:1:", {csv});
 }
+
+namespace {
+
+// Width and height from a PNG's IHDR chunk.
+std::pair<int, int> pngSize(const fs::path& p)
+{
+    const std::string b = readText(p);
+    if (b.size() < 24) return {0, 0};
+    auto be = [&](std::size_t o) {
+        return int((unsigned char)b[o]) << 24 | int((unsigned char)b[o + 1]) << 16 |
+               int((unsigned char)b[o + 2]) << 8 | int((unsigned char)b[o + 3]);
+    };
+    return {be(16), be(20)};
+}
+
+}  // namespace
+
+TEST(RenderApp, ScaleRendersKTimesTheImageSize)
+{
+    const fs::path dir = scratchDir();
+    writeText(dir / "scene.json", smallScene());
+    const auto r = runApp("isocut-render", {(dir / "scene.json").string(), "--scale", "3", "-o",
+                                            (dir / "big.png").string(), "-q"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(pngSize(dir / "big.png"), std::make_pair(24, 18));
+    expectRefused({(dir / "scene.json").string(), "--scale", "0", "-o", (dir / "x.png").string()}, dir,
+                  "--scale 0: expected 1..16");
+    expectRefused({(dir / "scene.json").string(), "--scale", "17", "-o", (dir / "x.png").string()}, dir,
+                  "--scale 17: expected 1..16");
+}
+
+TEST(RenderApp, TurntableWritesNumberedFramesStartingAtTheSceneView)
+{
+    const fs::path dir = scratchDir();
+    // A sphere is the same from every side: a cut keeping x >= 0.2 makes the turn show.
+    // (The second "camera" key wins, as in any scene file.)
+    writeText(dir / "scene.json",
+              smallScene(",\n  \"camera\": { \"width\": 16, \"height\": 12, \"eye\": [2, -3, 1], "
+                         "\"target\": [0, 0, 0], \"up\": [0, 0, 1] }",
+                         "[{ \"point\": [0.2, 0, 0], \"normal\": [1, 0, 0] }]"));
+    const auto plain =
+        runApp("isocut-render", {(dir / "scene.json").string(), "-o", (dir / "plain.png").string(), "-q"});
+    ASSERT_EQ(plain.exitCode, 0) << plain.err;
+    const auto r = runApp("isocut-render", {(dir / "scene.json").string(), "--turntable", "4", "--axis", "z",
+                                            "-o", (dir / "spin.png").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* n : {"spin-0000.png", "spin-0001.png", "spin-0002.png", "spin-0003.png"})
+        EXPECT_EQ(pngSize(dir / n), std::make_pair(16, 12)) << n;
+    EXPECT_FALSE(fs::exists(dir / "spin-0004.png"));
+    EXPECT_EQ(readText(dir / "spin-0000.png"), readText(dir / "plain.png"));  // frame 0 is the scene's view
+    EXPECT_NE(readText(dir / "spin-0001.png"), readText(dir / "spin-0000.png"));
+    // An MP4 only where ffmpeg is installed; either way the output says which.
+    const bool mp4 = fs::exists(dir / "spin.mp4");
+    EXPECT_NE(r.out.find(mp4 ? "(ffmpeg)" : "no ffmpeg on the PATH"), std::string::npos) << r.out;
+    expectRefused(
+        {(dir / "scene.json").string(), "--turntable", "3", "--axis", "w", "-o", (dir / "x.png").string()},
+        dir, "turntable axis 'w': expected x, y, z or up");
+}
