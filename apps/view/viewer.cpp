@@ -147,6 +147,7 @@ class Viewer {
     const RenderVolume* sliceVolume_ = nullptr;
     std::unique_ptr<SliceSampler> sliceSampler_;
     std::optional<CutPlaneSpec> sliceCut_;  // what the slice shows now
+    Camera sliceCamera_;                    // the view it is oriented by
     SliceFrame sliceFrame_;
     std::vector<float> sliceDensity_;
     Rgb8Image sliceImage_;
@@ -1134,11 +1135,15 @@ void Viewer::updateSlice()
     }
     const CutPlaneSpec& cut = scene_.cuts[std::size_t(selected_)];
     const int size = std::max(64, layout_.panelWidth - 40);
-    if (!sliceDirty_ && sliceCut_ && *sliceCut_ == cut && size == sliceSize_) return;
+    // Oriented as the view sees the plane; a turn of the view re-orients it
+    // once the drag is over (not every frame of an orbit).
+    const bool viewTurned = drag_ == Drag::None && !(camera_ == sliceCamera_);
+    if (!sliceDirty_ && sliceCut_ && *sliceCut_ == cut && size == sliceSize_ && !viewTurned) return;
     const auto t0 = Clock::now();
     sliceSize_ = size;
     sliceCut_ = cut;
-    sliceFrame_ = sliceFrame(cut, vol.worldBox(), size);
+    if (drag_ == Drag::None) sliceCamera_ = camera_;
+    sliceFrame_ = sliceFrame(cut, vol.worldBox(), size, &sliceCamera_);
     sliceSampler_->sample(sliceFrame_, sliceDensity_);
     if (sliceAutoWindow_) {
         // Window/level over this slice's values; the sliders reach one window beyond.

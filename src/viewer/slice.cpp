@@ -32,7 +32,7 @@ double SliceFrame::distance(const glm::dvec3& w) const
     return glm::dot(w - centre, normal);
 }
 
-SliceFrame sliceFrame(const CutPlaneSpec& plane, const WorldBox& box, int size)
+SliceFrame sliceFrame(const CutPlaneSpec& plane, const WorldBox& box, int size, const Camera* view)
 {
     if (size < 1) throw Error("a slice needs at least 1 pixel a side");
     const double len = glm::length(plane.normal);
@@ -44,6 +44,16 @@ SliceFrame sliceFrame(const CutPlaneSpec& plane, const WorldBox& box, int size)
         std::abs(f.normal.x) > std::cos(glm::radians(25.0)) ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
     f.v = glm::normalize(glm::cross(f.normal, h));
     f.u = glm::cross(f.v, f.normal);
+    if (view) {
+        const CameraBasis b = basisOf(*view);
+        const glm::dvec3 up = b.up - f.normal * glm::dot(b.up, f.normal);
+        if (glm::length(up) > 1e-3) {
+            const glm::dvec3 v = glm::normalize(up);
+            const glm::dvec3 r = b.right - f.normal * glm::dot(b.right, f.normal) - v * glm::dot(b.right, v);
+            f.v = v;
+            f.u = glm::length(r) > 1e-3 ? glm::normalize(r) : glm::cross(v, f.normal);
+        }
+    }
     const glm::dvec3 c = box.centre();
     f.centre = c - f.normal * glm::dot(c - plane.point, f.normal);
     // The box's projection onto the plane, as a square about the centre: the

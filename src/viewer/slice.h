@@ -7,9 +7,14 @@
 // centre the volume box's centre projected onto the plane, half the largest
 // |(corner - centre) . u| or |. v| over the box's corners (the box's projection
 // onto the plane fits, so its cross-section does whatever the plane's tilt),
-// u and v unit and orthogonal, u x v = n (the plane's unit normal). For
-// n along z, u is +x and v +y; generally v = normalize(n x h), u = v x n with
-// h = +x unless n is within 25 degrees of x, then +y.
+// u and v unit and orthogonal to n (the plane's unit normal). Without a view,
+// u x v = n: for n along z, u is +x and v +y; generally v = normalize(n x h),
+// u = v x n with h = +x unless n is within 25 degrees of x, then +y. With a
+// view camera the slice is oriented as that camera sees the plane: v is the
+// camera's up and u its right, each made orthogonal to n (and u to v), so the
+// slice and the 3D image agree left to right (then u x v = +-n); a plane seen
+// edge-on keeps the up and takes u = v x n, and the axis rule above is the
+// fallback when the camera's up is along the normal.
 //
 // Each pixel's density is trilinear in the grid at the world point's index
 // coordinates (viewer/pick.h densityAt); pixels whose index point lies outside
@@ -17,6 +22,7 @@
 // rows in parallel (TBB).
 #pragma once
 
+#include "camera/camera.h"
 #include "camera/framing.h"
 #include "image/rgb8_image.h"
 #include "scene/scene.h"
@@ -48,7 +54,7 @@ struct SliceFrame {
     bool operator==(const SliceFrame&) const = default;
 };
 
-SliceFrame sliceFrame(const CutPlaneSpec& plane, const WorldBox& box, int size);
+SliceFrame sliceFrame(const CutPlaneSpec& plane, const WorldBox& box, int size, const Camera* view = nullptr);
 
 // Samples the density on a frame. Construct once per volume (it finds the
 // grid's active box once); sample() is thread-safe.

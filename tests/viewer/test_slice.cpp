@@ -105,6 +105,41 @@ TEST(Slice, AnyPlanesFrameIsOrthonormalOnThePlaneAndInvertible)
     EXPECT_THROW(sliceFrame(zero, box, 64), Error);
 }
 
+TEST(Slice, WithAViewTheSliceIsOrientedAsTheCameraSeesThePlane)
+{
+    WorldBox box;
+    box.lo = glm::dvec3(-1);
+    box.hi = glm::dvec3(1);
+    Camera cam;  // from -y looking +y, up -z (CThead's scene)
+    cam.eye = glm::dvec3(0, -5, 0);
+    cam.target = glm::dvec3(0.0);
+    cam.up = glm::dvec3(0, 0, -1);
+    const CameraBasis b = basisOf(cam);
+    CutPlaneSpec p;
+    p.normal = glm::dvec3(0, 1, 0.2);  // nearly facing the camera
+    const SliceFrame f = sliceFrame(p, box, 64, &cam);
+    EXPECT_NEAR(glm::dot(f.u, b.right), 1.0, 1e-12);  // the plane is tilted about x only
+    EXPECT_GT(glm::dot(f.v, b.up), 0.9);
+    EXPECT_NEAR(glm::dot(f.u, f.v), 0.0, 1e-12);
+    EXPECT_NEAR(glm::dot(f.u, f.normal), 0.0, 1e-12);
+    EXPECT_NEAR(glm::dot(f.v, f.normal), 0.0, 1e-12);
+    EXPECT_NEAR(std::abs(glm::dot(glm::cross(f.u, f.v), f.normal)), 1.0, 1e-12);
+    // A world point right of another in the 3D image is right of it in the slice.
+    const RayGenerator rays(cam);
+    const glm::dvec3 a(0.3, 0, 0.1), c(-0.4, 0, 0.1);
+    EXPECT_EQ(rays.project(a)->x > rays.project(c)->x, f.pixel(a).x > f.pixel(c).x);
+    // A plane seen edge-on keeps the camera's up; one whose normal is the
+    // camera's up takes the axis rule.
+    CutPlaneSpec side;
+    side.normal = glm::dvec3(1, 0, 0);
+    const SliceFrame g = sliceFrame(side, box, 64, &cam);
+    EXPECT_NEAR(glm::dot(g.v, b.up), 1.0, 1e-12);
+    EXPECT_NEAR(glm::length(glm::cross(g.u, g.v) - g.normal), 0.0, 1e-12);
+    CutPlaneSpec flat;
+    flat.normal = glm::dvec3(0, 0, 1);
+    EXPECT_EQ(sliceFrame(flat, box, 64, &cam), sliceFrame(flat, box, 64));
+}
+
 TEST(Slice, EqualsAnIndependentResamplingOfTheDensity)
 {
     // Spacing 1:1:2 and a tilted plane: every pixel against the documented
