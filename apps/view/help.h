@@ -23,6 +23,7 @@ Keys
   shift+k  caps coloured by surface <-> by density
   r        reset the view               F2, p   panel on/off (the image fills the rest)
   s        screenshot (PNG + the scene it shows, in --out)
+  shift+s  big screenshot: isocut-render of this scene at K x (the panel's K, default 4)
   ctrl+s   save the scene (--save)
   F1, h    this help                    esc, q  quit
 Resizing the window recasts at the new size. Views recast in the background (quarter resolution first); cuts, colours,

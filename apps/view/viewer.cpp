@@ -29,8 +29,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <limits>
 #include <thread>
+#include <unistd.h>
 
 namespace isocut::view {
 
@@ -89,6 +91,10 @@ class Viewer {
     void drawSlicePanel();
     void slicePick(double px, double py);  // a click in the slice: that point of the plane
     void writeSlice(const std::string& stem);
+    // The scene shown, rendered offline by isocut-render at K x the image size
+    // into outDir/stem.png (its scene beside it); in the background unless wait.
+    void bigShot(const std::string& stem, int scale, bool wait);
+    void takeBigShot();  // reports a finished background one
     std::vector<std::string> surfaceNames() const;
     void frame();
     void drawPanel();
@@ -162,6 +168,9 @@ class Viewer {
         float density = 0.0f;
     };
     std::optional<SlicePoint> slicePick_;
+
+    int bigScale_ = 4;
+    std::future<std::string> bigShot_;  // the message when done
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -491,6 +500,9 @@ void Viewer::key(int key, int mods)
     case GLFW_KEY_S:
         if (mods & kModCtrl)
             saveSceneAs(opt_.saveFile);
+        else if (mods & kModShift)
+            bigShot("isocut-view-" + std::to_string(++shotCount_) + "-x" + std::to_string(bigScale_),
+                    bigScale_, false);
         else
             pendingShot_ = "isocut-view-" + std::to_string(++shotCount_);
         break;
@@ -670,6 +682,11 @@ bool Viewer::stepScript()
             updateSlice();
             writeSlice(e.name);
             break;
+        case K::BigShot:
+            worker_.waitIdle();
+            takeCast();
+            bigShot(e.name, e.count, true);
+            break;
         case K::Resize:
             if (!resizeWindow(int(e.x), int(e.y))) {
                 std::fprintf(stderr, "isocut-view: script line %d: the window did not become %dx%d\n", e.line,
@@ -722,6 +739,12 @@ void Viewer::drawPanel()
             if (cast_)
                 ImGui::Text("traversal used: %s", traversalName(cast_->stats.cast.traversalUsed).c_str());
         }
+        if (ImGui::Button("big screenshot (shift+s)"))
+            bigShot("isocut-view-" + std::to_string(++shotCount_) + "-x" + std::to_string(bigScale_),
+                    bigScale_, false);
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(90);
+        ImGui::SliderInt("x window", &bigScale_, 1, 16);
         if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
         drawPickPanel();
@@ -832,6 +855,7 @@ void Viewer::frame()
         relayout();
     }
     takeCast();
+    takeBigShot();
     if (dirty_) extractNow();
     if (pickDirty_) updatePick();
     updateSlice();
@@ -1249,12 +1273,74 @@ void Viewer::drawSlicePanel()
     ImGui::Text("%dx%d, %.2f ms a slice", sliceSize_, sliceSize_, sliceMs_);
 }
 
+namespace {
+
+// isocut-render beside this executable (the build and an install put them together).
+std::filesystem::path renderApp()
+{
+    char buf[4096];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return "isocut-render";
+    buf[n] = 0;
+    return std::filesystem::path(buf).parent_path() / "isocut-render";
+}
+
+std::string quoted(const std::string& s)
+{
+    std::string r = "'";
+    for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return r + "'";
+}
+
+}  // namespace
+
+void Viewer::bigShot(const std::string& stem, int scale, bool wait)
+{
+    if (bigShot_.valid()) {
+        status_ = "a big screenshot is still being rendered";
+        return;
+    }
+    const std::filesystem::path json = opt_.outDir / (stem + ".json"), png = opt_.outDir / (stem + ".png");
+    saveSceneAs(json);
+    const std::filesystem::path app = renderApp();
+    const std::string cmd = quoted(app.string()) + " " + quoted(json.string()) + " --scale " +
+                            std::to_string(scale) + " -o " + quoted(png.string()) + " -q";
+    const int w = camera_.width * scale, h = camera_.height * scale;
+    status_ = "rendering " + png.string() + " (" + std::to_string(w) + "x" + std::to_string(h) + ")";
+    bigShot_ = std::async(std::launch::async, [cmd, png, app, w, h] {
+        if (std::system(cmd.c_str()) != 0)
+            return "big screenshot failed: " + cmd +
+                   (std::filesystem::exists(app) ? "" : " (no isocut-render there)");
+        return "wrote " + png.string() + " (" + std::to_string(w) + "x" + std::to_string(h) +
+               ", isocut-render)";
+    });
+    if (wait) {
+        bigShot_.wait();
+        takeBigShot();
+    }
+}
+
+void Viewer::takeBigShot()
+{
+    if (!bigShot_.valid() || bigShot_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    status_ = bigShot_.get();
+    std::printf("%s\n", status_.c_str());
+    if (opt_.scripted && status_.rfind("wrote ", 0) != 0) ++scriptFailures_;
+}
+
 void Viewer::drawHint()
 {
     if (!hint_) return;
-    const char* text = "c  cut      b  box corner      h  help      drag  turn";
-    const ImVec2 size = ImGui::CalcTextSize(text);
+    // The widest that fits over the image; a narrow one gets it one key a line.
     const float pad = 6.0f;
+    const char* text = nullptr;
+    ImVec2 size;
+    for (const char* t : {"c  cut      b  box corner      h  help      drag  turn", "c cut   b box   h help",
+                          "c  cut\nb  box\nh  help"}) {
+        text = t;
+        size = ImGui::CalcTextSize(t);
+        if (size.x + 2 * pad <= float(camera_.width)) break;
+    }
     const float x = std::max(0.0f, 0.5f * (float(camera_.width) - size.x) - pad), y = 8.0f;
     ImDrawList* d = ImGui::GetForegroundDrawList();
     d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 170),
@@ -1294,6 +1380,10 @@ int Viewer::run()
             const double left = frameMs - msSince(t0);
             if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
         }
+    }
+    if (bigShot_.valid()) {
+        bigShot_.wait();
+        takeBigShot();
     }
     closeWindow();
     if (glErrors_) std::fprintf(stderr, "isocut-view: %d GL error(s)\n", glErrors_);

@@ -206,6 +206,14 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             e.x = line.number(1);
             e.y = line.number(2);
             push(ScriptEvent::Kind::Pick);
+        } else if (cmd == "big-shot") {
+            line.expectCount(3, 3, "big-shot NAME K");
+            e.name = words[1];
+            if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
+                line.fail("'" + e.name + "': a file name without directories is expected");
+            e.count = line.count(2);
+            if (e.count < 1 || e.count > 16) line.fail("big-shot scale " + words[2] + ": expected 1..16");
+            push(ScriptEvent::Kind::BigShot);
         } else if (cmd == "resize") {
             line.expectCount(3, 3, "resize W H");
             e.x = line.count(1);

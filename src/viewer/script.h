@@ -23,6 +23,8 @@
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
 //   slice-shot NAME               NAME.png of the linked slice image
+//   big-shot NAME K               NAME.png: isocut-render of the scene shown at K x the image
+//                                 size (1..16), NAME.json its scene; waits for it
 //   resize W H                    the window to W x H pixels (the render area follows;
 //                                 the viewer waits until the window has that size)
 //   quit
@@ -62,6 +64,7 @@ struct ScriptEvent {
         Pick,
         SlicePick,
         SliceShot,
+        BigShot,
         Quit
     };
     Kind kind = Kind::Wait;
@@ -71,8 +74,8 @@ struct ScriptEvent {
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code
-    int count = 0;     // Wait: frames; BenchDrag: drags
-    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot: file stem
+    int count = 0;     // Wait: frames; BenchDrag: drags; BigShot: scale
+    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot: file stem
     int line = 0;      // 1-based line in the script, for messages
 };
 

@@ -368,3 +368,23 @@ TEST(ViewSession, TheLinkedSliceFollowsTheSelectedCutAndPicksOnItsPlane)
     EXPECT_EQ(first.width, first.height);
     EXPECT_NE(first, moved);
 }
+
+TEST(ViewSession, ABigScreenshotIsIsocutRenderAtKTimesTheImage)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "big.txt";
+    std::ofstream(script) << "wait-cast\nscreenshot small\nbig-shot big 3\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "120x90", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("(360x270, isocut-render)"), std::string::npos) << s.out;
+    const Rgb8Image big = readRgb8(dir / "big.png");
+    EXPECT_EQ(big.width, 360);
+    EXPECT_EQ(big.height, 270);
+    EXPECT_TRUE(fs::exists(dir / "big.json"));
+    // Its scene is the one shown: at scale 1 it renders the window's image.
+    const auto r =
+        runApp("isocut-render", {(dir / "big.json").string(), "-o", (dir / "one.png").string(), "-q"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readRgb8(dir / "one.png"), readRgb8(dir / "small.png"));
+}

@@ -43,9 +43,10 @@ TEST(Script, ParsesEveryCommand)
                                 "pick 12 34.5\n"
                                 "slice-pick 5 6\n"
                                 "slice-shot sl\n"
+                                "big-shot big 3\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 17u);
+    ASSERT_EQ(ev.size(), 18u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -83,7 +84,10 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[14].y, 6);
     EXPECT_EQ(ev[15].kind, Kind::SliceShot);
     EXPECT_EQ(ev[15].name, "sl");
-    EXPECT_EQ(ev[16].kind, Kind::Quit);
+    EXPECT_EQ(ev[16].kind, Kind::BigShot);
+    EXPECT_EQ(ev[16].name, "big");
+    EXPECT_EQ(ev[16].count, 3);
+    EXPECT_EQ(ev[17].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)
@@ -138,6 +142,8 @@ TEST(Script, ErrorsNameTheLineAndTheProblem)
     EXPECT_EQ(errorOf("wait-cast now"), "s.txt:1: expected 'wait-cast'");
     EXPECT_EQ(errorOf("resize 800"), "s.txt:1: expected 'resize W H'");
     EXPECT_EQ(errorOf("pick 1"), "s.txt:1: expected 'pick X Y'");
+    EXPECT_EQ(errorOf("big-shot b 17"), "s.txt:1: big-shot scale 17: expected 1..16");
+    EXPECT_EQ(errorOf("big-shot a/b 2"), "s.txt:1: 'a/b': a file name without directories is expected");
     EXPECT_EQ(errorOf("resize 0 600"), "s.txt:1: a window of 0x600 pixels (1..8192 each)");
     EXPECT_EQ(errorOf("resize 80.5 600"), "s.txt:1: '80.5' is not a count (a whole number >= 0)");
     EXPECT_THROW(loadScript("/nonexistent/session.txt"), Error);
