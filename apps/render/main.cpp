@@ -1,6 +1,7 @@
 // isocut-render: the offline renderer. A scene file (or flags) in; a PNG image,
 // EXR depth and hit-count images out; or, in probe mode, every hit of given
 // index-space rays as CSV.
+#include "camera/camera_path.h"
 #include "camera/turntable.h"
 #include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
@@ -129,13 +130,14 @@ std::string shellQuote(const std::string& s)
     return r + "'";
 }
 
-// N frames turned about the axis through the target, each cast directly with
-// the scene's cuts (fixed in the world, so they turn with the volume), to
-// <image>-0000.png ...; then an MP4 beside them when ffmpeg is on the PATH.
-int renderTurntable(const Scene& scene, const PreparedScene& prepared, const fs::path& imagePath, int frames,
-                    const std::string& axisName, bool quiet)
+// One frame per camera (a turntable's, or a recorded path's), each cast
+// directly with the scene's cuts (fixed in the world, so they stay with the
+// volume), to <image>-0000.png ...; then an MP4 beside them when ffmpeg is on
+// the PATH.
+int renderFrames(const Scene& scene, const PreparedScene& prepared, const fs::path& imagePath,
+                 const std::vector<Camera>& cameras, const std::string& what, bool quiet)
 {
-    const glm::dvec3 axis = turntableAxis(prepared.camera, axisName);
+    const int frames = int(cameras.size());
     const auto t0 = Clock::now();
     const fs::path dir = imagePath.parent_path();
     const std::string stem = imagePath.stem().string(), ext = imagePath.extension().string();
@@ -145,7 +147,7 @@ int renderTurntable(const Scene& scene, const PreparedScene& prepared, const fs:
         return dir / (stem + n + ext);
     };
     for (int k = 0; k < frames; ++k) {
-        const Camera c = turntableFrame(prepared.camera, axis, k, frames);
+        const Camera& c = cameras[std::size_t(k)];
         CastOptions o = prepared.cast;
         applySceneOptions(o, scene, c);  // lights at the eye follow it
         CastImage img = castImage(*prepared.volume, c, o);
@@ -153,8 +155,8 @@ int renderTurntable(const Scene& scene, const PreparedScene& prepared, const fs:
         writePng(frameName(k), img.colour);
     }
     if (!quiet)
-        std::printf("turntable  %d frames about %s in %.3f s -> %s ... %s\n", frames, axisName.c_str(),
-                    secondsSince(t0), frameName(0).string().c_str(), frameName(frames - 1).string().c_str());
+        std::printf("frames     %d (%s) in %.3f s -> %s ... %s\n", frames, what.c_str(), secondsSince(t0),
+                    frameName(0).string().c_str(), frameName(frames - 1).string().c_str());
     if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
         if (!quiet)
             std::printf("mp4        not made: no ffmpeg on the PATH (the PNG frames are the movie)\n");
@@ -187,7 +189,7 @@ int main(int argc, char** argv)
     SceneOverrides overrides;
     bool quiet = false, direct = false;
     int scale = 1, turntable = 0;
-    std::string axis = "up";
+    std::string axis = "up", cameraPath;
     std::string saveBuffer, loadBuffer;
     app.add_option("scene", sceneFile, "Scene file (JSON, docs/SCENE.md)");
     app.add_option("--volume", overrides.volume,
@@ -222,6 +224,8 @@ int main(int argc, char** argv)
         "--turntable", turntable,
         "N frames turning about the target, to <image>-0000.png ... (and <image>.mp4 with ffmpeg)");
     app.add_option("--axis", axis, "Turntable axis: x, y, z or up (the camera's up, default)");
+    app.add_option("--camera-path", cameraPath,
+                   "A recorded camera path (isocut-view 'v'): one frame per camera, <image>-0000.png ...");
     app.add_flag("-q,--quiet", quiet, "Print only errors");
     CLI11_PARSE(app, argc, argv);
 
@@ -237,8 +241,13 @@ int main(int argc, char** argv)
         scene.camera.height *= scale;
         if (turntable < 0 || turntable > 100000)
             throw Error("--turntable " + std::to_string(turntable) + ": expected 1..100000 frames");
-        if (turntable > 0 && (!raysFile.empty() || !loadBuffer.empty() || !saveBuffer.empty()))
-            throw Error("--turntable renders images: not with --rays, --buffer or --load-buffer");
+        if ((turntable > 0 || !cameraPath.empty()) &&
+            (!raysFile.empty() || !loadBuffer.empty() || !saveBuffer.empty()))
+            throw Error(
+                "--turntable and --camera-path render images: not with --rays, --buffer or --load-buffer");
+        if (turntable > 0 && !cameraPath.empty()) throw Error("--turntable or --camera-path, not both");
+        const std::vector<PathCamera> path =
+            cameraPath.empty() ? std::vector<PathCamera>{} : loadCameraPath(cameraPath);
         if (turntable > 0)
             turntableAxis(Camera{}, axis == "up" ? "x" : axis);  // an unknown axis, before the load
 
@@ -270,9 +279,19 @@ int main(int argc, char** argv)
             return 0;
         }
 
-        if (turntable > 0)
-            return renderTurntable(scene, prepared, !output.empty() ? fs::path(output) : scene.output.image,
-                                   turntable, axis, quiet);
+        const fs::path framesPath = !output.empty() ? fs::path(output) : scene.output.image;
+        if (turntable > 0) {
+            const glm::dvec3 ax = turntableAxis(prepared.camera, axis);
+            std::vector<Camera> cams;
+            for (int k = 0; k < turntable; ++k)
+                cams.push_back(turntableFrame(prepared.camera, ax, k, turntable));
+            return renderFrames(scene, prepared, framesPath, cams, "turntable about " + axis, quiet);
+        }
+        if (!path.empty()) {
+            std::vector<Camera> cams;
+            for (const PathCamera& p : path) cams.push_back(withPath(prepared.camera, p));
+            return renderFrames(scene, prepared, framesPath, cams, "camera path " + cameraPath, quiet);
+        }
 
         if (saveBuffer.empty() && !scene.output.buffer.empty() && loadBuffer.empty())
             saveBuffer = scene.output.buffer;

@@ -17,6 +17,7 @@ Keys
   w        carve a wedge under the mouse, at the depth of the target
   tab      select the next cut          delete  delete the selected cut
   m        keep <-> carve (selected)    1..9    toggle surface N for the selected cut
+  v        record the camera path (again: stop and save it, for isocut-render --camera-path)
   l        the linked slice: the selected cut's plane, density and contours
   d        measure: click two points on surfaces or caps (again: stop)
   k        caps on/off                  t       translucency on/off

@@ -3,6 +3,7 @@
 #include "help.h"
 #include "image_quad.h"
 
+#include "camera/camera_path.h"
 #include "camera/framing.h"
 #include "image/image_file.h"
 #include "measure/measurement.h"
@@ -170,6 +171,10 @@ class Viewer {
     std::optional<SlicePoint> slicePick_;
 
     int bigScale_ = 4;
+    bool recording_ = false;  // 'v': the camera path, one entry per changed view
+    std::vector<PathCamera> path_;
+    int pathCount_ = 0;
+    void toggleRecording();
     std::future<std::string> bigShot_;  // the message when done
     int glErrors_ = 0;
     int scriptFailures_ = 0;
@@ -479,6 +484,9 @@ void Viewer::key(int key, int mods)
         // Caps need each hit's surface and crossing: recast when the buffer lacks them.
         if (cast_ && !cast_->buffer.layout().has(Channel::SurfaceKind)) recast();
         dirty_ = true;
+        break;
+    case GLFW_KEY_V:
+        toggleRecording();
         break;
     case GLFW_KEY_L:
         sliceShown_ = !sliceShown_;
@@ -856,6 +864,8 @@ void Viewer::frame()
     }
     takeCast();
     takeBigShot();
+    if (recording_ && (path_.empty() || !(pathCamera(camera_) == path_.back())))
+        path_.push_back(pathCamera(camera_));
     if (dirty_) extractNow();
     if (pickDirty_) updatePick();
     updateSlice();
@@ -1139,6 +1149,11 @@ void Viewer::drawMeasureOverlay()
             d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 3.0f);
             d->AddCircle(p, 5.0f, IM_COL32(80, 230, 255, 255), 12, 1.5f);
         }
+    if (recording_) {
+        char rec[64];
+        std::snprintf(rec, sizeof rec, "REC  %zu views", path_.size());
+        d->AddText(ImVec2(float(camera_.width) - 110.0f, 8.0f), IM_COL32(255, 70, 60, 255), rec);
+    }
     if (measuring_) {
         const char* text =
             measureFirst_ ? "measuring: click the second point" : "measuring: click the first point";
@@ -1317,6 +1332,30 @@ void Viewer::bigShot(const std::string& stem, int scale, bool wait)
     if (wait) {
         bigShot_.wait();
         takeBigShot();
+    }
+}
+
+void Viewer::toggleRecording()
+{
+    if (!recording_) {
+        recording_ = true;
+        path_.clear();
+        path_.push_back(pathCamera(camera_));
+        status_ = "recording the camera path (v stops)";
+        return;
+    }
+    recording_ = false;
+    const std::string stem = "isocut-view-path-" + std::to_string(++pathCount_);
+    const auto txt = opt_.outDir / (stem + ".txt"), json = opt_.outDir / (stem + ".json");
+    try {
+        saveCameraPath(path_, txt);
+        saveSceneAs(json);
+        status_ = "path of " + std::to_string(path_.size()) + " views: isocut-render " + json.string() +
+                  " --camera-path " + txt.string() + " -o frames.png";
+        std::printf("%s\n", status_.c_str());
+    } catch (const Error& e) {
+        status_ = e.what();
+        if (opt_.scripted) ++scriptFailures_;
     }
 }
 

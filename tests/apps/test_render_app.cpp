@@ -236,3 +236,23 @@ TEST(RenderApp, TurntableWritesNumberedFramesStartingAtTheSceneView)
         {(dir / "scene.json").string(), "--turntable", "3", "--axis", "w", "-o", (dir / "x.png").string()},
         dir, "turntable axis 'w': expected x, y, z or up");
 }
+
+TEST(RenderApp, CameraPathRendersOneFramePerCamera)
+{
+    const fs::path dir = scratchDir();
+    writeText(dir / "scene.json", smallScene());
+    writeText(dir / "path.txt", "# eye target up fov\n0 0 3  0 0 0  0 1 0  30\n3 0 0  0 0 0  0 0 1  40\n");
+    const auto r = runApp("isocut-render", {(dir / "scene.json").string(), "--camera-path",
+                                            (dir / "path.txt").string(), "-o", (dir / "f.png").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(pngSize(dir / "f-0000.png"), std::make_pair(8, 6));
+    EXPECT_EQ(pngSize(dir / "f-0001.png"), std::make_pair(8, 6));
+    EXPECT_FALSE(fs::exists(dir / "f-0002.png"));
+    writeText(dir / "bad.txt", "0 0 3  0 0 0  0 1 0\n");
+    expectRefused({(dir / "scene.json").string(), "--camera-path", (dir / "bad.txt").string(), "-o",
+                   (dir / "x.png").string()},
+                  dir, "bad.txt:1: expected 10 numbers (eye, target, up, fov), got 9");
+    expectRefused({(dir / "scene.json").string(), "--camera-path", (dir / "path.txt").string(), "--turntable",
+                   "3", "-o", (dir / "x.png").string()},
+                  dir, "--turntable or --camera-path, not both");
+}

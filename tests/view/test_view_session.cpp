@@ -388,3 +388,25 @@ TEST(ViewSession, ABigScreenshotIsIsocutRenderAtKTimesTheImage)
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(readRgb8(dir / "one.png"), readRgb8(dir / "small.png"));
 }
+
+TEST(ViewSession, ARecordedCameraPathRendersAsFramesEndingOnTheLastView)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "path.txt";
+    std::ofstream(script)
+        << "wait-cast\nkey v\ndrag left 60 60 100 40 5\nscroll 1\nwait 1\nkey v\nwait-cast\n"
+           "screenshot last\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "120x90", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("path of 7 views: isocut-render"), std::string::npos)
+        << s.out;  // start, 5 steps, wheel
+    const auto r = runApp("isocut-render",
+                          {(dir / "isocut-view-path-1.json").string(), "--camera-path",
+                           (dir / "isocut-view-path-1.txt").string(), "-o", (dir / "frame.png").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ASSERT_TRUE(fs::exists(dir / "frame-0006.png"));
+    EXPECT_FALSE(fs::exists(dir / "frame-0007.png"));
+    EXPECT_EQ(readRgb8(dir / "frame-0006.png"), readRgb8(dir / "last.png"));
+    EXPECT_NE(readRgb8(dir / "frame-0000.png"), readRgb8(dir / "last.png"));
+}
