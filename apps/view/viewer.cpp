@@ -96,6 +96,9 @@ class Viewer {
     // into outDir/stem.png (its scene beside it); in the background unless wait.
     void bigShot(const std::string& stem, int scale, bool wait);
     void takeBigShot();  // reports a finished background one
+    // N frames about the view's up, rendered offline by isocut-render --turntable.
+    void turntable(const std::string& stem, int frames, bool wait);
+    int turntableFrames_ = 72;
     std::vector<std::string> surfaceNames() const;
     void frame();
     void drawPanel();
@@ -695,6 +698,11 @@ bool Viewer::stepScript()
             takeCast();
             bigShot(e.name, e.count, true);
             break;
+        case K::Turntable:
+            worker_.waitIdle();
+            takeCast();
+            turntable(e.name, e.count, true);
+            break;
         case K::Resize:
             if (!resizeWindow(int(e.x), int(e.y))) {
                 std::fprintf(stderr, "isocut-view: script line %d: the window did not become %dx%d\n", e.line,
@@ -753,6 +761,11 @@ void Viewer::drawPanel()
         ImGui::SameLine();
         ImGui::SetNextItemWidth(90);
         ImGui::SliderInt("x window", &bigScale_, 1, 16);
+        if (ImGui::Button("turntable"))
+            turntable("isocut-view-turntable-" + std::to_string(++shotCount_), turntableFrames_, false);
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(90);
+        ImGui::SliderInt("frames", &turntableFrames_, 2, 720);
         if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
         drawPickPanel();
@@ -1328,6 +1341,33 @@ void Viewer::bigShot(const std::string& stem, int scale, bool wait)
                    (std::filesystem::exists(app) ? "" : " (no isocut-render there)");
         return "wrote " + png.string() + " (" + std::to_string(w) + "x" + std::to_string(h) +
                ", isocut-render)";
+    });
+    if (wait) {
+        bigShot_.wait();
+        takeBigShot();
+    }
+}
+
+void Viewer::turntable(const std::string& stem, int frames, bool wait)
+{
+    if (bigShot_.valid()) {
+        status_ = "an offline render is still running";
+        return;
+    }
+    const std::filesystem::path json = opt_.outDir / (stem + ".json"), png = opt_.outDir / (stem + ".png");
+    saveSceneAs(json);
+    const std::filesystem::path app = renderApp();
+    // About the view's up: the volume spins as it stands on screen.
+    const std::string cmd = quoted(app.string()) + " " + quoted(json.string()) + " --turntable " +
+                            std::to_string(frames) + " -o " + quoted(png.string()) + " -q";
+    status_ = "rendering a turntable of " + std::to_string(frames) + " frames";
+    bigShot_ = std::async(std::launch::async, [cmd, stem, app, frames, dir = opt_.outDir] {
+        if (std::system(cmd.c_str()) != 0)
+            return "turntable failed: " + cmd +
+                   (std::filesystem::exists(app) ? "" : " (no isocut-render there)");
+        return "wrote " + (dir / (stem + "-0000.png")).string() + " ... (" + std::to_string(frames) +
+               " frames, isocut-render" +
+               (std::filesystem::exists(dir / (stem + ".mp4")) ? ", and " + stem + ".mp4)" : ")");
     });
     if (wait) {
         bigShot_.wait();

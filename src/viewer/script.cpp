@@ -214,6 +214,15 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             e.count = line.count(2);
             if (e.count < 1 || e.count > 16) line.fail("big-shot scale " + words[2] + ": expected 1..16");
             push(ScriptEvent::Kind::BigShot);
+        } else if (cmd == "turntable") {
+            line.expectCount(3, 3, "turntable NAME N");
+            e.name = words[1];
+            if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
+                line.fail("'" + e.name + "': a file name without directories is expected");
+            e.count = line.count(2);
+            if (e.count < 1 || e.count > 100000)
+                line.fail("turntable of " + words[2] + " frames: expected 1..100000");
+            push(ScriptEvent::Kind::Turntable);
         } else if (cmd == "resize") {
             line.expectCount(3, 3, "resize W H");
             e.x = line.count(1);

@@ -25,6 +25,7 @@
 //   slice-shot NAME               NAME.png of the linked slice image
 //   big-shot NAME K               NAME.png: isocut-render of the scene shown at K x the image
 //                                 size (1..16), NAME.json its scene; waits for it
+//   turntable NAME N              NAME-0000.png ...: isocut-render --turntable N of the scene shown
 //   resize W H                    the window to W x H pixels (the render area follows;
 //                                 the viewer waits until the window has that size)
 //   quit
@@ -65,6 +66,7 @@ struct ScriptEvent {
         SlicePick,
         SliceShot,
         BigShot,
+        Turntable,
         Quit
     };
     Kind kind = Kind::Wait;
@@ -74,8 +76,8 @@ struct ScriptEvent {
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code
-    int count = 0;     // Wait: frames; BenchDrag: drags; BigShot: scale
-    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot: file stem
+    int count = 0;     // Wait: frames; BenchDrag: drags; BigShot: scale; Turntable: frames
+    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem
     int line = 0;      // 1-based line in the script, for messages
 };
 

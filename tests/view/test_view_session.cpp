@@ -389,6 +389,21 @@ TEST(ViewSession, ABigScreenshotIsIsocutRenderAtKTimesTheImage)
     EXPECT_EQ(readRgb8(dir / "one.png"), readRgb8(dir / "small.png"));
 }
 
+TEST(ViewSession, ATurntableOfTheSceneShownStartsOnTheView)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "spin.txt";
+    std::ofstream(script) << "wait-cast\nkey b\nwait-cast\nscreenshot view\nturntable spin 6\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "120x90", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("(6 frames, isocut-render"), std::string::npos) << s.out;
+    ASSERT_TRUE(fs::exists(dir / "spin-0005.png"));
+    EXPECT_FALSE(fs::exists(dir / "spin-0006.png"));
+    EXPECT_EQ(readRgb8(dir / "spin-0000.png"), readRgb8(dir / "view.png"));
+    EXPECT_NE(readRgb8(dir / "spin-0002.png"), readRgb8(dir / "view.png"));
+}
+
 TEST(ViewSession, ARecordedCameraPathRendersAsFramesEndingOnTheLastView)
 {
     const fs::path dir = scratchDir();
