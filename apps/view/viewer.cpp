@@ -111,6 +111,7 @@ class Viewer {
     void screenshot(const std::string& stem);
     void saveSceneAs(const std::filesystem::path& file);
     void benchDrag(int count);
+    void benchSlice(int count, int size);
     glm::dvec3 pointUnderMouse() const;
     glm::dvec3 pointAtTargetDepth() const;
     bool overImage(double x, double y) const
@@ -624,6 +625,48 @@ void Viewer::benchDrag(int count)
                 t[0], t[1], t[2], e[0], e[1], u[0], u[1], d[0], d[1]);
 }
 
+// Issue 17's budget for a linked slice: the selected cut (a facing one through
+// the target if none) dragged back and forth, each step's slice sampled,
+// coloured and uploaded at size x size, as a frame of a drag would.
+void Viewer::benchSlice(int count, int size)
+{
+    if (!cast_) return;
+    if (selected_ < 0) {
+        scene_.cuts.push_back(planeFacingViewer(camera_, camera_.target));
+        selectNewCut();
+    }
+    sliceShown_ = true;
+    updateSlice();  // the sampler and the window, once
+    const int keep = sliceSize_;
+    std::vector<double> ms, sampleMs, colourMs;
+    const double step = camera_.distance() * 0.002;
+    for (int i = 0; i < count; ++i) {
+        auto& c = scene_.cuts[std::size_t(selected_)];
+        c = moved(c, (i / 20) % 2 ? -step : step);
+        const auto t0 = Clock::now();
+        sliceFrame_ = sliceFrame(c, cast_->prepared->volume->worldBox(), size, &sliceCamera_);
+        sliceSampler_->sample(sliceFrame_, sliceDensity_);
+        sampleMs.push_back(msSince(t0));
+        const auto t1 = Clock::now();
+        colourSlice(sliceDensity_, size, sliceLook_, sliceImage_);
+        colourMs.push_back(msSince(t1));
+        sliceQuad_->upload(sliceImage_);
+        glFinish();
+        ms.push_back(msSince(t0));
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    std::sort(ms.begin(), ms.end());
+    std::printf(
+        "bench-slice %dx%d, %d slices: median %.2f ms  p95 %.2f  max %.2f  (sample %.2f, colour %.2f)\n",
+        size, size, count, ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back(),
+        median(sampleMs), median(colourMs));
+    sliceSize_ = keep;
+    sliceDirty_ = true;
+}
+
 bool Viewer::stepScript()
 {
     if (scriptWait_ > 0) {
@@ -697,6 +740,11 @@ bool Viewer::stepScript()
             worker_.waitIdle();
             takeCast();
             bigShot(e.name, e.count, true);
+            break;
+        case K::BenchSlice:
+            worker_.waitIdle();
+            takeCast();
+            benchSlice(e.count, e.key);
             break;
         case K::Turntable:
             worker_.waitIdle();
@@ -1014,6 +1062,9 @@ std::vector<std::string> Viewer::surfaceNames() const
     for (std::size_t s = 0; s < scene_.surfaces.size(); ++s)
         names.push_back(scene_.surfaces[s].name.empty() ? "surface " + std::to_string(s + 1)
                                                         : scene_.surfaces[s].name);
+    // A buffer cast for more surfaces than the scene has now names them too.
+    for (std::size_t s = names.size(); s < std::size_t(kMaxSurfaces); ++s)
+        names.push_back("surface " + std::to_string(s + 1));
     return names;
 }
 
@@ -1177,7 +1228,7 @@ void Viewer::drawMeasureOverlay()
 
 void Viewer::updateSlice()
 {
-    if (!sliceShown_ || !cast_ || selected_ < 0 || selected_ >= int(scene_.cuts.size())) return;
+    if (!sliceShown_ || !panel_ || !cast_ || selected_ < 0 || selected_ >= int(scene_.cuts.size())) return;
     const RenderVolume& vol = *cast_->prepared->volume;
     if (&vol != sliceVolume_) {
         sliceVolume_ = &vol;

@@ -230,6 +230,13 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             if (e.x < 1 || e.y < 1 || e.x > 8192 || e.y > 8192)
                 line.fail("a window of " + words[1] + "x" + words[2] + " pixels (1..8192 each)");
             push(ScriptEvent::Kind::Resize);
+        } else if (cmd == "bench-slice") {
+            line.expectCount(3, 3, "bench-slice N SIZE");
+            e.count = line.count(1);
+            e.key = line.count(2);
+            if (e.count < 1) line.fail("bench-slice needs at least 1 slice");
+            if (e.key < 16 || e.key > 4096) line.fail("bench-slice size " + words[2] + ": expected 16..4096");
+            push(ScriptEvent::Kind::BenchSlice);
         } else if (cmd == "quit") {
             line.expectCount(1, 1, "quit");
             push(ScriptEvent::Kind::Quit);

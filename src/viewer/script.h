@@ -20,6 +20,7 @@
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
+//   bench-slice N S               N linked slices of S x S along a dragged cut, each timed
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
 //   slice-shot NAME               NAME.png of the linked slice image
@@ -67,6 +68,7 @@ struct ScriptEvent {
         SliceShot,
         BigShot,
         Turntable,
+        BenchSlice,
         Quit
     };
     Kind kind = Kind::Wait;
@@ -75,7 +77,7 @@ struct ScriptEvent {
         y = 0;  // Move, Pick: window pixels; SlicePick: slice pixels; Scroll: y = wheel steps; Resize: W, H
     MouseButton button = MouseButton::Left;
     int mods = 0;
-    int key = 0;       // GLFW key code
+    int key = 0;       // GLFW key code; BenchSlice: the slice size
     int count = 0;     // Wait: frames; BenchDrag: drags; BigShot: scale; Turntable: frames
     std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem
     int line = 0;      // 1-based line in the script, for messages

@@ -107,7 +107,8 @@ void colourSlice(const std::vector<float>& d, int n, const SliceLook& look, Rgb8
     if (d.size() != std::size_t(n) * std::size_t(n)) throw Error("colourSlice: density and size differ");
     if (out.width != n || out.height != n) out = Rgb8Image(n, n);
     const ColourTable& table = colourTable(look.map);
-    for (int y = 0; y < n; ++y)
+    // Rows in parallel; each writes its own pixels only.
+    tbb::parallel_for(0, n, [&](int y) {
         for (int x = 0; x < n; ++x) {
             const float v = d[std::size_t(y) * std::size_t(n) + std::size_t(x)];
             Rgb8 c = look.background;
@@ -120,6 +121,7 @@ void colourSlice(const std::vector<float>& d, int n, const SliceLook& look, Rgb8
             p[1] = c.g;
             p[2] = c.b;
         }
+    });
     for (std::size_t s = 0; s < look.thresholds.size(); ++s) {
         const float T = look.thresholds[s];
         const Rgb8 c = s < look.contourColours.size() ? look.contourColours[s] : Rgb8{255, 255, 255};
@@ -128,7 +130,7 @@ void colourSlice(const std::vector<float>& d, int n, const SliceLook& look, Rgb8
             valid = v == v;
             return v > T;
         };
-        for (int y = 0; y < n; ++y)
+        tbb::parallel_for(0, n, [&](int y) {
             for (int x = 0; x < n; ++x) {
                 bool ok = false, okR = false, okD = false;
                 const bool here = in(x, y, ok);
@@ -141,6 +143,7 @@ void colourSlice(const std::vector<float>& d, int n, const SliceLook& look, Rgb8
                 p[1] = c.g;
                 p[2] = c.b;
             }
+        });
     }
 }
 

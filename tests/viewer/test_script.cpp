@@ -45,9 +45,10 @@ TEST(Script, ParsesEveryCommand)
                                 "slice-shot sl\n"
                                 "big-shot big 3\n"
                                 "turntable spin 24\n"
+                                "bench-slice 40 512\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 19u);
+    ASSERT_EQ(ev.size(), 20u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -91,7 +92,10 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[17].kind, Kind::Turntable);
     EXPECT_EQ(ev[17].name, "spin");
     EXPECT_EQ(ev[17].count, 24);
-    EXPECT_EQ(ev[18].kind, Kind::Quit);
+    EXPECT_EQ(ev[18].kind, Kind::BenchSlice);
+    EXPECT_EQ(ev[18].count, 40);
+    EXPECT_EQ(ev[18].key, 512);
+    EXPECT_EQ(ev[19].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)
@@ -148,6 +152,7 @@ TEST(Script, ErrorsNameTheLineAndTheProblem)
     EXPECT_EQ(errorOf("pick 1"), "s.txt:1: expected 'pick X Y'");
     EXPECT_EQ(errorOf("big-shot b 17"), "s.txt:1: big-shot scale 17: expected 1..16");
     EXPECT_EQ(errorOf("turntable t 0"), "s.txt:1: turntable of 0 frames: expected 1..100000");
+    EXPECT_EQ(errorOf("bench-slice 3 8"), "s.txt:1: bench-slice size 8: expected 16..4096");
     EXPECT_EQ(errorOf("big-shot a/b 2"), "s.txt:1: 'a/b': a file name without directories is expected");
     EXPECT_EQ(errorOf("resize 0 600"), "s.txt:1: a window of 0x600 pixels (1..8192 each)");
     EXPECT_EQ(errorOf("resize 80.5 600"), "s.txt:1: '80.5' is not a count (a whole number >= 0)");
