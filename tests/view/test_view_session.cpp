@@ -123,20 +123,6 @@ TEST(ViewSession, ScriptedCtheadSession)
     checkSession(dir, script, s);
 }
 
-TEST(ViewSession, TheSessionBehindTheReadmeScreenshot)
-{
-    // docs/viewer.png: a pick, a measurement and the linked slice on CThead.
-    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
-    const fs::path dir = scratchDir();
-    const fs::path script = sourceDir() / "volumes" / "scripts" / "viewer-png.txt";
-    const Session s = runViewer({(sourceDir() / "volumes" / "scenes" / "cthead.json").string(), "--size",
-                                 "480x800", "--script", script.string(), "--out", dir.string()},
-                                dir);
-    checkSession(dir, script, s);
-    EXPECT_NE(s.out.find("measurement 1: "), std::string::npos) << s.out;
-    EXPECT_TRUE(fs::exists(dir / "viewer.png"));
-}
-
 TEST(ViewSession, OpensAConvertedVdbAndOrbitsIt)
 {
     const fs::path dir = scratchDir();

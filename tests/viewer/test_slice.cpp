@@ -18,6 +18,19 @@ using namespace isocut;
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__OPTIMIZE__)
+constexpr bool kTimed = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) ||                                   \
+    __has_feature(undefined_behavior_sanitizer)
+constexpr bool kTimed = false;
+#else
+constexpr bool kTimed = true;
+#endif
+#else
+constexpr bool kTimed = true;
+#endif
+
 PreparedScene sphere(const std::string& spec = "sphere:res=41x41x21")
 {
     Scene s;
@@ -243,5 +256,7 @@ TEST(Slice, A512SliceTakesAFrame)
     }
     std::sort(ms.begin(), ms.end());
     std::printf("slice 512x512: median %.2f ms, max %.2f ms\n", ms[ms.size() / 2], ms.back());
-    EXPECT_LT(ms[ms.size() / 2], 100.0);
+    // Under sanitizers or without optimisation each sample costs 10-50x more
+    // (as tests/robustness/ray_budget.h says of rays): there only printed.
+    if (kTimed) EXPECT_LT(ms[ms.size() / 2], 100.0);
 }
