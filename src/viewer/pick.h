@@ -6,8 +6,8 @@
 // caps, the innermost one the ray is in there, as the extraction colours it).
 // Its world point is the pixel's camera ray at the shown depth; the index point
 // is that through the volume's world->index transform, and the density there
-// is trilinear in the density grid (OpenVDB's BoxSampler: 0 = no grid value
-// outside the domain but the grid's background). A pick costs the pixel's hits
+// is trilinear in the density grid (OpenVDB's BoxSampler; outside the domain
+// it reads the grid's background value). A pick costs the pixel's hits
 // and a few planes, microseconds, so the viewer picks on every mouse move.
 #pragma once
 
