@@ -171,6 +171,7 @@ class Viewer {
     struct SlicePoint {
         glm::dvec3 world{0.0};
         float density = 0.0f;
+        Pick seen;  // what the 3D view shows on the ray through the point
     };
     std::optional<SlicePoint> slicePick_;
 
@@ -726,9 +727,9 @@ bool Viewer::stepScript()
             updateSlice();
             slicePick(e.x, e.y);
             if (slicePick_)
-                std::printf("slice-pick %g %g: world %.6g %.6g %.6g  density %.6g\n", e.x, e.y,
+                std::printf("slice-pick %g %g: world %.6g %.6g %.6g  density %.6g  | in 3D: %s\n", e.x, e.y,
                             slicePick_->world.x, slicePick_->world.y, slicePick_->world.z,
-                            double(slicePick_->density));
+                            double(slicePick_->density), describe(slicePick_->seen, surfaceNames()).c_str());
             else
                 std::printf("slice-pick %g %g: nothing (no slice shown)\n", e.x, e.y);
             break;
@@ -1125,8 +1126,10 @@ void Viewer::drawPickPanel()
     }
     const auto names = surfaceNames();
     if (pick_.what == Pick::What::Surface)
-        ImGui::Text("%s, %s", names[std::size_t(pick_.surface)].c_str(),
-                    pick_.crossing == Crossing::Exit ? "leaving (inside face)" : "entering");
+        ImGui::Text("%s%s", names[std::size_t(pick_.surface)].c_str(),
+                    !pick_.crossingKnown               ? ""
+                    : pick_.crossing == Crossing::Exit ? ", leaving (inside face)"
+                                                       : ", entering");
     else
         ImGui::Text("cap of %s on cut %d", names[std::size_t(pick_.surface)].c_str(), pick_.plane);
     ImGui::Text("world (%.5g, %.5g, %.5g)", pick_.world.x, pick_.world.y, pick_.world.z);
@@ -1284,6 +1287,18 @@ void Viewer::slicePick(double px, double py)
     SlicePoint sp;
     sp.world = sliceFrame_.world(px, py);
     sp.density = sliceSampler_->at(sp.world);
+    // In 3D: the pick at the point's pixel, from the buffer like a mouse pick.
+    if (cast_)
+        if (const auto q = RayGenerator(castCamera_).project(sp.world))
+            if (q->x >= 0 && q->y >= 0 && q->x < castCamera_.width && q->y < castCamera_.height) try {
+                    const CastOptions o = options();
+                    const CutView view(castCamera_, o.cuts);
+                    const CutShader shader(view, settingsFor(o).style(), cast_->buffer.layout());
+                    sp.seen = pickPixel(cast_->buffer, shader, castCamera_, *cast_->prepared->volume,
+                                        int(q->x), int(q->y));
+                } catch (const Error& e) {
+                    status_ = std::string("slice pick: ") + e.what();
+                }
     slicePick_ = sp;
 }
 
@@ -1348,6 +1363,17 @@ void Viewer::drawSlicePanel()
         d->AddCircle(ImVec2(o.x + float(q.x), o.y + float(q.y)), 4.0f, IM_COL32(80, 230, 255, 255), 12, 2.0f);
         ImGui::Text("slice pick (%.4g, %.4g, %.4g)\ndensity %.5g", slicePick_->world.x, slicePick_->world.y,
                     slicePick_->world.z, double(slicePick_->density));
+        const Pick& seen = slicePick_->seen;
+        if (seen.what == Pick::What::Nothing) {
+            ImGui::TextUnformatted("in 3D: nothing shown there");
+        } else {
+            const auto names = surfaceNames();
+            const bool here =
+                glm::length(seen.world - slicePick_->world) <= 1e-4 * (1.0 + double(seen.depth));
+            ImGui::Text("in 3D: %s%s, %s", seen.what == Pick::What::Cap ? "cap of " : "",
+                        names[std::size_t(seen.surface)].c_str(),
+                        here ? "this point" : "in front of it or behind a cut");
+        }
     }
     ImGui::Text("%dx%d, %.2f ms a slice", sliceSize_, sliceSize_, sliceMs_);
 }

@@ -54,6 +54,7 @@ Pick pickPixel(const HitBuffer& buffer, const CutShader& shader, const Camera& c
     if (!std::isfinite(d)) return p;
     p.depth = d;
     const bool crossings = buffer.layout().has(Channel::SurfaceKind);
+    p.crossingKnown = crossings;
 
     // The solids around the eye, then each hit strictly before d: the state the
     // extraction draws a cap at d with (cut/extract.h). Innermost last.
@@ -120,7 +121,9 @@ std::string describe(const Pick& p, const std::vector<std::string>& names)
     char buf[512];
     std::string what;
     if (p.what == Pick::What::Surface)
-        what = surfaceName(p.surface, names) + (p.crossing == Crossing::Exit ? " (leaving)" : " (entering)");
+        what = surfaceName(p.surface, names) + (!p.crossingKnown               ? ""
+                                                : p.crossing == Crossing::Exit ? " (leaving)"
+                                                                               : " (entering)");
     else
         what = "cap of " + surfaceName(p.surface, names) + " on cut " + std::to_string(p.plane);
     std::snprintf(buf, sizeof buf, "world %.6g %.6g %.6g  index %.6g %.6g %.6g  density %.6g  depth %.6g",

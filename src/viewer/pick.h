@@ -34,7 +34,8 @@ struct Pick {
     int x = -1, y = -1;                                    // the buffer pixel
     float depth = std::numeric_limits<float>::infinity();  // as stored (Surface) or as cut (Cap)
     int surface = -1;                     // Surface: the hit's surface; Cap: the solid the cap shows
-    Crossing crossing = Crossing::Enter;  // Surface: into or out of its solid
+    Crossing crossing = Crossing::Enter;  // Surface: into or out of its solid, when known:
+    bool crossingKnown = false;           // the buffer keeps crossings (several surfaces or caps)
     int plane = -1;                       // Cap: the plane's index in the cut set
     std::uint64_t inside = 0;             // bit s: the point lies in surface s's solid (needs crossings)
     glm::dvec3 world{0.0}, index{0.0};

@@ -245,7 +245,8 @@ TEST(ViewSession, PicksReportTheSurfaceOrCapUnderTheMouse)
         if (line.rfind("pick ", 0) == 0) picks.push_back(line);
     ASSERT_EQ(picks.size(), 3u) << s.out;
     // The sphere's front, on its surface: |world| = 0.75, density ~ T = 0.
-    EXPECT_NE(picks[0].find("pick 80 80: surface 1 (entering)"), std::string::npos) << picks[0];
+    // One surface and no caps: the buffer keeps no crossings, so no "entering".
+    EXPECT_NE(picks[0].find("pick 80 80: surface 1  world"), std::string::npos) << picks[0];
     const auto w = numbersAfter(picks[0], "world", 3), d = numbersAfter(picks[0], "density", 1);
     ASSERT_EQ(w.size(), 3u);
     ASSERT_EQ(d.size(), 1u);
@@ -353,6 +354,36 @@ TEST(ViewSession, TheLinkedSliceFollowsTheSelectedCutAndPicksOnItsPlane)
     EXPECT_GE(first.width, 64);
     EXPECT_EQ(first.width, first.height);
     EXPECT_NE(first, moved);
+    // Each click also says what the 3D view shows on the ray through it: the
+    // x = 0 plane is seen edge-on from +z, so the sphere's front.
+    EXPECT_NE(picks[0].find("| in 3D: surface 1  world"), std::string::npos) << picks[0];
+}
+
+TEST(ViewSession, AClickInTheSliceOfACappedCutPicksThatPointIn3D)
+{
+    // A cut facing the viewer through the sphere, capped: the slice is the
+    // cap, so a click in it is the 3D pick of the cap at the same point.
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "slice3d.txt";
+    std::ofstream(script)
+        << "wait-cast\nmove 80 80\nkey c\nkey k\ndrag left 80 80 80 50 3 ctrl\nwait-cast\nkey l\n"
+           "wait 1\nslice-pick 140 160\nquit\n";
+    const Session s = runViewer(
+        {"-g", "sphere:res=48", "--size", "160x160", "--script", script.string(), "--out", dir.string()},
+        dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    const auto at = s.out.find("slice-pick 140 160: ");
+    ASSERT_NE(at, std::string::npos) << s.out;
+    const std::string line = s.out.substr(at, s.out.find('\n', at) - at);
+    const auto bar = line.find(" | in 3D: ");
+    ASSERT_NE(bar, std::string::npos) << line;
+    const std::string inSlice = line.substr(0, bar), in3d = line.substr(bar);
+    EXPECT_NE(in3d.find("cap of surface 1 on cut 0"), std::string::npos) << line;
+    const auto w = numbersAfter(inSlice, "world", 3), w3 = numbersAfter(in3d, "world", 3);
+    ASSERT_EQ(w.size(), 3u);
+    ASSERT_EQ(w3.size(), 3u);
+    for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(w[std::size_t(i)], w3[std::size_t(i)], 0.02) << line;  // a pixel apart at most
 }
 
 TEST(ViewSession, ABigScreenshotIsIsocutRenderAtKTimesTheImage)

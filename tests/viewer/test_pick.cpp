@@ -109,6 +109,7 @@ TEST(Pick, ASurfaceHitIsWhereProbeModeFindsIt)
             const Pick p = s.pick(x, y);
             ASSERT_EQ(p.what, Pick::What::Surface);
             EXPECT_EQ(p.surface, 0);
+            EXPECT_FALSE(p.crossingKnown);  // one surface, no caps: no crossings kept
             const auto probe = probePixel(s, x, y);
             ASSERT_FALSE(probe.empty());
             EXPECT_LT(glm::length(p.world - toWorld(s, probe[0].point)), 0.5 * voxel);
@@ -156,6 +157,7 @@ TEST(Pick, ACarvedFrontShowsTheSolidBehindItLeaving)
     ASSERT_EQ(p.what, Pick::What::Surface);
     EXPECT_EQ(p.surface, 1);
     EXPECT_EQ(p.crossing, Crossing::Exit);
+    EXPECT_TRUE(p.crossingKnown);
     EXPECT_NEAR(p.world.z, -0.45, 2.0 / 47.0);
     EXPECT_TRUE(p.inside & 1u);  // still inside the outer solid
     EXPECT_NE(describe(p, {"outer", "inner"}).find("inner (leaving)"), std::string::npos);
