@@ -1,8 +1,11 @@
 // isocut-render: the offline renderer. A scene file (or flags) in; a PNG image,
 // EXR depth and hit-count images out; or, in probe mode, every hit of given
 // index-space rays as CSV.
+#include "camera/camera_path.h"
+#include "camera/turntable.h"
 #include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
+#include "measure/measurement.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/probe.h"
@@ -17,6 +20,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -108,6 +112,7 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
         extractImage(buffer, prepared.camera, job.cuts, settings, img);
         const double tExtract = secondsSince(t0);
         const fs::path out = job.name.empty() ? imagePath : named(imagePath, job.name);
+        drawMeasurements(img.colour, prepared.camera, scene.measurements);
         writePng(out, img.colour);
         if (opts.depth) writeExr(job.name.empty() ? depthPath : named(depthPath, job.name), img.depth);
         if (!quiet)
@@ -116,6 +121,55 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
                         job.cuts.planes().size() == 1 ? " " : "s", tExtract * 1e3, out.string().c_str());
     }
     if (!quiet) std::printf("times      load+classify %.3f s, buffer %.4f s\n", tLoad, tBuffer);
+    return 0;
+}
+
+std::string shellQuote(const std::string& s)
+{
+    std::string r = "'";
+    for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return r + "'";
+}
+
+// One frame per camera (a turntable's, or a recorded path's), each cast
+// directly with the scene's cuts (fixed in the world, so they stay with the
+// volume), to <image>-0000.png ...; then an MP4 beside them when ffmpeg is on
+// the PATH.
+int renderFrames(const Scene& scene, const PreparedScene& prepared, const fs::path& imagePath,
+                 const std::vector<Camera>& cameras, const std::string& what, bool quiet)
+{
+    const int frames = int(cameras.size());
+    const auto t0 = Clock::now();
+    const fs::path dir = imagePath.parent_path();
+    const std::string stem = imagePath.stem().string(), ext = imagePath.extension().string();
+    auto frameName = [&](int k) {
+        char n[16];
+        std::snprintf(n, sizeof n, "-%04d", k);
+        return dir / (stem + n + ext);
+    };
+    for (int k = 0; k < frames; ++k) {
+        const Camera& c = cameras[std::size_t(k)];
+        CastOptions o = prepared.cast;
+        applySceneOptions(o, scene, c);  // lights at the eye follow it
+        CastImage img = castImage(*prepared.volume, c, o);
+        drawMeasurements(img.colour, c, scene.measurements);
+        writePng(frameName(k), img.colour);
+    }
+    if (!quiet)
+        std::printf("frames     %d (%s) in %.3f s -> %s ... %s\n", frames, what.c_str(), secondsSince(t0),
+                    frameName(0).string().c_str(), frameName(frames - 1).string().c_str());
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+        if (!quiet)
+            std::printf("mp4        not made: no ffmpeg on the PATH (the PNG frames are the movie)\n");
+        return 0;
+    }
+    const fs::path mp4 = dir / (stem + ".mp4");
+    const std::string cmd =
+        "ffmpeg -y -loglevel error -framerate 30 -i " + shellQuote((dir / (stem + "-%04d" + ext)).string()) +
+        " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -pix_fmt yuv420p " + shellQuote(mp4.string());
+    if (std::system(cmd.c_str()) != 0)
+        throw Error("ffmpeg failed making " + mp4.string() + " (the frames are there)");
+    if (!quiet) std::printf("mp4        %s (ffmpeg)\n", mp4.string().c_str());
     return 0;
 }
 
@@ -135,6 +189,8 @@ int main(int argc, char** argv)
     std::string sceneFile, output, depth, hits, raysFile, csv;
     SceneOverrides overrides;
     bool quiet = false, direct = false;
+    int scale = 1, turntable = 0;
+    std::string axis = "up", cameraPath;
     std::string saveBuffer, loadBuffer;
     app.add_option("scene", sceneFile, "Scene file (JSON, docs/SCENE.md)");
     app.add_option("--volume", overrides.volume,
@@ -171,10 +227,17 @@ int main(int argc, char** argv)
     app.add_flag("--direct", direct,
                  "Cast each image directly (the paper's 'cast image'), even when the scene has cut sets");
     double flatBudgetMb = double(kDefaultFlatBitsBudget >> 20);
-    app.add_option(
-           "--flat-budget", flatBudgetMb,
-           "MB the flat traversal's dense bit volume may take; past it flat is refused (default 1024)")
+    app.add_option("--flat-budget", flatBudgetMb,
+                   "MB the flat traversal's dense bit volume may take; past it flat is refused (default 1024)")
         ->check(CLI::PositiveNumber);
+    app.add_option("--scale", scale,
+                   "Render at K times the scene's image size (1..16), e.g. a big screenshot");
+    app.add_option(
+        "--turntable", turntable,
+        "N frames turning about the target, to <image>-0000.png ... (and <image>.mp4 with ffmpeg)");
+    app.add_option("--axis", axis, "Turntable axis: x, y, z or up (the camera's up, default)");
+    app.add_option("--camera-path", cameraPath,
+                   "A recorded camera path (isocut-view 'v'): one frame per camera, <image>-0000.png ...");
     app.add_flag("-q,--quiet", quiet, "Print only errors");
     CLI11_PARSE(app, argc, argv);
 
@@ -184,6 +247,22 @@ int main(int argc, char** argv)
         Scene scene;
         if (!sceneFile.empty()) scene = loadScene(sceneFile, fs::current_path());
         applyOverrides(scene, overrides);
+        if (scale < 1 || scale > 16) throw Error("--scale " + std::to_string(scale) + ": expected 1..16");
+        if (long(scene.camera.width) * scale > 65536 || long(scene.camera.height) * scale > 65536)
+            throw Error("--scale " + std::to_string(scale) + ": the image would pass 65536 pixels a side");
+        scene.camera.width *= scale;
+        scene.camera.height *= scale;
+        if (turntable < 0 || turntable > 100000)
+            throw Error("--turntable " + std::to_string(turntable) + ": expected 1..100000 frames");
+        if ((turntable > 0 || !cameraPath.empty()) &&
+            (!raysFile.empty() || !loadBuffer.empty() || !saveBuffer.empty()))
+            throw Error(
+                "--turntable and --camera-path render images: not with --rays, --buffer or --load-buffer");
+        if (turntable > 0 && !cameraPath.empty()) throw Error("--turntable or --camera-path, not both");
+        const std::vector<PathCamera> path =
+            cameraPath.empty() ? std::vector<PathCamera>{} : loadCameraPath(cameraPath);
+        if (turntable > 0)
+            turntableAxis(Camera{}, axis == "up" ? "x" : axis);  // an unknown axis, before the load
 
         const PreparedScene prepared = prepareScene(scene);
         const RenderVolume& vol = *prepared.volume;
@@ -213,6 +292,20 @@ int main(int argc, char** argv)
             return 0;
         }
 
+        const fs::path framesPath = !output.empty() ? fs::path(output) : scene.output.image;
+        if (turntable > 0) {
+            const glm::dvec3 ax = turntableAxis(prepared.camera, axis);
+            std::vector<Camera> cams;
+            for (int k = 0; k < turntable; ++k)
+                cams.push_back(turntableFrame(prepared.camera, ax, k, turntable));
+            return renderFrames(scene, prepared, framesPath, cams, "turntable about " + axis, quiet);
+        }
+        if (!path.empty()) {
+            std::vector<Camera> cams;
+            for (const PathCamera& p : path) cams.push_back(withPath(prepared.camera, p));
+            return renderFrames(scene, prepared, framesPath, cams, "camera path " + cameraPath, quiet);
+        }
+
         if (saveBuffer.empty() && !scene.output.buffer.empty() && loadBuffer.empty())
             saveBuffer = scene.output.buffer;
         const bool bufferMode =
@@ -224,11 +317,12 @@ int main(int argc, char** argv)
         opts.depth = !depth.empty() || !scene.output.depth.empty();
         opts.hitCount = !hits.empty() || !scene.output.hits.empty();
         t0 = Clock::now();
-        const CastImage img = castImage(vol, prepared.camera, opts);
+        CastImage img = castImage(vol, prepared.camera, opts);
         const double tCast = secondsSince(t0);
 
         t0 = Clock::now();
         const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
+        drawMeasurements(img.colour, prepared.camera, scene.measurements);
         writePng(imagePath, img.colour);
         const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
         if (opts.depth) writeExr(depthPath, img.depth);

@@ -3,8 +3,10 @@
 #include "help.h"
 #include "image_quad.h"
 
+#include "camera/camera_path.h"
 #include "camera/framing.h"
 #include "image/image_file.h"
+#include "measure/measurement.h"
 #include "render/cast_buffer.h"
 #include "render/render_volume.h"
 #include "render/scene_setup.h"
@@ -12,6 +14,9 @@
 #include "util/error.h"
 #include "viewer/cast_worker.h"
 #include "viewer/cut_editing.h"
+#include "viewer/layout.h"
+#include "viewer/pick.h"
+#include "viewer/slice.h"
 
 #define GLFW_INCLUDE_GLEXT
 #include <GLFW/glfw3.h>
@@ -25,7 +30,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <limits>
 #include <thread>
+#include <unistd.h>
 
 namespace isocut::view {
 
@@ -71,6 +79,27 @@ class Viewer {
   private:
     void openWindow();
     void closeWindow();
+    void relayout();                  // the render area after a window or panel change
+    bool resizeWindow(int w, int h);  // script: false when the window did not take the size
+    void drawHint();
+    void updatePick();  // what is under the mouse, from the shown buffer
+    void drawPickOverlay();
+    void drawPickPanel();
+    void drawMeasurePanel();
+    void drawMeasureOverlay();
+    void placeMeasurePoint();  // a click while measuring: the pick under the mouse
+    void updateSlice();        // the linked slice of the selected cut, when shown and changed
+    void drawSlicePanel();
+    void slicePick(double px, double py);  // a click in the slice: that point of the plane
+    void writeSlice(const std::string& stem);
+    // The scene shown, rendered offline by isocut-render at K x the image size
+    // into outDir/stem.png (its scene beside it); in the background unless wait.
+    void bigShot(const std::string& stem, int scale, bool wait);
+    void takeBigShot();  // reports a finished background one
+    // N frames about the view's up, rendered offline by isocut-render --turntable.
+    void turntable(const std::string& stem, int frames, bool wait);
+    int turntableFrames_ = 72;
+    std::vector<std::string> surfaceNames() const;
     void frame();
     void drawPanel();
     bool stepScript();  // false once the script has ended
@@ -82,6 +111,7 @@ class Viewer {
     void screenshot(const std::string& stem);
     void saveSceneAs(const std::filesystem::path& file);
     void benchDrag(int count);
+    void benchSlice(int count, int size);
     glm::dvec3 pointUnderMouse() const;
     glm::dvec3 pointAtTargetDepth() const;
     bool overImage(double x, double y) const
@@ -113,7 +143,44 @@ class Viewer {
     GLFWwindow* window_ = nullptr;
     std::unique_ptr<ImageQuad> quad_;
     int winW_ = 0, winH_ = 0;
+    ViewLayout layout_;
     bool help_ = false, panel_ = true, quit_ = false;
+    bool hint_ = true;  // the one-line hint over the image, until the first interaction
+    Pick pick_;         // under the mouse
+    bool pickDirty_ = true;
+    double pickMs_ = 0;
+    bool measuring_ = false;                  // clicks place measurement points
+    std::optional<glm::dvec3> measureFirst_;  // the first point of the next measurement
+
+    // The linked slice ('l'): the selected cut's plane sampled (viewer/slice.h).
+    bool sliceShown_ = false;
+    int sliceSize_ = 300;
+    const RenderVolume* sliceVolume_ = nullptr;
+    std::unique_ptr<SliceSampler> sliceSampler_;
+    std::optional<CutPlaneSpec> sliceCut_;  // what the slice shows now
+    Camera sliceCamera_;                    // the view it is oriented by
+    SliceFrame sliceFrame_;
+    std::vector<float> sliceDensity_;
+    Rgb8Image sliceImage_;
+    SliceLook sliceLook_;
+    float sliceLevel_ = 0.5f, sliceWindow_ = 1.0f;  // window/level over the density
+    float sliceLo_ = 0.0f, sliceHi_ = 1.0f;         // the sliders' range
+    bool sliceDirty_ = true, sliceAutoWindow_ = true;
+    double sliceMs_ = 0;
+    std::unique_ptr<ImageQuad> sliceQuad_;  // its texture
+    struct SlicePoint {
+        glm::dvec3 world{0.0};
+        float density = 0.0f;
+        Pick seen;  // what the 3D view shows on the ray through the point
+    };
+    std::optional<SlicePoint> slicePick_;
+
+    int bigScale_ = 4;
+    bool recording_ = false;  // 'v': the camera path, one entry per changed view
+    std::vector<PathCamera> path_;
+    int pathCount_ = 0;
+    void toggleRecording();
+    std::future<std::string> bigShot_;  // the message when done
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -224,11 +291,13 @@ void Viewer::extractNow()
     try {
         CastOptions o = options();
         extractImage(cast_->buffer, castCamera_, o.cuts, settingsFor(o), image_);
+        drawMeasurements(image_.colour, castCamera_, scene_.measurements);  // as isocut-render draws them
     } catch (const Error& e) {
         status_ = e.what();
         return;
     }
     extractMs_ = msSince(t0);
+    pickDirty_ = true;
     const auto t1 = Clock::now();
     quad_->upload(image_.colour);
     uploadMs_ = msSince(t1);
@@ -266,6 +335,7 @@ void Viewer::mouseMove(double x, double y)
 {
     const glm::dvec2 m(x, y), d = m - mouse_;
     mouse_ = m;
+    pickDirty_ = true;
     if (drag_ == Drag::None) return;
     const glm::dvec2 total = m - dragStart_;
     switch (drag_) {
@@ -310,9 +380,15 @@ void Viewer::mouseMove(double x, double y)
 
 void Viewer::mouseButton(MouseButton b, bool press, int mods)
 {
+    if (press && overImage(mouse_.x, mouse_.y)) hint_ = false;
     if (!press) {
         const Drag was = drag_;
         drag_ = Drag::None;
+        // A click (no drag) while measuring places a point; the view stays.
+        if (measuring_ && was == Drag::Orbit && glm::length(mouse_ - dragStart_) < 3.0) {
+            camera_ = dragCamera_;
+            placeMeasurePoint();
+        }
         if ((was == Drag::Orbit || was == Drag::Pan || was == Drag::Zoom) && !(camera_ == submitted_))
             recast();
         return;
@@ -337,6 +413,7 @@ void Viewer::mouseButton(MouseButton b, bool press, int mods)
 
 void Viewer::scroll(double dy)
 {
+    hint_ = false;
     camera_ = zoom(camera_, std::pow(0.9, dy));
     recast();
 }
@@ -349,6 +426,7 @@ void Viewer::key(int key, int mods)
         cutsChanged();
     };
     const bool haveSel = selected_ >= 0 && selected_ < int(scene_.cuts.size());
+    hint_ = false;
     switch (key) {
     case GLFW_KEY_ESCAPE:
     case GLFW_KEY_Q:
@@ -358,8 +436,10 @@ void Viewer::key(int key, int mods)
     case GLFW_KEY_H:
         help_ = !help_;
         break;
+    case GLFW_KEY_F2:
     case GLFW_KEY_P:
         panel_ = !panel_;
+        relayout();
         break;
     case GLFW_KEY_C:
         addCuts({planeFacingViewer(camera_, pointUnderMouse())});
@@ -410,6 +490,18 @@ void Viewer::key(int key, int mods)
         if (cast_ && !cast_->buffer.layout().has(Channel::SurfaceKind)) recast();
         dirty_ = true;
         break;
+    case GLFW_KEY_V:
+        toggleRecording();
+        break;
+    case GLFW_KEY_L:
+        sliceShown_ = !sliceShown_;
+        if (sliceShown_ && !haveSel && !scene_.cuts.empty()) selected_ = 0;
+        sliceDirty_ = true;
+        break;
+    case GLFW_KEY_D:
+        measuring_ = !measuring_;
+        measureFirst_.reset();
+        break;
     case GLFW_KEY_T:
         scene_.effects.translucency = !scene_.effects.translucency;
         dirty_ = true;
@@ -421,6 +513,9 @@ void Viewer::key(int key, int mods)
     case GLFW_KEY_S:
         if (mods & kModCtrl)
             saveSceneAs(opt_.saveFile);
+        else if (mods & kModShift)
+            bigShot("isocut-view-" + std::to_string(++shotCount_) + "-x" + std::to_string(bigScale_),
+                    bigScale_, false);
         else
             pendingShot_ = "isocut-view-" + std::to_string(++shotCount_);
         break;
@@ -531,6 +626,48 @@ void Viewer::benchDrag(int count)
                 t[0], t[1], t[2], e[0], e[1], u[0], u[1], d[0], d[1]);
 }
 
+// Issue 17's budget for a linked slice: the selected cut (a facing one through
+// the target if none) dragged back and forth, each step's slice sampled,
+// coloured and uploaded at size x size, as a frame of a drag would.
+void Viewer::benchSlice(int count, int size)
+{
+    if (!cast_) return;
+    if (selected_ < 0) {
+        scene_.cuts.push_back(planeFacingViewer(camera_, camera_.target));
+        selectNewCut();
+    }
+    sliceShown_ = true;
+    updateSlice();  // the sampler and the window, once
+    const int keep = sliceSize_;
+    std::vector<double> ms, sampleMs, colourMs;
+    const double step = camera_.distance() * 0.002;
+    for (int i = 0; i < count; ++i) {
+        auto& c = scene_.cuts[std::size_t(selected_)];
+        c = moved(c, (i / 20) % 2 ? -step : step);
+        const auto t0 = Clock::now();
+        sliceFrame_ = sliceFrame(c, cast_->prepared->volume->worldBox(), size, &sliceCamera_);
+        sliceSampler_->sample(sliceFrame_, sliceDensity_);
+        sampleMs.push_back(msSince(t0));
+        const auto t1 = Clock::now();
+        colourSlice(sliceDensity_, size, sliceLook_, sliceImage_);
+        colourMs.push_back(msSince(t1));
+        sliceQuad_->upload(sliceImage_);
+        glFinish();
+        ms.push_back(msSince(t0));
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    std::sort(ms.begin(), ms.end());
+    std::printf(
+        "bench-slice %dx%d, %d slices: median %.2f ms  p95 %.2f  max %.2f  (sample %.2f, colour %.2f)\n",
+        size, size, count, ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back(),
+        median(sampleMs), median(colourMs));
+    sliceSize_ = keep;
+    sliceDirty_ = true;
+}
+
 bool Viewer::stepScript()
 {
     if (scriptWait_ > 0) {
@@ -581,6 +718,47 @@ bool Viewer::stepScript()
         case K::BenchDrag:
             benchDrag(e.count);
             break;
+        case K::Pick:
+            mouseMove(e.x, e.y);
+            updatePick();
+            std::printf("pick %g %g: %s\n", e.x, e.y, describe(pick_, surfaceNames()).c_str());
+            break;
+        case K::SlicePick:
+            updateSlice();
+            slicePick(e.x, e.y);
+            if (slicePick_)
+                std::printf("slice-pick %g %g: world %.6g %.6g %.6g  density %.6g  | in 3D: %s\n", e.x, e.y,
+                            slicePick_->world.x, slicePick_->world.y, slicePick_->world.z,
+                            double(slicePick_->density), describe(slicePick_->seen, surfaceNames()).c_str());
+            else
+                std::printf("slice-pick %g %g: nothing (no slice shown)\n", e.x, e.y);
+            break;
+        case K::SliceShot:
+            updateSlice();
+            writeSlice(e.name);
+            break;
+        case K::BigShot:
+            worker_.waitIdle();
+            takeCast();
+            bigShot(e.name, e.count, true);
+            break;
+        case K::BenchSlice:
+            worker_.waitIdle();
+            takeCast();
+            benchSlice(e.count, e.key);
+            break;
+        case K::Turntable:
+            worker_.waitIdle();
+            takeCast();
+            turntable(e.name, e.count, true);
+            break;
+        case K::Resize:
+            if (!resizeWindow(int(e.x), int(e.y))) {
+                std::fprintf(stderr, "isocut-view: script line %d: the window did not become %dx%d\n", e.line,
+                             int(e.x), int(e.y));
+                ++scriptFailures_;
+            }
+            break;
         case K::Quit:
             return false;
         }
@@ -591,8 +769,8 @@ bool Viewer::stepScript()
 void Viewer::drawPanel()
 {
     if (panel_) {
-        ImGui::SetNextWindowPos(ImVec2(float(camera_.width), 0));
-        ImGui::SetNextWindowSize(ImVec2(float(opt_.panelWidth), float(winH_)));
+        ImGui::SetNextWindowPos(ImVec2(float(layout_.panelX), 0));
+        ImGui::SetNextWindowSize(ImVec2(float(layout_.panelWidth), float(winH_)));
         ImGui::Begin("isocut", nullptr,
                      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
         const auto st = worker_.status();
@@ -632,8 +810,22 @@ void Viewer::drawPanel()
             if (cast_)
                 ImGui::Text("traversal used: %s", traversalName(cast_->stats.cast.traversalUsed).c_str());
         }
+        if (ImGui::Button("big screenshot (shift+s)"))
+            bigShot("isocut-view-" + std::to_string(++shotCount_) + "-x" + std::to_string(bigScale_),
+                    bigScale_, false);
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(90);
+        ImGui::SliderInt("x window", &bigScale_, 1, 16);
+        if (ImGui::Button("turntable"))
+            turntable("isocut-view-turntable-" + std::to_string(++shotCount_), turntableFrames_, false);
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(90);
+        ImGui::SliderInt("frames", &turntableFrames_, 2, 720);
         if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
+        drawPickPanel();
+        drawMeasurePanel();
+        drawSlicePanel();
         if (ImGui::CollapsingHeader("Surfaces", ImGuiTreeNodeFlags_DefaultOpen)) {
             for (std::size_t s = 0; s < scene_.surfaces.size(); ++s) {
                 SurfaceSpec& sp = scene_.surfaces[s];
@@ -731,20 +923,26 @@ void Viewer::drawPanel()
 
 void Viewer::frame()
 {
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    if (fw > 0 && fh > 0 && (fw != winW_ || fh != winH_)) {
+        winW_ = fw;
+        winH_ = fh;
+        relayout();
+    }
     takeCast();
+    takeBigShot();
+    if (recording_ && (path_.empty() || !(pathCamera(camera_) == path_.back())))
+        path_.push_back(pathCamera(camera_));
     if (dirty_) extractNow();
+    if (pickDirty_) updatePick();
+    updateSlice();
     glViewport(0, 0, winW_, winH_);
     glClearColor(0.12f, 0.12f, 0.14f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+    // Until the cast at a new size arrives, the last one is stretched over the area.
     quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    drawPanel();
-    ImGui::Render();
-    glViewport(0, 0, winW_, winH_);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    if (!pendingShot_.empty()) {
+    const auto shoot = [&] {
         try {
             screenshot(pendingShot_);
         } catch (const Error& e) {
@@ -752,7 +950,21 @@ void Viewer::frame()
             ++scriptFailures_;
         }
         pendingShot_.clear();
-    }
+    };
+    // An image shot is the rendered image alone, before any overlay: what
+    // isocut-render gives for the saved scene. A window shot has everything.
+    if (!pendingShot_.empty() && !windowShot_) shoot();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    drawPanel();
+    drawHint();
+    drawPickOverlay();
+    drawMeasureOverlay();
+    ImGui::Render();
+    glViewport(0, 0, winW_, winH_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!pendingShot_.empty()) shoot();
     glfwSwapBuffers(window_);
     for (GLenum err; (err = glGetError()) != GL_NO_ERROR;) {
         std::fprintf(stderr, "isocut-view: GL error 0x%x\n", err);
@@ -786,9 +998,10 @@ void Viewer::openWindow()
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the image is shown 1:1
-    winW_ = camera_.width + opt_.panelWidth;
-    winH_ = std::max(camera_.height, 480);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);  // the render area follows (relayout)
+    const WindowSize size = windowFor(camera_.width, camera_.height, panel_, opt_.panelWidth);
+    winW_ = size.width;
+    winH_ = size.height;
     window_ = glfwCreateWindow(winW_, winH_, "isocut-view", nullptr, nullptr);
     if (!window_) {
         glfwTerminate();
@@ -798,6 +1011,7 @@ void Viewer::openWindow()
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(opt_.scripted ? 0 : 1);
     glfwGetFramebufferSize(window_, &winW_, &winH_);
+    layout_ = layoutFor(winW_, winH_, panel_, opt_.panelWidth);
     quad_ = std::make_unique<ImageQuad>();
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -821,12 +1035,488 @@ void Viewer::openWindow()
     ImGui_ImplOpenGL3_Init("#version 330");
 }
 
+void Viewer::relayout()
+{
+    layout_ = layoutFor(winW_, winH_, panel_, opt_.panelWidth);
+    if (layout_.imageWidth == camera_.width && layout_.imageHeight == camera_.height) return;
+    for (Camera* c : {&camera_, &home_, &dragCamera_}) {
+        c->width = layout_.imageWidth;
+        c->height = layout_.imageHeight;
+    }
+    recast();  // the worker's preview at the new size comes first
+}
+
+bool Viewer::resizeWindow(int w, int h)
+{
+    glfwSetWindowSize(window_, w, h);
+    for (int i = 0; i < 300; ++i) {
+        glfwWaitEventsTimeout(0.01);
+        int fw = 0, fh = 0;
+        glfwGetFramebufferSize(window_, &fw, &fh);
+        if (fw == w && fh == h) {
+            winW_ = fw;
+            winH_ = fh;
+            relayout();
+            return true;
+        }
+    }
+    return false;
+}
+
+std::vector<std::string> Viewer::surfaceNames() const
+{
+    std::vector<std::string> names;
+    for (std::size_t s = 0; s < scene_.surfaces.size(); ++s)
+        names.push_back(scene_.surfaces[s].name.empty() ? "surface " + std::to_string(s + 1)
+                                                        : scene_.surfaces[s].name);
+    // A buffer cast for more surfaces than the scene has now names them too.
+    for (std::size_t s = names.size(); s < std::size_t(kMaxSurfaces); ++s)
+        names.push_back("surface " + std::to_string(s + 1));
+    return names;
+}
+
+void Viewer::updatePick()
+{
+    pickDirty_ = false;
+    pick_ = Pick{};
+    if (!cast_) return;
+    const HitBuffer& b = cast_->buffer;
+    const auto px = bufferPixel(mouse_, camera_.width, camera_.height, b.width(), b.height());
+    if (!px) return;
+    const auto t0 = Clock::now();
+    try {
+        const CastOptions o = options();
+        const ExtractSettings& settings = settingsFor(o);
+        const CutView view(castCamera_, o.cuts);
+        const CutShader shader(view, settings.style(), b.layout());
+        pick_ = pickPixel(b, shader, castCamera_, *cast_->prepared->volume, px->x, px->y);
+    } catch (const Error& e) {
+        status_ = std::string("pick: ") + e.what();
+    }
+    pickMs_ = msSince(t0);
+}
+
+void Viewer::drawPickOverlay()
+{
+    if (pick_.what == Pick::What::Nothing || drag_ != Drag::None || !overImage(mouse_.x, mouse_.y)) return;
+    const auto names = surfaceNames();
+    const std::string who = pick_.what == Pick::What::Surface ? names[std::size_t(pick_.surface)]
+                                                              : "cap: " + names[std::size_t(pick_.surface)] +
+                                                                    ", cut " + std::to_string(pick_.plane);
+    char line[200];
+    std::snprintf(line, sizeof line, "%s\n(%.4g, %.4g, %.4g)\ndensity %.4g  depth %.4g", who.c_str(),
+                  pick_.world.x, pick_.world.y, pick_.world.z, pick_.density, double(pick_.depth));
+    const ImVec2 size = ImGui::CalcTextSize(line);
+    const float pad = 4.0f;
+    // Beside the cursor, kept inside the image.
+    float x = float(mouse_.x) + 14.0f, y = float(mouse_.y) + 14.0f;
+    if (x + size.x + 2 * pad > float(camera_.width)) x = float(mouse_.x) - 14.0f - size.x - 2 * pad;
+    if (y + size.y + 2 * pad > float(camera_.height)) y = float(mouse_.y) - 14.0f - size.y - 2 * pad;
+    x = std::max(0.0f, x);
+    y = std::max(0.0f, y);
+    ImDrawList* d = ImGui::GetForegroundDrawList();
+    const ImVec2 m(float(mouse_.x), float(mouse_.y));  // the picked point (screenshots show no cursor)
+    d->AddCircle(m, 4.0f, IM_COL32(0, 0, 0, 220), 12, 3.0f);
+    d->AddCircle(m, 4.0f, IM_COL32(255, 230, 80, 255), 12, 1.5f);
+    d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 190),
+                     3.0f);
+    d->AddText(ImVec2(x + pad, y + pad), IM_COL32(240, 240, 240, 255), line);
+}
+
+void Viewer::drawPickPanel()
+{
+    if (!ImGui::CollapsingHeader("Pick (under the mouse)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    if (pick_.what == Pick::What::Nothing) {
+        ImGui::TextUnformatted("nothing under the mouse");
+        return;
+    }
+    const auto names = surfaceNames();
+    if (pick_.what == Pick::What::Surface)
+        ImGui::Text("%s%s", names[std::size_t(pick_.surface)].c_str(),
+                    !pick_.crossingKnown               ? ""
+                    : pick_.crossing == Crossing::Exit ? ", leaving (inside face)"
+                                                       : ", entering");
+    else
+        ImGui::Text("cap of %s on cut %d", names[std::size_t(pick_.surface)].c_str(), pick_.plane);
+    ImGui::Text("world (%.5g, %.5g, %.5g)", pick_.world.x, pick_.world.y, pick_.world.z);
+    ImGui::Text("index (%.2f, %.2f, %.2f)", pick_.index.x, pick_.index.y, pick_.index.z);
+    ImGui::Text("density %.5g   depth %.5g", pick_.density, double(pick_.depth));
+    ImGui::Text("pixel %d,%d of the buffer, %.3f ms", pick_.x, pick_.y, pickMs_);
+}
+
+void Viewer::placeMeasurePoint()
+{
+    updatePick();
+    if (pick_.what == Pick::What::Nothing) {
+        status_ = "measure: nothing under the mouse";
+        return;
+    }
+    if (!measureFirst_) {
+        measureFirst_ = pick_.world;
+        return;
+    }
+    MeasurementSpec m;
+    m.a = *measureFirst_;
+    m.b = pick_.world;
+    scene_.measurements.push_back(m);
+    measureFirst_.reset();
+    std::printf("measurement %zu: %.9g\n", scene_.measurements.size(), measuredLength(m));
+    dirty_ = true;
+}
+
+void Viewer::drawMeasurePanel()
+{
+    if (!ImGui::CollapsingHeader("Measure", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    bool on = measuring_;
+    if (ImGui::Checkbox("measure (d): click two points", &on)) key(GLFW_KEY_D, 0);
+    if (measureFirst_)
+        ImGui::Text("first point (%.4g, %.4g, %.4g)", measureFirst_->x, measureFirst_->y, measureFirst_->z);
+    for (std::size_t i = 0; i < scene_.measurements.size(); ++i) {
+        const MeasurementSpec& m = scene_.measurements[i];
+        ImGui::PushID(int(1000 + i));
+        if (ImGui::SmallButton("x")) {
+            scene_.measurements.erase(scene_.measurements.begin() + std::ptrdiff_t(i));
+            dirty_ = true;
+            ImGui::PopID();
+            break;
+        }
+        ImGui::SameLine();
+        ImGui::Text("%zu  %.5g  (%.4g, %.4g, %.4g) - (%.4g, %.4g, %.4g)", i + 1, measuredLength(m), m.a.x,
+                    m.a.y, m.a.z, m.b.x, m.b.y, m.b.z);
+        ImGui::PopID();
+    }
+    if (!scene_.measurements.empty() && ImGui::Button("clear measurements")) {
+        scene_.measurements.clear();
+        dirty_ = true;
+    }
+}
+
+// The lengths beside their segments (the segments themselves are in the image).
+void Viewer::drawMeasureOverlay()
+{
+    const RayGenerator rays(camera_);
+    ImDrawList* d = ImGui::GetForegroundDrawList();
+    for (std::size_t i = 0; i < scene_.measurements.size(); ++i) {
+        const MeasurementSpec& m = scene_.measurements[i];
+        const auto a = rays.project(m.a), b = rays.project(m.b);
+        if (!a || !b) continue;
+        const glm::dvec2 mid = 0.5 * (*a + *b);
+        char text[64];
+        std::snprintf(text, sizeof text, "%zu: %.4g", i + 1, measuredLength(m));
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        const ImVec2 p(float(mid.x) + 6.0f, float(mid.y) - size.y - 6.0f);
+        d->AddRectFilled(ImVec2(p.x - 3, p.y - 2), ImVec2(p.x + size.x + 3, p.y + size.y + 2),
+                         IM_COL32(0, 0, 0, 180), 3.0f);
+        d->AddText(p, IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
+    }
+    if (measureFirst_)
+        if (const auto a = rays.project(*measureFirst_)) {
+            const ImVec2 p(float(a->x), float(a->y));
+            d->AddCircleFilled(p, 4.0f,
+                               IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255));
+            d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 1.5f);
+        }
+    if (slicePick_)
+        if (const auto a = rays.project(slicePick_->world)) {  // the slice's click, seen in 3D
+            const ImVec2 p(float(a->x), float(a->y));
+            d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 3.0f);
+            d->AddCircle(p, 5.0f, IM_COL32(80, 230, 255, 255), 12, 1.5f);
+        }
+    if (recording_) {
+        char rec[64];
+        std::snprintf(rec, sizeof rec, "REC  %zu views", path_.size());
+        d->AddText(ImVec2(float(camera_.width) - 110.0f, 8.0f), IM_COL32(255, 70, 60, 255), rec);
+    }
+    if (measuring_) {
+        const char* text =
+            measureFirst_ ? "measuring: click the second point" : "measuring: click the first point";
+        d->AddText(ImVec2(8.0f, float(camera_.height) - 22.0f),
+                   IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
+    }
+}
+
+void Viewer::updateSlice()
+{
+    if (!sliceShown_ || !panel_ || !cast_ || selected_ < 0 || selected_ >= int(scene_.cuts.size())) return;
+    const RenderVolume& vol = *cast_->prepared->volume;
+    if (&vol != sliceVolume_) {
+        sliceVolume_ = &vol;
+        sliceSampler_ = std::make_unique<SliceSampler>(vol);
+        sliceAutoWindow_ = true;  // the first slice sets the window to its own range
+        sliceDirty_ = true;
+    }
+    const CutPlaneSpec& cut = scene_.cuts[std::size_t(selected_)];
+    const int size = std::max(64, layout_.panelWidth - 40);
+    // Oriented as the view sees the plane; a turn of the view re-orients it
+    // once the drag is over (not every frame of an orbit).
+    const bool viewTurned = drag_ == Drag::None && !(camera_ == sliceCamera_);
+    if (!sliceDirty_ && sliceCut_ && *sliceCut_ == cut && size == sliceSize_ && !viewTurned) return;
+    const auto t0 = Clock::now();
+    sliceSize_ = size;
+    sliceCut_ = cut;
+    if (drag_ == Drag::None) sliceCamera_ = camera_;
+    sliceFrame_ = sliceFrame(cut, vol.worldBox(), size, &sliceCamera_);
+    sliceSampler_->sample(sliceFrame_, sliceDensity_);
+    if (sliceAutoWindow_) {
+        // Window/level over this slice's values; the sliders reach one window beyond.
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (float v : sliceDensity_)
+            if (v == v) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+        if (lo <= hi) {
+            const float span = std::max(1e-6f, hi - lo);
+            sliceLo_ = lo - span;
+            sliceHi_ = hi + span;
+            sliceLevel_ = 0.5f * (lo + hi);
+            sliceWindow_ = span;
+        }
+        sliceAutoWindow_ = false;
+    }
+    sliceLook_.window = {sliceLevel_ - 0.5f * sliceWindow_, sliceLevel_ + 0.5f * sliceWindow_};
+    sliceLook_.thresholds.assign(cast_->prepared->thresholds.begin(), cast_->prepared->thresholds.end());
+    sliceLook_.contourColours.clear();
+    for (const SurfaceSpec& sp : scene_.surfaces)
+        sliceLook_.contourColours.push_back(
+            toRgb8(Rgb{float(sp.color.x), float(sp.color.y), float(sp.color.z)}));
+    colourSlice(sliceDensity_, size, sliceLook_, sliceImage_);
+    if (!sliceQuad_) sliceQuad_ = std::make_unique<ImageQuad>();
+    sliceQuad_->upload(sliceImage_);
+    sliceDirty_ = false;
+    sliceMs_ = msSince(t0);
+}
+
+void Viewer::slicePick(double px, double py)
+{
+    if (!sliceSampler_ || !sliceCut_ || px < 0 || py < 0 || px >= sliceSize_ || py >= sliceSize_) return;
+    SlicePoint sp;
+    sp.world = sliceFrame_.world(px, py);
+    sp.density = sliceSampler_->at(sp.world);
+    // In 3D: the pick at the point's pixel, from the buffer like a mouse pick.
+    if (cast_)
+        if (const auto q = RayGenerator(castCamera_).project(sp.world))
+            if (q->x >= 0 && q->y >= 0 && q->x < castCamera_.width && q->y < castCamera_.height) try {
+                    const CastOptions o = options();
+                    const CutView view(castCamera_, o.cuts);
+                    const CutShader shader(view, settingsFor(o).style(), cast_->buffer.layout());
+                    sp.seen = pickPixel(cast_->buffer, shader, castCamera_, *cast_->prepared->volume,
+                                        int(q->x), int(q->y));
+                } catch (const Error& e) {
+                    status_ = std::string("slice pick: ") + e.what();
+                }
+    slicePick_ = sp;
+}
+
+void Viewer::writeSlice(const std::string& stem)
+{
+    if (sliceImage_.width == 0) {
+        std::fprintf(stderr, "isocut-view: slice-shot %s: no slice shown (select a cut, press l)\n",
+                     stem.c_str());
+        ++scriptFailures_;
+        return;
+    }
+    const auto png = opt_.outDir / (stem + ".png");
+    writePng(png, sliceImage_);
+    std::printf("slice %s %dx%d, %.2f ms\n", png.string().c_str(), sliceImage_.width, sliceImage_.height,
+                sliceMs_);
+}
+
+void Viewer::drawSlicePanel()
+{
+    if (!ImGui::CollapsingHeader("Slice (l: on the selected cut)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    bool on = sliceShown_;
+    if (ImGui::Checkbox("show the selected cut's slice", &on)) key(GLFW_KEY_L, 0);
+    if (!sliceShown_) return;
+    if (selected_ < 0 || !sliceQuad_ || !sliceCut_) {
+        ImGui::TextUnformatted("select a cut (tab, or add one: c x y z)");
+        return;
+    }
+    const char* maps[] = {"viridis", "gray", "hot", "coolwarm"};
+    int m = int(sliceLook_.map);
+    if (ImGui::Combo("colour map", &m, maps, 4)) {
+        sliceLook_.map = ColourMapId(m);
+        sliceDirty_ = true;
+    }
+    if (ImGui::SliderFloat("level", &sliceLevel_, sliceLo_, sliceHi_)) sliceDirty_ = true;
+    if (ImGui::SliderFloat("window", &sliceWindow_, 1e-6f * (sliceHi_ - sliceLo_), sliceHi_ - sliceLo_))
+        sliceDirty_ = true;
+    ImGui::SameLine();
+    if (ImGui::SmallButton("auto")) {
+        sliceAutoWindow_ = true;
+        sliceDirty_ = true;
+    }
+    const float s = float(sliceSize_);
+    ImGui::Image(ImTextureID(std::intptr_t(sliceQuad_->texture())), ImVec2(s, s));
+    const ImVec2 o = ImGui::GetItemRectMin();
+    if (ImGui::IsItemHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+        const ImVec2 mp = ImGui::GetMousePos();
+        slicePick(mp.x - o.x, mp.y - o.y);
+    }
+    ImDrawList* d = ImGui::GetWindowDrawList();
+    // The crosshair follows the 3D pick: its point projected onto the plane.
+    if (pick_.what != Pick::What::Nothing) {
+        const glm::dvec2 q = sliceFrame_.pixel(pick_.world);
+        if (q.x >= 0 && q.y >= 0 && q.x < s && q.y < s) {
+            const ImU32 c = IM_COL32(255, 230, 80, 230);
+            d->AddLine(ImVec2(o.x + float(q.x), o.y), ImVec2(o.x + float(q.x), o.y + s), c);
+            d->AddLine(ImVec2(o.x, o.y + float(q.y)), ImVec2(o.x + s, o.y + float(q.y)), c);
+        }
+        ImGui::Text("3D pick %.3g from the plane", sliceFrame_.distance(pick_.world));
+    }
+    if (slicePick_) {
+        const glm::dvec2 q = sliceFrame_.pixel(slicePick_->world);
+        d->AddCircle(ImVec2(o.x + float(q.x), o.y + float(q.y)), 4.0f, IM_COL32(80, 230, 255, 255), 12, 2.0f);
+        ImGui::Text("slice pick (%.4g, %.4g, %.4g)\ndensity %.5g", slicePick_->world.x, slicePick_->world.y,
+                    slicePick_->world.z, double(slicePick_->density));
+        const Pick& seen = slicePick_->seen;
+        if (seen.what == Pick::What::Nothing) {
+            ImGui::TextUnformatted("in 3D: nothing shown there");
+        } else {
+            const auto names = surfaceNames();
+            const bool here =
+                glm::length(seen.world - slicePick_->world) <= 1e-4 * (1.0 + double(seen.depth));
+            ImGui::Text("in 3D: %s%s, %s", seen.what == Pick::What::Cap ? "cap of " : "",
+                        names[std::size_t(seen.surface)].c_str(),
+                        here ? "this point" : "in front of it or behind a cut");
+        }
+    }
+    ImGui::Text("%dx%d, %.2f ms a slice", sliceSize_, sliceSize_, sliceMs_);
+}
+
+namespace {
+
+// isocut-render beside this executable (the build and an install put them together).
+std::filesystem::path renderApp()
+{
+    char buf[4096];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return "isocut-render";
+    buf[n] = 0;
+    return std::filesystem::path(buf).parent_path() / "isocut-render";
+}
+
+std::string quoted(const std::string& s)
+{
+    std::string r = "'";
+    for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return r + "'";
+}
+
+}  // namespace
+
+void Viewer::bigShot(const std::string& stem, int scale, bool wait)
+{
+    if (bigShot_.valid()) {
+        status_ = "a big screenshot is still being rendered";
+        return;
+    }
+    const std::filesystem::path json = opt_.outDir / (stem + ".json"), png = opt_.outDir / (stem + ".png");
+    saveSceneAs(json);
+    const std::filesystem::path app = renderApp();
+    const std::string cmd = quoted(app.string()) + " " + quoted(json.string()) + " --scale " +
+                            std::to_string(scale) + " -o " + quoted(png.string()) + " -q";
+    const int w = camera_.width * scale, h = camera_.height * scale;
+    status_ = "rendering " + png.string() + " (" + std::to_string(w) + "x" + std::to_string(h) + ")";
+    bigShot_ = std::async(std::launch::async, [cmd, png, app, w, h] {
+        if (std::system(cmd.c_str()) != 0)
+            return "big screenshot failed: " + cmd +
+                   (std::filesystem::exists(app) ? "" : " (no isocut-render there)");
+        return "wrote " + png.string() + " (" + std::to_string(w) + "x" + std::to_string(h) +
+               ", isocut-render)";
+    });
+    if (wait) {
+        bigShot_.wait();
+        takeBigShot();
+    }
+}
+
+void Viewer::turntable(const std::string& stem, int frames, bool wait)
+{
+    if (bigShot_.valid()) {
+        status_ = "an offline render is still running";
+        return;
+    }
+    const std::filesystem::path json = opt_.outDir / (stem + ".json"), png = opt_.outDir / (stem + ".png");
+    saveSceneAs(json);
+    const std::filesystem::path app = renderApp();
+    // About the view's up: the volume spins as it stands on screen.
+    const std::string cmd = quoted(app.string()) + " " + quoted(json.string()) + " --turntable " +
+                            std::to_string(frames) + " -o " + quoted(png.string()) + " -q";
+    status_ = "rendering a turntable of " + std::to_string(frames) + " frames";
+    bigShot_ = std::async(std::launch::async, [cmd, stem, app, frames, dir = opt_.outDir] {
+        if (std::system(cmd.c_str()) != 0)
+            return "turntable failed: " + cmd +
+                   (std::filesystem::exists(app) ? "" : " (no isocut-render there)");
+        return "wrote " + (dir / (stem + "-0000.png")).string() + " ... (" + std::to_string(frames) +
+               " frames, isocut-render" +
+               (std::filesystem::exists(dir / (stem + ".mp4")) ? ", and " + stem + ".mp4)" : ")");
+    });
+    if (wait) {
+        bigShot_.wait();
+        takeBigShot();
+    }
+}
+
+void Viewer::toggleRecording()
+{
+    if (!recording_) {
+        recording_ = true;
+        path_.clear();
+        path_.push_back(pathCamera(camera_));
+        status_ = "recording the camera path (v stops)";
+        return;
+    }
+    recording_ = false;
+    const std::string stem = "isocut-view-path-" + std::to_string(++pathCount_);
+    const auto txt = opt_.outDir / (stem + ".txt"), json = opt_.outDir / (stem + ".json");
+    try {
+        saveCameraPath(path_, txt);
+        saveSceneAs(json);
+        status_ = "path of " + std::to_string(path_.size()) + " views: isocut-render " + json.string() +
+                  " --camera-path " + txt.string() + " -o frames.png";
+        std::printf("%s\n", status_.c_str());
+    } catch (const Error& e) {
+        status_ = e.what();
+        if (opt_.scripted) ++scriptFailures_;
+    }
+}
+
+void Viewer::takeBigShot()
+{
+    if (!bigShot_.valid() || bigShot_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    status_ = bigShot_.get();
+    std::printf("%s\n", status_.c_str());
+    if (opt_.scripted && status_.rfind("wrote ", 0) != 0) ++scriptFailures_;
+}
+
+void Viewer::drawHint()
+{
+    if (!hint_) return;
+    // The widest that fits over the image; a narrow one gets it one key a line.
+    const float pad = 6.0f;
+    const char* text = nullptr;
+    ImVec2 size;
+    for (const char* t : {"c  cut      b  box corner      h  help      drag  turn", "c cut   b box   h help",
+                          "c  cut\nb  box\nh  help"}) {
+        text = t;
+        size = ImGui::CalcTextSize(t);
+        if (size.x + 2 * pad <= float(camera_.width)) break;
+    }
+    const float x = std::max(0.0f, 0.5f * (float(camera_.width) - size.x) - pad), y = 8.0f;
+    ImDrawList* d = ImGui::GetForegroundDrawList();
+    d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 170),
+                     4.0f);
+    d->AddText(ImVec2(x + pad, y + pad), IM_COL32(235, 235, 235, 255), text);
+}
+
 void Viewer::closeWindow()
 {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
     quad_.reset();
+    sliceQuad_.reset();
     for (GLenum err; (err = glGetError()) != GL_NO_ERROR;) {
         std::fprintf(stderr, "isocut-view: GL error 0x%x at shutdown\n", err);
         ++glErrors_;
@@ -852,6 +1542,10 @@ int Viewer::run()
             const double left = frameMs - msSince(t0);
             if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
         }
+    }
+    if (bigShot_.valid()) {
+        bigShot_.wait();
+        takeBigShot();
     }
     closeWindow();
     if (glErrors_) std::fprintf(stderr, "isocut-view: %d GL error(s)\n", glErrors_);

@@ -181,19 +181,62 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
         } else if (cmd == "wait-cast") {
             line.expectCount(1, 1, "wait-cast");
             push(ScriptEvent::Kind::WaitCast);
-        } else if (cmd == "screenshot" || cmd == "window-shot" || cmd == "save-scene") {
+        } else if (cmd == "slice-pick") {
+            line.expectCount(3, 3, "slice-pick X Y");
+            e.x = line.number(1);
+            e.y = line.number(2);
+            push(ScriptEvent::Kind::SlicePick);
+        } else if (cmd == "screenshot" || cmd == "window-shot" || cmd == "save-scene" ||
+                   cmd == "slice-shot") {
             line.expectCount(2, 2, (cmd + " NAME").c_str());
             e.name = words[1];
             if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
                 line.fail("'" + e.name + "': a file name without directories is expected");
             push(cmd == "screenshot"    ? ScriptEvent::Kind::Screenshot
                  : cmd == "window-shot" ? ScriptEvent::Kind::WindowShot
+                 : cmd == "slice-shot"  ? ScriptEvent::Kind::SliceShot
                                         : ScriptEvent::Kind::SaveScene);
         } else if (cmd == "bench-drag") {
             line.expectCount(2, 2, "bench-drag N");
             e.count = line.count(1);
             if (e.count < 1) line.fail("bench-drag needs at least 1 drag");
             push(ScriptEvent::Kind::BenchDrag);
+        } else if (cmd == "pick") {
+            line.expectCount(3, 3, "pick X Y");
+            e.x = line.number(1);
+            e.y = line.number(2);
+            push(ScriptEvent::Kind::Pick);
+        } else if (cmd == "big-shot") {
+            line.expectCount(3, 3, "big-shot NAME K");
+            e.name = words[1];
+            if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
+                line.fail("'" + e.name + "': a file name without directories is expected");
+            e.count = line.count(2);
+            if (e.count < 1 || e.count > 16) line.fail("big-shot scale " + words[2] + ": expected 1..16");
+            push(ScriptEvent::Kind::BigShot);
+        } else if (cmd == "turntable") {
+            line.expectCount(3, 3, "turntable NAME N");
+            e.name = words[1];
+            if (e.name.find('/') != std::string::npos || e.name == "." || e.name == "..")
+                line.fail("'" + e.name + "': a file name without directories is expected");
+            e.count = line.count(2);
+            if (e.count < 1 || e.count > 100000)
+                line.fail("turntable of " + words[2] + " frames: expected 1..100000");
+            push(ScriptEvent::Kind::Turntable);
+        } else if (cmd == "resize") {
+            line.expectCount(3, 3, "resize W H");
+            e.x = line.count(1);
+            e.y = line.count(2);
+            if (e.x < 1 || e.y < 1 || e.x > 8192 || e.y > 8192)
+                line.fail("a window of " + words[1] + "x" + words[2] + " pixels (1..8192 each)");
+            push(ScriptEvent::Kind::Resize);
+        } else if (cmd == "bench-slice") {
+            line.expectCount(3, 3, "bench-slice N SIZE");
+            e.count = line.count(1);
+            e.key = line.count(2);
+            if (e.count < 1) line.fail("bench-slice needs at least 1 slice");
+            if (e.key < 16 || e.key > 4096) line.fail("bench-slice size " + words[2] + ": expected 16..4096");
+            push(ScriptEvent::Kind::BenchSlice);
         } else if (cmd == "quit") {
             line.expectCount(1, 1, "quit");
             push(ScriptEvent::Kind::Quit);

@@ -20,6 +20,15 @@
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
+//   bench-slice N S               N linked slices of S x S along a dragged cut, each timed
+//   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
+//   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
+//   slice-shot NAME               NAME.png of the linked slice image
+//   big-shot NAME K               NAME.png: isocut-render of the scene shown at K x the image
+//                                 size (1..16), NAME.json its scene; waits for it
+//   turntable NAME N              NAME-0000.png ...: isocut-render --turntable N of the scene shown
+//   resize W H                    the window to W x H pixels (the render area follows;
+//                                 the viewer waits until the window has that size)
 //   quit
 //
 // Key codes are GLFW's (printable keys are their upper-case ASCII), so the
@@ -53,15 +62,24 @@ struct ScriptEvent {
         WindowShot,
         SaveScene,
         BenchDrag,
+        Resize,
+        Pick,
+        SlicePick,
+        SliceShot,
+        BigShot,
+        Turntable,
+        BenchSlice,
         Quit
     };
     Kind kind = Kind::Wait;
-    double x = 0, y = 0;  // Move: window pixels; Scroll: y = wheel steps
+    double
+        x = 0,
+        y = 0;  // Move, Pick: window pixels; SlicePick: slice pixels; Scroll: y = wheel steps; Resize: W, H
     MouseButton button = MouseButton::Left;
     int mods = 0;
-    int key = 0;       // GLFW key code
-    int count = 0;     // Wait: frames; BenchDrag: drags
-    std::string name;  // Screenshot / WindowShot / SaveScene: file stem
+    int key = 0;       // GLFW key code; BenchSlice: the slice size
+    int count = 0;     // Wait: frames; BenchDrag: drags; BigShot: scale; Turntable: frames
+    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem
     int line = 0;      // 1-based line in the script, for messages
 };
 

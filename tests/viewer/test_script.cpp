@@ -39,9 +39,16 @@ TEST(Script, ParsesEveryCommand)
                                 "save-scene cut\n"
                                 "window-shot panel\n"
                                 "bench-drag 50\n"
+                                "resize 800 600\n"
+                                "pick 12 34.5\n"
+                                "slice-pick 5 6\n"
+                                "slice-shot sl\n"
+                                "big-shot big 3\n"
+                                "turntable spin 24\n"
+                                "bench-slice 40 512\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 13u);
+    ASSERT_EQ(ev.size(), 20u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -69,7 +76,26 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[10].name, "panel");
     EXPECT_EQ(ev[11].kind, Kind::BenchDrag);
     EXPECT_EQ(ev[11].count, 50);
-    EXPECT_EQ(ev[12].kind, Kind::Quit);
+    EXPECT_EQ(ev[12].kind, Kind::Resize);
+    EXPECT_EQ(ev[12].x, 800);
+    EXPECT_EQ(ev[12].y, 600);
+    EXPECT_EQ(ev[13].kind, Kind::Pick);
+    EXPECT_EQ(ev[13].x, 12);
+    EXPECT_EQ(ev[13].y, 34.5);
+    EXPECT_EQ(ev[14].kind, Kind::SlicePick);
+    EXPECT_EQ(ev[14].y, 6);
+    EXPECT_EQ(ev[15].kind, Kind::SliceShot);
+    EXPECT_EQ(ev[15].name, "sl");
+    EXPECT_EQ(ev[16].kind, Kind::BigShot);
+    EXPECT_EQ(ev[16].name, "big");
+    EXPECT_EQ(ev[16].count, 3);
+    EXPECT_EQ(ev[17].kind, Kind::Turntable);
+    EXPECT_EQ(ev[17].name, "spin");
+    EXPECT_EQ(ev[17].count, 24);
+    EXPECT_EQ(ev[18].kind, Kind::BenchSlice);
+    EXPECT_EQ(ev[18].count, 40);
+    EXPECT_EQ(ev[18].key, 512);
+    EXPECT_EQ(ev[19].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)
@@ -122,5 +148,13 @@ TEST(Script, ErrorsNameTheLineAndTheProblem)
     EXPECT_EQ(errorOf("screenshot ../x"), "s.txt:1: '../x': a file name without directories is expected");
     EXPECT_EQ(errorOf("bench-drag 0"), "s.txt:1: bench-drag needs at least 1 drag");
     EXPECT_EQ(errorOf("wait-cast now"), "s.txt:1: expected 'wait-cast'");
+    EXPECT_EQ(errorOf("resize 800"), "s.txt:1: expected 'resize W H'");
+    EXPECT_EQ(errorOf("pick 1"), "s.txt:1: expected 'pick X Y'");
+    EXPECT_EQ(errorOf("big-shot b 17"), "s.txt:1: big-shot scale 17: expected 1..16");
+    EXPECT_EQ(errorOf("turntable t 0"), "s.txt:1: turntable of 0 frames: expected 1..100000");
+    EXPECT_EQ(errorOf("bench-slice 3 8"), "s.txt:1: bench-slice size 8: expected 16..4096");
+    EXPECT_EQ(errorOf("big-shot a/b 2"), "s.txt:1: 'a/b': a file name without directories is expected");
+    EXPECT_EQ(errorOf("resize 0 600"), "s.txt:1: a window of 0x600 pixels (1..8192 each)");
+    EXPECT_EQ(errorOf("resize 80.5 600"), "s.txt:1: '80.5' is not a count (a whole number >= 0)");
     EXPECT_THROW(loadScript("/nonexistent/session.txt"), Error);
 }
