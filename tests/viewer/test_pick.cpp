@@ -181,7 +181,9 @@ TEST(Pick, BufferPixelScalesToAPreview)
     EXPECT_FALSE(bufferPixel({-0.1, 5}, 200, 100, 200, 100));
 }
 
-TEST(Pick, APickTakesWellUnderAMillisecond)
+// The cost per pick is printed for the record; speed is shown by benchmarks
+// (BENCHMARKS.md), never asserted by a test.
+TEST(Pick, ManyPicksOverACappedCutFindTheCaps)
 {
     Scene sc = sphereScene({0.0, 0.3});
     sc.camera.width = sc.camera.height = 256;
@@ -198,7 +200,6 @@ TEST(Pick, APickTakesWellUnderAMillisecond)
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_GT(caps, n / 4);
-    EXPECT_LT(ms / n, 1.0) << ms / n << " ms per pick";  // holds under the sanitizers too (0.006 ms there)
     std::printf("pick: %.4f ms each (%d of %d on caps)\n", ms / n, caps, n);
 }
 

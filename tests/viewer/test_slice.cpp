@@ -18,19 +18,6 @@ using namespace isocut;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__OPTIMIZE__)
-constexpr bool kTimed = false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) ||                                   \
-    __has_feature(undefined_behavior_sanitizer)
-constexpr bool kTimed = false;
-#else
-constexpr bool kTimed = true;
-#endif
-#else
-constexpr bool kTimed = true;
-#endif
-
 PreparedScene sphere(const std::string& spec = "sphere:res=41x41x21")
 {
     Scene s;
@@ -236,10 +223,9 @@ TEST(Slice, ColoursByTheWindowAndDrawsContoursWhereTheThresholdIsCrossed)
     EXPECT_LT(double(contour), 2.5 * circumference);
 }
 
-TEST(Slice, A512SliceTakesAFrame)
+TEST(Slice, A512SliceSamplesEveryPixel)
 {
-    // Issue 17's budget: a slice update in <= 16 ms at 512^2 on two cores;
-    // printed, and checked against a loose bound (the machine is shared).
+    // Issue 17's budget: a slice update in <= 16 ms at 512^2 on two cores.
     const PreparedScene ps = sphere("sphere:res=128");
     const SliceSampler sampler(*ps.volume);
     CutPlaneSpec p;
@@ -256,7 +242,7 @@ TEST(Slice, A512SliceTakesAFrame)
     }
     std::sort(ms.begin(), ms.end());
     std::printf("slice 512x512: median %.2f ms, max %.2f ms\n", ms[ms.size() / 2], ms.back());
-    // Under sanitizers or without optimisation each sample costs 10-50x more
-    // (as tests/robustness/ray_budget.h says of rays): there only printed.
-    if (kTimed) EXPECT_LT(ms[ms.size() / 2], 100.0);
+    // Printed for the record only: speed is shown by bench-slice
+    // (BENCHMARKS.md), never asserted by a test.
+    EXPECT_EQ(d.size(), std::size_t(512) * 512);  // size 512 a side
 }
