@@ -93,11 +93,20 @@ struct BlockValues {
             const int x0 = dx ? kLeafDim : 0, x1 = dx ? kN : kLeafDim;
             const int y0 = dy ? kLeafDim : 0, y1 = dy ? kN : kLeafDim;
             const int z0 = dz ? kLeafDim : 0, z1 = dz ? kN : kLeafDim;
+            if (!leaf[d]) {
+                for (int z = z0; z < z1; ++z)
+                    for (int y = y0; y < y1; ++y)
+                        for (int x = x0; x < x1; ++x) v[z][y][x] = tile[d];
+                continue;
+            }
+            // The leaf buffer directly (z fastest: offset x*64 + y*8 + z), not
+            // a getValue per voxel: most of a sparse open is this gather.
+            const float* p = leaf[d]->buffer().data();
             for (int z = z0; z < z1; ++z)
                 for (int y = y0; y < y1; ++y)
                     for (int x = x0; x < x1; ++x)
-                        v[z][y][x] = leaf[d] ? leaf[d]->getValue(FloatLeaf::coordToOffset(o + Coord(x, y, z)))
-                                             : tile[d];
+                        v[z][y][x] = p[((x & (kLeafDim - 1)) << 6) | ((y & (kLeafDim - 1)) << 3) |
+                                       (z & (kLeafDim - 1))];
         }
         return true;
     }
