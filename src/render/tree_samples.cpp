@@ -173,27 +173,22 @@ float SampleReader::trilinear(double x, double y, double z)
         i0[a] = i;
         f[a] = dims[a] > 1 ? q - i : 0.0;
     }
+    // Corner b of the cell at i0, clamped to the domain. With every axis
+    // longer than one voxel i0 + 1 lies in the domain: the corners of cube
+    // i0, read through a block of leaf views.
+    CubeCorners k;
     if (dims[0] > 1 && dims[1] > 1 && dims[2] > 1) {
-        // i0 + 1 lies in the domain on every axis: the eight values are the
-        // corners of cube i0, read through a block of leaf views.
-        const CubeCorners k = cornersVia(trilinear_, {i0[0], i0[1], i0[2]});
-        const double c00 = double(k.v[0]) * (1 - f[0]) + double(k.v[1]) * f[0];
-        const double c10 = double(k.v[2]) * (1 - f[0]) + double(k.v[3]) * f[0];
-        const double c01 = double(k.v[4]) * (1 - f[0]) + double(k.v[5]) * f[0];
-        const double c11 = double(k.v[6]) * (1 - f[0]) + double(k.v[7]) * f[0];
-        const double c0 = c00 * (1 - f[1]) + c10 * f[1];
-        const double c1 = c01 * (1 - f[1]) + c11 * f[1];
-        return float(c0 * (1 - f[2]) + c1 * f[2]);
+        k = cornersVia(trilinear_, {i0[0], i0[1], i0[2]});
+    } else {
+        for (int b = 0; b < 8; ++b)
+            k.v[b] = value(std::min(i0[0] + (b & 1), origin[0] + dims[0] - 1),
+                           std::min(i0[1] + ((b >> 1) & 1), origin[1] + dims[1] - 1),
+                           std::min(i0[2] + ((b >> 2) & 1), origin[2] + dims[2] - 1));
     }
-    auto v = [&](int dx, int dy, int dz) {
-        return double(value(std::min(i0[0] + dx, origin[0] + dims[0] - 1),
-                            std::min(i0[1] + dy, origin[1] + dims[1] - 1),
-                            std::min(i0[2] + dz, origin[2] + dims[2] - 1)));
-    };
-    const double c00 = v(0, 0, 0) * (1 - f[0]) + v(1, 0, 0) * f[0];
-    const double c10 = v(0, 1, 0) * (1 - f[0]) + v(1, 1, 0) * f[0];
-    const double c01 = v(0, 0, 1) * (1 - f[0]) + v(1, 0, 1) * f[0];
-    const double c11 = v(0, 1, 1) * (1 - f[0]) + v(1, 1, 1) * f[0];
+    const double c00 = double(k.v[0]) * (1 - f[0]) + double(k.v[1]) * f[0];
+    const double c10 = double(k.v[2]) * (1 - f[0]) + double(k.v[3]) * f[0];
+    const double c01 = double(k.v[4]) * (1 - f[0]) + double(k.v[5]) * f[0];
+    const double c11 = double(k.v[6]) * (1 - f[0]) + double(k.v[7]) * f[0];
     const double c0 = c00 * (1 - f[1]) + c10 * f[1];
     const double c1 = c01 * (1 - f[1]) + c11 * f[1];
     return float(c0 * (1 - f[2]) + c1 * f[2]);

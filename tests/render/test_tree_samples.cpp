@@ -195,6 +195,18 @@ TEST(TreeSamples, CTheadReadsTheDenseCopysFloats)
     expectSameTrilinear(grid, 100000);
 }
 
+// One voxel thick along z: the trilinear clamps the upper corner onto the
+// same voxel (no cube exists; a texture or cap colour may still ask).
+TEST(TreeSamples, AOneVoxelThickSlabInterpolatesLikeTheDenseCopy)
+{
+    initOpenVDB();
+    auto grid = openvdb::FloatGrid::create(2.f);
+    auto acc = grid->getAccessor();
+    for (int y = -9; y < 12; ++y)
+        for (int x = 3; x < 30; ++x) acc.setValue(openvdb::Coord(x, y, 5), float(x * 7 - y * 3));
+    expectSameTrilinear(grid, 20000);
+}
+
 TEST(TreeSamples, AnEmptyGridHasAnEmptyDomain)
 {
     initOpenVDB();
