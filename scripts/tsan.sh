@@ -68,7 +68,9 @@ fi
 # --- the tests, built against it ---------------------------------------------
 # Test executables and the gtest filters that run threads.
 declare -A filters=(
-    [test_render]='*'
+    # TreeSamples.*: one thread by construction (the reader comparisons
+    # over every cube of CThead), minutes under TSan for nothing it checks.
+    [test_render]='*:-TreeSamples.*'
     [test_robustness]='RayProperties.ProbeRays*:ViewProperties.CastImage*'
     [test_cut]='*'
     [test_viewer]='CastWorker.*'

@@ -112,18 +112,21 @@ std::size_t RenderVolume::flatBitsBytes() const
 
 const CubeBits& RenderVolume::flatBits() const
 {
+    // Refused before call_once, never from inside it: an exception leaving
+    // std::call_once leaves libstdc++'s flag (pthread_once) stuck, and the
+    // next call waits for ever (GCC PR 66146; it hung under ThreadSanitizer).
+    const std::size_t need = flatBitsBytes();
+    if (need > flat_->budget) {
+        const auto mb = [](std::size_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
+        std::string dims;
+        for (int a = 0; a < 3; ++a)
+            dims += (a ? "x" : "") + std::to_string(cubeBox_.hi[a] - cubeBox_.lo[a] + 1);
+        throw Error("the flat traversal needs a dense bit volume of " + mb(need) + " (" + dims +
+                    " cubes), over its budget of " + mb(flat_->budget) +
+                    ": use the hierarchical traversal (hdda or auto), which reads the VDB tree, or raise "
+                    "the budget (--flat-budget)");
+    }
     std::call_once(flat_->once, [&] {
-        const std::size_t need = flatBitsBytes();
-        if (need > flat_->budget) {
-            const auto mb = [](std::size_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
-            std::string dims;
-            for (int a = 0; a < 3; ++a)
-                dims += (a ? "x" : "") + std::to_string(cubeBox_.hi[a] - cubeBox_.lo[a] + 1);
-            throw Error("the flat traversal needs a dense bit volume of " + mb(need) + " (" + dims +
-                        " cubes), over its budget of " + mb(flat_->budget) +
-                        ": use the hierarchical traversal (hdda or auto), which reads the VDB tree, or raise "
-                        "the budget (--flat-budget)");
-        }
         if (!cubeBox_.empty())
             flat_->bits = toCubeBits(*unionMask_, openvdb::CoordBBox(openvdb::Coord(cubeBox_.lo.data()),
                                                                      openvdb::Coord(cubeBox_.hi.data())));
