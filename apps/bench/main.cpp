@@ -48,7 +48,8 @@ int main(int argc, char** argv)
         {"traversal", "Flat DDA against hierarchical DDA: datasets, sparsity and size sweeps", runTraversal},
         {"accuracy", "Hit finders and normals against trilinear and analytic surfaces", runAccuracy},
         {"effects", "Time and bytes of each effect against the bare cast", runEffects},
-        {"scaling", "Time against image and volume size, fitted exponents (sparse extents included)", runScaling},
+        {"scaling", "Time against image and volume size, fitted exponents (sparse extents included)",
+         runScaling},
         {"sparse", "Memory and time against a sparse volume's extent: level-set spheres R = 100 .. 2000",
          runSparseScaling},
     };

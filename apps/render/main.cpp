@@ -227,8 +227,9 @@ int main(int argc, char** argv)
     app.add_flag("--direct", direct,
                  "Cast each image directly (the paper's 'cast image'), even when the scene has cut sets");
     double flatBudgetMb = double(kDefaultFlatBitsBudget >> 20);
-    app.add_option("--flat-budget", flatBudgetMb,
-                   "MB the flat traversal's dense bit volume may take; past it flat is refused (default 1024)")
+    app.add_option(
+           "--flat-budget", flatBudgetMb,
+           "MB the flat traversal's dense bit volume may take; past it flat is refused (default 1024)")
         ->check(CLI::PositiveNumber);
     app.add_option("--scale", scale,
                    "Render at K times the scene's image size (1..16), e.g. a big screenshot");
