@@ -32,9 +32,9 @@ class SampleReader;
 
 class TreeSamples {
   public:
-    TreeSamples() = default;
-    // The grid must not change while any reader reads it (it is held).
-    explicit TreeSamples(openvdb::FloatGrid::ConstPtr grid);
+    // The grid must not change while any reader reads it (it is held); none
+    // is an empty grid (an empty domain).
+    explicit TreeSamples(openvdb::FloatGrid::ConstPtr grid = nullptr);
 
     // The domain: the active voxels' bounding box (empty: dims 0).
     const std::array<int, 3>& origin() const { return origin_; }
