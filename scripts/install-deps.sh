@@ -10,6 +10,8 @@ packages=(
   libglfw3-dev libglm-dev libgl-dev libopengl-dev libimgui-dev
   libcli11-dev nlohmann-json3-dev
   libnifti2-dev libgdcm-dev  # NIfTI through niftilib, DICOM through GDCM (volume/)
+  libembree-dev  # the mesh-route peer in isocut-bench (Embree 3)
+  libhwy-dev     # Highway: SIMD with runtime dispatch (cut/, render/)
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 mesa-utils
   clang libclang-rt-14-dev clang-format
