@@ -11,9 +11,8 @@
 #include "camera/framing.h"
 #include "render/hit_normal.h"
 #include "render/index_ray.h"
-#include "render/ray_tracer.h"
+#include "render/ray_loop.h"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -102,43 +101,37 @@ double angleDeg(const glm::dvec3& a, const glm::dvec3& b)
 std::vector<Measured> measureFinder(const BenchDataset& d, const Camera& cam, const HitFinder& hf)
 {
     const RenderVolume& v = *d.volume;
-    const RayGenerator gen(cam);
     const Field& field = d.generator->field;
     std::vector<Measured> out(std::size_t(cam.width) * std::size_t(cam.height));
-    withFinder(hf, [&](const auto& finder) {
-        using F = std::decay_t<decltype(finder)>;
-        tbb::enumerable_thread_specific<RayTracer<F>> tracers(
-            [&] { return RayTracer<F>(v, TraversalKind::Flat, finder); });
-        tbb::parallel_for(0, cam.height, [&](int y) {
-            auto& tracer = tracers.local();
-            for (int x = 0; x < cam.width; ++x) {
-                const Ray world = gen.pixelRay(x, y);
-                const IndexRay ray = indexRay(world, v.worldToIndex());
-                SurfaceHit first;
-                bool found = false;
-                tracer.trace(ray, [&](const SurfaceHit& h) {
-                    if (h.kind == HitKind::Touch) return true;
-                    first = h;
-                    found = true;
-                    return false;
-                });
-                Measured& m = out[std::size_t(y) * std::size_t(cam.width) + std::size_t(x)];
-                if (!found) continue;
-                m.t = first.t;
-                const openvdb::math::Vec3d ip = first.indexPoint();
-                const glm::dvec3 p(v.indexToWorld() * glm::dvec4(ip.x(), ip.y(), ip.z(), 1.0));
-                const Vec3d g = fieldGradient(field, Vec3d(p.x, p.y, p.z));
-                const glm::dvec3 outward(-g.x(), -g.y(), -g.z());
-                for (int k = 0; k < 2; ++k) {
-                    // The shaded normal is -gradient carried to world space.
-                    const openvdb::math::Vec3d gi = indexGradient(
-                        tracer.samples(), k == 0 ? NormalMethod::Paper : NormalMethod::Analytic, first);
-                    const glm::dvec3 n = -(v.gradientToWorld() * glm::dvec3(gi.x(), gi.y(), gi.z()));
-                    m.angle[k] = angleDeg(n, outward);
-                }
-            }
-        });
-    });
+    CastStats stats;
+    runRayLoop(v, TraversalKind::Flat, hf, PixelRays(cam, v.worldToIndex()), {}, stats,
+               [&](auto& tracer, CastTally& tally, auto&& rays) {
+                   rays([&](const LoopRay& r) {
+                       SurfaceHit first;
+                       bool found = false;
+                       tally.counters += tracer.trace(r.index, [&](const SurfaceHit& h) {
+                           if (h.kind == HitKind::Touch) return true;
+                           first = h;
+                           found = true;
+                           return false;
+                       });
+                       Measured& m = out[std::size_t(r.y) * std::size_t(cam.width) + std::size_t(r.x)];
+                       if (!found) return;
+                       m.t = first.t;
+                       const openvdb::math::Vec3d ip = first.indexPoint();
+                       const glm::dvec3 p(v.indexToWorld() * glm::dvec4(ip.x(), ip.y(), ip.z(), 1.0));
+                       const Vec3d g = fieldGradient(field, Vec3d(p.x, p.y, p.z));
+                       const glm::dvec3 outward(-g.x(), -g.y(), -g.z());
+                       for (int k = 0; k < 2; ++k) {
+                           // The shaded normal is -gradient carried to world space.
+                           const openvdb::math::Vec3d gi =
+                               indexGradient(tracer.samples(),
+                                             k == 0 ? NormalMethod::Paper : NormalMethod::Analytic, first);
+                           const glm::dvec3 n = -(v.gradientToWorld() * glm::dvec3(gi.x(), gi.y(), gi.z()));
+                           m.angle[k] = angleDeg(n, outward);
+                       }
+                   });
+               });
     return out;
 }
 

@@ -2,12 +2,9 @@
 
 #include "intersect/normals.h"
 #include "render/hit_normal.h"
-#include "render/ray_tracer.h"
+#include "render/ray_loop.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <cstdio>
@@ -22,21 +19,20 @@ std::vector<ProbeHit> probeRays(const RenderVolume& volume, std::span<const Inde
     const TraversalKind kind =
         options.traversal == TraversalKind::Auto ? TraversalKind::Flat : options.traversal;
     std::vector<std::vector<ProbeHit>> perRay(rays.size());
-    withFinder(options.finder, [&](const auto& finder) {
-        using FinderT = std::decay_t<decltype(finder)>;
-        tbb::enumerable_thread_specific<RayTracer<FinderT>> tracers(
-            [&] { return RayTracer<FinderT>(volume, kind, finder); });
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 64), [&](const auto& r) {
-            auto& tracer = tracers.local();
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                tracer.trace(rays[i], [&](const SurfaceHit& h) {
+    CastStats stats;
+    runRayLoop(
+        volume, kind, options.finder, ListedRays(rays), {}, stats,
+        [&](auto& tracer, CastTally& tally, auto&& tileRays) {
+            tileRays([&](const LoopRay& r) {
+                const std::size_t i = std::size_t(r.x);
+                tally.counters += tracer.trace(r.index, [&](const SurfaceHit& h) {
                     const openvdb::math::Vec3d g = indexGradient(tracer.samples(), options.normals, h);
-                    perRay[i].push_back({i, h.t, h.indexPoint(), surfaceNormal(g, rays[i].dir), h.surface});
+                    perRay[i].push_back({i, h.t, h.indexPoint(), surfaceNormal(g, r.index.dir), h.surface});
+                    ++tally.hits;
                     return true;
                 });
-            }
+            });
         });
-    });
     std::vector<ProbeHit> out;
     for (auto& v : perRay) out.insert(out.end(), v.begin(), v.end());
     return out;

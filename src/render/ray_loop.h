@@ -1,0 +1,151 @@
+// The one loop every caster runs (castImage, castBuffer, probeRays, the
+// accuracy bench): the rays are cut into tiles, the tiles run in parallel on
+// TBB, each thread keeps one RayTracer (its traversal state, the finders'
+// per-ray state, the sample reader's caches) and one tally, and at the end the
+// tallies fold into CastStats. Cancel and progress are polled per tile. What a
+// caster does with the hits of a ray is its own (a sink per ray, see
+// ray_tracer.h), and so is the per-tile state it keeps (a sample maker, a
+// buffer chunk): the tile function receives the tile's tracer and tally and a
+// `rays` callable that walks the tile's rays.
+//
+// Why one loop: a faster way to walk a tile's rays (culling, packets, a
+// cheaper set-up) is written here once and every caster has it.
+//
+// Include from .cpp files only: it pulls in OpenVDB through ray_tracer.h.
+#pragma once
+
+#include "camera/camera.h"
+#include "render/cast_buffer.h"
+#include "render/index_ray.h"
+#include "render/ray_tracer.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <span>
+
+namespace isocut {
+
+// What one thread counted, folded into CastStats at the end.
+struct CastTally {
+    std::uint64_t hits = 0, normals = 0, textureLookups = 0;
+    TraversalCounters counters;
+};
+
+// One ray of the loop: its place in the image (or list), the world ray (the
+// camera's; for listed index rays the same as the index ray) and the index ray
+// the traversal walks.
+struct LoopRay {
+    int x = 0, y = 0;
+    Ray world;
+    IndexRay index;
+};
+
+// The camera's rays, one through each pixel centre.
+class PixelRays {
+  public:
+    PixelRays(const Camera& camera, const glm::dmat4& worldToIndex)
+        : gen_(camera), worldToIndex_(worldToIndex)
+    {
+    }
+    int width() const { return gen_.camera().width; }
+    int height() const { return gen_.camera().height; }
+    static constexpr int kTile = 16;  // 16x16 pixels per tile
+    int tileWidth() const { return kTile; }
+    int tileHeight() const { return kTile; }
+    LoopRay at(int x, int y) const
+    {
+        LoopRay r;
+        r.x = x;
+        r.y = y;
+        r.world = gen_.pixelRay(x, y);
+        r.index = indexRay(r.world, worldToIndex_);
+        return r;
+    }
+
+  private:
+    RayGenerator gen_;
+    glm::dmat4 worldToIndex_;
+};
+
+// Index rays given as a list (probe mode): x is the index, y = 0.
+class ListedRays {
+  public:
+    explicit ListedRays(std::span<const IndexRay> rays) : rays_(rays) {}
+    int width() const { return int(rays_.size()); }
+    int height() const { return 1; }
+    int tileWidth() const { return 64; }
+    int tileHeight() const { return 1; }
+    LoopRay at(int x, int) const
+    {
+        LoopRay r;
+        r.x = x;
+        const IndexRay& q = rays_[std::size_t(x)];
+        r.index = q;
+        r.world = Ray{{q.origin[0], q.origin[1], q.origin[2]}, {q.dir[0], q.dir[1], q.dir[2]}};
+        return r;
+    }
+
+  private:
+    std::span<const IndexRay> rays_;
+};
+
+// Runs tile(tracer, tally, rays) for every tile of source, in parallel, where
+// rays(fn) calls fn(const LoopRay&) for each ray of the tile, rows then
+// columns. traversal must be resolved (not Auto). Returns false when
+// control.cancel was seen (some tiles then never ran); stats gets rays, the
+// traversal used, the tallies and the seconds either way.
+template <class Rays, class TileFn>
+bool runRayLoop(const RenderVolume& volume, TraversalKind traversal, const HitFinder& finder,
+                const Rays& source, const CastControl& control, CastStats& stats, TileFn&& tile)
+{
+    const auto start = std::chrono::steady_clock::now();
+    const int width = source.width(), height = source.height();
+    const int tw = source.tileWidth(), th = source.tileHeight();
+    const std::size_t tiles = std::size_t((width + tw - 1) / tw) * std::size_t((height + th - 1) / th);
+    tbb::enumerable_thread_specific<CastTally> tallies;
+    std::size_t tilesDone = 0;
+    std::mutex progressMutex;  // control.progress: one call at a time, in order
+    std::atomic<bool> cancelled{false};
+
+    withFinder(finder, [&](const auto& f) {
+        using FinderT = std::decay_t<decltype(f)>;
+        tbb::enumerable_thread_specific<RayTracer<FinderT>> tracers(
+            [&] { return RayTracer<FinderT>(volume, traversal, f); });
+        tbb::parallel_for(tbb::blocked_range2d<int>(0, height, th, 0, width, tw), [&](const auto& r) {
+            if (cancelled.load(std::memory_order_relaxed)) return;
+            if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+                cancelled = true;
+                return;
+            }
+            auto rays = [&](auto&& fn) {
+                for (int y = r.rows().begin(); y != r.rows().end(); ++y)
+                    for (int x = r.cols().begin(); x != r.cols().end(); ++x) fn(source.at(x, y));
+            };
+            tile(tracers.local(), tallies.local(), rays);
+            if (control.progress) {
+                const std::lock_guard lock(progressMutex);
+                control.progress(double(++tilesDone) / double(tiles));
+            }
+        });
+    });
+
+    stats = CastStats{};
+    stats.rays = std::uint64_t(width) * std::uint64_t(height);
+    stats.traversalUsed = traversal;
+    for (const CastTally& t : tallies) {
+        stats.hits += t.hits;
+        stats.normals += t.normals;
+        stats.textureLookups += t.textureLookups;
+        stats.traversal += t.counters;
+    }
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return !cancelled;
+}
+
+}  // namespace isocut
