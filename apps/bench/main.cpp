@@ -52,6 +52,8 @@ int main(int argc, char** argv)
          runScaling},
         {"sparse", "Memory and time against a sparse volume's extent: level-set spheres R = 100 .. 2000",
          runSparseScaling},
+        {"cast", "Each speed-up of the cast (start depths, culling) against the cast without it",
+         runCastSpeed},
     };
     std::vector<CLI::App*> subs;
     for (const Suite& s : suites) subs.push_back(app.add_subcommand(s.name, s.help));

@@ -104,12 +104,12 @@ std::vector<Measured> measureFinder(const BenchDataset& d, const Camera& cam, co
     const Field& field = d.generator->field;
     std::vector<Measured> out(std::size_t(cam.width) * std::size_t(cam.height));
     CastStats stats;
-    runRayLoop(v, TraversalKind::Flat, hf, PixelRays(cam, v.worldToIndex()), {}, stats,
+    runRayLoop(v, TraversalKind::Flat, hf, PixelRays(v, cam), {}, stats,
                [&](auto& tracer, CastTally& tally, auto&& rays) {
                    rays([&](const LoopRay& r) {
                        SurfaceHit first;
                        bool found = false;
-                       tally.counters += tracer.trace(r.index, [&](const SurfaceHit& h) {
+                       tally.counters += tracer.trace(r.index, r.tMin, [&](const SurfaceHit& h) {
                            if (h.kind == HitKind::Touch) return true;
                            first = h;
                            found = true;

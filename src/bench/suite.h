@@ -10,6 +10,7 @@
 //   effects    what each rendering effect costs over the bare cast
 //   scaling    time against image size and volume size, fitted exponents;
 //              memory and time against a sparse volume's extent
+//   cast       each speed-up of the cast against the cast without it
 #pragma once
 
 #include "bench/table.h"
@@ -42,5 +43,7 @@ std::vector<Table> runEffects(const BenchOptions& options);
 std::vector<Table> runScaling(const BenchOptions& options);
 // Level-set spheres of growing radius (part of runScaling).
 std::vector<Table> runSparseScaling(const BenchOptions& options);
+// Each speed-up of the cast against the cast without it.
+std::vector<Table> runCastSpeed(const BenchOptions& options);
 
 }  // namespace isocut

@@ -15,26 +15,25 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
     const TraversalKind kind = resolveTraversal(volume, o.traversal);
     const ShadingSetup setup(volume, o);
     HitBufferBuilder builder(camera.width, camera.height, setup.layout, o.maxHitsPerRay);
-    const PixelRays source(camera, volume.worldToIndex());
+    const PixelRays source(volume, camera, o.startDepths);
     CastStats cast;
-    const bool done = runRayLoop(volume, kind, o.finder, source, control, cast,
-                                 [&](auto& tracer, CastTally& tally, auto&& rays) {
-                                     SampleMaker maker(volume, o, setup, tracer.samples());
-                                     HitBufferBuilder::Chunk chunk = builder.chunk();
-                                     rays([&](const LoopRay& r) {
-                                         chunk.beginPixel(r.x, r.y);
-                                         tally.counters += tracer.trace(r.index, [&](const SurfaceHit& h) {
-                                             if (h.kind == HitKind::Touch)
-                                                 return true;  // a graze shows nothing
-                                             chunk.add(maker.make(h, r.world.dir));
-                                             ++tally.hits;
-                                             return true;
-                                         });
-                                     });
-                                     builder.submit(std::move(chunk));
-                                     tally.normals += maker.normals;
-                                     tally.textureLookups += maker.textureLookups;
-                                 });
+    const bool done = runRayLoop(
+        volume, kind, o.finder, source, control, cast, [&](auto& tracer, CastTally& tally, auto&& rays) {
+            SampleMaker maker(volume, o, setup, tracer.samples());
+            HitBufferBuilder::Chunk chunk = builder.chunk();
+            rays([&](const LoopRay& r) {
+                chunk.beginPixel(r.x, r.y);
+                tally.counters += tracer.trace(r.index, r.tMin, [&](const SurfaceHit& h) {
+                    if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
+                    chunk.add(maker.make(h, r.world.dir));
+                    ++tally.hits;
+                    return true;
+                });
+            });
+            builder.submit(std::move(chunk));
+            tally.normals += maker.normals;
+            tally.textureLookups += maker.textureLookups;
+        });
     if (!done) return HitBuffer();
 
     const auto assembleStart = std::chrono::steady_clock::now();

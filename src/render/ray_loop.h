@@ -18,6 +18,7 @@
 #include "render/cast_buffer.h"
 #include "render/index_ray.h"
 #include "render/ray_tracer.h"
+#include "render/start_depths.h"
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -38,19 +39,24 @@ struct CastTally {
 };
 
 // One ray of the loop: its place in the image (or list), the world ray (the
-// camera's; for listed index rays the same as the index ray) and the index ray
-// the traversal walks.
+// camera's; for listed index rays the same as the index ray), the index ray
+// the traversal walks, and where along it the walk may start: no transverse
+// cube lies before tMin (start_depths.h), +inf when the ray meets none. Pass
+// it to RayTracer::trace; it changes no hit.
 struct LoopRay {
     int x = 0, y = 0;
     Ray world;
     IndexRay index;
+    double tMin = 0.0;
 };
 
-// The camera's rays, one through each pixel centre.
+// The camera's rays, one through each pixel centre, with their start depths.
 class PixelRays {
   public:
-    PixelRays(const Camera& camera, const glm::dmat4& worldToIndex)
-        : gen_(camera), worldToIndex_(worldToIndex)
+    // startDepths false: every ray starts at 0 (the baseline).
+    PixelRays(const RenderVolume& volume, const Camera& camera, bool startDepths = true)
+        : gen_(camera), worldToIndex_(volume.worldToIndex()),
+          starts_(startDepths ? StartDepths(volume, camera) : StartDepths())
     {
     }
     int width() const { return gen_.camera().width; }
@@ -65,12 +71,15 @@ class PixelRays {
         r.y = y;
         r.world = gen_.pixelRay(x, y);
         r.index = indexRay(r.world, worldToIndex_);
+        r.tMin = starts_.at(x, y);
         return r;
     }
+    const StartDepths& starts() const { return starts_; }
 
   private:
     RayGenerator gen_;
     glm::dmat4 worldToIndex_;
+    StartDepths starts_;
 };
 
 // Index rays given as a list (probe mode): x is the index, y = 0.

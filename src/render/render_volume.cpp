@@ -77,6 +77,33 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
     finish();
 }
 
+namespace {
+
+std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask)
+{
+    std::vector<CubeBox> out;
+    const auto add = [&](const openvdb::CoordBBox& b) {
+        out.push_back(
+            CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}});
+    };
+    for (auto leaf = mask.tree().cbeginLeaf(); leaf; ++leaf) {
+        openvdb::CoordBBox b;
+        leaf->evalActiveBoundingBox(b, true);
+        if (!b.empty()) add(b);
+    }
+    // Active tiles: every cube of their region is transverse.
+    auto tile = mask.tree().cbeginValueOn();
+    tile.setMaxDepth(openvdb::MaskTree::ValueOnCIter::LEAF_DEPTH - 1);
+    for (; tile; ++tile) {
+        openvdb::CoordBBox b;
+        tile.getBoundingBox(b);
+        add(b);
+    }
+    return out;
+}
+
+}  // namespace
+
 void RenderVolume::finish()
 {
     initOpenVDB();
@@ -95,6 +122,7 @@ void RenderVolume::finish()
         cubeBox_ = CubeBox{{cubes.min().x(), cubes.min().y(), cubes.min().z()},
                            {cubes.max().x(), cubes.max().y(), cubes.max().z()}};
     hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_, cubeBox_);
+    occupied_ = occupiedBoxesOf(*unionMask_);
 
     indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);

@@ -83,6 +83,10 @@ class RenderVolume {
     // Bytes the flat bits take (or would take once built).
     std::size_t flatBitsBytes() const;
     std::size_t flatBitsBudget() const { return flat_->budget; }
+    // The boxes of cubes the union mask's leaves and active tiles occupy
+    // (each leaf's active box): where any transverse cube can be, for
+    // culling before a ray is traced (render/start_depths.h).
+    const std::vector<CubeBox>& occupiedBoxes() const { return occupied_; }
     // A hierarchical traversal over the union mask, to copy once per thread.
     const HierarchicalDda& hierarchical() const { return *hierarchical_; }
 
@@ -121,6 +125,7 @@ class RenderVolume {
     std::vector<RenderSurface> surfaces_;
     openvdb::MaskGrid::Ptr unionMask_;
     CubeBox cubeBox_;
+    std::vector<CubeBox> occupied_;
     struct LazyBits {
         std::once_flag once;
         CubeBits bits;

@@ -1,0 +1,84 @@
+// The cast's speed-ups, each measured against the cast without it (issue 15:
+// "measure each step"): the three paper datasets, both traversals, the cast
+// image (shaded, first hit) and the cast buffer (every hit), at 300² and
+// 1024², the two variants interleaved in one loop. The images and buffers are
+// the same either way (tests/render/test_start_depths.cpp), so the ratio is
+// what the technique buys.
+#include "bench/cast_timing.h"
+#include "bench/datasets.h"
+#include "bench/suite.h"
+#include "render/cast_buffer.h"
+#include "render/render_volume.h"
+#include "render/start_depths.h"
+
+#include <algorithm>
+
+namespace isocut {
+
+std::vector<Table> runCastSpeed(const BenchOptions& opt)
+{
+    const int repeats = opt.quick ? 3 : opt.repeats;
+    const std::vector<int> sizes = opt.quick ? std::vector<int>{64, 128} : std::vector<int>{300, 1024};
+    std::vector<BenchDataset> sets;
+    for (const std::string& name : paperDatasetNames()) {
+        opt.say("cast: loading " + name);
+        sets.push_back(paperDataset(name, opt.volumesDir));
+    }
+
+    std::vector<Table> tables;
+    for (int size : sizes) {
+        Table t;
+        t.name = "cast_speed_" + std::to_string(size);
+        t.title = "Start depths and per-cell culling against every ray from the volume's box (" +
+                  std::to_string(size) + "², linear finder, shaded; interleaved)";
+        t.columns = {"dataset",
+                     "traversal",
+                     "cast",
+                     "from the box ms",
+                     "with start depths ms",
+                     "speed-up",
+                     "steps/ray before → after",
+                     "rays culled",
+                     "start depths ms"};
+        for (const BenchDataset& d : sets) {
+            const Camera cam = d.camera(size);
+            opt.say("cast: " + d.name + " " + std::to_string(size) + "²");
+            const Timing build = timeRepeats(repeats, [&] { StartDepths s(*d.volume, cam); });
+            const StartDepths starts(*d.volume, cam);
+            const double culled =
+                double(starts.emptyCells()) / double(std::max<std::uint64_t>(1, starts.cellCount()));
+            for (TraversalKind kind : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+                CastOptions on = paperCast("linear", kind);
+                CastOptions off = on;
+                off.startDepths = false;
+                CastStats sOff, sOn;
+                BufferStats bOff, bOn;
+                const std::vector<Timing> tm = timeSideBySide(
+                    repeats, {caster(*d.volume, cam, off, &sOff), caster(*d.volume, cam, on, &sOn),
+                              [&] { castBuffer(*d.volume, cam, off, &bOff); },
+                              [&] { castBuffer(*d.volume, cam, on, &bOn); }});
+                const auto steps = [](const CastStats& s) {
+                    return Cell::number(double(s.traversal.cubesStepped) /
+                                            double(std::max<std::uint64_t>(1, s.rays)),
+                                        3)
+                        .text;
+                };
+                const std::string label = d.name + (d.real ? "" : " (stand-in)");
+                const char* trav = kind == TraversalKind::Flat ? "flat" : "hierarchical";
+                t.add({label, trav, "image", Cell::ms(tm[0]), Cell::ms(tm[1]),
+                       Cell::number(medianRatio(tm[0], tm[1])), steps(sOff) + " → " + steps(sOn),
+                       Cell::percent(culled), Cell::ms(build)});
+                t.add({label, trav, "buffer", Cell::ms(tm[2]), Cell::ms(tm[3]),
+                       Cell::number(medianRatio(tm[2], tm[3])), steps(bOff.cast) + " → " + steps(bOn.cast),
+                       Cell::percent(culled), Cell::ms(build)});
+            }
+        }
+        t.notes = {"speed-up: median over rounds of (from the box) / (with start depths); the start depths' "
+                   "own time is inside the second column. rays culled: cells of 4x4 pixels no occupied "
+                   "leaf covers, whose rays are never traced."};
+        tables.push_back(std::move(t));
+    }
+    return tables;
+}
+
+}  // namespace isocut

@@ -1,0 +1,80 @@
+#include "render/start_depths.h"
+
+#include "render/render_volume.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+
+namespace isocut {
+
+StartDepths::StartDepths(const RenderVolume& volume, const Camera& camera)
+{
+    const RayGenerator gen(camera);
+    const int W = camera.width, H = camera.height;
+    cellsX_ = (W + kCell - 1) / kCell;
+    cellsY_ = (H + kCell - 1) / kCell;
+    cells_.assign(std::size_t(cellsX_) * std::size_t(cellsY_), std::numeric_limits<double>::infinity());
+    const glm::dvec3 eye = camera.eye, forward = gen.basis().forward;
+    const bool perspective = camera.projection == Projection::Perspective;
+    const glm::dmat4& toWorld = volume.indexToWorld();
+
+    for (const CubeBox& b : volume.occupiedBoxes()) {
+        // Cube c spans [c, c + 1] in index space.
+        std::array<glm::dvec3, 8> corners;
+        for (int k = 0; k < 8; ++k) {
+            const glm::dvec4 p((k & 1) ? b.hi[0] + 1.0 : double(b.lo[0]),
+                               (k & 2) ? b.hi[1] + 1.0 : double(b.lo[1]),
+                               (k & 4) ? b.hi[2] + 1.0 : double(b.lo[2]), 1.0);
+            corners[std::size_t(k)] = glm::dvec3(toWorld * p);
+        }
+        const glm::dvec3 centre = 0.5 * (corners[0] + corners[7]);
+        double radius = 0.0;
+        for (const glm::dvec3& c : corners) radius = std::max(radius, glm::length(c - centre));
+        const double reach = perspective ? glm::length(centre - eye) : glm::dot(centre - eye, forward);
+        // Rounding in the traversal's plane times is ~1e-16 relative; the
+        // margin is far above it and far below a cube.
+        const double bound = std::max(0.0, (reach - radius) - 1e-9 * (std::fabs(reach) + radius) - 1e-12);
+
+        int x0 = 0, x1 = W - 1, y0 = 0, y1 = H - 1;
+        bool inFront = true;
+        double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        double hi[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+        for (const glm::dvec3& c : corners) {
+            const std::optional<glm::dvec2> p = gen.project(c);
+            if (!p) {
+                inFront = false;  // the box reaches behind the eye: it may cover any pixel
+                break;
+            }
+            lo[0] = std::min(lo[0], p->x);
+            lo[1] = std::min(lo[1], p->y);
+            hi[0] = std::max(hi[0], p->x);
+            hi[1] = std::max(hi[1], p->y);
+        }
+        if (inFront) {
+            // Pixel centres x + 0.5 inside the rectangle grown by a pixel.
+            const auto first = [](double v) { return std::ceil(v - 1.5); };
+            const auto last = [](double v) { return std::floor(v + 0.5); };
+            if (!(last(hi[0]) >= 0 && first(lo[0]) <= W - 1 && last(hi[1]) >= 0 && first(lo[1]) <= H - 1))
+                continue;
+            x0 = int(std::max(0.0, first(lo[0])));
+            x1 = int(std::min(double(W - 1), last(hi[0])));
+            y0 = int(std::max(0.0, first(lo[1])));
+            y1 = int(std::min(double(H - 1), last(hi[1])));
+        }
+        for (int cy = y0 / kCell; cy <= y1 / kCell; ++cy) {
+            double* row = cells_.data() + std::size_t(cy) * std::size_t(cellsX_);
+            for (int cx = x0 / kCell; cx <= x1 / kCell; ++cx) row[cx] = std::min(row[cx], bound);
+        }
+    }
+}
+
+std::uint64_t StartDepths::emptyCells() const
+{
+    return std::uint64_t(std::count(cells_.begin(), cells_.end(), std::numeric_limits<double>::infinity()));
+}
+
+}  // namespace isocut

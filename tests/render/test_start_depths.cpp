@@ -1,0 +1,169 @@
+// Start depths (render/start_depths.h) change where rays begin, never what
+// they hit. Checked two ways against traversals that start at 0: the bound of
+// every pixel is no later than the first transverse cube the full traversal
+// reports on its ray (and +inf only where it reports none), and whole buffers
+// and images cast with and without start depths are equal bit for bit — on
+// views from outside, from inside the volume, orthographic, at grazing angles,
+// through an oblique (rotated, sheared) grid transform, and with two surfaces.
+#include "camera/framing.h"
+#include "render/cast_buffer.h"
+#include "render/cast_image.h"
+#include "render/index_ray.h"
+#include "render/render_volume.h"
+#include "render/start_depths.h"
+#include "traverse/hierarchical_dda.h"
+#include "volume/density_grid.h"
+#include "volume/generate_spec.h"
+
+#include <openvdb/math/Mat4.h>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+
+namespace isocut {
+namespace {
+
+struct Case {
+    const char* name;
+    Camera camera;
+};
+
+openvdb::FloatGrid::Ptr generated(const char* spec)
+{
+    initOpenVDB();
+    return makeDensityGrid(generate(parseGeneratorSpec(spec)));
+}
+
+// An affine index-to-world map with rotation, shear and unequal spacing.
+void makeOblique(openvdb::FloatGrid& grid)
+{
+    openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+    m.setToRotation(openvdb::math::Vec3d(1, 2, 3).unit(), 0.7);
+    openvdb::math::Mat4d shear = openvdb::math::Mat4d::identity();
+    shear(1, 0) = 0.3;  // y' gets 0.3 x (row vectors: v' = v * M)
+    openvdb::math::Mat4d scale = openvdb::math::Mat4d::identity();
+    scale(0, 0) = 0.02;
+    scale(1, 1) = 0.025;
+    scale(2, 2) = 0.04;
+    openvdb::math::Mat4d all = scale * shear * m;
+    all.setTranslation(openvdb::math::Vec3d(0.3, -0.2, 0.1));
+    grid.setTransform(openvdb::math::Transform::createLinearTransform(all));
+}
+
+std::vector<Case> cameras(const RenderVolume& v, int size)
+{
+    Camera base;
+    base.width = size;
+    base.height = size * 3 / 4;
+    const WorldBox box = v.worldBox();
+    const glm::dvec3 centre = 0.5 * (box.lo + box.hi);
+    std::vector<Case> out;
+    out.push_back({"front", frameBox(base, box, {0.3, 0.4, 1.0})});
+    out.push_back({"far and small", zoom(frameBox(base, box, {-1.0, 0.2, 0.5}), 3.0)});
+    Camera inside = frameBox(base, box, {0.2, -0.7, 0.4});
+    inside.eye = centre + 0.15 * (box.hi - box.lo);
+    out.push_back({"eye inside", inside});
+    Camera grazing = frameBox(base, box, {1.0, 0.0, 1e-3});
+    out.push_back({"grazing", zoom(grazing, 2.5)});
+    Camera ortho = frameBox(base, box, {0.6, 0.5, -0.7});
+    ortho.projection = Projection::Orthographic;
+    ortho.viewWidth = glm::length(box.hi - box.lo);
+    out.push_back({"orthographic", ortho});
+    return out;
+}
+
+void expectBoundsBeforeFirstCube(const RenderVolume& v, const Camera& cam, const char* name)
+{
+    const StartDepths starts(v, cam);
+    const RayGenerator gen(cam);
+    HierarchicalDda dda = v.hierarchical();
+    int culled = 0, traced = 0;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            const IndexRay ray = indexRay(gen.pixelRay(x, y), v.worldToIndex());
+            double first = std::numeric_limits<double>::infinity();
+            dda.traverse(ray, [&](const CubeSpan& s) {
+                first = s.tIn;
+                return false;
+            });
+            const double bound = starts.at(x, y);
+            ASSERT_LE(bound, first) << name << " pixel " << x << "," << y;
+            if (bound == std::numeric_limits<double>::infinity()) ++culled;
+            if (first < std::numeric_limits<double>::infinity()) ++traced;
+        }
+    EXPECT_GT(traced, 0) << name;
+    // The bounds are not trivially 0 everywhere: from afar, the rays around
+    // the small volume are culled outright.
+    if (std::strcmp(name, "far and small") == 0) EXPECT_GT(culled, cam.width * cam.height / 2) << name;
+}
+
+template <class T> bool sameBits(std::span<const T> a, std::span<const T> b)
+{
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expectSameCasts(const RenderVolume& v, const Camera& cam, const char* name, CastOptions o)
+{
+    for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+        o.traversal = t;
+        CastOptions off = o;
+        off.startDepths = false;
+        const HitBuffer a = castBuffer(v, cam, o), b = castBuffer(v, cam, off);
+        ASSERT_GT(a.hitCount(), 0u) << name;
+        ASSERT_TRUE(sameBits(a.offsets(), b.offsets())) << name;
+        ASSERT_TRUE(sameBits(a.depth(), b.depth())) << name;
+        ASSERT_TRUE(sameBits(a.intensity(), b.intensity())) << name;
+        ASSERT_TRUE(sameBits(a.surfaceKind(), b.surfaceKind())) << name;
+        o.depth = off.depth = o.hitCount = off.hitCount = true;
+        const CastImage ia = castImage(v, cam, o), ib = castImage(v, cam, off);
+        ASSERT_EQ(ia.colour.rgb, ib.colour.rgb) << name;
+        ASSERT_TRUE(sameBits(std::span<const float>(ia.depth.data), std::span<const float>(ib.depth.data)))
+            << name;
+        ASSERT_EQ(ia.hitCount.data, ib.hitCount.data) << name;
+        EXPECT_EQ(ia.stats.hits, ib.stats.hits) << name;
+        o.depth = off.depth = o.hitCount = off.hitCount = false;
+    }
+}
+
+TEST(StartDepths, NoPixelsBoundIsPastItsFirstTransverseCube)
+{
+    for (const char* spec : {"torus:res=48", "noise:seed=3,res=40"}) {
+        const RenderVolume v(generated(spec), {spec[0] == 't' ? 0.0f : 0.5f});
+        for (const Case& c : cameras(v, 72)) expectBoundsBeforeFirstCube(v, c.camera, c.name);
+    }
+}
+
+TEST(StartDepths, HoldOnAnObliqueShearedGrid)
+{
+    auto grid = generated("torus:res=40");
+    makeOblique(*grid);
+    const RenderVolume v(grid, {0.0f});
+    for (const Case& c : cameras(v, 64)) expectBoundsBeforeFirstCube(v, c.camera, c.name);
+}
+
+TEST(StartDepths, CastsWithAndWithoutThemAreBitIdentical)
+{
+    const RenderVolume two(generated("nested:res=40"), {0.0f, 0.05f});
+    CastOptions o;
+    o.caps = true;
+    for (const Case& c : cameras(two, 48)) expectSameCasts(two, c.camera, c.name, o);
+
+    auto grid = generated("noise:seed=5,res=32");
+    makeOblique(*grid);
+    const RenderVolume oblique(grid, {0.5f});
+    for (const Case& c : cameras(oblique, 48)) expectSameCasts(oblique, c.camera, c.name, CastOptions{});
+}
+
+TEST(StartDepths, AnEmptyVolumeCullsEveryRay)
+{
+    const RenderVolume v(generated("sphere:res=16"), {1e9f});  // no cube straddles
+    Camera cam = frameBox(Camera{}, v.worldBox(), {0, 0, 1});
+    cam.width = cam.height = 20;
+    const StartDepths s(v, cam);
+    EXPECT_EQ(s.emptyCells(), s.cellCount());
+}
+
+}  // namespace
+}  // namespace isocut
