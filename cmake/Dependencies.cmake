@@ -49,6 +49,10 @@ target_include_directories(isocut_gdcm SYSTEM INTERFACE ${GDCM_INCLUDE_DIR})
 target_link_libraries(isocut_gdcm INTERFACE ${GDCM_MSFF_LIBRARY} ${GDCM_DICT_LIBRARY} ${GDCM_DSED_LIBRARY}
                                             ${GDCM_COMMON_LIBRARY})
 
+# Embree 3 (libembree-dev): the mesh route isocut-bench measures isocut against.
+# Its config looks TBB up again, which finds the target made above.
+find_package(embree 3 CONFIG REQUIRED)
+
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
