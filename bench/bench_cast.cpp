@@ -10,6 +10,7 @@
 // workers spin and the process's CPU time is not the work's).
 #include "bench/cast_timing.h"
 #include "bench/datasets.h"
+#include "bench/extract_floor.h"
 #include "bench/paper_cuts.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
@@ -102,23 +103,13 @@ void BM_ExtractFloorCThead(benchmark::State& state, bool copyOnly)
     Rgb8Image out(w, h);
     const Rgb8Image finished = extractImage(*d.volume, buffer, cam, CutSet(), paperCast("linear")).colour;
     for (auto _ : state) {
-        tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y < rows.end(); ++y) {
-                std::uint8_t* rgb = out.pixel(0, y);
-                if (copyOnly) {
-                    std::memcpy(rgb, finished.pixel(0, y), std::size_t(3 * w));
-                    continue;
-                }
-                const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
-                const std::uint8_t* intensity = buffer.intensity().data();
-                for (int x = 0; x < w; ++x) {
-                    const Rgb8 c = off[x + 1] > off[x] ? shade(0, intensity[off[x]]) : Rgb8{0, 0, 0};
-                    rgb[3 * x] = c.r;
-                    rgb[3 * x + 1] = c.g;
-                    rgb[3 * x + 2] = c.b;
-                }
-            }
-        });
+        if (copyOnly)
+            tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+                for (int y = rows.begin(); y < rows.end(); ++y)
+                    std::memcpy(out.pixel(0, y), finished.pixel(0, y), std::size_t(3 * w));
+            });
+        else
+            extractFloorFirstHit(buffer, shade, out);
         benchmark::DoNotOptimize(out.rgb.data());
     }
 }

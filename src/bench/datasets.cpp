@@ -88,43 +88,66 @@ std::vector<std::string> paperDatasetNames()
     return n;
 }
 
+namespace {
+
+const Known& knownDataset(const std::string& name)
+{
+    for (const Known& k : known())
+        if (name == k.name) return k;
+    throw Error("unknown dataset '" + name + "': expected CThead, MRbrain or hydrogen");
+}
+
+}  // namespace
+
+bool paperDatasetRequest(const std::string& name, const std::filesystem::path& volumesDir, VolumeRequest& out)
+{
+    const Known& k = knownDataset(name);
+    const std::filesystem::path path = volumesDir / k.path;
+    const bool present = std::filesystem::exists(
+        k.format == std::string("stanford") ? std::filesystem::path(path.string() + ".1") : path);
+    if (!present) return false;
+    VolumeRequest req;
+    req.path = path;
+    req.format = k.format;
+    if (req.format == "raw") {
+        req.raw.dims = {128, 128, 128};
+        req.raw.type = VoxelType::U8;
+    } else {
+        req.stanford.spacing = {1.0, 1.0, 2.0};
+    }
+    out = std::move(req);
+    return true;
+}
+
+std::string paperDatasetStandIn(const std::string& name)
+{
+    return knownDataset(name).standIn;
+}
+
 BenchDataset paperDataset(const std::string& name, const std::filesystem::path& volumesDir, bool bothSurfaces)
 {
-    for (const Known& k : known()) {
-        if (name != k.name) continue;
-        std::vector<float> Ts = k.thresholds;
-        if (bothSurfaces && name == "CThead") Ts.push_back(1250.f);
-        const std::filesystem::path path = volumesDir / k.path;
-        const bool present = std::filesystem::exists(
-            k.format == std::string("stanford") ? std::filesystem::path(path.string() + ".1") : path);
-        BenchDataset d;
-        if (!present) {
-            d = generatedDataset(k.standIn);
-            d.name = k.name;
-            d.source = std::string("generate:") + k.standIn + " (stand-in: " + path.string() + " absent)";
-            return d;
-        }
-        initOpenVDB();
-        VolumeRequest req;
-        req.path = path;
-        req.format = k.format;
-        if (req.format == "raw") {
-            req.raw.dims = {128, 128, 128};
-            req.raw.type = VoxelType::U8;
-        } else {
-            req.stanford.spacing = {1.0, 1.0, 2.0};
-        }
+    const Known& k = knownDataset(name);
+    std::vector<float> Ts = k.thresholds;
+    if (bothSurfaces && name == "CThead") Ts.push_back(1250.f);
+    VolumeRequest req;
+    BenchDataset d;
+    if (!paperDatasetRequest(name, volumesDir, req)) {
+        d = generatedDataset(k.standIn);
         d.name = k.name;
-        d.source = path.string();
-        d.real = true;
-        d.thresholds = Ts;
-        d.volume = std::make_shared<const RenderVolume>(openVolume(req), Ts);
-        d.viewFrom = k.viewFrom;
-        d.up = k.up;
-        d.paper = k.paper;
+        d.source = std::string("generate:") + k.standIn + " (stand-in: " + (volumesDir / k.path).string() +
+                   " absent)";
         return d;
     }
-    throw Error("unknown dataset '" + name + "': expected CThead, MRbrain or hydrogen");
+    initOpenVDB();
+    d.name = k.name;
+    d.source = req.path.string();
+    d.real = true;
+    d.thresholds = Ts;
+    d.volume = std::make_shared<const RenderVolume>(openVolume(req), Ts);
+    d.viewFrom = k.viewFrom;
+    d.up = k.up;
+    d.paper = k.paper;
+    return d;
 }
 
 BenchDataset generatedDataset(const std::string& spec, std::optional<float> threshold)

@@ -20,6 +20,7 @@
 namespace isocut {
 
 class RenderVolume;
+struct VolumeRequest;
 
 // The paper's Table 1 row for a dataset (DEC Alpha 3000/400, 300² image).
 struct PaperRow {
@@ -55,6 +56,15 @@ std::filesystem::path defaultVolumesDir();
 BenchDataset paperDataset(const std::string& name, const std::filesystem::path& volumesDir,
                           bool bothSurfaces = false);
 std::vector<std::string> paperDatasetNames();
+
+// How paperDataset reads the named dataset from volumesDir (format, spacing,
+// raw layout), so a suite can time reading the file itself (the mesh route's
+// first image). False, out untouched, when the file is absent. Throws
+// isocut::Error for an unknown name. The caller includes volume/open_volume.h.
+bool paperDatasetRequest(const std::string& name, const std::filesystem::path& volumesDir,
+                         VolumeRequest& out);
+// The generator spec paperDataset stands in with when the file is absent.
+std::string paperDatasetStandIn(const std::string& name);
 
 // A generated volume from a spec ("torus:res=128"); threshold: the field's own
 // unless given.

@@ -1,0 +1,26 @@
+#include "bench/extract_floor.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace isocut {
+
+void extractFloorFirstHit(const HitBuffer& buffer, const ShadeTable& shade, Rgb8Image& out)
+{
+    const int w = buffer.width(), h = buffer.height();
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+            std::uint8_t* rgb = out.pixel(0, y);
+            const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
+            const std::uint8_t* intensity = buffer.intensity().data();
+            for (int x = 0; x < w; ++x) {
+                const Rgb8 c = off[x + 1] > off[x] ? shade(0, intensity[off[x]]) : Rgb8{0, 0, 0};
+                rgb[3 * x] = c.r;
+                rgb[3 * x + 1] = c.g;
+                rgb[3 * x + 2] = c.b;
+            }
+        }
+    });
+}
+
+}  // namespace isocut
