@@ -24,7 +24,8 @@ int main(int argc, char** argv)
         "Examples:\n"
         "  isocut-bench --quick all          # smoke test, well under a minute, no data needed\n"
         "  isocut-bench table1               # the paper's Table 1 on CThead, MRbrain, hydrogen\n"
-        "  isocut-bench traversal --repeats 9\n"};
+        "  isocut-bench traversal --repeats 9\n"
+        "  isocut-bench mesh-route           # against volumeToMesh + Embree, the same run\n"};
     app.require_subcommand(1);
     BenchOptions opt;
     std::string volumes = defaultVolumesDir().string(), results = "bench/results";
@@ -52,6 +53,9 @@ int main(int argc, char** argv)
          runScaling},
         {"sparse", "Memory and time against a sparse volume's extent: level-set spheres R = 100 .. 2000",
          runSparseScaling},
+        {"mesh-route",
+         "isocut against volumeToMesh + Embree: a frame, a new cut, the first image (PNGs beside the tables)",
+         runMeshRoute},
     };
     std::vector<CLI::App*> subs;
     for (const Suite& s : suites) subs.push_back(app.add_subcommand(s.name, s.help));
@@ -60,6 +64,7 @@ int main(int argc, char** argv)
 
     const bool tty = isatty(STDERR_FILENO);
     opt.volumesDir = volumes;
+    opt.picturesDir = results;
     if (!quiet)
         opt.status = [tty, t0 = std::chrono::steady_clock::now()](const std::string& s) {
             const double e = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

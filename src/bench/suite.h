@@ -10,6 +10,9 @@
 //   effects    what each rendering effect costs over the bare cast
 //   scaling    time against image size and volume size, fitted exponents;
 //              memory and time against a sparse volume's extent
+//   mesh-route isocut against the route a user would take instead: the
+//              isosurface meshed (volumeToMesh), an Embree BVH, one frame;
+//              a new cut as clip + rebuild + frame against an extraction
 #pragma once
 
 #include "bench/table.h"
@@ -26,6 +29,9 @@ struct BenchOptions {
     int repeats = 7;  // timed runs per figure (quick: 3)
     std::filesystem::path volumesDir;
     int maxVolume = 512;  // largest generated volume edge in the sweeps
+    // Where a suite writes pictures for a person to look at (the app: the
+    // results directory, beside the tables); empty: none are written.
+    std::filesystem::path picturesDir;
     // A line of what is being measured now, for the terminal (may be empty).
     std::function<void(const std::string&)> status;
 
@@ -42,5 +48,7 @@ std::vector<Table> runEffects(const BenchOptions& options);
 std::vector<Table> runScaling(const BenchOptions& options);
 // Level-set spheres of growing radius (part of runScaling).
 std::vector<Table> runSparseScaling(const BenchOptions& options);
+// isocut against volumeToMesh + Embree, side by side (src/bench/mesh_route.cpp).
+std::vector<Table> runMeshRoute(const BenchOptions& options);
 
 }  // namespace isocut
