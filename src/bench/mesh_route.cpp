@@ -164,8 +164,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                       "cast buffer",
                       "buffer / Embree shaded",
                       "coverage differs",
-                      "median |Δdepth| voxels",
-                      "p99 |Δdepth| voxels"};
+                      "median Δdepth, voxels",
+                      "p99 Δdepth, voxels"};
     Table cuts;
     cuts.name = "mesh_route_cut";
     cuts.title = "A new cut (near half removed): extraction from the hit buffer against clip + BVH rebuild + "
@@ -360,9 +360,10 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "theirs.",
         "cast buffer: every hit of every pixel's ray (castBuffer), the buffer the new cut is extracted from. "
         "coverage differs: pixels one renderer hits and the other misses (silhouettes; volumeToMesh also "
-        "closes surfaces at the domain's faces where isocut's stay open); Δdepth: first-hit depth "
-        "differences where both hit, in voxels (the smallest voxel edge).",
-        "All five columns alternate in one loop (A, B, C, D, E, A, ...); each ratio is the median of "
+        "closes surfaces at the domain's faces where isocut's stay open); Δdepth: the absolute "
+        "difference of the first-hit depths where both hit (median, 99th percentile), in voxels (the "
+        "smallest voxel edge).",
+        "All five timed columns alternate in one loop (A, B, C, D, E, A, ...); each ratio is the median of "
         "per-round ratios.",
     };
     cuts.notes = {
