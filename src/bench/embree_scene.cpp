@@ -50,20 +50,26 @@ EmbreeScene::EmbreeScene(const TriangleMesh& mesh) : triangles_(mesh.triangles.s
 {
     RTCScene scene = rtcNewScene(device());
     check("rtcNewScene");
-    RTCGeometry geom = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    // Embree's own buffers (padded as its SIMD loads need), filled by copies.
-    void* vertices =
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, mesh.points.size());
-    void* indices =
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, mesh.triangles.size());
-    check("rtcSetNewGeometryBuffer");
-    if (!mesh.points.empty()) std::memcpy(vertices, mesh.points.data(), mesh.points.size() * 12);
-    if (!mesh.triangles.empty()) std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 12);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene, geom);
-    rtcReleaseGeometry(geom);
-    rtcCommitScene(scene);
     try {
+        // An empty mesh (a cut that keeps nothing) is an empty scene: Embree
+        // refuses buffers of no items.
+        if (!mesh.triangles.empty()) {
+            RTCGeometry geom = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_TRIANGLE);
+            check("rtcNewGeometry");
+            rtcAttachGeometry(scene, geom);
+            rtcReleaseGeometry(geom);  // the scene holds it now
+            // Embree's own buffers (padded as its SIMD loads need), filled by copies.
+            void* vertices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12,
+                                                     mesh.points.size());
+            void* indices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12,
+                                                    mesh.triangles.size());
+            check("rtcSetNewGeometryBuffer");
+            std::memcpy(vertices, mesh.points.data(), mesh.points.size() * 12);
+            std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 12);
+            rtcCommitGeometry(geom);
+            check("rtcCommitGeometry");
+        }
+        rtcCommitScene(scene);
         check("rtcCommitScene");
     } catch (...) {
         rtcReleaseScene(scene);

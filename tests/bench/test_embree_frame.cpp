@@ -90,6 +90,7 @@ TEST(EmbreeFrame, HitsAndDepthsAgreeWithIsocutsCastOnASphere)
             }
         }
     EXPECT_GT(castHits, 160 * 160 / 5);
+    EXPECT_GT(meshHits, 160 * 160 / 5);
     EXPECT_LE(mismatched, silhouette);
     EXPECT_LT(double(mismatched), 0.02 * double(castHits));
     EXPECT_GT(compared, castHits / 2);
@@ -133,6 +134,20 @@ TEST(EmbreeFrame, ShadedPixelsAreLitTheUnshadedFlatAndMissesBackground)
     EXPECT_GT(lit, 100);
     // The centre pixel faces the headlight: ambient + diffuse (+ specular) saturate towards full.
     EXPECT_GT(a.colour.pixel(32, 32)[0], 200);
+}
+
+TEST(EmbreeFrame, AnEmptyMeshIsAnEmptySceneThatEveryRayMisses)
+{
+    const EmbreeScene scene{TriangleMesh{}};  // a cut that keeps nothing
+    MeshFrameOptions o;
+    o.depth = true;
+    MeshFrame f;
+    Camera cam;
+    cam.width = 13;  // not a multiple of the 4x2 packet
+    cam.height = 7;
+    renderMeshFrame(scene, cam, o, f);
+    for (float d : f.depth.data) EXPECT_FALSE(std::isfinite(d));
+    for (std::uint8_t c : f.colour.rgb) EXPECT_EQ(c, 0);
 }
 
 }  // namespace
