@@ -109,7 +109,7 @@ std::vector<Measured> measureFinder(const BenchDataset& d, const Camera& cam, co
                    rays([&](const LoopRay& r) {
                        SurfaceHit first;
                        bool found = false;
-                       tally.counters += tracer.trace(r.index, r.tMin, [&](const SurfaceHit& h) {
+                       tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
                            if (h.kind == HitKind::Touch) return true;
                            first = h;
                            found = true;

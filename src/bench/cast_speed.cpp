@@ -2,14 +2,14 @@
 // "measure each step"): the three paper datasets, both traversals, the cast
 // image (shaded, first hit) and the cast buffer (every hit), at 300² and
 // 1024², the two variants interleaved in one loop. The images and buffers are
-// the same either way (tests/render/test_start_depths.cpp), so the ratio is
+// the same either way (tests/render/test_ray_bounds.cpp), so the ratio is
 // what the technique buys.
 #include "bench/cast_timing.h"
 #include "bench/datasets.h"
 #include "bench/suite.h"
 #include "render/cast_buffer.h"
+#include "render/ray_bounds.h"
 #include "render/render_volume.h"
-#include "render/start_depths.h"
 
 #include <algorithm>
 
@@ -29,28 +29,28 @@ std::vector<Table> runCastSpeed(const BenchOptions& opt)
     for (int size : sizes) {
         Table t;
         t.name = "cast_speed_" + std::to_string(size);
-        t.title = "Start depths and per-cell culling against every ray from the volume's box (" +
+        t.title = "Depth bounds per cell (start, end, culling) against every ray walking the volume's box (" +
                   std::to_string(size) + "², linear finder, shaded; interleaved)";
         t.columns = {"dataset",
                      "traversal",
                      "cast",
                      "from the box ms",
-                     "with start depths ms",
+                     "with depth bounds ms",
                      "speed-up",
                      "steps/ray before → after",
                      "rays culled",
-                     "start depths ms"};
+                     "bounds ms"};
         for (const BenchDataset& d : sets) {
             const Camera cam = d.camera(size);
             opt.say("cast: " + d.name + " " + std::to_string(size) + "²");
-            const Timing build = timeRepeats(repeats, [&] { StartDepths s(*d.volume, cam); });
-            const StartDepths starts(*d.volume, cam);
+            const Timing build = timeRepeats(repeats, [&] { RayBounds s(*d.volume, cam); });
+            const RayBounds bounds(*d.volume, cam);
             const double culled =
-                double(starts.emptyCells()) / double(std::max<std::uint64_t>(1, starts.cellCount()));
+                double(bounds.emptyCells()) / double(std::max<std::uint64_t>(1, bounds.cellCount()));
             for (TraversalKind kind : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
                 CastOptions on = paperCast("linear", kind);
                 CastOptions off = on;
-                off.startDepths = false;
+                off.rayBounds = false;
                 CastStats sOff, sOn;
                 BufferStats bOff, bOn;
                 const std::vector<Timing> tm = timeSideBySide(
@@ -73,7 +73,7 @@ std::vector<Table> runCastSpeed(const BenchOptions& opt)
                        Cell::percent(culled), Cell::ms(build)});
             }
         }
-        t.notes = {"speed-up: median over rounds of (from the box) / (with start depths); the start depths' "
+        t.notes = {"speed-up: median over rounds of (from the box) / (with depth bounds); the bounds' "
                    "own time is inside the second column. rays culled: cells of 4x4 pixels no occupied "
                    "leaf covers, whose rays are never traced."};
         tables.push_back(std::move(t));

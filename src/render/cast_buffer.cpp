@@ -15,7 +15,7 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
     const TraversalKind kind = resolveTraversal(volume, o.traversal);
     const ShadingSetup setup(volume, o);
     HitBufferBuilder builder(camera.width, camera.height, setup.layout, o.maxHitsPerRay);
-    const PixelRays source(volume, camera, o.startDepths);
+    const PixelRays source(volume, camera, o.rayBounds);
     CastStats cast;
     const bool done = runRayLoop(
         volume, kind, o.finder, source, control, cast, [&](auto& tracer, CastTally& tally, auto&& rays) {
@@ -23,7 +23,7 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
             HitBufferBuilder::Chunk chunk = builder.chunk();
             rays([&](const LoopRay& r) {
                 chunk.beginPixel(r.x, r.y);
-                tally.counters += tracer.trace(r.index, r.tMin, [&](const SurfaceHit& h) {
+                tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
                     if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
                     chunk.add(maker.make(h, r.world.dir));
                     ++tally.hits;

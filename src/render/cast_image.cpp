@@ -24,7 +24,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     if (o.depth) img.depth = FloatImage::depth(camera.width, camera.height);
     if (o.hitCount) img.hitCount = FloatImage::hitCounts(camera.width, camera.height);
 
-    const PixelRays source(volume, camera, o.startDepths);
+    const PixelRays source(volume, camera, o.rayBounds);
     runRayLoop(volume, kind, o.finder, source, {}, img.stats,
                [&](auto& tracer, CastTally& tally, auto&& rays) {
                    SampleMaker maker(volume, o, setup, tracer.samples());
@@ -34,7 +34,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
                        samples.clear();
                        std::uint32_t count = 0;
                        bool found = false;
-                       tally.counters += tracer.trace(r.index, r.tMin, [&](const SurfaceHit& h) {
+                       tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
                            if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
                            ++count;
                            if (!firstOnly) {

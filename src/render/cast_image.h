@@ -62,10 +62,10 @@ struct CastOptions {
     int maxHitsPerRay = 0;  // buffers: 0 = unlimited
     bool depth = false;     // fill CastImage::depth
     bool hitCount = false;  // fill CastImage::hitCount (traces every hit)
-    // Start each ray where the first transverse cube can be, and trace no ray
-    // that meets none (render/start_depths.h). The hits are the same either
-    // way, bit for bit; false is the baseline the benchmarks compare against.
-    bool startDepths = true;
+    // Walk each ray only over the depths where transverse cubes can be, and
+    // trace no ray that meets none (render/ray_bounds.h). The hits are the
+    // same either way, bit for bit; false is the benchmarks' baseline.
+    bool rayBounds = true;
 };
 
 struct CastStats {

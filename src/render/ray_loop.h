@@ -17,8 +17,8 @@
 #include "camera/camera.h"
 #include "render/cast_buffer.h"
 #include "render/index_ray.h"
+#include "render/ray_bounds.h"
 #include "render/ray_tracer.h"
-#include "render/start_depths.h"
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -40,23 +40,23 @@ struct CastTally {
 
 // One ray of the loop: its place in the image (or list), the world ray (the
 // camera's; for listed index rays the same as the index ray), the index ray
-// the traversal walks, and where along it the walk may start: no transverse
-// cube lies before tMin (start_depths.h), +inf when the ray meets none. Pass
-// it to RayTracer::trace; it changes no hit.
+// the traversal walks, and the depths along it that can hold transverse cubes
+// (ray_bounds.h; empty when it meets none). Pass them to RayTracer::trace;
+// they change no hit.
 struct LoopRay {
     int x = 0, y = 0;
     Ray world;
     IndexRay index;
-    double tMin = 0.0;
+    DepthRange depths;
 };
 
-// The camera's rays, one through each pixel centre, with their start depths.
+// The camera's rays, one through each pixel centre, with their depth bounds.
 class PixelRays {
   public:
-    // startDepths false: every ray starts at 0 (the baseline).
-    PixelRays(const RenderVolume& volume, const Camera& camera, bool startDepths = true)
+    // rayBounds false: every ray walks the whole volume's box (the baseline).
+    PixelRays(const RenderVolume& volume, const Camera& camera, bool rayBounds = true)
         : gen_(camera), worldToIndex_(volume.worldToIndex()),
-          starts_(startDepths ? StartDepths(volume, camera) : StartDepths())
+          bounds_(rayBounds ? RayBounds(volume, camera) : RayBounds())
     {
     }
     int width() const { return gen_.camera().width; }
@@ -71,15 +71,15 @@ class PixelRays {
         r.y = y;
         r.world = gen_.pixelRay(x, y);
         r.index = indexRay(r.world, worldToIndex_);
-        r.tMin = starts_.at(x, y);
+        r.depths = bounds_.at(x, y);
         return r;
     }
-    const StartDepths& starts() const { return starts_; }
+    const RayBounds& bounds() const { return bounds_; }
 
   private:
     RayGenerator gen_;
     glm::dmat4 worldToIndex_;
-    StartDepths starts_;
+    RayBounds bounds_;
 };
 
 // Index rays given as a list (probe mode): x is the index, y = 0.

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "intersect/cube_ray.h"
+#include "render/ray_bounds.h"
 #include "render/render_settings.h"
 #include "render/render_volume.h"
 #include "render/surface_hit.h"
@@ -45,18 +46,18 @@ template <class Finder> class RayTracer {
     TraversalCounters trace(const IndexRay& ray, Sink&& sink, double tMin = 0.0,
                             double tMax = std::numeric_limits<double>::infinity())
     {
-        if (!(tMin < tMax)) return {};  // culled before tracing (start_depths.h): nothing to meet
+        if (!(tMin < tMax)) return {};  // culled before tracing (ray_bounds.h): nothing to meet
         for (auto& f : finders_) f.beginRay();
         auto visit = [&](const CubeSpan& span) { return visitCube(ray, span, sink); };
         if (flat_) return flat_->traverse(ray, visit, tMin, tMax);
         return hierarchical_->traverse(ray, visit, tMin, tMax);
     }
 
-    // The same from a start depth (ray_loop.h's LoopRay::tMin): no
-    // transverse cube lies before it, so the hits are those of trace(ray, sink).
-    template <class Sink> TraversalCounters trace(const IndexRay& ray, double tMin, Sink&& sink)
+    // The same within depth bounds (ray_loop.h's LoopRay::depths): no
+    // transverse cube lies outside them, so the hits are those of trace(ray, sink).
+    template <class Sink> TraversalCounters trace(const IndexRay& ray, const DepthRange& depths, Sink&& sink)
     {
-        return trace(ray, std::forward<Sink>(sink), tMin);
+        return trace(ray, std::forward<Sink>(sink), depths.near, depths.far);
     }
 
   private:

@@ -85,7 +85,7 @@ class RenderVolume {
     std::size_t flatBitsBudget() const { return flat_->budget; }
     // The boxes of cubes the union mask's leaves and active tiles occupy
     // (each leaf's active box): where any transverse cube can be, for
-    // culling before a ray is traced (render/start_depths.h).
+    // culling before a ray is traced (render/ray_bounds.h).
     const std::vector<CubeBox>& occupiedBoxes() const { return occupied_; }
     // A hierarchical traversal over the union mask, to copy once per thread.
     const HierarchicalDda& hierarchical() const { return *hierarchical_; }

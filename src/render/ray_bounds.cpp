@@ -1,4 +1,4 @@
-#include "render/start_depths.h"
+#include "render/ray_bounds.h"
 
 #include "render/render_volume.h"
 
@@ -11,13 +11,14 @@
 
 namespace isocut {
 
-StartDepths::StartDepths(const RenderVolume& volume, const Camera& camera)
+RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
 {
     const RayGenerator gen(camera);
     const int W = camera.width, H = camera.height;
     cellsX_ = (W + kCell - 1) / kCell;
     cellsY_ = (H + kCell - 1) / kCell;
-    cells_.assign(std::size_t(cellsX_) * std::size_t(cellsY_), std::numeric_limits<double>::infinity());
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    cells_.assign(std::size_t(cellsX_) * std::size_t(cellsY_), DepthRange{inf, -inf});
     const glm::dvec3 eye = camera.eye, forward = gen.basis().forward;
     const bool perspective = camera.projection == Projection::Perspective;
     const glm::dmat4& toWorld = volume.indexToWorld();
@@ -37,7 +38,10 @@ StartDepths::StartDepths(const RenderVolume& volume, const Camera& camera)
         const double reach = perspective ? glm::length(centre - eye) : glm::dot(centre - eye, forward);
         // Rounding in the traversal's plane times is ~1e-16 relative; the
         // margin is far above it and far below a cube.
-        const double bound = std::max(0.0, (reach - radius) - 1e-9 * (std::fabs(reach) + radius) - 1e-12);
+        const double margin = 1e-9 * (std::fabs(reach) + radius) + 1e-12;
+        const double near = std::max(0.0, reach - radius - margin);
+        const double far = reach + radius + margin;
+        if (!(far >= 0.0)) continue;  // wholly behind the eye
 
         int x0 = 0, x1 = W - 1, y0 = 0, y1 = H - 1;
         bool inFront = true;
@@ -66,15 +70,19 @@ StartDepths::StartDepths(const RenderVolume& volume, const Camera& camera)
             y1 = int(std::min(double(H - 1), last(hi[1])));
         }
         for (int cy = y0 / kCell; cy <= y1 / kCell; ++cy) {
-            double* row = cells_.data() + std::size_t(cy) * std::size_t(cellsX_);
-            for (int cx = x0 / kCell; cx <= x1 / kCell; ++cx) row[cx] = std::min(row[cx], bound);
+            DepthRange* row = cells_.data() + std::size_t(cy) * std::size_t(cellsX_);
+            for (int cx = x0 / kCell; cx <= x1 / kCell; ++cx) {
+                row[cx].near = std::min(row[cx].near, near);
+                row[cx].far = std::max(row[cx].far, far);
+            }
         }
     }
 }
 
-std::uint64_t StartDepths::emptyCells() const
+std::uint64_t RayBounds::emptyCells() const
 {
-    return std::uint64_t(std::count(cells_.begin(), cells_.end(), std::numeric_limits<double>::infinity()));
+    return std::uint64_t(
+        std::count_if(cells_.begin(), cells_.end(), [](const DepthRange& r) { return r.empty(); }));
 }
 
 }  // namespace isocut

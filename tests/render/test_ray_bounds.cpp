@@ -1,16 +1,16 @@
-// Start depths (render/start_depths.h) change where rays begin, never what
-// they hit. Checked two ways against traversals that start at 0: the bound of
-// every pixel is no later than the first transverse cube the full traversal
-// reports on its ray (and +inf only where it reports none), and whole buffers
-// and images cast with and without start depths are equal bit for bit — on
+// Depth bounds (render/ray_bounds.h) change where rays begin and end, never
+// what they hit. Checked two ways against traversals of the whole box: every
+// pixel's range holds every transverse cube the full traversal reports on its
+// ray (and is empty only where it reports none), and whole buffers and images
+// cast with and without the bounds are equal bit for bit — on
 // views from outside, from inside the volume, orthographic, at grazing angles,
 // through an oblique (rotated, sheared) grid transform, and with two surfaces.
 #include "camera/framing.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/index_ray.h"
+#include "render/ray_bounds.h"
 #include "render/render_volume.h"
-#include "render/start_depths.h"
 #include "traverse/hierarchical_dda.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
@@ -74,27 +74,29 @@ std::vector<Case> cameras(const RenderVolume& v, int size)
     return out;
 }
 
-void expectBoundsBeforeFirstCube(const RenderVolume& v, const Camera& cam, const char* name)
+void expectBoundsHoldEveryCube(const RenderVolume& v, const Camera& cam, const char* name)
 {
-    const StartDepths starts(v, cam);
+    const RayBounds bounds(v, cam);
     const RayGenerator gen(cam);
     HierarchicalDda dda = v.hierarchical();
     int culled = 0, traced = 0;
     for (int y = 0; y < cam.height; ++y)
         for (int x = 0; x < cam.width; ++x) {
             const IndexRay ray = indexRay(gen.pixelRay(x, y), v.worldToIndex());
-            double first = std::numeric_limits<double>::infinity();
+            double first = std::numeric_limits<double>::infinity(), last = -first;
             dda.traverse(ray, [&](const CubeSpan& s) {
-                first = s.tIn;
-                return false;
+                first = std::min(first, s.tIn);
+                last = s.tOut;
+                return true;
             });
-            const double bound = starts.at(x, y);
-            ASSERT_LE(bound, first) << name << " pixel " << x << "," << y;
-            if (bound == std::numeric_limits<double>::infinity()) ++culled;
+            const DepthRange range = bounds.at(x, y);
+            ASSERT_LE(range.near, first) << name << " pixel " << x << "," << y;
+            ASSERT_GE(range.far, last) << name << " pixel " << x << "," << y;
+            if (range.empty()) ++culled;
             if (first < std::numeric_limits<double>::infinity()) ++traced;
         }
     EXPECT_GT(traced, 0) << name;
-    // The bounds are not trivially 0 everywhere: from afar, the rays around
+    // The bounds are not trivially the whole ray: from afar, the rays around
     // the small volume are culled outright.
     if (std::strcmp(name, "far and small") == 0) EXPECT_GT(culled, cam.width * cam.height / 2) << name;
 }
@@ -109,7 +111,7 @@ void expectSameCasts(const RenderVolume& v, const Camera& cam, const char* name,
     for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
         o.traversal = t;
         CastOptions off = o;
-        off.startDepths = false;
+        off.rayBounds = false;
         const HitBuffer a = castBuffer(v, cam, o), b = castBuffer(v, cam, off);
         ASSERT_GT(a.hitCount(), 0u) << name;
         ASSERT_TRUE(sameBits(a.offsets(), b.offsets())) << name;
@@ -127,23 +129,23 @@ void expectSameCasts(const RenderVolume& v, const Camera& cam, const char* name,
     }
 }
 
-TEST(StartDepths, NoPixelsBoundIsPastItsFirstTransverseCube)
+TEST(RayBounds, EveryPixelsRangeHoldsEveryTransverseCubeOnItsRay)
 {
     for (const char* spec : {"torus:res=48", "noise:seed=3,res=40"}) {
         const RenderVolume v(generated(spec), {spec[0] == 't' ? 0.0f : 0.5f});
-        for (const Case& c : cameras(v, 72)) expectBoundsBeforeFirstCube(v, c.camera, c.name);
+        for (const Case& c : cameras(v, 72)) expectBoundsHoldEveryCube(v, c.camera, c.name);
     }
 }
 
-TEST(StartDepths, HoldOnAnObliqueShearedGrid)
+TEST(RayBounds, HoldOnAnObliqueShearedGrid)
 {
     auto grid = generated("torus:res=40");
     makeOblique(*grid);
     const RenderVolume v(grid, {0.0f});
-    for (const Case& c : cameras(v, 64)) expectBoundsBeforeFirstCube(v, c.camera, c.name);
+    for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name);
 }
 
-TEST(StartDepths, CastsWithAndWithoutThemAreBitIdentical)
+TEST(RayBounds, CastsWithAndWithoutThemAreBitIdentical)
 {
     const RenderVolume two(generated("nested:res=40"), {0.0f, 0.05f});
     CastOptions o;
@@ -156,12 +158,12 @@ TEST(StartDepths, CastsWithAndWithoutThemAreBitIdentical)
     for (const Case& c : cameras(oblique, 48)) expectSameCasts(oblique, c.camera, c.name, CastOptions{});
 }
 
-TEST(StartDepths, AnEmptyVolumeCullsEveryRay)
+TEST(RayBounds, AnEmptyVolumeCullsEveryRay)
 {
     const RenderVolume v(generated("sphere:res=16"), {1e9f});  // no cube straddles
     Camera cam = frameBox(Camera{}, v.worldBox(), {0, 0, 1});
     cam.width = cam.height = 20;
-    const StartDepths s(v, cam);
+    const RayBounds s(v, cam);
     EXPECT_EQ(s.emptyCells(), s.cellCount());
 }
 

@@ -1,0 +1,64 @@
+// Where each pixel's ray can meet a transverse cube at all, found before any
+// ray is traced: the boxes of the union mask's occupied leaves (and active
+// tiles) are splatted onto a coarse grid over the image, cells of 4x4 pixels,
+// each keeping the least depth at which a box covering it begins and the
+// greatest at which one ends. A ray then walks only [near, far] instead of the
+// whole volume's box — the empty space in front of the surface and behind the
+// last of it cost one splat per leaf instead of steps or skips on every ray —
+// and a ray whose cell no box covers is not traced at all (SparseLeap-style
+// empty-space culling per cell).
+//
+// Exact, not approximate: a traversal of [t0, t1] with t0 no later than the
+// entry of the first transverse cube on the ray and t1 no earlier than the exit
+// of the last reports the same spans, bit for bit, as one of the whole box
+// (ray_cells.h: the DDA state at t is c(t), wherever the walk began; a span's
+// times are min/max with the segment's ends only when the end cuts it), so
+// every hit, image and buffer is unchanged. The bounds are made conservative
+// for that: a box's depths are those of its bounding sphere from the eye (the
+// image plane, orthographic), widened by a relative margin far above rounding,
+// and its footprint the rectangle of its projected corners grown by a pixel.
+#pragma once
+
+#include "camera/camera.h"
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace isocut {
+
+class RenderVolume;
+
+// The depths along one ray that can hold transverse cubes; empty (near =
+// +inf) when none can.
+struct DepthRange {
+    double near = 0.0;
+    double far = std::numeric_limits<double>::infinity();
+    bool empty() const { return !(near <= far); }
+};
+
+class RayBounds {
+  public:
+    static constexpr int kCell = 4;  // pixels per cell edge
+
+    // No bounds: every ray walks the whole box (listed rays, the baseline).
+    RayBounds() = default;
+    RayBounds(const RenderVolume& volume, const Camera& camera);
+
+    // Where pixel (x, y)'s ray can meet transverse cubes.
+    DepthRange at(int x, int y) const
+    {
+        if (cells_.empty()) return DepthRange{};
+        return cells_[std::size_t(y / kCell) * std::size_t(cellsX_) + std::size_t(x / kCell)];
+    }
+
+    // Cells no box covers (their rays are never traced), of all cells.
+    std::uint64_t emptyCells() const;
+    std::uint64_t cellCount() const { return cells_.size(); }
+
+  private:
+    int cellsX_ = 0, cellsY_ = 0;
+    std::vector<DepthRange> cells_;
+};
+
+}  // namespace isocut
