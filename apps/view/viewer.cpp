@@ -111,6 +111,7 @@ class Viewer {
     void screenshot(const std::string& stem);
     void saveSceneAs(const std::filesystem::path& file);
     void benchDrag(int count);
+    void benchOrbit(int count);
     void benchSlice(int count, int size);
     glm::dvec3 pointUnderMouse() const;
     glm::dvec3 pointAtTargetDepth() const;
@@ -626,6 +627,41 @@ void Viewer::benchDrag(int count)
                 t[0], t[1], t[2], e[0], e[1], u[0], u[1], d[0], d[1]);
 }
 
+// Issue 15's orbit target: the view turned 2 degrees a step, each step timed
+// from the event to its full-resolution frame on screen (the viewer's own
+// path: the background worker's preview, then the full buffer cast, the
+// extraction, upload, draw and swap), so the median is the orbit's frame time
+// at full resolution.
+void Viewer::benchOrbit(int count)
+{
+    worker_.waitIdle();
+    takeCast();
+    if (!cast_) return;
+    std::vector<double> total, cast;
+    for (int i = 0; i < count; ++i) {
+        const auto t0 = Clock::now();
+        camera_ = orbit(camera_, 2.0, 0.0);
+        recast(false);
+        worker_.waitIdle();
+        takeCast();
+        extractNow();
+        quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
+        glfwSwapBuffers(window_);
+        glFinish();
+        total.push_back(msSince(t0));
+        cast.push_back(castSeconds_ * 1e3);
+    }
+    std::sort(total.begin(), total.end());
+    std::sort(cast.begin(), cast.end());
+    const double median = total[total.size() / 2];
+    std::printf("bench-orbit %dx%d, %d steps, %s\n"
+                "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
+                "  full buffer cast     median %7.1f ms\n",
+                camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), median,
+                total[std::min(total.size() - 1, total.size() * 95 / 100)], total.back(), 1e3 / median,
+                cast[cast.size() / 2]);
+}
+
 // Issue 17's budget for a linked slice: the selected cut (a facing one through
 // the target if none) dragged back and forth, each step's slice sampled,
 // coloured and uploaded at size x size, as a frame of a drag would.
@@ -717,6 +753,9 @@ bool Viewer::stepScript()
             break;
         case K::BenchDrag:
             benchDrag(e.count);
+            break;
+        case K::BenchOrbit:
+            benchOrbit(e.count);
             break;
         case K::Pick:
             mouseMove(e.x, e.y);

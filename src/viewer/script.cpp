@@ -201,6 +201,11 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             e.count = line.count(1);
             if (e.count < 1) line.fail("bench-drag needs at least 1 drag");
             push(ScriptEvent::Kind::BenchDrag);
+        } else if (cmd == "bench-orbit") {
+            line.expectCount(2, 2, "bench-orbit N");
+            e.count = line.count(1);
+            if (e.count < 1) line.fail("bench-orbit needs at least 1 step");
+            push(ScriptEvent::Kind::BenchOrbit);
         } else if (cmd == "pick") {
             line.expectCount(3, 3, "pick X Y");
             e.x = line.number(1);

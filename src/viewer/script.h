@@ -20,6 +20,8 @@
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
+//   bench-orbit N                 N orbit steps of 2 degrees, each timed from the event to the
+//                                 full-resolution frame on screen (preview and full cast)
 //   bench-slice N S               N linked slices of S x S along a dragged cut, each timed
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
@@ -62,6 +64,7 @@ struct ScriptEvent {
         WindowShot,
         SaveScene,
         BenchDrag,
+        BenchOrbit,
         Resize,
         Pick,
         SlicePick,
@@ -78,7 +81,7 @@ struct ScriptEvent {
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code; BenchSlice: the slice size
-    int count = 0;     // Wait: frames; BenchDrag: drags; BigShot: scale; Turntable: frames
+    int count = 0;     // Wait: frames; BenchDrag/BenchOrbit: steps; BigShot: scale; Turntable: frames
     std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem
     int line = 0;      // 1-based line in the script, for messages
 };

@@ -442,3 +442,18 @@ TEST(ViewSession, ARecordedCameraPathRendersAsFramesEndingOnTheLastView)
     EXPECT_EQ(readRgb8(dir / "frame-0006.png"), readRgb8(dir / "last.png"));
     EXPECT_NE(readRgb8(dir / "frame-0000.png"), readRgb8(dir / "last.png"));
 }
+
+TEST(ViewSession, BenchOrbitTurnsTheViewAndTimesEachFullFrame)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "orbit.txt";
+    std::ofstream(script) << "wait-cast\nscreenshot before\nbench-orbit 3\nscreenshot after\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "120x90", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("bench-orbit 120x90, 3 steps"), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("event-to-full-frame  median"), std::string::npos) << s.out;
+    // Three steps of 2 degrees: the view has turned, and the frame shown is the full one.
+    EXPECT_NE(readRgb8(dir / "before.png"), readRgb8(dir / "after.png"));
+    EXPECT_EQ(s.out.find("(preview)"), std::string::npos) << s.out;
+}

@@ -147,6 +147,11 @@ TEST(Script, ErrorsNameTheLineAndTheProblem)
     EXPECT_EQ(errorOf("drag left 0 0 1 1 0"), "s.txt:1: a drag needs at least 1 step");
     EXPECT_EQ(errorOf("screenshot ../x"), "s.txt:1: '../x': a file name without directories is expected");
     EXPECT_EQ(errorOf("bench-drag 0"), "s.txt:1: bench-drag needs at least 1 drag");
+    EXPECT_EQ(errorOf("bench-orbit 0"), "s.txt:1: bench-orbit needs at least 1 step");
+    const std::vector<ScriptEvent> orbit = parseScript("bench-orbit 30\n", "s.txt");
+    ASSERT_EQ(orbit.size(), 1u);
+    EXPECT_EQ(orbit[0].kind, ScriptEvent::Kind::BenchOrbit);
+    EXPECT_EQ(orbit[0].count, 30);
     EXPECT_EQ(errorOf("wait-cast now"), "s.txt:1: expected 'wait-cast'");
     EXPECT_EQ(errorOf("resize 800"), "s.txt:1: expected 'resize W H'");
     EXPECT_EQ(errorOf("pick 1"), "s.txt:1: expected 'pick X Y'");
