@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace isocut {
@@ -46,13 +47,14 @@ TraversalKind chooseTraversal(const RenderVolume& volume)
     // per ray, a frame costs about 20 flat-DDA steps of fixed work (ray set-up,
     // clipping, shading), plus 1 per flat step; the hierarchical DDA costs
     // 1.15 per step (its leaf lookups) and 10 per empty node it skips (the
-    // node query and the DDA restart). It wins by clipping rays to the
-    // transverse cubes' bounding box and skipping the empty space in front of
-    // the surface, so the probe rays count the work up to their first
-    // transverse cube (a first-hit image's case; on every volume measured the
-    // same choice is also within 5% of the better one for all-hit casts). The
-    // counts come from probe rays through the mask, so the rule sees the
-    // mask's layout rather than a proxy such as its occupancy.
+    // node query and the DDA restart). Camera rays start where their depth
+    // bounds say the first occupied leaf can begin (render/ray_bounds.h), so
+    // the empty space in front of the surface costs neither traversal: each
+    // probe ray is counted from the entry of the leaf that holds its first
+    // transverse cube up to that cube (a first-hit image's case; with the
+    // bounds the same choice also held for all-hit casts on every volume
+    // measured). The counts come from probe rays through the mask, so the
+    // rule sees the mask's layout rather than a proxy such as its occupancy.
     // The flat traversal needs a dense bit volume over the whole box: worth
     // weighing only while it stays small beside the data (half the grid's
     // memory, and within its budget), or memory would follow the box.
@@ -66,8 +68,19 @@ TraversalKind chooseTraversal(const RenderVolume& volume)
     const auto first = [](const CubeSpan&) { return false; };
     const std::vector<IndexRay> probes = probeRays(volume.cubeBox());
     for (const IndexRay& r : probes) {
-        f += flat.traverse(r, first);
-        h += hdda.traverse(r, first);
+        std::optional<CubeSpan> found;
+        hdda.traverse(r, [&](const CubeSpan& s) {
+            found = s;
+            return false;
+        });
+        if (!found) continue;  // culled before tracing: fixed cost only
+        constexpr int mask = ~int(openvdb::MaskTree::LeafNodeType::DIM - 1);
+        const std::array<int, 3> lo{found->cube[0] & mask, found->cube[1] & mask, found->cube[2] & mask};
+        const int top = int(openvdb::MaskTree::LeafNodeType::DIM) - 1;
+        const CubeBox leaf{lo, {lo[0] + top, lo[1] + top, lo[2] + top}};
+        const double start = std::min(clipRay(r, leaf, volume.cubeBox()).tEnter, found->tIn);
+        f += flat.traverse(r, first, start);
+        h += hdda.traverse(r, first, start);
     }
     const double rays = double(probes.size());
     const double flatCost = 20.0 * rays + double(f.cubesStepped);
