@@ -53,6 +53,10 @@ target_link_libraries(isocut_gdcm INTERFACE ${GDCM_MSFF_LIBRARY} ${GDCM_DICT_LIB
 # Its config looks TBB up again, which finds the target made above.
 find_package(embree 3 CONFIG REQUIRED)
 
+# Highway (libhwy-dev): SIMD kernels compiled for several targets and chosen at
+# run time, so the build stays baseline x86-64 (cut/row_kernels.h).
+find_package(hwy CONFIG REQUIRED)
+
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

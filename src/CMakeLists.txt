@@ -10,7 +10,11 @@ isocut_module(render PCH DEPS isocut_traverse isocut_intersect isocut_camera iso
 isocut_module(shade DEPS isocut_util glm::glm)
 isocut_module(image DEPS isocut_util OpenImageIO::OpenImageIO)
 isocut_module(hitbuffer DEPS isocut_util TBB::tbb)
-isocut_module(cut DEPS isocut_hitbuffer isocut_camera isocut_shade glm::glm TBB::tbb)
+isocut_module(cut DEPS isocut_hitbuffer isocut_camera isocut_shade glm::glm TBB::tbb hwy::hwy)
+# A row's cuts equal a single pixel's to the bit only if no a*b + c is fused
+# (cut/cut_view.h): GCC's ISO mode does not fuse, clang's default does within
+# an expression wherever the target has FMA, as Highway's AVX2 and AVX-512 do.
+target_compile_options(isocut_cut PRIVATE -ffp-contract=off)
 isocut_module(bench PCH DEPS isocut_render nlohmann_json::nlohmann_json embree)
 isocut_module(measure DEPS isocut_camera isocut_image isocut_scene)
 isocut_module(viewer DEPS isocut_render isocut_cut isocut_measure)

@@ -32,6 +32,8 @@ endif()
 isocut_test(render PCH DEPS isocut_render)
 isocut_test(hitbuffer DEPS isocut_hitbuffer)
 isocut_test(cut DEPS isocut_cut)
+# Its scalar references must round as the cut module does (src/CMakeLists.txt).
+target_compile_options(test_cut PRIVATE -ffp-contract=off)
 isocut_test(robustness DEPS isocut_render isocut_cut isocut_hitbuffer isocut_scene)
 isocut_test(measure DEPS isocut_measure)
 isocut_test(viewer DEPS isocut_viewer)

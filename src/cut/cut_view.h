@@ -11,11 +11,12 @@
 // keeps the whole ray if E is on or above it, and cuts it all otherwise.
 //
 // The arithmetic is float and every path evaluates the same expressions in the
-// same order (Row, ray(), crossing()), so a row evaluated by vectorised loops
-// and one pixel evaluated alone agree to the bit: IEEE operations are exact
-// functions of their inputs whatever the instruction width. (This relies on no
-// -ffast-math and no FMA contraction: GCC's ISO mode, -std=c++20, has
-// -ffp-contract=off.)
+// same order (Row, ray(), crossing()), so a row evaluated by the vector kernels
+// (cut/row_kernels.h, whichever SIMD target the CPU gets) and one pixel
+// evaluated alone agree to the bit: IEEE operations are exact functions of
+// their inputs whatever the instruction width. (This relies on no -ffast-math
+// and no FMA contraction: the cut module builds with -ffp-contract=off, which
+// is also GCC's ISO mode's default; src/CMakeLists.txt.)
 #pragma once
 
 #include "camera/camera.h"
