@@ -7,6 +7,7 @@
 #include "cut/cut_view.h"
 #include "cut/depth_buffers.h"
 #include "cut/extract.h"
+#include "cut/row_kernels.h"
 #include "hitbuffer/hit_buffer_builder.h"
 
 #include <benchmark/benchmark.h>
@@ -161,6 +162,10 @@ void BM_ExtractTranslucent(benchmark::State& state)
     st.surfaces = {{{0.9f, 0.8f, 0.7f}, 0.4f}, {{0.9f, 0.2f, 0.2f}, 1.0f}};
     run(state, kCrossings, cornerCut(), st);
 }
+
+// The SIMD target the depth buffers' row kernels run on here, in the header.
+[[maybe_unused]] const bool kTargetInContext =
+    (benchmark::AddCustomContext("cut SIMD", cutrow::rowKernelTarget()), true);
 
 #define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_ExtractUncut) SIZES;

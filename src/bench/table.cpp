@@ -1,5 +1,6 @@
 #include "bench/table.h"
 
+#include "cut/row_kernels.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 
@@ -197,7 +198,7 @@ std::string machineDescription()
     char buf[64];
     std::snprintf(buf, sizeof buf, ", %u cores, load %.2f", std::thread::hardware_concurrency(),
                   loadAverage1());
-    return model + buf;
+    return model + buf + ", SIMD " + cutrow::rowKernelTarget();
 }
 
 double loadAverage1()

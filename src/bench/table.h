@@ -52,7 +52,8 @@ struct Table {
 void writeResults(const std::filesystem::path& dir, const std::string& suite, const std::string& commandLine,
                   const std::vector<Table>& tables);
 
-// The machine, for the record: CPU model (lscpu's), core count, load average.
+// The machine, for the record: CPU model (lscpu's), core count, load average,
+// and the SIMD target the runtime dispatch chose on it (cut/row_kernels.h).
 std::string machineDescription();
 double loadAverage1();
 
