@@ -5,6 +5,7 @@
 // and adversarial ones: planes parallel to the ray at the tolerance exactly
 // and one float either side, zero and signed-zero denominators and numerators,
 // infinities and NaNs, ties between planes, widths around every vector size.
+// Equal means the same bits, except that any NaN equals any NaN (sameValue).
 #include "cut/cut_view.h"
 #include "cut/row_kernels.h"
 #include "cut_testing.h"
@@ -33,6 +34,16 @@ constexpr float kTol = CutView::kParallelTolerance;
 bool sameBits(float a, float b)
 {
     return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
+}
+
+// The same bits, or both NaN. When both operands of an add are NaN, x86
+// returns the first one's, and compilers commute a + b freely, so which NaN
+// (its sign, its payload) comes out is the compiler's choice, not the
+// source's: clang at -O1 swaps operands that GCC keeps. Real cuts never get
+// there: their coefficients come from finite cameras and planes.
+bool sameValue(float a, float b)
+{
+    return sameBits(a, b) || (std::isnan(a) && std::isnan(b));
 }
 
 // Runs body once per target compiled into the kernels and supported here,
@@ -259,10 +270,10 @@ void runFoldCase(bool keep, const Case& c)
     ASSERT_EQ(hi[0], 42.0f);
     ASSERT_EQ(hi[W + 1], 42.0f);
     for (std::size_t x = 0; x < W; ++x) {
-        ASSERT_TRUE(sameBits(lo[x + 1], refLo[x])) << "x " << x << " of " << W << ": " << lo[x + 1] << " vs "
-                                                   << refLo[x] << (keep ? " keep" : " carve");
-        ASSERT_TRUE(sameBits(hi[x + 1], refHi[x])) << "x " << x << " of " << W << ": " << hi[x + 1] << " vs "
-                                                   << refHi[x] << (keep ? " keep" : " carve");
+        ASSERT_TRUE(sameValue(lo[x + 1], refLo[x])) << "x " << x << " of " << W << ": " << lo[x + 1] << " vs "
+                                                    << refLo[x] << (keep ? " keep" : " carve");
+        ASSERT_TRUE(sameValue(hi[x + 1], refHi[x])) << "x " << x << " of " << W << ": " << hi[x + 1] << " vs "
+                                                    << refHi[x] << (keep ? " keep" : " carve");
     }
 }
 
@@ -332,7 +343,7 @@ TEST(RowKernels, LengthEqualsScalarReferenceOnEveryTarget)
             ASSERT_EQ(len[W + 1], 42.0f);
             for (std::size_t x = 0; x < W; ++x) {
                 const float ref = refLength(c[0], c[1], c[2], c[3], c[4], c[5], x);
-                ASSERT_TRUE(sameBits(len[x + 1], ref)) << "trial " << trial << " x " << x;
+                ASSERT_TRUE(sameValue(len[x + 1], ref)) << "trial " << trial << " x " << x;
                 const double dx = double(c[0]) + double(c[3]) * double(x),
                              dy = double(c[1]) + double(c[4]) * double(x),
                              dz = double(c[2]) + double(c[5]) * double(x);
