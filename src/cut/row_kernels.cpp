@@ -21,10 +21,22 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::ScalableTag<float>;
 using V = hn::Vec<D>;
 
-// The scalar maxf/minf of cut_view.cpp (a > b ? a : b, the second operand on
-// ties and NaN), which hn::Max/Min do not promise on every target (EMU128's
-// treat NaN and signed zeros their own way); x86 compilers turn these selects
-// back into maxps/minps.
+// The scalar maxf/minf of cut_view.cpp: a > b ? a : b, the second operand on
+// ties (either zero) and NaN. On x86's SIMD targets hn::Max/Min are
+// maxps/minps, which are exactly that (Intel's definition, and the
+// instruction the compiler emits: neither GCC nor clang commutes it); EMU128's
+// and SCALAR's treat NaN their own way, so there the same select is spelled
+// out (compilers do not turn it into maxps).
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_SSSE3
+HWY_INLINE V maxOf(V a, V b)
+{
+    return hn::Max(a, b);
+}
+HWY_INLINE V minOf(V a, V b)
+{
+    return hn::Min(a, b);
+}
+#else
 HWY_INLINE V maxOf(V a, V b)
 {
     return hn::IfThenElse(hn::Gt(a, b), a, b);
@@ -33,6 +45,7 @@ HWY_INLINE V minOf(V a, V b)
 {
     return hn::IfThenElse(hn::Lt(a, b), a, b);
 }
+#endif
 
 // One plane's bounds on a vector of pixels (fx their x, l their ray lengths):
 // keepBounds (kKeep) or carveBounds of cut_view.cpp, lane by lane, the same
