@@ -134,6 +134,29 @@ void BM_DepthBuffersOnly(benchmark::State& state)
     }
 }
 
+// CutView::evaluateRow alone, every row of the image on one thread (no TBB,
+// so the machine's other work does not reschedule it): the SIMD row kernels
+// and nothing else. Arg 1: the planes, the corner's 3 or 12 (four corners'
+// worth, the same three normals at other offsets), keep or carve.
+void BM_CutRows(benchmark::State& state, CutMode mode)
+{
+    const int n = int(state.range(0));
+    std::vector<CutPlane> planes;
+    for (int k = 0; k < int(state.range(1)); ++k) {
+        CutPlane p = cornerCut(mode).planes()[std::size_t(k % 3)];
+        p.point += glm::dvec3(0.01 * k, -0.02 * k, 0.015 * k);
+        planes.push_back(p);
+    }
+    const CutView view(benchCamera(n), CutSet(planes));
+    CutView::Row row;
+    for (auto _ : state)
+        for (int y = 0; y < n; ++y) {
+            view.evaluateRow(y, row);
+            benchmark::DoNotOptimize(row.near(0));
+        }
+    state.SetItemsProcessed(state.iterations() * n * n);
+}
+
 void BM_ExtractCarve(benchmark::State& state)
 {
     run(state, kPaper, cornerCut(CutMode::Carve), ExtractStyle{});
@@ -173,6 +196,14 @@ BENCHMARK(BM_ExtractKeep) SIZES;
 BENCHMARK(BM_ExtractKeepFreshImage) SIZES;
 BENCHMARK(BM_DepthBuffersOnly) SIZES;
 BENCHMARK(BM_ExtractCarve) SIZES;
+BENCHMARK_CAPTURE(BM_CutRows, keep, CutMode::Keep)
+    ->ArgsProduct({{300, 1024}, {3, 12}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_CutRows, carve, CutMode::Carve)
+    ->ArgsProduct({{300, 1024}, {3, 12}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 BENCHMARK(BM_ExtractPerSurface) SIZES;
 BENCHMARK(BM_ExtractCaps) SIZES;
 BENCHMARK(BM_ExtractTranslucent) SIZES;
