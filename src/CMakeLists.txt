@@ -12,7 +12,7 @@ isocut_module(image DEPS isocut_util OpenImageIO::OpenImageIO)
 isocut_module(hitbuffer DEPS isocut_util TBB::tbb)
 isocut_module(cut DEPS isocut_hitbuffer isocut_camera isocut_shade glm::glm TBB::tbb hwy::hwy)
 # A row's cuts equal a single pixel's to the bit only if no a*b + c is fused
-# (cut/cut_view.h): GCC's ISO mode does not fuse, clang's default does within
+# (cut/cut_view.h): GCC's ISO mode does not fuse, clang's default may within
 # an expression wherever the target has FMA, as Highway's AVX2 and AVX-512 do.
 target_compile_options(isocut_cut PRIVATE -ffp-contract=off)
 isocut_module(bench PCH DEPS isocut_render nlohmann_json::nlohmann_json embree)

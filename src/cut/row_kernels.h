@@ -7,9 +7,10 @@
 // baseline x86-64. Each lane performs exactly the IEEE operations of
 // CutView::ray() in the same order — separate multiplies and adds (the cut
 // module builds with -ffp-contract=off), true division, correctly rounded
-// sqrt, and maxima and minima as selects on `>` and `<` — so every target,
-// and every lane of a row including its last partial vector, gives the bits
-// the single-pixel path gives (tests/cut/test_row_kernels.cpp).
+// sqrt, and max/min as `a > b ? a : b` and `a < b ? a : b` (maxps/minps on
+// x86's SIMD targets, the select itself on the others) — so every target, and
+// every lane of a row including its last partial vector, gives the bits the
+// single-pixel path gives (tests/cut/test_row_kernels.cpp).
 #pragma once
 
 #include <cstddef>
