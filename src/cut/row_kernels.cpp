@@ -23,10 +23,11 @@ using V = hn::Vec<D>;
 
 // The scalar maxf/minf of cut_view.cpp: a > b ? a : b, the second operand on
 // ties (either zero) and NaN. On x86's SIMD targets hn::Max/Min are
-// maxps/minps, which are exactly that (Intel's definition, and the
-// instruction the compiler emits: neither GCC nor clang commutes it); EMU128's
-// and SCALAR's treat NaN their own way, so there the same select is spelled
-// out (compilers do not turn it into maxps).
+// maxps/minps, which are exactly that by Intel's definition (and compilers
+// keep their operand order: the tests' signed-zero ties would see a swap);
+// EMU128's and SCALAR's treat NaN their own way, so there the select is
+// spelled out. (Spelled out on x86 too it costs two compares and two blends
+// per plane and vector: GCC does not turn it back into maxps.)
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_SSSE3
 HWY_INLINE V maxOf(V a, V b)
 {
@@ -68,15 +69,15 @@ template <bool kKeep> HWY_INLINE void planeBounds(D d, V fx, V l, const PlaneRow
         return;
     }
     const V t = hn::Div(hn::Mul(num, l), hn::IfThenElse(par, hn::Set(d, 1.0f), den));
-    // Parallel: keep has the whole ray when the origin is on or above the
-    // plane (num <= 0), nothing otherwise; carve the reverse.
+    // Parallel, the origin on or above the plane (num <= 0): keep keeps the
+    // whole ray, carve removes none of it; below it, the reverse.
     const auto below = hn::Gt(num, zero);
-    const V allLower = kKeep ? ninf : inf, allUpper = kKeep ? inf : ninf;
-    const V noneLower = kKeep ? inf : ninf, noneUpper = kKeep ? ninf : inf;
-    lower =
-        hn::IfThenElse(par, hn::IfThenElse(below, noneLower, allLower), hn::IfThenElse(lowerFrom, t, ninf));
+    const V aboveLower = kKeep ? ninf : inf, aboveUpper = kKeep ? inf : ninf;
+    const V belowLower = kKeep ? inf : ninf, belowUpper = kKeep ? ninf : inf;
+    lower = hn::IfThenElse(par, hn::IfThenElse(below, belowLower, aboveLower),
+                           hn::IfThenElse(lowerFrom, t, ninf));
     upper =
-        hn::IfThenElse(par, hn::IfThenElse(below, noneUpper, allUpper), hn::IfThenElse(upperFrom, t, inf));
+        hn::IfThenElse(par, hn::IfThenElse(below, belowUpper, aboveUpper), hn::IfThenElse(upperFrom, t, inf));
 }
 
 // Every plane folded over one vector of pixels, the accumulators in
