@@ -35,7 +35,9 @@ const BenchDataset& cthead()
     return d;
 }
 
-void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
+// buffer: the intersection buffer of the same frame instead (every hit, each
+// shaded), what the viewer casts on every change of view.
+void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool buffer = false)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
@@ -45,33 +47,21 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads)
     const CastOptions o = paperCast("linear", t);
     CastStats stats;
     for (auto _ : state) {
-        CastImage img = castImage(*d.volume, cam, o);
-        stats = img.stats;
-        benchmark::DoNotOptimize(img.colour.rgb.data());
+        if (buffer) {
+            BufferStats b;
+            const HitBuffer hits = castBuffer(*d.volume, cam, o, &b);
+            stats = b.cast;
+            benchmark::DoNotOptimize(hits.depth().data());
+        } else {
+            CastImage img = castImage(*d.volume, cam, o);
+            stats = img.stats;
+            benchmark::DoNotOptimize(img.colour.rgb.data());
+        }
     }
+    state.counters["hits/ray"] = double(stats.hits) / double(stats.rays);
     state.counters["steps/ray"] = double(stats.traversal.cubesStepped) / double(stats.rays);
     state.counters["tested/ray"] = double(stats.traversal.cubesVisited) / double(stats.rays);
     state.counters["skips/ray"] = double(stats.traversal.nodesSkipped) / double(stats.rays);
-    state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
-}
-
-// The intersection buffer of the same frame (every hit, each shaded): what
-// the viewer casts on every change of view.
-void BM_CastBufferCThead(benchmark::State& state, TraversalKind t, int threads)
-{
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                    threads > 0 ? std::size_t(threads)
-                                                : tbb::this_task_arena::max_concurrency());
-    const BenchDataset& d = cthead();
-    const Camera cam = d.camera(int(state.range(0)));
-    const CastOptions o = paperCast("linear", t);
-    BufferStats stats;
-    for (auto _ : state) {
-        HitBuffer b = castBuffer(*d.volume, cam, o, &stats);
-        benchmark::DoNotOptimize(b.depth().data());
-    }
-    state.counters["hits/ray"] = double(stats.cast.hits) / double(stats.cast.rays);
-    state.counters["steps/ray"] = double(stats.cast.traversal.cubesStepped) / double(stats.cast.rays);
     state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
 }
 
@@ -140,8 +130,9 @@ BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
-BENCHMARK_CAPTURE(BM_CastBufferCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
-BENCHMARK_CAPTURE(BM_CastBufferCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread, TraversalKind::Flat, 1, true) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_hierarchical_single_thread, TraversalKind::Hierarchical, 1, true)
+SIZES;
 #define EXTRACT_SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut1, 1, 0) EXTRACT_SIZES;
