@@ -20,9 +20,14 @@ std::vector<Table> runCastSpeed(const BenchOptions& opt)
     const int repeats = opt.quick ? 3 : opt.repeats;
     const std::vector<int> sizes = opt.quick ? std::vector<int>{64, 128} : std::vector<int>{300, 1024};
     std::vector<BenchDataset> sets;
-    for (const std::string& name : paperDatasetNames()) {
-        opt.say("cast: loading " + name);
-        sets.push_back(paperDataset(name, opt.volumesDir));
+    if (opt.quick) {  // a smoke test: small generated volumes
+        for (const char* spec : {"torus:res=48", "nested:res=48", "noise:seed=3,res=40"})
+            sets.push_back(generatedDataset(spec));
+    } else {
+        for (const std::string& name : paperDatasetNames()) {
+            opt.say("cast: loading " + name);
+            sets.push_back(paperDataset(name, opt.volumesDir));
+        }
     }
 
     std::vector<Table> tables;
