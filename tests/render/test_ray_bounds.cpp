@@ -2,9 +2,10 @@
 // what they hit. Checked two ways against traversals of the whole box: every
 // pixel's range holds every transverse cube the full traversal reports on its
 // ray (and is empty only where it reports none), and whole buffers and images
-// cast with and without the bounds are equal bit for bit — on
-// views from outside, from inside the volume, orthographic, at grazing angles,
-// through an oblique (rotated, sheared) grid transform, and with two surfaces.
+// cast with and without the bounds are equal bit for bit — on views from
+// outside, from inside the volume, orthographic, at grazing angles, along rays
+// lying exactly in the domain's faces, through an oblique (rotated, sheared)
+// grid transform, and with two surfaces.
 #include "camera/framing.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
@@ -156,6 +157,41 @@ TEST(RayBounds, CastsWithAndWithoutThemAreBitIdentical)
     makeOblique(*grid);
     const RenderVolume oblique(grid, {0.5f});
     for (const Case& c : cameras(oblique, 48)) expectSameCasts(oblique, c.camera, c.name, CastOptions{});
+}
+
+// The hard case of the traversals' closed box (clip.h): orthographic rays
+// lying exactly in the domain's faces and lattice planes, the upper faces
+// included, where the cubes on one side only are met.
+TEST(RayBounds, HoldForRaysLyingInTheDomainsFaces)
+{
+    // Index = world: spacing 1 from the origin, voxels 0..15, cubes 0..14.
+    const RenderVolume v(generated("noise:seed=3,res=16,bounds=0,15,spacing=1"), {0.5f});
+    Camera along;
+    along.projection = Projection::Orthographic;
+    along.width = along.height = 32;
+    along.viewWidth = 32;  // one pixel per voxel, pixel centres on integers
+    along.target = {7.5, 7.5, 7.5};
+    along.eye = {7.5, 7.5, 40.0};
+    along.up = {0, 1, 0};
+    Camera side = along;
+    side.eye = {7.5, -30.0, 7.5};
+    side.up = {0, 0, 1};
+    for (const Camera& cam : {along, side}) {
+        const RayGenerator gen(cam);
+        const Ray r = gen.pixelRay(23, 8);  // x = 15: the upper face
+        ASSERT_EQ(r.origin.x, 15.0);
+        // Rays in that face do meet cubes (those below it), so the case is not vacuous.
+        int met = 0;
+        HierarchicalDda dda = v.hierarchical();
+        for (int y = 0; y < cam.height; ++y)
+            dda.traverse(indexRay(gen.pixelRay(23, y), v.worldToIndex()), [&](const CubeSpan&) {
+                ++met;
+                return false;
+            });
+        EXPECT_GT(met, 0);
+        expectBoundsHoldEveryCube(v, cam, "in the faces");
+        expectSameCasts(v, cam, "in the faces", CastOptions{});
+    }
 }
 
 TEST(RayBounds, AnEmptyVolumeCullsEveryRay)
