@@ -226,6 +226,7 @@ RenderMemory RenderVolume::memory() const
     m.grid = std::size_t(density_->memUsage());
     for (const auto& s : surfaces_) m.masks += std::size_t(s.mask->memUsage());
     if (unionMask_ != surfaces_.front().mask) m.masks += std::size_t(unionMask_->memUsage());
+    m.masks += occupied_.capacity() * sizeof(CubeBox);
     m.flatBits = flat_->builtBytes;
     return m;
 }

@@ -36,7 +36,7 @@ class HierarchicalDda;
 // What a RenderVolume holds, in bytes, by part.
 struct RenderMemory {
     std::size_t grid = 0;      // the density grid (its memUsage)
-    std::size_t masks = 0;     // transverse MaskGrids, per surface and their union
+    std::size_t masks = 0;     // transverse MaskGrids, per surface and their union, and its leaf boxes
     std::size_t flatBits = 0;  // the flat traversal's CubeBits, once built (0 before)
     std::size_t total() const { return grid + masks + flatBits; }
 };
