@@ -3,6 +3,9 @@
 #include "render/render_volume.h"
 
 #include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -23,7 +26,8 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
     const bool perspective = camera.projection == Projection::Perspective;
     const glm::dmat4& toWorld = volume.indexToWorld();
 
-    for (const CubeBox& b : volume.occupiedBoxes()) {
+    // One box onto a grid of cells (cells_ or a thread's copy of it).
+    const auto splat = [&](const CubeBox& b, DepthRange* cells) {
         // Cube c spans [c, c + 1] in index space.
         std::array<glm::dvec3, 8> corners;
         for (int k = 0; k < 8; ++k) {
@@ -41,7 +45,7 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
         const double margin = 1e-9 * (std::fabs(reach) + radius) + 1e-12;
         const double near = std::max(0.0, reach - radius - margin);
         const double far = reach + radius + margin;
-        if (!(far >= 0.0)) continue;  // wholly behind the eye
+        if (!(far >= 0.0)) return;  // wholly behind the eye
 
         int x0 = 0, x1 = W - 1, y0 = 0, y1 = H - 1;
         bool inFront = true;
@@ -63,20 +67,37 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
             const auto first = [](double v) { return std::ceil(v - 1.5); };
             const auto last = [](double v) { return std::floor(v + 0.5); };
             if (!(last(hi[0]) >= 0 && first(lo[0]) <= W - 1 && last(hi[1]) >= 0 && first(lo[1]) <= H - 1))
-                continue;
+                return;
             x0 = int(std::max(0.0, first(lo[0])));
             x1 = int(std::min(double(W - 1), last(hi[0])));
             y0 = int(std::max(0.0, first(lo[1])));
             y1 = int(std::min(double(H - 1), last(hi[1])));
         }
         for (int cy = y0 / kCell; cy <= y1 / kCell; ++cy) {
-            DepthRange* row = cells_.data() + std::size_t(cy) * std::size_t(cellsX_);
+            DepthRange* row = cells + std::size_t(cy) * std::size_t(cellsX_);
             for (int cx = x0 / kCell; cx <= x1 / kCell; ++cx) {
                 row[cx].near = std::min(row[cx].near, near);
                 row[cx].far = std::max(row[cx].far, far);
             }
         }
+    };
+    const std::vector<CubeBox>& boxes = volume.occupiedBoxes();
+    if (boxes.size() < kParallelBoxes) {
+        for (const CubeBox& b : boxes) splat(b, cells_.data());
+        return;
     }
+    // Many leaves (a large level set): per-thread grids, merged by min / max.
+    tbb::combinable<std::vector<DepthRange>> local([&] { return cells_; });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, boxes.size(), 2048), [&](const auto& r) {
+        DepthRange* cells = local.local().data();
+        for (std::size_t i = r.begin(); i != r.end(); ++i) splat(boxes[i], cells);
+    });
+    local.combine_each([&](const std::vector<DepthRange>& part) {
+        for (std::size_t i = 0; i < cells_.size(); ++i) {
+            cells_[i].near = std::min(cells_[i].near, part[i].near);
+            cells_[i].far = std::max(cells_[i].far, part[i].far);
+        }
+    });
 }
 
 std::uint64_t RayBounds::emptyCells() const

@@ -40,6 +40,9 @@ struct DepthRange {
 class RayBounds {
   public:
     static constexpr int kCell = 4;  // pixels per cell edge
+    // From this many occupied boxes on, threads splat into their own grids,
+    // merged by min / max (the same cells as one thread's, in any order).
+    static constexpr std::size_t kParallelBoxes = 8192;
 
     // No bounds: every ray walks the whole box (listed rays, the baseline).
     RayBounds() = default;

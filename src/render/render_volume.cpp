@@ -11,6 +11,7 @@
 #include "volume/density_grid.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
+#include <openvdb/tree/LeafManager.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -81,23 +82,34 @@ namespace {
 
 std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask)
 {
-    std::vector<CubeBox> out;
-    const auto add = [&](const openvdb::CoordBBox& b) {
-        out.push_back(
-            CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}});
+    const auto box = [](const openvdb::CoordBBox& b) {
+        return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
     };
-    for (auto leaf = mask.tree().cbeginLeaf(); leaf; ++leaf) {
-        openvdb::CoordBBox b;
-        leaf->evalActiveBoundingBox(b, true);
-        if (!b.empty()) add(b);
-    }
+    // Leaves in parallel (a level set has millions), kept in the tree's order.
+    const openvdb::tree::LeafManager<const openvdb::MaskTree> leaves(mask.tree());
+    const std::size_t count = leaves.leafCount();
+    std::vector<CubeBox> out(count);
+    std::vector<char> occupied(count, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1024), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            openvdb::CoordBBox b;
+            leaves.leaf(i).evalActiveBoundingBox(b, true);
+            if (b.empty()) continue;
+            out[i] = box(b);
+            occupied[i] = 1;
+        }
+    });
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < count; ++i)
+        if (occupied[i]) out[n++] = out[i];
+    out.resize(n);
     // Active tiles: every cube of their region is transverse.
     auto tile = mask.tree().cbeginValueOn();
     tile.setMaxDepth(openvdb::MaskTree::ValueOnCIter::LEAF_DEPTH - 1);
     for (; tile; ++tile) {
         openvdb::CoordBBox b;
         tile.getBoundingBox(b);
-        add(b);
+        out.push_back(box(b));
     }
     return out;
 }

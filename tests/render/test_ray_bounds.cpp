@@ -15,8 +15,10 @@
 #include "traverse/hierarchical_dda.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
+#include "volume/open_volume.h"
 
 #include <openvdb/math/Mat4.h>
+#include <openvdb/tools/LevelSetSphere.h>
 
 #include <gtest/gtest.h>
 
@@ -192,6 +194,20 @@ TEST(RayBounds, HoldForRaysLyingInTheDomainsFaces)
         expectBoundsHoldEveryCube(v, cam, "in the faces");
         expectSameCasts(v, cam, "in the faces", CastOptions{});
     }
+}
+
+TEST(RayBounds, HoldOnALevelSetOfManyLeavesSplattedInParallel)
+{
+    initOpenVDB();
+    auto grid = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(250.f, {0, 0, 0}, 1.f, 3.f);
+    applyInside(*grid, "");
+    const RenderVolume v(grid, {0.f});
+    ASSERT_GT(v.occupiedBoxes().size(), RayBounds::kParallelBoxes);
+    Camera cam = frameBox(Camera{}, v.worldBox(), {0.3, 0.2, 1.0});
+    cam.width = 64;
+    cam.height = 48;
+    expectBoundsHoldEveryCube(v, cam, "level set");
+    expectSameCasts(v, cam, "level set", CastOptions{});
 }
 
 TEST(RayBounds, AnEmptyVolumeCullsEveryRay)
