@@ -74,7 +74,6 @@ class PixelRays {
         r.depths = bounds_.at(x, y);
         return r;
     }
-    const RayBounds& bounds() const { return bounds_; }
 
   private:
     RayGenerator gen_;
