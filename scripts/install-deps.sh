@@ -12,6 +12,7 @@ packages=(
   libnifti2-dev libgdcm-dev  # NIfTI through niftilib, DICOM through GDCM (volume/)
   libembree-dev  # the mesh-route peer in isocut-bench (Embree 3)
   libhwy-dev     # Highway: SIMD with runtime dispatch (cut/, render/)
+  libopenmpi-dev openmpi-bin  # the distributed cast over bricks (distrib/, mpirun)
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 mesa-utils
   clang libclang-rt-14-dev clang-format

@@ -18,3 +18,5 @@ target_compile_options(isocut_cut PRIVATE -ffp-contract=off)
 isocut_module(bench PCH DEPS isocut_render nlohmann_json::nlohmann_json embree)
 isocut_module(measure DEPS isocut_camera isocut_image isocut_scene)
 isocut_module(viewer DEPS isocut_render isocut_cut isocut_measure)
+# Bricks of a volume and the merge of their hit buffers: MPI-free (mpi/ moves the bytes).
+isocut_module(distrib DEPS isocut_render)

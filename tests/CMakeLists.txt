@@ -37,6 +37,7 @@ target_compile_options(test_cut PRIVATE -ffp-contract=off)
 isocut_test(robustness DEPS isocut_render isocut_cut isocut_hitbuffer isocut_scene)
 isocut_test(measure DEPS isocut_measure)
 isocut_test(viewer DEPS isocut_viewer)
+isocut_test(distrib PCH DEPS isocut_distrib)
 
 # The viewer's scripted session under Xvfb (tests/view), when the viewer is built.
 if(TARGET isocut-view)

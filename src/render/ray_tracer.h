@@ -7,6 +7,10 @@
 // A template over the finder type (withFinder picks it once per tile) and the
 // sink; one RayTracer per thread (finders keep per-ray state, the
 // hierarchical traversal and the sample reader ValueAccessors and caches).
+// A brick of a larger volume (RenderVolume::isBrick) walks its ghost cubes
+// as any other, so that per-ray finder state is what one process would
+// have, and drops their hits: each hit comes from the one brick owning its cube.
+//
 // Include from .cpp files only: it pulls in OpenVDB.
 #pragma once
 
@@ -29,7 +33,8 @@ template <class Finder> class RayTracer {
   public:
     // traversal must be Flat or Hierarchical (resolve Auto before).
     RayTracer(const RenderVolume& volume, TraversalKind traversal, const Finder& finder)
-        : volume_(&volume), samples_(volume.samples()), finders_(volume.surfaceCount(), finder)
+        : volume_(&volume), brick_(volume.isBrick()), samples_(volume.samples()),
+          finders_(volume.surfaceCount(), finder)
     {
         if (traversal == TraversalKind::Hierarchical)
             hierarchical_.emplace(volume.hierarchical());
@@ -63,6 +68,10 @@ template <class Finder> class RayTracer {
   private:
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
     {
+        if (brick_ && !volume_->ownedCubes().contains(span.cube)) {
+            visitGhost(ray, span);
+            return true;
+        }
         const auto& surfaces = volume_->surfaces();
         const CubeCorners corners = samples_.corners(span.cube);
         const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
@@ -90,7 +99,23 @@ template <class Finder> class RayTracer {
         return true;
     }
 
+    // A ghost cube: the finders see it (their per-ray state), the sink does not.
+    void visitGhost(const IndexRay& ray, const CubeSpan& span)
+    {
+        const auto& surfaces = volume_->surfaces();
+        const CubeCorners corners = samples_.corners(span.cube);
+        const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
+                         span.tIn, span.tOut};
+        for (std::size_t s = 0; s < surfaces.size(); ++s) {
+            if (surfaces.size() > 1 &&
+                !masks_[s].isValueOn(openvdb::Coord(span.cube[0], span.cube[1], span.cube[2])))
+                continue;
+            (void)finders_[s].find(corners, cr, double(surfaces[s].threshold));
+        }
+    }
+
     const RenderVolume* volume_;
+    bool brick_ = false;
     SampleReader samples_;
     // Per surface, its transverse cubes (several surfaces only): the mask's
     // leaves, one bit per cube, no dense copy.

@@ -51,7 +51,7 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
     checkSurfaceCount(thresholds.size(), "render");
     const auto masks = classifyTransverse(*density_, thresholds);
     for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s]});
-    finish();
+    finish(density_->evalActiveVoxelBoundingBox());
 }
 
 RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<float>& thresholds)
@@ -75,7 +75,22 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
             mask = computed[std::size_t(std::find(missing.begin(), missing.end(), T) - missing.begin())];
         surfaces_.push_back({T, mask});
     }
-    finish();
+    finish(density_->evalActiveVoxelBoundingBox());
+}
+
+RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<float>& thresholds,
+                           const BrickRegion& region)
+    : density_(std::move(density)), brick_(true)
+{
+    if (thresholds.empty()) throw Error("no surface to render: give at least one threshold");
+    checkSurfaceCount(thresholds.size(), "render");
+    openvdb::CoordBBox classified(openvdb::Coord(region.owned.lo.data()) - openvdb::Coord(1),
+                                  openvdb::Coord(region.owned.hi.data()) + openvdb::Coord(1));
+    classified.intersect(cubesOf(region.domain));
+    const auto masks = classifyTransverse(*density_, thresholds, classified);
+    for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s]});
+    owned_ = region.owned;
+    finish(region.domain);
 }
 
 namespace {
@@ -116,12 +131,12 @@ std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask)
 
 }  // namespace
 
-void RenderVolume::finish()
+void RenderVolume::finish(const openvdb::CoordBBox& domain)
 {
     initOpenVDB();
     flat_->budget = flatBudget;
-    samples_ = std::make_shared<const TreeSamples>(density_);
-    const openvdb::CoordBBox cubes = cubeDomain(*density_);
+    samples_ = std::make_shared<const TreeSamples>(density_, domain);
+    const openvdb::CoordBBox cubes = cubesOf(domain);
     if (surfaces_.size() == 1) {
         unionMask_ = surfaces_[0].mask;  // the union of one: shared, not copied
     } else {
@@ -133,6 +148,7 @@ void RenderVolume::finish()
     if (!cubes.empty())
         cubeBox_ = CubeBox{{cubes.min().x(), cubes.min().y(), cubes.min().z()},
                            {cubes.max().x(), cubes.max().y(), cubes.max().z()}};
+    if (!brick_) owned_ = cubeBox_;
     hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_, cubeBox_);
     occupied_ = occupiedBoxesOf(*unionMask_);
 

@@ -41,6 +41,15 @@ struct RenderMemory {
     std::size_t total() const { return grid + masks + flatBits; }
 };
 
+// A brick of a larger volume (distrib/brick_plan.h): a RenderVolume built
+// from part of the density, which must still see the whole volume's geometry
+// (its domain closes the faces, frames the camera, ends the normals) and
+// reports only the hits of the cubes it owns.
+struct BrickRegion {
+    openvdb::CoordBBox domain;  // the whole volume's voxels
+    CubeBox owned;              // the cubes whose hits this brick reports
+};
+
 struct RenderSurface {
     float threshold = 0;
     openvdb::MaskGrid::Ptr mask;
@@ -63,6 +72,15 @@ class RenderVolume {
     // Uses the masks a converted file holds for the thresholds it has, and
     // classifies any other threshold asked for.
     RenderVolume(const ConvertedVolume& converted, const std::vector<float>& thresholds);
+    // A brick: density need hold only the voxels the owned cubes read, with
+    // one cube more on every side (region.owned grown by one, within the
+    // domain: the ghost cubes). Those are classified too and walked like any
+    // other, so a finder carrying values from cube to cube (the linear one)
+    // arrives at the first owned cube in the state one process would have;
+    // their hits are dropped (RayTracer). Each hit is therefore reported by
+    // exactly one brick, bit for bit as the whole volume reports it.
+    RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<float>& thresholds,
+                 const BrickRegion& region);
 
     const openvdb::FloatGrid& density() const { return *density_; }
     // The density as the hit finders and normals read it (one SampleReader per thread).
@@ -75,6 +93,10 @@ class RenderVolume {
     // The box of cubes the masks were classified over (cubeDomain): both
     // traversals close its faces.
     const CubeBox& cubeBox() const { return cubeBox_; }
+    // A brick's own cubes (the only ones whose hits it reports); the whole
+    // cube box for a volume that is not a brick.
+    const CubeBox& ownedCubes() const { return owned_; }
+    bool isBrick() const { return brick_; }
 
     // The union as the flat traversal's dense bit volume, built on first use
     // (thread-safe). Throws isocut::Error, saying why and what to do instead,
@@ -118,13 +140,15 @@ class RenderVolume {
     std::size_t bytes() const { return memory().total(); }
 
   private:
-    void finish();
+    void finish(const openvdb::CoordBBox& domain);
 
     openvdb::FloatGrid::Ptr density_;
     std::shared_ptr<const TreeSamples> samples_;
     std::vector<RenderSurface> surfaces_;
     openvdb::MaskGrid::Ptr unionMask_;
     CubeBox cubeBox_;
+    CubeBox owned_;
+    bool brick_ = false;
     std::vector<CubeBox> occupied_;
     struct LazyBits {
         std::once_flag once;

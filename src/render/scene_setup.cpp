@@ -26,25 +26,22 @@ struct OpenedVolume {
     std::string source;
 };
 
-OpenedVolume openSceneVolume(const VolumeSpec& v)
+// A generated volume, or its voxels within clip (generated whole, then cropped:
+// generators are the small test volumes).
+openvdb::FloatGrid::Ptr generatedGrid(const GeneratorSpec& g, const openvdb::CoordBBox* clip)
 {
-    OpenedVolume out;
-    if (!v.generate.empty()) {
-        const GeneratorSpec g = parseGeneratorSpec(v.generate);
-        out.density = makeDensityGrid(generate(g));
-        applyInside(*out.density, v.inside);
-        out.defaultThreshold = g.threshold;
-        out.source = g.source;
-        return out;
+    DenseVolume v = generate(g);
+    if (!clip) return makeDensityGrid(v);
+    std::array<int, 3> lo{}, dims{};
+    for (int a = 0; a < 3; ++a) {
+        lo[std::size_t(a)] = std::max(0, clip->min()[a]) & ~7;
+        dims[std::size_t(a)] = std::min(clip->max()[a], v.dims[std::size_t(a)] - 1) - lo[std::size_t(a)] + 1;
     }
-    if (v.path.empty()) {
-        // The embedded default volume: the paper's nested spheres.
-        const GeneratorSpec g = parseGeneratorSpec("nested:res=128");
-        out.density = makeDensityGrid(generate(g));
-        out.defaultThreshold = g.threshold;
-        out.source = g.source;
-        return out;
-    }
+    return makeDensityGrid(cropVolume(v, lo, dims), openvdb::Coord(lo[0], lo[1], lo[2]));
+}
+
+VolumeRequest requestFor(const VolumeSpec& v)
+{
     VolumeRequest req;
     req.path = v.path;
     req.format = v.format;
@@ -67,7 +64,29 @@ OpenedVolume openSceneVolume(const VolumeSpec& v)
         req.stanford.height = v.stanford.dims[1];
         req.stanford.spacing = v.stanford.spacing;
     }
-    if (format == "vdb") {
+    return req;
+}
+
+// clip: a brick's voxels only (VolumeRequest::clip); a converted file's masks
+// are then not read (the brick classifies its own cubes).
+OpenedVolume openSceneVolume(const VolumeSpec& v, const openvdb::CoordBBox* clip = nullptr)
+{
+    OpenedVolume out;
+    if (!v.generate.empty() || v.path.empty()) {
+        // With no path, the embedded default volume: the paper's nested spheres.
+        const GeneratorSpec g = parseGeneratorSpec(v.generate.empty() ? "nested:res=128" : v.generate);
+        out.density = generatedGrid(g, clip);
+        if (!v.generate.empty()) applyInside(*out.density, v.inside);
+        out.defaultThreshold = g.threshold;
+        out.source = g.source;
+        return out;
+    }
+    VolumeRequest req = requestFor(v);
+    const std::string format = v.format.empty() ? volumeFormatFor(v.path) : v.format;
+    if (format == "vdb" && clip) {
+        req.clip = *clip;
+        out.density = openVolume(req);
+    } else if (format == "vdb") {
         // A converted file brings its masks along (with its "density" grid).
         ConvertedVolume cv = readConverted(v.path, v.grid, req.replaceNonFinite);
         const bool wasBelow = insideBelow(*cv.density);
@@ -78,6 +97,7 @@ OpenedVolume openSceneVolume(const VolumeSpec& v)
         const auto Ts = ConvertedVolume{cv.density, out.masks}.thresholds();
         if (!Ts.empty()) out.defaultThreshold = thresholdFor(*out.density, Ts.front());
     } else {
+        if (clip) req.clip = *clip;
         out.density = openVolume(req);
     }
     out.source = v.path.filename().string();
@@ -209,10 +229,43 @@ void applySceneOptions(CastOptions& o, const Scene& scene, const Camera& camera)
     o.maxHitsPerRay = scene.effects.maxHitsPerRay;
 }
 
+openvdb::CoordBBox sceneVolumeDomain(const Scene& scene)
+{
+    initOpenVDB();
+    const VolumeSpec& v = scene.volume;
+    if (!v.generate.empty() || v.path.empty()) {
+        const GeneratorSpec g = parseGeneratorSpec(v.generate.empty() ? "nested:res=128" : v.generate);
+        return openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(g.grid.res[0] - 1, g.grid.res[1] - 1,
+                                                                    g.grid.res[2] - 1));
+    }
+    return volumeDomain(requestFor(v));
+}
+
+namespace {
+
+PreparedScene prepareOpened(const Scene& scene, OpenedVolume opened, const BrickRegion* brick);
+
+}  // namespace
+
 PreparedScene prepareScene(const Scene& scene)
 {
     initOpenVDB();
-    OpenedVolume opened = openSceneVolume(scene.volume);
+    return prepareOpened(scene, openSceneVolume(scene.volume), nullptr);
+}
+
+PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region, const openvdb::CoordBBox& voxels)
+{
+    initOpenVDB();
+    if (scene.effects.texture)
+        throw Error("a texture is not yet cast over bricks (it would need bricks of its own volume): render "
+                    "it in one process");
+    return prepareOpened(scene, openSceneVolume(scene.volume, &voxels), &region);
+}
+
+namespace {
+
+PreparedScene prepareOpened(const Scene& scene, OpenedVolume opened, const BrickRegion* brick)
+{
     PreparedScene p;
     p.source = opened.source;
     for (std::size_t s = 0; s < scene.surfaces.size(); ++s) {
@@ -232,7 +285,9 @@ PreparedScene prepareScene(const Scene& scene)
     // negated (volume/open_volume.h: applyInside), so its T is -T here.
     std::vector<float> held;
     for (float T : p.thresholds) held.push_back(thresholdFor(*opened.density, T));
-    if (!opened.masks.empty()) {
+    if (brick) {
+        p.volume = std::make_shared<const RenderVolume>(opened.density, held, *brick);
+    } else if (!opened.masks.empty()) {
         ConvertedVolume cv{opened.density, opened.masks};
         p.volume = std::make_shared<const RenderVolume>(cv, held);
     } else {
@@ -278,5 +333,7 @@ PreparedScene prepareScene(const Scene& scene)
     }
     return p;
 }
+
+}  // namespace
 
 }  // namespace isocut

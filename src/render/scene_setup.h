@@ -17,6 +17,7 @@
 namespace isocut {
 
 class RenderVolume;
+struct BrickRegion;
 
 struct PreparedScene {
     std::shared_ptr<const RenderVolume> volume;
@@ -30,6 +31,18 @@ struct PreparedScene {
 // Opens the scene's volume (file, converted .vdb or generator) and prepares
 // everything. Throws isocut::Error naming the problem.
 PreparedScene prepareScene(const Scene& scene);
+
+// The voxels the scene's volume spans, from its header where it says
+// (volumeDomain; a generator's dims), without reading the samples.
+openvdb::CoordBBox sceneVolumeDomain(const Scene& scene);
+
+// prepareScene for one brick of the volume (distrib/): only `voxels` are read
+// where the format allows (VolumeRequest::clip), the RenderVolume is the
+// brick of `region`, and the camera is framed on the whole volume
+// (region.domain), so every brick's camera is the same. The thresholds must
+// come from the scene (or a generator), as every brick must use the same.
+// Throws isocut::Error for what bricks do not yet do (a texture).
+PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region, const openvdb::CoordBBox& voxels);
 
 // Sets every option the scene's specs decide (finder, traversal, normals,
 // shading, lights — point lights "at the eye" placed at camera.eye —,

@@ -25,6 +25,15 @@ TreeSamples::TreeSamples(openvdb::FloatGrid::ConstPtr grid) : grid_(std::move(gr
     dims_ = {box.dim().x(), box.dim().y(), box.dim().z()};
 }
 
+TreeSamples::TreeSamples(openvdb::FloatGrid::ConstPtr grid, const openvdb::CoordBBox& box)
+    : grid_(std::move(grid)), id_(nextId())
+{
+    if (!grid_) grid_ = openvdb::FloatGrid::create();
+    if (box.empty()) return;
+    origin_ = {box.min().x(), box.min().y(), box.min().z()};
+    dims_ = {box.dim().x(), box.dim().y(), box.dim().z()};
+}
+
 SampleReader& TreeSamples::threadReader() const
 {
     // A few slots per thread, keyed by instance id (never by address: a new

@@ -35,6 +35,10 @@ class TreeSamples {
     // The grid must not change while any reader reads it (it is held); none
     // is an empty grid (an empty domain).
     explicit TreeSamples(openvdb::FloatGrid::ConstPtr grid = nullptr);
+    // The same with the domain given: a brick of a larger volume (distrib/)
+    // holds only part of it, yet its normals must close the faces where the
+    // whole volume ends, not where the brick does.
+    TreeSamples(openvdb::FloatGrid::ConstPtr grid, const openvdb::CoordBBox& domain);
 
     // The domain: the active voxels' bounding box (empty: dims 0).
     const std::array<int, 3>& origin() const { return origin_; }

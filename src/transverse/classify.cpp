@@ -149,6 +149,13 @@ MaskLeaf* classifyBlock(const BlockValues& b, const Coord& o, float T, const int
 std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid& density,
                                                        std::span<const float> thresholds, Progress* progress)
 {
+    return classifyTransverse(density, thresholds, cubeDomain(density), progress);
+}
+
+std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid& density,
+                                                       std::span<const float> thresholds,
+                                                       const CoordBBox& domain, Progress* progress)
+{
     initOpenVDB();
     checkSurfaceCount(thresholds.size(), "classify");
     const std::size_t nT = thresholds.size();
@@ -159,7 +166,6 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
         masks[s]->setTransform(density.transform().copy());
         masks[s]->insertMeta("threshold", openvdb::FloatMetadata(thresholds[s]));
     }
-    const CoordBBox domain = cubeDomain(density);
     if (domain.empty() || nT == 0) return masks;
 
     // Blocks are visited by 128^3 region (a lower internal node's extent): a

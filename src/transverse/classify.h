@@ -28,6 +28,13 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
 
 openvdb::MaskGrid::Ptr classifyTransverse(const openvdb::FloatGrid& density, float threshold);
 
+// The same over the cubes of `cubes` only (a brick's own cubes and its ghost
+// layer, distrib/): the grid need hold only the voxels those cubes read.
+std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid& density,
+                                                       std::span<const float> thresholds,
+                                                       const openvdb::CoordBBox& cubes,
+                                                       Progress* progress = nullptr);
+
 // The same classification as a dense bit volume over `cubes` (usually
 // cubeDomain(density)): what the flat traversal reads.
 CubeBits toCubeBits(const openvdb::MaskGrid& mask, const openvdb::CoordBBox& cubes);

@@ -84,4 +84,24 @@ MinMax valueRange(const DenseVolume& v)
     return r;
 }
 
+DenseVolume cropVolume(const DenseVolume& v, const std::array<int, 3>& lo, const std::array<int, 3>& dims)
+{
+    for (int a = 0; a < 3; ++a)
+        if (lo[a] < 0 || dims[a] < 0 || lo[a] + dims[a] > v.dims[a])
+            throw Error(v.source + ": the box of voxels to read passes the volume's " +
+                        std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
+                        std::to_string(v.dims[2]));
+    DenseVolume out;
+    out.dims = dims;
+    out.spacing = v.spacing;
+    out.origin = v.origin;
+    out.axes = v.axes;
+    out.source = v.source;
+    out.values.resize(out.voxelCount());
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) out.at(i, j, k) = v.at(lo[0] + i, lo[1] + j, lo[2] + k);
+    return out;
+}
+
 }  // namespace isocut

@@ -36,6 +36,11 @@ struct DenseVolume {
 std::size_t checkedVoxelCount(const std::array<long long, 3>& dims, std::size_t bytesPerVoxel,
                               const std::string& what);
 
+// The voxels lo .. lo + dims - 1 of v (inside it), with v's geometry: voxel
+// (i, j, k) of the result is voxel lo + (i, j, k) of v, so a caller placing it
+// at index lo (makeDensityGrid's offset) keeps every voxel's world position.
+DenseVolume cropVolume(const DenseVolume& v, const std::array<int, 3>& lo, const std::array<int, 3>& dims);
+
 // Non-finite voxels: a count and the first one's coordinate.
 struct NonFiniteReport {
     std::size_t count = 0;

@@ -1,5 +1,7 @@
 #include "volume/density_grid.h"
 
+#include "util/error.h"
+
 #include <tbb/blocked_range3d.h>
 #include <tbb/parallel_for.h>
 
@@ -72,7 +74,16 @@ openvdb::math::Transform::Ptr transformOf(const DenseVolume& v)
 
 openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks constant)
 {
+    return makeDensityGrid(v, openvdb::Coord(0), constant);
+}
+
+openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, const openvdb::Coord& offset,
+                                        ConstantBlocks constant)
+{
     initOpenVDB();
+    if ((offset.x() & 7) || (offset.y() & 7) || (offset.z() & 7))
+        throw Error("density grid: offset (" + std::to_string(offset.x()) + ", " + std::to_string(offset.y()) +
+                    ", " + std::to_string(offset.z()) + ") is not on leaf boundaries");
     using LeafT = openvdb::FloatTree::LeafNodeType;
     const auto range = valueRange(v);
     auto grid = openvdb::FloatGrid::create(range.min);
@@ -109,11 +120,11 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks con
                             continue;
                         }
                     }
-                    auto* leaf = new LeafT(o, range.min, false);
+                    auto* leaf = new LeafT(o + offset, range.min, false);
                     for (int z = o.z(); z < e.z(); ++z)
                         for (int y = o.y(); y < e.y(); ++y)
                             for (int x = o.x(); x < e.x(); ++x)
-                                leaf->setValueOn(openvdb::Coord(x, y, z), v.at(x, y, z));
+                                leaf->setValueOn(offset + openvdb::Coord(x, y, z), v.at(x, y, z));
                     leaves[idx] = leaf;
                 }
     });
@@ -124,7 +135,7 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks con
             const int bx = int(idx % std::size_t(n[0])),
                       by = int(idx / std::size_t(n[0]) % std::size_t(n[1])),
                       bz = int(idx / (std::size_t(n[0]) * std::size_t(n[1])));
-            grid->tree().addTile(1, openvdb::Coord(bx * 8, by * 8, bz * 8), tileValue[idx], true);
+            grid->tree().addTile(1, offset + openvdb::Coord(bx * 8, by * 8, bz * 8), tileValue[idx], true);
         }
     }
     if (constant == ConstantBlocks::Tiles) mergeConstantNodes(grid->tree());
@@ -133,7 +144,11 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, ConstantBlocks con
 
 openvdb::CoordBBox cubeDomain(const openvdb::FloatGrid& density)
 {
-    const openvdb::CoordBBox box = density.evalActiveVoxelBoundingBox();
+    return cubesOf(density.evalActiveVoxelBoundingBox());
+}
+
+openvdb::CoordBBox cubesOf(const openvdb::CoordBBox& box)
+{
     if (box.empty()) return openvdb::CoordBBox();
     const openvdb::Coord hi = box.max() - openvdb::Coord(1);
     if (hi.x() < box.min().x() || hi.y() < box.min().y() || hi.z() < box.min().z())

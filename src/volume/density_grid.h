@@ -34,10 +34,17 @@ openvdb::math::Transform::Ptr transformOf(const DenseVolume& v);
 // value read is the one in v, and the domain is unchanged.
 openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v,
                                         ConstantBlocks constant = ConstantBlocks::Tiles);
+// The same with v's voxel (0,0,0) at index `offset` (a multiple of 8 on every
+// axis, so blocks stay leaves): a brick cropped out of a larger volume
+// (cropVolume keeps that volume's geometry), each voxel at its own index.
+openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, const openvdb::Coord& offset,
+                                        ConstantBlocks constant = ConstantBlocks::Tiles);
 
 // Index box of the cubes a grid defines: every cube whose eight corners lie in
 // the grid's active voxel bounding box. Empty (CoordBBox()) when there are none.
 openvdb::CoordBBox cubeDomain(const openvdb::FloatGrid& density);
+// The cubes of a voxel box: those whose eight corners lie in it.
+openvdb::CoordBBox cubesOf(const openvdb::CoordBBox& voxels);
 
 // The voxel spacing of a grid (its transform's voxel size).
 std::array<double, 3> spacingOf(const openvdb::GridBase& grid);

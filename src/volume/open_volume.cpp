@@ -62,6 +62,25 @@ std::string extensionOf(const fs::path& path)
     return ext;
 }
 
+// The raw layout one rule gives (VolumeRequest::raw): what the caller
+// states, else what the name says, else the defaults.
+RawLayout rawLayoutOf(const VolumeRequest& req)
+{
+    RawLayout layout = req.raw;
+    const std::optional<RawLayout> named = rawLayoutFromName(req.path);
+    if (layout.dims == std::array<long long, 3>{0, 0, 0}) {
+        if (!named)
+            throw Error(req.path.string() +
+                        ": a raw volume needs its dims and voxel type (e.g. --dims 256 256 113 --type u16), "
+                        "or a name like volume_256x256x113_uint16.raw");
+        layout.dims = named->dims;
+    }
+    if (named) layout.type = named->type;
+    if (req.rawType) layout.type = *req.rawType;
+    if (req.rawOrder) layout.order = *req.rawOrder;
+    return layout;
+}
+
 }  // namespace
 
 std::string volumeFormatFor(const fs::path& path)
@@ -123,27 +142,32 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         if (req.spacing)
             throw Error(req.path.string() +
                         ": a VDB file carries its own transform; --spacing does not apply");
-        openvdb::FloatGrid::Ptr grid = readVdb(req.path, req.gridName, req.replaceNonFinite);
+        openvdb::FloatGrid::Ptr grid =
+            readVdb(req.path, req.gridName, req.replaceNonFinite, req.clip ? &*req.clip : nullptr);
         applyInside(*grid, req.inside);
         return grid;
     }
 
+    // Dense formats with a clip: the box widened down to leaf boundaries, so
+    // the grid's blocks are leaves at their own index.
+    std::array<int, 3> lo{0, 0, 0}, dims{0, 0, 0};
+    if (req.clip) {
+        for (int a = 0; a < 3; ++a) {
+            lo[std::size_t(a)] = std::max(0, req.clip->min()[a]) & ~7;
+            dims[std::size_t(a)] = req.clip->max()[a] - lo[std::size_t(a)] + 1;
+        }
+    }
     DenseVolume v;
     if (format == "raw") {
-        RawLayout layout = req.raw;
-        const std::optional<RawLayout> named = rawLayoutFromName(req.path);
-        if (layout.dims == std::array<long long, 3>{0, 0, 0}) {
-            if (!named)
-                throw Error(
-                    req.path.string() +
-                    ": a raw volume needs its dims and voxel type (e.g. --dims 256 256 113 --type u16), "
-                    "or a name like volume_256x256x113_uint16.raw");
-            layout.dims = named->dims;
+        const RawLayout layout = rawLayoutOf(req);
+        if (req.clip) {
+            for (int a = 0; a < 3; ++a)
+                dims[std::size_t(a)] = int(std::min<long long>(dims[std::size_t(a)],
+                                                               layout.dims[std::size_t(a)] - lo[std::size_t(a)]));
+            v = readRawBox(req.path, layout, lo, dims, req.replaceNonFinite);
+        } else {
+            v = readRaw(req.path, layout, req.replaceNonFinite);
         }
-        if (named) layout.type = named->type;
-        if (req.rawType) layout.type = *req.rawType;
-        if (req.rawOrder) layout.order = *req.rawOrder;
-        v = readRaw(req.path, layout, req.replaceNonFinite);
     } else if (format == "stanford") {
         const std::optional<fs::path> prefix = stanfordPrefix(req.path);
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
@@ -167,9 +191,31 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     }
     if (req.spacing) v.spacing = *req.spacing;
     checkAxes(v.axes, req.path.string());
-    openvdb::FloatGrid::Ptr grid = makeDensityGrid(v);
+    if (req.clip && format != "raw") {
+        for (int a = 0; a < 3; ++a)
+            dims[std::size_t(a)] = std::min(dims[std::size_t(a)], v.dims[std::size_t(a)] - lo[std::size_t(a)]);
+        v = cropVolume(v, lo, dims);
+    }
+    openvdb::FloatGrid::Ptr grid = makeDensityGrid(v, openvdb::Coord(lo[0], lo[1], lo[2]));
     applyInside(*grid, req.inside);
     return grid;
+}
+
+openvdb::CoordBBox volumeDomain(const VolumeRequest& req)
+{
+    const std::string format = req.format.empty() ? volumeFormatFor(req.path) : lower(req.format);
+    if (format == "raw") {
+        const RawLayout layout = rawLayoutOf(req);
+        checkedVoxelCount(layout.dims, bytesPerVoxel(layout.type), req.path.string());
+        return openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(int(layout.dims[0]) - 1,
+                                                                    int(layout.dims[1]) - 1,
+                                                                    int(layout.dims[2]) - 1));
+    }
+    if (format == "vdb")
+        if (const auto box = vdbActiveBox(req.path, req.gridName)) return *box;
+    VolumeRequest whole = req;
+    whole.clip.reset();
+    return openVolume(whole)->evalActiveVoxelBoundingBox();
 }
 
 namespace {

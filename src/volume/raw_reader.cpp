@@ -5,6 +5,7 @@
 #include "volume/gzip.h"
 
 #include <cctype>
+#include <fstream>
 #include <sstream>
 #include <utility>
 
@@ -81,6 +82,52 @@ DenseVolume readRaw(const fs::path& path, const RawLayout& layout, std::optional
     DenseVolume v =
         decodeRawBytes(bytes.data(), bytes.size(), layout, inflated ? what + " (decompressed)" : what);
     v.source = what;
+    handleNonFinite(v, replaceNonFinite ? &*replaceNonFinite : nullptr);
+    return v;
+}
+
+DenseVolume readRawBox(const fs::path& path, const RawLayout& layout, const std::array<int, 3>& lo,
+                       const std::array<int, 3>& dims, std::optional<float> replaceNonFinite)
+{
+    const std::string what = path.string();
+    const std::size_t bpv = bytesPerVoxel(layout.type);
+    const std::size_t count = checkedVoxelCount(layout.dims, bpv, what);
+    checkGeometry(layout.spacing, layout.origin, what);
+    for (int a = 0; a < 3; ++a)
+        if (lo[a] < 0 || dims[a] < 1 || lo[a] + dims[a] > layout.dims[std::size_t(a)])
+            throw Error(what + ": the box of voxels to read passes the volume's " + dimsText(layout.dims));
+    const std::uint64_t expected = layout.headerBytes + std::uint64_t(count) * bpv;
+    const std::uint64_t size = fileSize(path);
+    bool plain = !endsWithGz(path) && size == expected;
+    std::ifstream in(path, std::ios::binary);
+    if (plain) {
+        unsigned char magic[2] = {0, 0};
+        in.read(reinterpret_cast<char*>(magic), 2);
+        // Gzip under a plain name that happens to be the raw size: let readRaw decide.
+        plain = !hasGzipMagic(magic, std::size_t(in.gcount()));
+    }
+    if (!plain) {
+        DenseVolume whole = readRaw(path, layout, replaceNonFinite);
+        return cropVolume(whole, lo, dims);
+    }
+    DenseVolume v;
+    v.dims = dims;
+    v.spacing = layout.spacing;
+    v.origin = layout.origin;
+    v.source = what;
+    v.values.resize(v.voxelCount());
+    std::vector<unsigned char> row(std::size_t(dims[0]) * bpv);
+    const auto nx = std::uint64_t(layout.dims[0]), ny = std::uint64_t(layout.dims[1]);
+    for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j) {
+            const std::uint64_t voxel =
+                (std::uint64_t(lo[2] + k) * ny + std::uint64_t(lo[1] + j)) * nx + std::uint64_t(lo[0]);
+            in.seekg(std::streamoff(layout.headerBytes + voxel * bpv));
+            in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()));
+            if (!in) throw Error(what + ": could not read voxel row at byte " + std::to_string(voxel * bpv));
+            decodeVoxels(row.data(), std::size_t(dims[0]), layout.type, layout.order,
+                         v.values.data() + v.index(0, j, k));
+        }
     handleNonFinite(v, replaceNonFinite ? &*replaceNonFinite : nullptr);
     return v;
 }

@@ -35,6 +35,13 @@ struct RawLayout {
 DenseVolume readRaw(const std::filesystem::path& path, const RawLayout& layout,
                     std::optional<float> replaceNonFinite = std::nullopt);
 
+// Only the voxels lo .. lo + dims - 1 (a brick of the volume, distrib/), with
+// the whole volume's geometry (cropVolume). An uncompressed file of the
+// expected size is read row by row, just those bytes; a compressed one is
+// inflated whole and cropped. The same errors as readRaw, for the box.
+DenseVolume readRawBox(const std::filesystem::path& path, const RawLayout& layout, const std::array<int, 3>& lo,
+                       const std::array<int, 3>& dims, std::optional<float> replaceNonFinite = std::nullopt);
+
 // Decodes bytes (already decompressed) laid out as layout says; size must be
 // exactly headerBytes + voxels × type size. `what` names the source in messages
 // and becomes the result's source. Does not look at NaN/Inf.

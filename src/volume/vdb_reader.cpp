@@ -117,8 +117,53 @@ std::vector<VdbGridInfo> listVdbGrids(const fs::path& path)
     });
 }
 
+namespace {
+
+// The grid readVdb reads: gridName, or "density", or the first float or double grid.
+const VdbGridInfo& pickGrid(const fs::path& path, const std::vector<VdbGridInfo>& grids,
+                            const std::string& gridName)
+{
+    const VdbGridInfo* pick = nullptr;
+    if (!gridName.empty()) {
+        for (const VdbGridInfo& g : grids)
+            if (g.name == gridName) pick = &g;
+        if (!pick) throw Error(path.string() + ": no grid named '" + gridName + "'; " + describe(grids));
+    } else {
+        for (const VdbGridInfo& g : grids)
+            if (g.name == "density" && isScalarFloating(g.type)) pick = &g;
+        for (const VdbGridInfo& g : grids)
+            if (!pick && isScalarFloating(g.type)) pick = &g;
+        if (!pick) throw Error(path.string() + ": no float or double grid; " + describe(grids));
+    }
+    if (!isScalarFloating(pick->type))
+        throw Error(path.string() + ": grid '" + pick->name + "' is a " + pick->type +
+                    " grid; only float and double grids are volumes");
+    return *pick;
+}
+
+}  // namespace
+
+std::optional<openvdb::CoordBBox> vdbActiveBox(const fs::path& path, const std::string& gridName)
+{
+    requireFile(path);
+    initOpenVDB();
+    return guarded(path, [&]() -> std::optional<openvdb::CoordBBox> {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        const std::vector<VdbGridInfo> grids = gridsOf(file);
+        const openvdb::GridBase::Ptr meta = file.readGridMetadata(pickGrid(path, grids, gridName).name);
+        file.close();
+        const auto lo = meta->getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MIN);
+        const auto hi = meta->getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MAX);
+        if (!lo || !hi) return std::nullopt;
+        const openvdb::CoordBBox box(openvdb::Coord(lo->value()), openvdb::Coord(hi->value()));
+        if (box.empty()) return openvdb::CoordBBox();
+        return box;
+    });
+}
+
 openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridName,
-                                std::optional<float> replaceNonFinite)
+                                std::optional<float> replaceNonFinite, const openvdb::CoordBBox* clip)
 {
     requireFile(path);
     initOpenVDB();
@@ -126,23 +171,19 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
         openvdb::io::File file(path.string());
         file.open(false);
         const std::vector<VdbGridInfo> grids = gridsOf(file);
-        const VdbGridInfo* pick = nullptr;
-        if (!gridName.empty()) {
-            for (const VdbGridInfo& g : grids)
-                if (g.name == gridName) pick = &g;
-            if (!pick) throw Error(path.string() + ": no grid named '" + gridName + "'; " + describe(grids));
-        } else {
-            for (const VdbGridInfo& g : grids)
-                if (g.name == "density" && isScalarFloating(g.type)) pick = &g;
-            for (const VdbGridInfo& g : grids)
-                if (!pick && isScalarFloating(g.type)) pick = &g;
-            if (!pick) throw Error(path.string() + ": no float or double grid; " + describe(grids));
-        }
-        if (!isScalarFloating(pick->type))
-            throw Error(path.string() + ": grid '" + pick->name + "' is a " + pick->type +
-                        " grid; only float and double grids are volumes");
+        const VdbGridInfo* pick = &pickGrid(path, grids, gridName);
         checkGridExtents(path);
-        openvdb::GridBase::Ptr g = file.readGrid(pick->name);
+        openvdb::GridBase::Ptr g;
+        if (clip) {
+            // OpenVDB clips on read by a world box; the index box's world
+            // bounds hold it whatever the transform, and the exact clip follows.
+            const openvdb::GridBase::Ptr meta = file.readGridMetadata(pick->name);
+            const openvdb::BBoxd world = meta->transform().indexToWorld(*clip);
+            g = file.readGrid(pick->name, world);
+            g->clip(*clip);
+        } else {
+            g = file.readGrid(pick->name);
+        }
         file.close();
         return g;
     });

@@ -31,7 +31,15 @@ std::vector<VdbGridInfo> listVdbGrids(const std::filesystem::path& path);
 // absent (listing the grids the file holds), a grid of another value type,
 // NaN/Inf values unless replaceNonFinite.
 openvdb::FloatGrid::Ptr readVdb(const std::filesystem::path& path, const std::string& gridName = "",
-                                std::optional<float> replaceNonFinite = std::nullopt);
+                                std::optional<float> replaceNonFinite = std::nullopt,
+                                const openvdb::CoordBBox* clip = nullptr);
+// With clip: only the voxels of that index box are read (OpenVDB's clip on
+// read: the leaves outside it are skipped in the file), the rest is background.
+
+// The active voxels' bounding box of the grid readVdb would read, from the
+// file's grid statistics (file_bbox_min/max) without reading the tree; nullopt
+// when the file was written without them.
+std::optional<openvdb::CoordBBox> vdbActiveBox(const std::filesystem::path& path, const std::string& gridName = "");
 
 // Non-finite values of a grid (active or not, tiles counted by the voxels they
 // cover, and the background): throws isocut::Error with the count and the first

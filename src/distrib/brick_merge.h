@@ -1,0 +1,50 @@
+// From the bricks' partial intersection buffers to the one buffer a single
+// process casts, bit for bit (issue 18). MPI-free: the transport (mpi/) only
+// moves the bytes these functions pack.
+//
+// Why a merge by depth with ties in brick order gives exactly one process's
+// buffer: one process receives a ray's hits in traversal order and keeps them
+// stably sorted by depth (hitbuffer/hit_buffer_builder.h). Each brick
+// receives the subsequence of its own cubes; along a ray the bricks come in
+// the order brickOrder gives (slabs are convex, a ray crosses each once), so
+// the traversal order is the concatenation in that order, and the stable
+// sort of that concatenation is a merge of the sorted parts by depth with
+// equal depths taken from the earlier brick first.
+//
+// The per-ray cap (maxHitsPerRay) applies here, after the merge, as in one
+// process; the bricks cast uncapped.
+#pragma once
+
+#include "hitbuffer/hit_buffer.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace isocut {
+
+class Camera;
+class RenderVolume;
+
+// Per pixel of rows y0 .. y1 - 1 (row-major), the order in which its ray
+// meets slabs along axis: +1 ascending brick index, -1 descending. The ray is
+// the camera's through the pixel centre, in the volume's index space (the
+// traversal's own rays).
+std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0, int y1);
+
+// parts[b]: brick b's buffer of the same pixels (same size and layout).
+// Throws isocut::Error when they differ or the merged buffer would pass 2^32
+// hits (its offsets are 32-bit).
+HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int8_t> order, int maxHitsPerRay);
+
+// Rows y0 .. y1 - 1 of a buffer, as a buffer of width x (y1 - y0).
+HitBuffer bufferRows(const HitBuffer& buffer, int y0, int y1);
+// Bands of rows stacked top to bottom (same width and layout) into one buffer.
+HitBuffer stackRows(std::span<const HitBuffer> bands);
+
+// A buffer as bytes for transport, and back (unpackBuffer checks it as
+// HitBuffer's constructor does).
+std::vector<std::uint8_t> packBuffer(const HitBuffer& buffer);
+HitBuffer unpackBuffer(std::span<const std::uint8_t> bytes);
+
+}  // namespace isocut

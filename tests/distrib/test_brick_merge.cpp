@@ -1,0 +1,290 @@
+// Bricks cast apart and merged give one process's intersection buffer, bit for
+// bit (issue 18): every offset, depth, intensity, normal, surface and crossing,
+// and the dropped count under a per-ray cap. The reference is the whole
+// volume's castBuffer; the bricks are built as their processes build them —
+// each from a grid holding only the voxels its plan names (the rest cleared to
+// background, as a clipped read leaves it). Cuts fall through the surface, on
+// leaf faces and at odd offsets, along each axis; rays run oblique, along
+// lattice edges exactly on a cut plane, and from inside the volume; all three
+// finders (the linear one carries values from cube to cube across the cuts),
+// both traversals, one and two surfaces, an integer-plateau field whose hits
+// meet at cube faces.
+#include "camera/camera.h"
+#include "distrib/brick_merge.h"
+#include "distrib/brick_plan.h"
+#include "render/cast_buffer.h"
+#include "render/render_volume.h"
+#include "render/scene_setup.h"
+#include "scene/scene_file.h"
+#include "volume/density_grid.h"
+#include "volume/generate_spec.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+namespace isocut {
+namespace {
+
+// A generated field with world = index (spacing 1 at the origin), so a camera
+// can put its rays exactly on lattice lines.
+openvdb::FloatGrid::Ptr indexGrid(const char* spec)
+{
+    initOpenVDB();
+    DenseVolume v = generate(parseGeneratorSpec(spec));
+    v.spacing = {1, 1, 1};
+    v.origin = {0, 0, 0};
+    return makeDensityGrid(v);
+}
+
+// Values in {0, 1, 2}: with T = 1 the surface passes through lattice points
+// and runs along faces (the robustness suite's plateau class).
+openvdb::FloatGrid::Ptr plateauGrid(int n)
+{
+    initOpenVDB();
+    DenseVolume v;
+    v.dims = {n, n + 3, n - 2};
+    v.values.resize(v.voxelCount());
+    std::mt19937 rng(7);
+    for (float& x : v.values) x = float(rng() % 3);
+    return makeDensityGrid(v);
+}
+
+CubeBox cubeBoxOf(const RenderVolume& v)
+{
+    return v.cubeBox();
+}
+
+// The brick's grid as its process holds it: only `voxels`, the rest background.
+openvdb::FloatGrid::Ptr clipped(const openvdb::FloatGrid& full, const openvdb::CoordBBox& voxels)
+{
+    openvdb::FloatGrid::Ptr g = full.deepCopy();
+    if (voxels.empty())
+        g->clear();
+    else
+        g->clip(voxels);
+    return g;
+}
+
+template <class T> bool same(const std::vector<T>& a, const std::vector<T>& b)
+{
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expectSameBuffers(const HitBuffer& a, const HitBuffer& b, const std::string& what)
+{
+    ASSERT_EQ(a.width(), b.width()) << what;
+    ASSERT_EQ(a.height(), b.height()) << what;
+    EXPECT_TRUE(a.layout() == b.layout()) << what;
+    EXPECT_EQ(a.hitCount(), b.hitCount()) << what;
+    EXPECT_EQ(a.droppedHits(), b.droppedHits()) << what;
+    EXPECT_EQ(a.maxHitsPerRay(), b.maxHitsPerRay()) << what;
+    const HitChannels &x = a.channels(), &y = b.channels();
+    EXPECT_TRUE(same(x.offsets, y.offsets)) << what << ": offsets";
+    EXPECT_TRUE(same(x.depth, y.depth)) << what << ": depths";
+    EXPECT_TRUE(same(x.intensity, y.intensity)) << what << ": intensities";
+    EXPECT_TRUE(same(x.normal, y.normal)) << what << ": normals";
+    EXPECT_TRUE(same(x.surfaceKind, y.surfaceKind)) << what << ": surfaces and crossings";
+    EXPECT_TRUE(same(x.texture, y.texture)) << what << ": texture";
+}
+
+// Casts the bricks of plan and merges them; the whole volume's buffer is the reference.
+void expectMergedEqualsWhole(const openvdb::FloatGrid::Ptr& grid, const std::vector<float>& Ts,
+                             const BrickPlan& plan, const Camera& cam, CastOptions o, const std::string& what)
+{
+    const RenderVolume whole(grid, Ts);
+    const HitBuffer reference = castBuffer(whole, cam, o);
+    ASSERT_GT(reference.hitCount(), 0u) << what;
+    checkPlan(plan, cubeBoxOf(whole));
+    const openvdb::CoordBBox domain = grid->evalActiveVoxelBoundingBox();
+    CastOptions part = o;
+    part.maxHitsPerRay = 0;  // the cap applies after the merge
+    std::vector<HitBuffer> parts;
+    std::uint64_t partHits = 0;
+    for (int b = 0; b < plan.count(); ++b) {
+        const BrickRegion region{domain, plan.owned(b, whole.cubeBox())};
+        const RenderVolume brick(clipped(*grid, plan.voxels(b, domain)), Ts, region);
+        parts.push_back(castBuffer(brick, cam, part));
+        partHits += parts.back().hitCount();
+    }
+    const auto order = brickOrder(whole, cam, plan.axis, 0, cam.height);
+    const HitBuffer merged = mergeBricks(parts, order, o.maxHitsPerRay);
+    expectSameBuffers(merged, reference, what);
+    if (o.maxHitsPerRay == 0) EXPECT_EQ(partHits, reference.hitCount()) << what << ": a hit reported twice";
+}
+
+std::vector<Camera> cameras(const RenderVolume& v, int size)
+{
+    const auto& o = v.samples().origin();
+    const auto& d = v.samples().dims();
+    const glm::dvec3 lo(o[0], o[1], o[2]), hi(o[0] + d[0] - 1, o[1] + d[1] - 1, o[2] + d[2] - 1);
+    const glm::dvec3 mid = (lo + hi) * 0.5;
+    std::vector<Camera> out;
+    Camera oblique;
+    oblique.eye = mid + glm::dvec3(1.7, 1.1, 1.3) * (hi.x - lo.x + 4.0);
+    oblique.target = mid;
+    oblique.up = {0, 0, 1};
+    oblique.fovYDegrees = 40;
+    oblique.width = oblique.height = size;
+    out.push_back(oblique);
+    Camera inside = oblique;  // from within the volume, rays in both directions along every axis
+    inside.eye = mid + glm::dvec3(0.3, -0.2, 0.45);
+    inside.target = mid + glm::dvec3(2, 1, -1.5);
+    inside.fovYDegrees = 100;
+    out.push_back(inside);
+    // Orthographic along -x with pixel centres on integer y and z: every ray
+    // runs along a lattice edge, some exactly in a cut plane.
+    Camera edges;
+    edges.projection = Projection::Orthographic;
+    edges.width = int(d[1]);
+    edges.height = int(d[2]);
+    edges.viewWidth = double(d[1]);
+    edges.target = {mid.x, lo.y + d[1] * 0.5 - 0.5, lo.z + d[2] * 0.5 - 0.5};
+    edges.eye = edges.target + glm::dvec3(3.0 * d[0], 0, 0);
+    edges.up = {0, 0, 1};
+    out.push_back(edges);
+    return out;
+}
+
+TEST(BrickMerge, EveryFinderTraversalAndCutGivesTheWholeBuffer)
+{
+    const auto grid = indexGrid("torus:res=40");
+    const std::vector<float> Ts{float(parseGeneratorSpec("torus:res=40").threshold)};
+    const RenderVolume whole(grid, Ts);
+    const CubeBox cubes = whole.cubeBox();
+    for (const char* finder : {"linear", "exact", "sampled:4"})
+        for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical})
+            for (int axis = 0; axis < 3; ++axis) {
+                // Through the surface at odd offsets, on a leaf face, one thin brick.
+                const int lo = cubes.lo[std::size_t(axis)], hi = cubes.hi[std::size_t(axis)] + 1;
+                const std::vector<std::vector<int>> cutSets{
+                    {lo, hi}, {lo, 16, hi}, {lo, 7, 13, 21, hi}, {lo, 8, 9, 24, 31, hi}};
+                for (const auto& cuts : cutSets) {
+                    BrickPlan plan{axis, cuts};
+                    CastOptions o;
+                    o.finder = HitFinder::parse(finder);
+                    o.traversal = t;
+                    int k = 0;
+                    for (const Camera& cam : cameras(whole, 24))
+                        expectMergedEqualsWhole(grid, Ts, plan, cam, o,
+                                                std::string(finder) + " axis " + std::to_string(axis) +
+                                                    " bricks " + std::to_string(plan.count()) + " camera " +
+                                                    std::to_string(k++));
+                }
+            }
+}
+
+TEST(BrickMerge, TwoSurfacesCapsNormalsAndACapAfterTheMerge)
+{
+    const auto grid = indexGrid("nested:res=36");
+    const std::vector<float> Ts{0.0f, 0.04f};
+    const RenderVolume whole(grid, Ts);
+    const CubeBox cubes = whole.cubeBox();
+    BrickPlan plan{2, {cubes.lo[2], 5, 11, 18, 27, cubes.hi[2] + 1}};
+    for (int cap : {0, 1, 3}) {
+        CastOptions o;
+        o.finder = HitFinder::parse("linear");
+        o.caps = true;
+        o.relight = true;
+        o.maxHitsPerRay = cap;
+        int k = 0;
+        for (const Camera& cam : cameras(whole, 28))
+            expectMergedEqualsWhole(grid, Ts, plan, cam, o,
+                                    "two surfaces, cap " + std::to_string(cap) + " camera " + std::to_string(k++));
+    }
+}
+
+TEST(BrickMerge, PlateauFieldWithHitsOnFaces)
+{
+    const auto grid = plateauGrid(20);
+    const std::vector<float> Ts{1.0f};
+    const RenderVolume whole(grid, Ts);
+    const CubeBox cubes = whole.cubeBox();
+    for (const char* finder : {"linear", "exact"})
+        for (int axis = 0; axis < 3; ++axis) {
+            BrickPlan plan{axis, {cubes.lo[std::size_t(axis)], 3, 4, 9, 16, cubes.hi[std::size_t(axis)] + 1}};
+            CastOptions o;
+            o.finder = HitFinder::parse(finder);
+            o.caps = true;
+            int k = 0;
+            for (const Camera& cam : cameras(whole, 20))
+                expectMergedEqualsWhole(grid, Ts, plan, cam, o,
+                                        std::string("plateau ") + finder + " axis " + std::to_string(axis) +
+                                            " camera " + std::to_string(k++));
+        }
+}
+
+TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
+{
+    // The path the processes take: prepareBrickScene reads the brick's voxels
+    // (a generated volume is cropped) and frames the camera on the whole.
+    Scene scene;
+    scene.volume.generate = "hydrogen:res=48";
+    scene.camera.width = scene.camera.height = 40;
+    const PreparedScene one = prepareScene(scene);
+    const HitBuffer reference = castBuffer(*one.volume, one.camera, one.cast);
+    const openvdb::CoordBBox domain = sceneVolumeDomain(scene);
+    EXPECT_EQ(domain, one.volume->density().evalActiveVoxelBoundingBox());
+    const std::vector<std::uint64_t> weights = [&] {
+        std::vector<std::uint64_t> w(std::size_t(one.volume->cubeBox().hi[2] - one.volume->cubeBox().lo[2] + 1));
+        for (auto it = one.volume->unionMask().tree().cbeginValueOn(); it; ++it)
+            ++w[std::size_t(it.getCoord().z() - one.volume->cubeBox().lo[2])];
+        return w;
+    }();
+    const BrickPlan plan = balancedBricks(one.volume->cubeBox(), 2, weights, 3);
+    std::vector<HitBuffer> parts;
+    for (int b = 0; b < plan.count(); ++b) {
+        const PreparedScene p =
+            prepareBrickScene(scene, BrickRegion{domain, plan.owned(b, one.volume->cubeBox())}, plan.voxels(b, domain));
+        EXPECT_EQ(p.camera, one.camera);
+        const openvdb::CoordBBox held = p.volume->density().evalActiveVoxelBoundingBox();
+        EXPECT_LE(held.dim().z(), plan.voxels(b, domain).dim().z() + 7) << "brick " << b << " read too much";
+        parts.push_back(castBuffer(*p.volume, p.camera, p.cast));
+    }
+    const HitBuffer merged = mergeBricks(parts, brickOrder(*one.volume, one.camera, 2, 0, one.camera.height),
+                                         one.cast.maxHitsPerRay);
+    expectSameBuffers(merged, reference, "hydrogen bricks");
+}
+
+TEST(BrickPlan, BalancedCutsFallOnLeavesAndShareTheWeight)
+{
+    const CubeBox cubes{{0, 0, 0}, {9, 9, 99}};
+    std::vector<std::uint64_t> w(100, 0);
+    for (int z = 40; z < 80; ++z) w[std::size_t(z)] = 10;  // all the weight in 40..79
+    const BrickPlan p = balancedBricks(cubes, 2, w, 4);
+    ASSERT_EQ(p.count(), 4);
+    EXPECT_EQ(p.cuts.front(), 0);
+    EXPECT_EQ(p.cuts.back(), 100);
+    for (int b = 1; b < 4; ++b) EXPECT_EQ(p.cuts[std::size_t(b)] % 8, 0) << b;
+    EXPECT_EQ(p.cuts[1], 48);  // 100 of 400 lie below 50: the nearest leaf face is 48 (80) vs 56 (160)
+    EXPECT_EQ(p.cuts[2], 56);
+    EXPECT_EQ(p.cuts[3], 72);
+    EXPECT_NO_THROW(checkPlan(p, cubes));
+    EXPECT_THROW(checkPlan(BrickPlan{2, {1, 100}}, cubes), Error);
+    EXPECT_THROW(balancedBricks(cubes, 2, std::vector<std::uint64_t>(3, 1), 2), Error);
+    // The voxels a brick reads: one below its first cube, two above its last.
+    const openvdb::CoordBBox domain(openvdb::Coord(0), openvdb::Coord(10, 10, 100));
+    EXPECT_EQ(p.voxels(1, domain), openvdb::CoordBBox(openvdb::Coord(0, 0, 47), openvdb::Coord(10, 10, 57)));
+    EXPECT_EQ(p.voxels(0, domain).min().z(), 0);
+    EXPECT_EQ(p.voxels(3, domain).max().z(), 100);
+}
+
+TEST(BrickMerge, PackAndRowsRoundTrip)
+{
+    const auto grid = indexGrid("torus:res=24");
+    const RenderVolume v(grid, {float(parseGeneratorSpec("torus:res=24").threshold)});
+    CastOptions o;
+    o.relight = true;
+    o.caps = true;
+    const HitBuffer b = castBuffer(v, cameras(v, 17).front(), o);
+    expectSameBuffers(unpackBuffer(packBuffer(b)), b, "pack");
+    const std::vector<HitBuffer> bands{bufferRows(b, 0, 5), bufferRows(b, 5, 5), bufferRows(b, 5, 17)};
+    expectSameBuffers(stackRows(bands), b, "rows");
+    std::vector<std::uint8_t> bytes = packBuffer(b);
+    bytes.pop_back();
+    EXPECT_THROW(unpackBuffer(bytes), Error);
+}
+
+}  // namespace
+}  // namespace isocut
