@@ -12,7 +12,7 @@ function(isocut_app name dir)
 endfunction()
 
 isocut_app(isocut-convert convert PCH isocut_transverse)
-isocut_app(isocut-render render PCH isocut_render isocut_measure)
+isocut_app(isocut-render render PCH isocut_render isocut_measure isocut_mpi)
 isocut_app(isocut-bench bench isocut_bench)
 
 # The viewer: GLFW + OpenGL 3.3 core + Debian's Dear ImGui (libimgui-dev ships

@@ -57,6 +57,9 @@ find_package(embree 3 CONFIG REQUIRED)
 # run time, so the build stays baseline x86-64 (cut/row_kernels.h).
 find_package(hwy CONFIG REQUIRED)
 
+# Open MPI (libopenmpi-dev): the cast over bricks (src/mpi, mpirun -np N isocut-render).
+find_package(MPI REQUIRED COMPONENTS CXX)
+
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

@@ -20,3 +20,4 @@ isocut_module(measure DEPS isocut_camera isocut_image isocut_scene)
 isocut_module(viewer DEPS isocut_render isocut_cut isocut_measure)
 # Bricks of a volume and the merge of their hit buffers: MPI-free (mpi/ moves the bytes).
 isocut_module(distrib DEPS isocut_render)
+isocut_module(mpi DEPS isocut_distrib MPI::MPI_CXX)

@@ -6,6 +6,7 @@
 #include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
 #include "measure/measurement.h"
+#include "mpi/distributed_cast.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/probe.h"
@@ -18,7 +19,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -48,9 +51,11 @@ void printMemory(const RenderVolume& vol)
 // With cut sets (or a buffer to save or reopen): one cast into the
 // intersection buffer, then every image — the scene's own cuts, then each cut
 // set — extracted from it by comparisons alone.
+// precast: a buffer cast already (by the ranks of an MPI run) instead of
+// casting or loading one here.
 int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const std::string& output,
                      const std::string& depth, const std::string& saveBuffer, const std::string& loadBuffer,
-                     double tLoad, bool quiet)
+                     double tLoad, bool quiet, const HitBuffer* precast = nullptr, double tPrecast = 0)
 {
     const RenderVolume& vol = *prepared.volume;
     const std::uint64_t fp = bufferFingerprint(scene, prepared.camera);
@@ -60,12 +65,14 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
     auto t0 = Clock::now();
     HitBuffer buffer;
     BufferStats stats;
-    if (!loadBuffer.empty()) {
+    if (precast) {
+        buffer = *precast;
+    } else if (!loadBuffer.empty()) {
         buffer = loadHitBuffer(loadBuffer, fp);
     } else {
         buffer = castBuffer(vol, prepared.camera, opts, &stats);
     }
-    const double tBuffer = secondsSince(t0);
+    const double tBuffer = precast ? tPrecast : secondsSince(t0);
     if (!saveBuffer.empty()) saveHitBuffer(saveBuffer, buffer, fp);
 
     const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
@@ -91,7 +98,12 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
         std::printf(")\n");
         printMemory(vol);
         const double pixels = double(buffer.pixelCount());
-        if (loadBuffer.empty())
+        if (precast)
+            std::printf("buffer     merged %dx%d from the bricks in %.4f s: %s hits, %.2f hits/pixel, %s (%d bytes/hit)%s\n",
+                        buffer.width(), buffer.height(), tBuffer, withCommas(buffer.hitCount()).c_str(),
+                        double(buffer.hitCount()) / pixels, megabytes(buffer.size()).c_str(), buffer.bytesPerHit(),
+                        buffer.droppedHits() ? (", " + withCommas(buffer.droppedHits()) + " dropped").c_str() : "");
+        else if (loadBuffer.empty())
             std::printf(
                 "buffer     cast %dx%d in %.4f s (finder %s, traversal %s): %s hits, %.2f hits/pixel, "
                 "%s (%d bytes/hit)%s\n",
@@ -122,6 +134,36 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
     }
     if (!quiet) std::printf("times      load+classify %.3f s, buffer %.4f s\n", tLoad, tBuffer);
     return 0;
+}
+
+// Under mpirun: each rank casts its brick, the ranks merge by bands, and rank
+// 0 extracts and writes every image from the merged buffer as one process
+// would (mpi/distributed_cast.h). What needs the whole volume in one process
+// is refused before anything is read.
+int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::string& output,
+                      const std::string& depth, const std::string& saveBuffer, bool quiet)
+{
+    const auto t0 = Clock::now();
+    agree(mpi, scene.effects.capColor != EffectsSpec::CapColor::Density,
+          "density-coloured caps read the whole volume at each cap; under mpirun caps take the surface "
+          "colour (effects.capColor \"surface\"), or render in one process");
+    const DistributedCast d = castDistributed(mpi, scene, !quiet);
+    const double tAll = secondsSince(t0);
+    if (mpi.rank() != 0) return 0;
+    if (!quiet) {
+        std::printf("ranks      %-4s %-13s %9s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes", "voxels",
+                    "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent", "peak RSS");
+        for (const RankReport& r : d.reports)
+            std::printf("ranks      %-4d %5d..%-6d %9s %8.3f %8.3f %9.3f %8.3f %8.3f %11s %10s %9s\n", r.rank,
+                        r.owned.lo[std::size_t(d.plan.axis)], r.owned.hi[std::size_t(d.plan.axis)],
+                        withCommas(r.voxelsHeld).c_str(), r.open, r.cast, r.exchange, r.merge, r.gather,
+                        withCommas(r.hits).c_str(), megabytes(r.bytesSent).c_str(),
+                        megabytes(r.peakRssBytes).c_str());
+    }
+    double tOpen = 0;
+    for (const RankReport& r : d.reports) tOpen = std::max(tOpen, r.open);
+    return renderFromBuffer(scene, d.prepared, output, depth, saveBuffer, "", tOpen, quiet, &d.buffer,
+                            tAll - tOpen);
 }
 
 std::string shellQuote(const std::string& s)
@@ -240,6 +282,10 @@ int main(int argc, char** argv)
     app.add_option("--camera-path", cameraPath,
                    "A recorded camera path (isocut-view 'v'): one frame per camera, <image>-0000.png ...");
     app.add_flag("-q,--quiet", quiet, "Print only errors");
+    // Under mpirun every rank parses the same arguments; MPI starts first so
+    // that a rank's failure can reach the others.
+    std::unique_ptr<MpiSession> mpi;
+    if (launchedByMpi()) mpi = std::make_unique<MpiSession>(argc, argv);
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -265,6 +311,15 @@ int main(int argc, char** argv)
         if (turntable > 0)
             turntableAxis(Camera{}, axis == "up" ? "x" : axis);  // an unknown axis, before the load
 
+        if (mpi) {
+            const bool plain = raysFile.empty() && loadBuffer.empty() && turntable == 0 && cameraPath.empty() &&
+                               hits.empty() && scene.output.hits.empty() && !direct;
+            agree(*mpi, plain,
+                  "under mpirun isocut-render casts the intersection buffer and extracts its images: "
+                  "--rays, --load-buffer, --turntable, --camera-path, --hits and --direct need one process");
+            if (saveBuffer.empty()) saveBuffer = scene.output.buffer;
+            return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet);
+        }
         const PreparedScene prepared = prepareScene(scene);
         const RenderVolume& vol = *prepared.volume;
         const double tLoad = secondsSince(t0);
@@ -357,7 +412,8 @@ int main(int argc, char** argv)
         }
         return 0;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "isocut-render: error: %s\n", e.what());
+        // Under mpirun rank 0 speaks for all (agree gathers every rank's message).
+        if (!mpi || mpi->rank() == 0) std::fprintf(stderr, "isocut-render: error: %s\n", e.what());
     }
     return 1;
 }

@@ -74,22 +74,23 @@ BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::ui
     std::vector<std::uint64_t> prefix(weights.size() + 1, 0);
     for (std::size_t i = 0; i < weights.size(); ++i) prefix[i + 1] = prefix[i] + weights[i];
     const auto before = [&](int c) { return prefix[std::size_t(c - lo)]; };
+    // Every brick takes at least one candidate while they last (no rank idles
+    // where the layers allow work for it), leaving one for each brick after it.
     std::size_t next = 0;
     for (int b = 1; b < n; ++b) {
         const double want = double(total) * b / n;
-        int best = p.cuts.back();
-        double bestErr = std::abs(double(before(best)) - want);
-        for (std::size_t k = next; k < candidates.size(); ++k) {
-            const double err = std::abs(double(before(candidates[k])) - want);
-            if (err < bestErr) {
-                best = candidates[k];
-                bestErr = err;
-                next = k;
-            } else if (double(before(candidates[k])) > want) {
-                break;
-            }
+        if (next >= candidates.size()) {
+            p.cuts.push_back(hi + 1);  // out of leaf faces: the rest stay empty
+            continue;
         }
-        p.cuts.push_back(best);
+        const std::size_t avail = candidates.size() - next;
+        const std::size_t end = candidates.size() - std::min(std::size_t(n - 1 - b), avail - 1);
+        std::size_t best = next;
+        for (std::size_t k = next + 1; k < end; ++k)
+            if (std::abs(double(before(candidates[k])) - want) < std::abs(double(before(candidates[best])) - want))
+                best = k;
+        p.cuts.push_back(candidates[best]);
+        next = best + 1;
     }
     p.cuts.push_back(hi + 1);
     return p;

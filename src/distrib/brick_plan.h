@@ -48,8 +48,9 @@ BrickPlan evenBricks(const CubeBox& cubes, int axis, int n);
 
 // n slabs cut on multiples of `align` (absolute index, 8 = the tree's leaves)
 // so that each holds about 1/n of the total weight; weights[i] is the weight
-// (transverse cubes) of layer cubes.lo[axis] + i. Where one layer outweighs a
-// share some bricks stay empty.
+// (transverse cubes) of layer cubes.lo[axis] + i. Every brick gets at least
+// one run of layers while there are enough leaf faces; past that the last
+// bricks stay empty.
 BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::uint64_t> weights, int n,
                          int align = 8);
 

@@ -87,6 +87,7 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
     openvdb::CoordBBox classified(openvdb::Coord(region.owned.lo.data()) - openvdb::Coord(1),
                                   openvdb::Coord(region.owned.hi.data()) + openvdb::Coord(1));
     classified.intersect(cubesOf(region.domain));
+    if (region.owned.empty()) classified = openvdb::CoordBBox();  // no ghosts for no cubes
     const auto masks = classifyTransverse(*density_, thresholds, classified);
     for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s]});
     owned_ = region.owned;

@@ -259,7 +259,10 @@ PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region, c
     if (scene.effects.texture)
         throw Error("a texture is not yet cast over bricks (it would need bricks of its own volume): render "
                     "it in one process");
-    return prepareOpened(scene, openSceneVolume(scene.volume, &voxels), &region);
+    // An empty brick still needs the volume's transform (its camera, its
+    // merge order): it reads one voxel.
+    const openvdb::CoordBBox read = voxels.empty() ? openvdb::CoordBBox(region.domain.min(), region.domain.min()) : voxels;
+    return prepareOpened(scene, openSceneVolume(scene.volume, &read), &region);
 }
 
 namespace {

@@ -261,6 +261,14 @@ TEST(BrickPlan, BalancedCutsFallOnLeavesAndShareTheWeight)
     EXPECT_EQ(p.cuts[2], 56);
     EXPECT_EQ(p.cuts[3], 72);
     EXPECT_NO_THROW(checkPlan(p, cubes));
+    // All the weight in one layer: still no idle rank while leaf faces remain.
+    std::vector<std::uint64_t> one(100, 0);
+    one[50] = 1000;
+    const BrickPlan q = balancedBricks(cubes, 2, one, 3);
+    for (int b = 0; b < 3; ++b) EXPECT_LT(q.cuts[std::size_t(b)], q.cuts[std::size_t(b) + 1]) << b;
+    // More bricks than leaf faces: the last ones stay empty.
+    const BrickPlan thin = balancedBricks(CubeBox{{0, 0, 0}, {9, 9, 9}}, 2, std::vector<std::uint64_t>(10, 1), 4);
+    EXPECT_EQ(thin.cuts, (std::vector<int>{0, 8, 10, 10, 10}));
     EXPECT_THROW(checkPlan(BrickPlan{2, {1, 100}}, cubes), Error);
     EXPECT_THROW(balancedBricks(cubes, 2, std::vector<std::uint64_t>(3, 1), 2), Error);
     // The voxels a brick reads: one below its first cube, two above its last.

@@ -1,0 +1,293 @@
+#include "mpi/distributed_cast.h"
+
+#include "distrib/brick_merge.h"
+#include "render/cast_buffer.h"
+#include "render/render_volume.h"
+#include "scene/scene.h"
+#include "util/error.h"
+#include "volume/density_grid.h"
+#include "volume/open_volume.h"
+
+#include <mpi.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <optional>
+
+namespace isocut {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t)
+{
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::uint64_t peakRss()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return std::uint64_t(u.ru_maxrss) * 1024u;
+}
+
+int checkedCount(std::size_t n, const char* what)
+{
+    if (n > std::size_t(std::numeric_limits<int>::max()))
+        throw Error(std::string(what) + ": " + std::to_string(n) +
+                    " bytes in one message pass MPI's int counts; cast a smaller image per run");
+    return int(n);
+}
+
+CubeBox toCubeBox(const openvdb::CoordBBox& b)
+{
+    if (b.empty()) return CubeBox{};
+    return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
+}
+
+// Runs f on every rank; an exception on any becomes one on all (agree).
+template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
+{
+    using R = decltype(f());
+    std::string message;
+    bool ok = true;
+    if constexpr (std::is_void_v<R>) {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            ok = false;
+            message = e.what();
+        }
+        agree(s, ok, message);
+    } else {
+        std::optional<R> r;
+        try {
+            r.emplace(f());
+        } catch (const std::exception& e) {
+            ok = false;
+            message = e.what();
+        }
+        agree(s, ok, message);
+        return std::move(*r);
+    }
+}
+
+// Transverse cubes per layer along axis of a brick's own cubes.
+std::vector<std::uint64_t> layerWeights(const RenderVolume& v, const CubeBox& cubes, int axis)
+{
+    std::vector<std::uint64_t> w(cubes.empty() ? 0 : std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
+    const CubeBox& own = v.ownedCubes();
+    for (auto it = v.unionMask().tree().cbeginValueOn(); it; ++it) {
+        openvdb::CoordBBox b;
+        it.getBoundingBox(b);
+        for (int c = b.min()[axis]; c <= b.max()[axis]; ++c) {
+            if (c < own.lo[std::size_t(axis)] || c > own.hi[std::size_t(axis)]) continue;
+            std::uint64_t across = 1;
+            for (int a = 0; a < 3; ++a)
+                if (a != axis) across *= std::uint64_t(b.dim()[a]);
+            w[std::size_t(c - cubes.lo[std::size_t(axis)])] += across;
+        }
+    }
+    return w;
+}
+
+// Dense files keep z slowest, so a z-slab is whole rows of the file; a VDB
+// tree is cut across its longest axis (the smallest faces, the fewest ghosts).
+int splitAxis(const Scene& scene, const CubeBox& cubes)
+{
+    if (!scene.volume.path.empty()) {
+        const std::string format =
+            scene.volume.format.empty() ? volumeFormatFor(scene.volume.path) : scene.volume.format;
+        if (format == "vdb") return longestAxis(cubes);
+    }
+    return 2;
+}
+
+}  // namespace
+
+bool launchedByMpi()
+{
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+        if (std::getenv(v)) return true;
+    return false;
+}
+
+MpiSession::MpiSession(int& argc, char**& argv)
+{
+    MPI_Init(&argc, &argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession()
+{
+    MPI_Finalize();
+}
+
+void agree(const MpiSession& s, bool ok, const std::string& message)
+{
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (all) return;
+    // The failing ranks' messages, to rank 0.
+    const std::string text = ok ? std::string() : message;
+    int len = int(text.size());
+    const std::size_t ranks = std::size_t(s.size());
+    std::vector<int> lens(ranks);
+    MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<int> displs(ranks, 0);
+    int total = 0;
+    for (int r = 0; r < s.size(); ++r) {
+        displs[std::size_t(r)] = total;
+        total += lens[std::size_t(r)];
+    }
+    std::string all_(std::size_t(s.rank() == 0 ? total : 0), '\0');
+    MPI_Gatherv(text.data(), len, MPI_CHAR, all_.data(), lens.data(), displs.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
+    if (s.rank() != 0) throw Error("rank " + std::to_string(s.rank()) + ": " + (ok ? "stopped with the others" : message));
+    std::string out;
+    for (int r = 0; r < s.size(); ++r)
+        if (lens[std::size_t(r)])
+            out += (out.empty() ? "" : "; ") + std::string("rank ") + std::to_string(r) + ": " +
+                   all_.substr(std::size_t(displs[std::size_t(r)]), std::size_t(lens[std::size_t(r)]));
+    throw Error(out);
+}
+
+DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool progress)
+{
+    const int N = s.size(), me = s.rank();
+    const auto say = [&](const char* fmt, auto... args) {
+        if (progress && me == 0) {
+            std::printf(fmt, args...);
+            std::fflush(stdout);
+        }
+    };
+    DistributedCast out;
+    RankReport rep;
+    rep.rank = me;
+
+    auto t = Clock::now();
+    const openvdb::CoordBBox domain = together(s, [&] { return sceneVolumeDomain(scene); });
+    const CubeBox cubes = toCubeBox(cubesOf(domain));
+    if (cubes.empty()) agree(s, false, "the volume has no cubes (fewer than 2 voxels along an axis)");
+    const int axis = splitAxis(scene, cubes);
+    const auto open = [&](const BrickPlan& plan) {
+        return together(s, [&] {
+            try {
+                return prepareBrickScene(scene, BrickRegion{domain, plan.owned(me, cubes)},
+                                         plan.voxels(me, domain));
+            } catch (const std::exception& e) {
+                const CubeBox own = plan.owned(me, cubes);
+                throw Error("cannot read its brick (cubes " + std::to_string(own.lo[std::size_t(axis)]) + ".." +
+                            std::to_string(own.hi[std::size_t(axis)]) + " along " + "xyz"[axis] +
+                            "): " + e.what());
+            }
+        });
+    };
+    BrickPlan plan = evenBricks(cubes, axis, N);
+    PreparedScene prepared = open(plan);
+    if (N > 1) {
+        std::vector<std::uint64_t> w = layerWeights(*prepared.volume, cubes, axis), all(w.size(), 0);
+        MPI_Allreduce(w.data(), all.data(), int(w.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+        const BrickPlan balanced = balancedBricks(cubes, axis, all, N);
+        const bool same = balanced.owned(me, cubes).lo == plan.owned(me, cubes).lo &&
+                          balanced.owned(me, cubes).hi == plan.owned(me, cubes).hi;
+        plan = balanced;
+        if (!same) {
+            prepared = PreparedScene{};  // the even brick's memory goes before the balanced one is read
+            prepared = open(plan);
+        }
+    }
+    rep.owned = plan.owned(me, cubes);
+    rep.voxelsHeld = prepared.volume->density().activeVoxelCount();
+    rep.open = since(t);
+    say("bricks     %d along %c, cuts", N, "xyz"[axis]);
+    for (int c : plan.cuts) say(" %d", c);
+    say(" (opened in %.3f s)\n", rep.open);
+
+    // The partial buffer: this brick's hits of every pixel, uncapped.
+    t = Clock::now();
+    CastOptions opts = prepared.cast;
+    opts.maxHitsPerRay = 0;
+    const HitBuffer partial = together(s, [&] { return castBuffer(*prepared.volume, prepared.camera, opts); });
+    rep.cast = since(t);
+    rep.hits = partial.hitCount();
+    MPI_Barrier(MPI_COMM_WORLD);
+    say("cast       every rank's partial buffer in %.3f s\n", since(t));
+
+    // Bands of rows: band r to rank r, from every brick.
+    t = Clock::now();
+    const int H = prepared.camera.height;
+    const auto bandStart = [&](int r) { return int(std::int64_t(H) * r / N); };
+    const std::size_t ranks = std::size_t(N);
+    std::vector<int> sendCounts(ranks), sendDispls(ranks), recvCounts(ranks), recvDispls(ranks);
+    std::vector<std::uint8_t> sendBuf;
+    for (int r = 0; r < N; ++r) {
+        const std::vector<std::uint8_t> bytes = packBuffer(bufferRows(partial, bandStart(r), bandStart(r + 1)));
+        sendDispls[std::size_t(r)] = checkedCount(sendBuf.size(), "exchange");
+        sendCounts[std::size_t(r)] = checkedCount(bytes.size(), "exchange");
+        sendBuf.insert(sendBuf.end(), bytes.begin(), bytes.end());
+        if (r != me) rep.bytesSent += bytes.size();
+    }
+    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    std::size_t recvTotal = 0;
+    for (int r = 0; r < N; ++r) {
+        recvDispls[std::size_t(r)] = checkedCount(recvTotal, "exchange");
+        recvTotal += std::size_t(recvCounts[std::size_t(r)]);
+    }
+    checkedCount(recvTotal, "exchange");
+    std::vector<std::uint8_t> recvBuf(recvTotal);
+    MPI_Alltoallv(sendBuf.data(), sendCounts.data(), sendDispls.data(), MPI_BYTE, recvBuf.data(), recvCounts.data(),
+                  recvDispls.data(), MPI_BYTE, MPI_COMM_WORLD);
+    sendBuf = {};
+    rep.exchange = since(t);
+
+    // Merge this rank's band (brick b's part came from rank b).
+    t = Clock::now();
+    const HitBuffer band = together(s, [&] {
+        std::vector<HitBuffer> parts;
+        for (int r = 0; r < N; ++r)
+            parts.push_back(unpackBuffer(std::span<const std::uint8_t>(
+                recvBuf.data() + recvDispls[std::size_t(r)], std::size_t(recvCounts[std::size_t(r)]))));
+        const auto order = brickOrder(*prepared.volume, prepared.camera, axis, bandStart(me), bandStart(me + 1));
+        return mergeBricks(parts, order, prepared.cast.maxHitsPerRay);
+    });
+    recvBuf = {};
+    rep.merge = since(t);
+
+    // The merged bands to rank 0.
+    t = Clock::now();
+    const std::vector<std::uint8_t> mine = packBuffer(band);
+    const int myCount = checkedCount(mine.size(), "gather");
+    std::vector<int> counts(ranks), displs(ranks);
+    MPI_Gather(&myCount, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::size_t total = 0;
+    if (me == 0)
+        for (int r = 0; r < N; ++r) {
+            displs[std::size_t(r)] = checkedCount(total, "gather");
+            total += std::size_t(counts[std::size_t(r)]);
+        }
+    std::vector<std::uint8_t> gathered(me == 0 ? total : 0);
+    MPI_Gatherv(mine.data(), myCount, MPI_BYTE, gathered.data(), counts.data(), displs.data(), MPI_BYTE, 0,
+                MPI_COMM_WORLD);
+    if (me == 0) {
+        std::vector<HitBuffer> bands;
+        for (int r = 0; r < N; ++r)
+            bands.push_back(unpackBuffer(std::span<const std::uint8_t>(gathered.data() + displs[std::size_t(r)],
+                                                                       std::size_t(counts[std::size_t(r)]))));
+        out.buffer = stackRows(bands);
+    }
+    rep.gather = since(t);
+    rep.peakRssBytes = peakRss();
+
+    out.reports.resize(me == 0 ? std::size_t(N) : 0);
+    MPI_Gather(&rep, int(sizeof rep), MPI_BYTE, out.reports.data(), int(sizeof rep), MPI_BYTE, 0, MPI_COMM_WORLD);
+    out.prepared = std::move(prepared);
+    out.plan = std::move(plan);
+    return out;
+}
+
+}  // namespace isocut

@@ -1,0 +1,80 @@
+// The cast over bricks on MPI (issue 18): `mpirun -np N isocut-render ...`.
+// Each rank reads only its brick of the volume (distrib/brick_plan.h), casts
+// every pixel's ray through the cubes it owns into a partial intersection
+// buffer, and the ranks merge those by bands of rows — rank r merges band r
+// from every brick (distrib/brick_merge.h) — so that neither the merge nor its
+// memory is serial. Rank 0 gathers the merged bands into the buffer one
+// process would have cast, bit for bit; every cut, cap and relighting is then
+// an extraction from it, as in one process.
+//
+// Opening: with more than one rank, each first reads an even slab, counts its
+// transverse cubes per layer, and the plan cuts the volume on leaf boundaries
+// so that each brick holds about 1/N of them; then each reads its balanced
+// brick (the even one again where it is the same). That reads about twice a
+// rank's share of the file, never the whole.
+//
+// The only module that includes mpi.h; built when CMake finds MPI.
+#pragma once
+
+#include "distrib/brick_plan.h"
+#include "hitbuffer/hit_buffer.h"
+#include "render/scene_setup.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace isocut {
+
+struct Scene;
+
+// Whether this process was started by an MPI launcher (mpirun / mpiexec of
+// Open MPI, or any PMIx or PMI launcher), so the apps take the distributed path
+// only then and stay plain processes otherwise.
+bool launchedByMpi();
+
+// MPI_Init on construction, MPI_Finalize on destruction (one per process).
+class MpiSession {
+  public:
+    MpiSession(int& argc, char**& argv);
+    ~MpiSession();
+    MpiSession(const MpiSession&) = delete;
+    MpiSession& operator=(const MpiSession&) = delete;
+    int rank() const { return rank_; }
+    int size() const { return size_; }
+
+  private:
+    int rank_ = 0, size_ = 1;
+};
+
+// What one rank did, in seconds and bytes.
+struct RankReport {
+    int rank = 0;
+    CubeBox owned;                   // its brick's cubes
+    std::uint64_t voxelsHeld = 0;    // active voxels of its brick's grid
+    double open = 0;                 // reading and classifying (both passes)
+    double cast = 0;                 // its partial buffer
+    double exchange = 0;             // sending every band to its rank (all-to-all)
+    double merge = 0;                // merging its band
+    double gather = 0;               // its merged band to rank 0
+    std::uint64_t hits = 0;          // in its partial buffer
+    std::uint64_t bytesSent = 0;     // of its partial buffer, to the other ranks
+    std::uint64_t peakRssBytes = 0;  // getrusage's maximum resident set
+};
+
+struct DistributedCast {
+    PreparedScene prepared;  // this rank's brick; the camera and options are every rank's
+    BrickPlan plan;
+    HitBuffer buffer;                  // rank 0: the merged buffer (empty elsewhere)
+    std::vector<RankReport> reports;   // rank 0: every rank's, by rank
+};
+
+// Collective: every rank calls it with the same scene. An error on any rank
+// (a brick it cannot read) reaches every rank as isocut::Error, on rank 0
+// with each failing rank's message. progress: rank 0 prints each phase.
+DistributedCast castDistributed(const MpiSession& session, const Scene& scene, bool progress);
+
+// True on every rank when all pass `ok`, else throws on every rank (with the
+// failing ranks' messages on rank 0): how an app fails together.
+void agree(const MpiSession& session, bool ok, const std::string& message);
+
+}  // namespace isocut
