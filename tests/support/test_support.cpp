@@ -76,8 +76,13 @@ static std::string shellQuote(const std::string& s)
 
 RunResult runApp(const std::string& app, const std::vector<std::string>& args)
 {
+    return runProgram((binDir() / app).string(), args);
+}
+
+RunResult runProgram(const std::string& program, const std::vector<std::string>& args)
+{
     const fs::path dir = scratchDir();
-    std::string cmd = "ISOCUT_NO_PROGRESS=1 " + shellQuote((binDir() / app).string());
+    std::string cmd = "ISOCUT_NO_PROGRESS=1 " + shellQuote(program);
     for (const auto& a : args) cmd += " " + shellQuote(a);
     cmd += " >" + shellQuote((dir / "stdout").string()) + " 2>" + shellQuote((dir / "stderr").string()) +
            " </dev/null";

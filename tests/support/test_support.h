@@ -50,5 +50,7 @@ struct RunResult {
 // Runs binDir()/app with the arguments (each shell-quoted), capturing stdout
 // and stderr. Progress bars are off (ISOCUT_NO_PROGRESS).
 RunResult runApp(const std::string& app, const std::vector<std::string>& args);
+// The same for any program (a path, or a name looked up on the PATH: mpirun).
+RunResult runProgram(const std::string& program, const std::vector<std::string>& args);
 
 }  // namespace isocut::testing

@@ -1,0 +1,140 @@
+// `mpirun -np N isocut-render` end to end (issue 18): for N = 1..4 ranks the
+// saved intersection buffer and every image written (the scene's cuts and
+// each cut set, the depth EXR) are byte for byte those of one process — on a
+// generated volume with caps and cut sets, on CThead (two surfaces, the
+// paper's linear finder, slices read whole by each rank), and on a level set
+// read from a .vdb by clipping on read. A rank that cannot read its brick
+// stops every rank with one message and a non-zero exit, writing nothing.
+#include "image/image_file.h"
+#include "support/test_support.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetSphere.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using isocut::testing::runApp;
+using isocut::testing::scratchDir;
+
+namespace {
+
+std::string readBytes(const fs::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// isocut-render under mpirun with n ranks (as root too, as CI runs; no
+// single-copy shared memory, which containers often forbid).
+isocut::testing::RunResult runMpi(int n, const std::vector<std::string>& args)
+{
+    std::vector<std::string> all{"-np", std::to_string(n), "--oversubscribe", "--allow-run-as-root",
+                                 "--mca", "btl_vader_single_copy_mechanism", "none",
+                                 (isocut::testing::binDir() / "isocut-render").string()};
+    all.insert(all.end(), args.begin(), args.end());
+    return isocut::testing::runProgram("mpirun", all);
+}
+
+// The same file content: EXRs by their pixels and channels (OpenImageIO stamps
+// each with the time it was written), everything else byte for byte.
+bool sameOutput(const fs::path& a, const fs::path& b)
+{
+    if (a.extension() != ".exr") return readBytes(a) == readBytes(b);
+    const isocut::FloatImage x = isocut::readImage(a), y = isocut::readImage(b);
+    return x.width == y.width && x.height == y.height && x.channelNames == y.channelNames &&
+           x.data.size() == y.data.size() &&
+           (x.data.empty() || std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(float)) == 0);
+}
+
+// Renders args into dir/<tag>.png (+ depth, buffer) with one process and with
+// 1..4 ranks, and compares every file written.
+void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFiles)
+{
+    const fs::path dir = scratchDir();
+    const auto withOut = [&](const std::string& tag) {
+        std::vector<std::string> a = args;
+        for (const std::string& x : {std::string("-o"), (dir / tag / "img.png").string(), std::string("--depth"),
+                                     (dir / tag / "depth.exr").string(), std::string("--buffer"),
+                                     (dir / tag / "hits.ibuf").string()})
+            a.push_back(x);
+        fs::create_directories(dir / tag);
+        return a;
+    };
+    const auto one = runApp("isocut-render", withOut("one"));
+    ASSERT_EQ(one.exitCode, 0) << one.err;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir / "one")) files.push_back(e.path().filename());
+    ASSERT_GE(int(files.size()), minFiles);
+    for (int n = 1; n <= 4; ++n) {
+        const std::string tag = "ranks" + std::to_string(n);
+        const auto r = runMpi(n, withOut(tag));
+        ASSERT_EQ(r.exitCode, 0) << "N = " << n << "\n" << r.out << r.err;
+        EXPECT_NE(r.out.find("bricks     " + std::to_string(n)), std::string::npos) << r.out;
+        for (const fs::path& f : files) {
+            ASSERT_TRUE(fs::exists(dir / tag / f)) << "N = " << n << ": " << f;
+            EXPECT_TRUE(sameOutput(dir / "one" / f, dir / tag / f))
+                << "N = " << n << ": " << f << " differs from one process's";
+        }
+    }
+    fs::remove_all(dir);
+}
+
+TEST(MpiRender, GeneratedVolumeWithCapsAndCutSets)
+{
+    expectRanksMatchOneProcess({(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size",
+                                "120x100"},
+                               5);
+}
+
+TEST(MpiRender, CTheadTwoSurfacesLinearFinder)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
+    (void)vols;
+    expectRanksMatchOneProcess(
+        {(isocut::testing::sourceDir() / "volumes/scenes/cthead.json").string(), "--size", "160x160"}, 5);
+}
+
+TEST(MpiRender, LevelSetClippedOnRead)
+{
+    openvdb::initialize();
+    const fs::path dir = scratchDir();
+    auto ls = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(21.5f, openvdb::Vec3f(3, -2, 5), 1.0f);
+    ls->setName("density");
+    openvdb::io::File((dir / "sphere.vdb").string()).write({ls});
+    for (const char* traversal : {"hdda", "flat"})
+        expectRanksMatchOneProcess({"--volume", (dir / "sphere.vdb").string(), "-T", "0", "--traversal", traversal,
+                                    "--size", "96x96"},
+                                   3);
+    fs::remove_all(dir);
+}
+
+TEST(MpiRender, ARankThatCannotReadItsBrickStopsAll)
+{
+    const fs::path dir = scratchDir();
+    // 64x64x64 u8 named, but short: every rank past the bytes present fails.
+    {
+        std::ofstream f(dir / "short_64x64x64_uint8.raw", std::ios::binary);
+        f << std::string(64 * 64 * 20, '\x10');
+    }
+    const auto r = runMpi(2, {"--volume", (dir / "short_64x64x64_uint8.raw").string(), "-T", "8", "-o",
+                              (dir / "out.png").string()});
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.err.find("rank "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("short_64x64x64_uint8.raw"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.png"));
+    // What needs one process is refused by name.
+    const auto hits = runMpi(2, {"-g", "sphere:res=12", "--hits", (dir / "h.exr").string()});
+    EXPECT_NE(hits.exitCode, 0);
+    EXPECT_NE(hits.err.find("--hits"), std::string::npos) << hits.err;
+    fs::remove_all(dir);
+}
+
+}  // namespace
