@@ -58,6 +58,8 @@ int main(int argc, char** argv)
         {"mesh-route",
          "isocut against volumeToMesh + Embree: a frame, a new cut, the first image (PNGs beside the tables)",
          runMeshRoute},
+        {"bricks", "The cast over N bricks (the MPI cast's parts) brick by brick, the merge, a model of N nodes",
+         runBricks},
     };
     std::vector<CLI::App*> subs;
     for (const Suite& s : suites) subs.push_back(app.add_subcommand(s.name, s.help));

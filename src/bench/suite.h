@@ -14,6 +14,8 @@
 //   mesh-route isocut against the route a user would take instead: the
 //              isosurface meshed (volumeToMesh), an Embree BVH, one frame;
 //              a new cut as clip + rebuild + frame against an extraction
+//   bricks     the cast over N bricks, brick by brick, the merge, the bytes
+//              sent, and the model of N nodes built from them
 #pragma once
 
 #include "bench/table.h"
@@ -53,5 +55,8 @@ std::vector<Table> runSparseScaling(const BenchOptions& options);
 std::vector<Table> runCastSpeed(const BenchOptions& options);
 // isocut against volumeToMesh + Embree, side by side (src/bench/mesh_route.cpp).
 std::vector<Table> runMeshRoute(const BenchOptions& options);
+// The cast over N bricks measured brick by brick, the merge, and the model of
+// N nodes (src/bench/brick_model.cpp).
+std::vector<Table> runBricks(const BenchOptions& options);
 
 }  // namespace isocut

@@ -142,8 +142,17 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         if (req.spacing)
             throw Error(req.path.string() +
                         ": a VDB file carries its own transform; --spacing does not apply");
+        // A clip widened out to leaf boundaries: a box ending inside a leaf
+        // would split every constant tile it crosses into leaves (a level
+        // set's interior: a disc of leaves per brick face).
+        std::optional<openvdb::CoordBBox> leafClip = req.clip;
+        if (leafClip && !leafClip->empty())
+            leafClip = openvdb::CoordBBox(openvdb::Coord(leafClip->min().x() & ~7, leafClip->min().y() & ~7,
+                                                         leafClip->min().z() & ~7),
+                                          openvdb::Coord(leafClip->max().x() | 7, leafClip->max().y() | 7,
+                                                         leafClip->max().z() | 7));
         openvdb::FloatGrid::Ptr grid =
-            readVdb(req.path, req.gridName, req.replaceNonFinite, req.clip ? &*req.clip : nullptr);
+            readVdb(req.path, req.gridName, req.replaceNonFinite, leafClip ? &*leafClip : nullptr);
         applyInside(*grid, req.inside);
         return grid;
     }

@@ -47,8 +47,9 @@ struct VolumeRequest {
     // Only these voxels (index space; a brick of the volume, distrib/), each at
     // its own index, with the volume's transform: raw files read just those
     // rows, VDB files clip on read, the other formats are read whole and
-    // cropped. The grid then holds the box (widened down to leaf boundaries
-    // for dense formats), not the volume's domain: see volumeDomain.
+    // cropped. The grid then holds the box (widened to leaf boundaries: down
+    // for dense formats, both ways for VDB), not the volume's domain: see
+    // volumeDomain.
     std::optional<openvdb::CoordBBox> clip;
 };
 

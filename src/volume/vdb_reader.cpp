@@ -168,19 +168,21 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
     requireFile(path);
     initOpenVDB();
     openvdb::GridBase::Ptr base = guarded(path, [&] {
+        // With a clip the file is opened for delayed loading: the tree's
+        // topology is read, each leaf's values stay in the file until touched,
+        // and clipping drops the leaves outside without reading them — so a
+        // brick costs its own leaves, not the grid's. (readGrid with a world
+        // box reads every leaf's buffer before it clips.)
         openvdb::io::File file(path.string());
-        file.open(false);
+        file.open(clip != nullptr);
         const std::vector<VdbGridInfo> grids = gridsOf(file);
         const VdbGridInfo* pick = &pickGrid(path, grids, gridName);
         checkGridExtents(path);
         openvdb::GridBase::Ptr g;
         if (clip) {
-            // OpenVDB clips on read by a world box; the index box's world
-            // bounds hold it whatever the transform, and the exact clip follows.
-            const openvdb::GridBase::Ptr meta = file.readGridMetadata(pick->name);
-            const openvdb::BBoxd world = meta->transform().indexToWorld(*clip);
-            g = file.readGrid(pick->name, world);
+            g = file.readGrid(pick->name);
             g->clip(*clip);
+            g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
         } else {
             g = file.readGrid(pick->name);
         }

@@ -1,0 +1,153 @@
+// The distributed cast's costs, measured side by side in one process (issue
+// 18: "a model for N nodes from measured per-brick cast times and measured
+// merge/transfer costs"): for N bricks of a volume, each brick's partial
+// buffer cast with this machine's cores (what one node of N would do), the
+// whole volume's cast beside them, the merge of every band, and the bytes
+// each rank would send. The model of N nodes is then
+//
+//   T(N) = slowest brick's cast + (its bytes sent + its band to rank 0) / link
+//          + merge / N
+//
+// with the link's bandwidth an assumption the table states. The bricks'
+// merged buffer is checked against the whole volume's in the same run.
+#include "bench/cast_timing.h"
+#include "bench/datasets.h"
+#include "bench/suite.h"
+#include "distrib/brick_merge.h"
+#include "distrib/brick_plan.h"
+#include "render/cast_buffer.h"
+#include "render/render_volume.h"
+#include "volume/density_grid.h"
+
+#include <openvdb/tools/LevelSetSphere.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace isocut {
+
+namespace {
+
+// A link of 100 Gb/s (InfiniBand EDR, 100 GbE): the model's transfer rate.
+constexpr double kLinkBytesPerSecond = 12.5e9;
+
+CubeBox toBox(const openvdb::CoordBBox& b)
+{
+    return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
+}
+
+bool sameBuffers(const HitBuffer& a, const HitBuffer& b)
+{
+    const auto eq = [](const auto& x, const auto& y) {
+        return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+    };
+    const HitChannels &x = a.channels(), &y = b.channels();
+    return a.width() == b.width() && a.height() == b.height() && eq(x.offsets, y.offsets) &&
+           eq(x.depth, y.depth) && eq(x.intensity, y.intensity) && eq(x.normal, y.normal) &&
+           eq(x.surfaceKind, y.surfaceKind) && eq(x.texture, y.texture);
+}
+
+}  // namespace
+
+std::vector<Table> runBricks(const BenchOptions& opt)
+{
+    const int repeats = opt.quick ? 3 : opt.repeats;
+    const int size = opt.quick ? 64 : 512;
+    const std::vector<int> counts = opt.quick ? std::vector<int>{1, 2, 3} : std::vector<int>{1, 2, 4, 8};
+    std::vector<BenchDataset> sets;
+    if (opt.quick) {
+        for (const char* spec : {"torus:res=48", "nested:res=40"}) sets.push_back(generatedDataset(spec));
+    } else {
+        for (const std::string& name : paperDatasetNames()) {
+            opt.say("bricks: loading " + name);
+            sets.push_back(paperDataset(name, opt.volumesDir, name == "CThead"));
+        }
+        // A sparse volume: a narrow-band level set, R = 300 voxels.
+        opt.say("bricks: a level-set sphere");
+        auto ls = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(300.f, openvdb::Vec3f(0), 1.f, 3.f);
+        BenchDataset d;
+        d.name = "level set R=300";
+        d.source = "createLevelSetSphere";
+        d.thresholds = {0.f};
+        d.volume = std::make_shared<const RenderVolume>(ls, d.thresholds);
+        d.viewFrom = {0.6, -0.8, 0.4};
+        d.up = {0, 0, 1};
+        sets.push_back(std::move(d));
+    }
+
+    Table t;
+    t.name = "bricks";
+    t.title = "The cast over N bricks, measured brick by brick in one process (" + std::to_string(size) + "², linear finder, every hit), and the model of N nodes";
+    t.columns = {"dataset", "bricks", "whole ms", "slowest brick ms", "bricks' sum ms", "merge ms",
+                 "sent bytes/pixel", "largest brick memory", "model ms", "model speed-up", "identical"};
+    for (const BenchDataset& d : sets) {
+        const RenderVolume& whole = *d.volume;
+        const Camera cam = d.camera(size);
+        CastOptions o = paperCast("linear", TraversalKind::Hierarchical);
+        const HitBuffer reference = castBuffer(whole, cam, o);
+        const CubeBox cubes = whole.cubeBox();
+        const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
+        const int axis = longestAxis(cubes);
+        std::vector<std::uint64_t> weights(std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
+        for (auto it = whole.unionMask().tree().cbeginValueOn(); it; ++it) {
+            openvdb::CoordBBox b;
+            it.getBoundingBox(b);
+            for (int c = b.min()[axis]; c <= b.max()[axis]; ++c) {
+                std::uint64_t across = 1;
+                for (int a = 0; a < 3; ++a)
+                    if (a != axis) across *= std::uint64_t(b.dim()[a]);
+                weights[std::size_t(c - cubes.lo[std::size_t(axis)])] += across;
+            }
+        }
+        std::vector<float> Ts;
+        for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
+        const auto order = brickOrder(whole, cam, axis, 0, cam.height);
+        for (int n : counts) {
+            opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks");
+            const BrickPlan plan = balancedBricks(cubes, axis, weights, n);
+            std::vector<std::shared_ptr<const RenderVolume>> bricks;
+            std::size_t largest = 0;
+            for (int b = 0; b < n; ++b) {
+                const openvdb::CoordBBox voxels = plan.voxels(b, domain);
+                openvdb::FloatGrid::Ptr g = whole.density().deepCopy();
+                if (voxels.empty()) g->clear(); else g->clip(voxels);
+                bricks.push_back(std::make_shared<const RenderVolume>(
+                    g, Ts, BrickRegion{domain, plan.owned(b, cubes)}));
+                largest = std::max(largest, bricks.back()->bytes());
+            }
+            std::vector<HitBuffer> parts(static_cast<std::size_t>(n));
+            std::vector<std::function<void()>> fns{[&] { castBuffer(whole, cam, o); }};
+            for (int b = 0; b < n; ++b)
+                fns.push_back([&, b] { parts[std::size_t(b)] = castBuffer(*bricks[std::size_t(b)], cam, o); });
+            const std::vector<Timing> tm = timeSideBySide(repeats, fns);
+            HitBuffer merged;
+            const Timing merge = timeRepeats(repeats, [&] { merged = mergeBricks(parts, order, o.maxHitsPerRay); });
+            double slowest = 0, sum = 0;
+            std::size_t sentMax = 0;
+            for (int b = 0; b < n; ++b) {
+                slowest = std::max(slowest, tm[std::size_t(b) + 1].median);
+                sum += tm[std::size_t(b) + 1].median;
+                // Every band but its own goes to another rank.
+                const std::size_t bytes = packBuffer(parts[std::size_t(b)]).size();
+                sentMax = std::max(sentMax, bytes - bytes / std::size_t(n));
+            }
+            const double gatherBytes = double(packBuffer(merged).size()) / n;
+            const double model = slowest + (double(sentMax) + gatherBytes) / kLinkBytesPerSecond + merge.median / n;
+            const double pixels = double(cam.width) * cam.height;
+            t.add({d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
+                   Cell::integer(n), Cell::ms(tm[0]), Cell::number(slowest * 1e3), Cell::number(sum * 1e3),
+                   Cell::ms(merge), Cell::number(double(sentMax) / pixels),
+                   Cell::percent(double(largest) / double(std::max<std::size_t>(1, whole.bytes()))),
+                   Cell::number(model * 1e3), Cell::number(tm[0].median / model),
+                   sameBuffers(merged, reference) ? "yes" : "NO"});
+        }
+    }
+    t.notes = {"Each brick is cast alone with every core of this machine, as one node of N would; the whole "
+               "volume's cast is timed in the same rounds. model ms = slowest brick + (its bytes sent + its "
+               "share of the gather) / 12.5 GB/s (a 100 Gb/s link, assumed) + merge / N. largest brick "
+               "memory: its RenderVolume's bytes against the whole one's. identical: the merged buffer equals "
+               "the whole volume's, bit for bit."};
+    return {t};
+}
+
+}  // namespace isocut
