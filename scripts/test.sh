@@ -72,12 +72,14 @@ asan() {
     ASAN_OPTIONS=detect_leaks=$1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         ctest --test-dir build-asan --output-on-failure -j "$jobs" "${@:2}"
 }
-asan 1 -E ViewSession
-# The viewer's GL sessions: memory errors and UB are checked, leaks are not —
-# Mesa's llvmpipe is dlopen'ed and unloaded at exit, and LeakSanitizer reports
-# its allocations from modules it can no longer name (so no suppression can
-# target them). The viewer's own code is leak-checked in test_viewer above.
-asan 0 -R ViewSession
+asan 1 -E "ViewSession|MpiRender"
+# The viewer's GL sessions and the mpirun runs: memory errors and UB are
+# checked, leaks are not — Mesa's llvmpipe, like Open MPI's plugins, is
+# dlopen'ed and unloaded at exit, and LeakSanitizer reports their allocations
+# from modules it can no longer name (so no suppression can target them).
+# The viewer's own code is leak-checked in test_viewer above, the bricks'
+# merge in test_distrib.
+asan 0 -R "ViewSession|MpiRender"
 
 stage "libFuzzer targets, ${ISOCUT_FUZZ_SECONDS:-30} s each"
 ISOCUT_FUZZ_BUILD="$root/build-asan" bash scripts/fuzz.sh "${ISOCUT_FUZZ_SECONDS:-30}"

@@ -74,6 +74,8 @@ declare -A filters=(
     [test_robustness]='RayProperties.ProbeRays*:ViewProperties.CastImage*'
     [test_cut]='*'
     [test_viewer]='CastWorker.*'
+    # The bricks' merge and ray orders run in parallel (TBB) over pixels.
+    [test_distrib]='BrickMerge.*'
 )
 
 # The instrumented libtbb is found through the executables' RUNPATH (CMake's

@@ -9,6 +9,7 @@
 #include "volume/open_volume.h"
 
 #include <mpi.h>
+#include <tbb/global_control.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -16,6 +17,7 @@
 #include <cstdlib>
 #include <limits>
 #include <optional>
+#include <thread>
 
 namespace isocut {
 
@@ -120,6 +122,12 @@ MpiSession::MpiSession(int& argc, char**& argv)
     MPI_Init(&argc, &argv);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    int local = 1;
+    if (const char* v = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) local = std::max(1, std::atoi(v));
+    const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+    threads_ = std::max(1, cores / local);
+    threadLimit_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                         std::size_t(threads_));
 }
 
 MpiSession::~MpiSession()
@@ -206,7 +214,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     rep.open = since(t);
     say("bricks     %d along %c, cuts", N, "xyz"[axis]);
     for (int c : plan.cuts) say(" %d", c);
-    say(" (opened in %.3f s)\n", rep.open);
+    say(" (%d thread%s a rank; opened in %.3f s)\n", s.threads(), s.threads() > 1 ? "s" : "", rep.open);
 
     // The partial buffer: this brick's hits of every pixel, uncapped.
     t = Clock::now();

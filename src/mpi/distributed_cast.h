@@ -21,6 +21,7 @@
 #include "render/scene_setup.h"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace isocut {
@@ -33,6 +34,10 @@ struct Scene;
 bool launchedByMpi();
 
 // MPI_Init on construction, MPI_Finalize on destruction (one per process).
+// While it lives, TBB runs this rank's share of the node's cores: the
+// hardware threads divided by the ranks on this node (Open MPI's
+// OMPI_COMM_WORLD_LOCAL_SIZE), at least one — ranks sharing a node would
+// otherwise each start a thread per core and fight over them.
 class MpiSession {
   public:
     MpiSession(int& argc, char**& argv);
@@ -41,9 +46,11 @@ class MpiSession {
     MpiSession& operator=(const MpiSession&) = delete;
     int rank() const { return rank_; }
     int size() const { return size_; }
+    int threads() const { return threads_; }  // TBB threads of this rank
 
   private:
-    int rank_ = 0, size_ = 1;
+    int rank_ = 0, size_ = 1, threads_ = 1;
+    std::shared_ptr<void> threadLimit_;
 };
 
 // What one rank did, in seconds and bytes.
