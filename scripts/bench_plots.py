@@ -207,13 +207,41 @@ def sparse(results, out):
     save(fig, out, "scaling_sparse")
 
 
+def bricks(results, out):
+    rows = read(results, "bricks")
+    if not rows:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    names = []
+    for r in rows:
+        if r["dataset"] not in names:
+            names.append(r["dataset"])
+    for name in names:
+        rs = [r for r in rows if r["dataset"] == name]
+        n = [num(r, "bricks") for r in rs]
+        axes[0].plot(n, [num(r, "model speed-up") for r in rs], marker="o", label=name)
+        axes[1].plot(n, [num(r, "slowest brick ms") / num(r, "whole ms") for r in rs], marker="o", label=name)
+    top = max(num(r, "bricks") for r in rows)
+    axes[0].plot([1, top], [1, top], color="grey", linestyle=":", label="ideal")
+    axes[0].set_xlabel("bricks (nodes)")
+    axes[0].set_ylabel("modelled speed-up over one process")
+    axes[0].set_title("model of N nodes (measured parts, 100 Gb/s link)")
+    axes[1].set_xlabel("bricks")
+    axes[1].set_ylabel("slowest brick / whole cast")
+    axes[1].set_title("the slowest brick's share of the cast")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    save(fig, out, "bricks")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--results", default="bench/results")
     p.add_argument("--out", default="docs/figures")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse):
+    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse, bricks):
         fn(a.results, a.out)
 
 

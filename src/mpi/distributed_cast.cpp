@@ -10,6 +10,7 @@
 
 #include <mpi.h>
 #include <tbb/global_control.h>
+#include <sched.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -125,7 +126,12 @@ MpiSession::MpiSession(int& argc, char**& argv)
     int local = 1;
     if (const char* v = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) local = std::max(1, std::atoi(v));
     const int cores = std::max(1, int(std::thread::hardware_concurrency()));
-    threads_ = std::max(1, cores / local);
+    // mpirun may have bound the rank to fewer cores (Open MPI binds to one
+    // core when there are two ranks or fewer): TBB stays within them.
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    const int bound = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : cores;
+    threads_ = std::max(1, std::min(bound, cores / local));
     threadLimit_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                          std::size_t(threads_));
 }

@@ -37,7 +37,9 @@ bool launchedByMpi();
 // While it lives, TBB runs this rank's share of the node's cores: the
 // hardware threads divided by the ranks on this node (Open MPI's
 // OMPI_COMM_WORLD_LOCAL_SIZE), at least one — ranks sharing a node would
-// otherwise each start a thread per core and fight over them.
+// otherwise each start a thread per core and fight over them — and no more
+// than the cores mpirun bound it to (Open MPI binds each rank to one core
+// when there are two ranks or fewer: `--bind-to none` lifts that).
 class MpiSession {
   public:
     MpiSession(int& argc, char**& argv);
