@@ -15,7 +15,7 @@ isocut_module(cut DEPS isocut_hitbuffer isocut_camera isocut_shade glm::glm TBB:
 # (cut/cut_view.h): GCC's ISO mode does not fuse, clang's default may within
 # an expression wherever the target has FMA, as Highway's AVX2 and AVX-512 do.
 target_compile_options(isocut_cut PRIVATE -ffp-contract=off)
-isocut_module(bench PCH DEPS isocut_render isocut_distrib nlohmann_json::nlohmann_json embree)
+isocut_module(bench PCH DEPS isocut_render isocut_distrib isocut_mpi nlohmann_json::nlohmann_json embree)
 isocut_module(measure DEPS isocut_camera isocut_image isocut_scene)
 isocut_module(viewer DEPS isocut_render isocut_cut isocut_measure)
 # Bricks of a volume and the merge of their hit buffers: MPI-free (mpi/ moves the bytes).

@@ -46,3 +46,6 @@ if(TARGET isocut-view)
   add_dependencies(test_view isocut-view isocut-render isocut-convert)
 endif()
 isocut_test(bench PCH DEPS isocut_bench)
+if(TARGET test_bench AND TARGET isocut-bench)
+  add_dependencies(test_bench isocut-bench)  # the distributed suite under mpirun
+endif()

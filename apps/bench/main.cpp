@@ -5,12 +5,14 @@
 #include "bench/datasets.h"
 #include "bench/suite.h"
 #include "bench/table.h"
+#include "mpi/distributed_cast.h"
 #include "util/error.h"
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <unistd.h>
 
 using namespace isocut;
@@ -58,13 +60,33 @@ int main(int argc, char** argv)
         {"mesh-route",
          "isocut against volumeToMesh + Embree: a frame, a new cut, the first image (PNGs beside the tables)",
          runMeshRoute},
-        {"bricks", "The cast over N bricks (the MPI cast's parts) brick by brick, the merge, a model of N nodes",
+        {"bricks",
+         "The cast over N bricks (the MPI cast's parts) brick by brick, the merge, a model of N nodes",
          runBricks},
+        {"distributed",
+         "Under mpirun -np N: the cast over the ranks against one process's on rank 0, same rounds",
+         runDistributed},
     };
     std::vector<CLI::App*> subs;
     for (const Suite& s : suites) subs.push_back(app.add_subcommand(s.name, s.help));
+    std::vector<std::string> scenes;
+    subs.back()->add_option("--scene", scenes,
+                            "Scene file(s) to cast (default: generated nested spheres, 256³)");
     CLI::App* all = app.add_subcommand("all", "Every suite in turn");
+    // Under mpirun the ranks run the distributed suite together; rank 0 prints.
+    std::unique_ptr<MpiSession> mpi;
+    if (launchedByMpi()) mpi = std::make_unique<MpiSession>(argc, argv);
     CLI11_PARSE(app, argc, argv);
+    for (const std::string& s : scenes) opt.scenes.emplace_back(s);
+    opt.mpi = mpi.get();
+    const bool speaks = !mpi || mpi->rank() == 0;
+    if (mpi && !subs.back()->parsed()) {
+        if (speaks)
+            std::fprintf(stderr, "isocut-bench: under mpirun only the distributed suite runs (isocut-bench "
+                                 "distributed); the others measure one process\n");
+        return 1;
+    }
+    if (!speaks) quiet = true;
 
     const bool tty = isatty(STDERR_FILENO);
     opt.volumesDir = volumes;
@@ -79,17 +101,20 @@ int main(int argc, char** argv)
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 
     try {
-        std::printf("# isocut-bench\n\nMachine: %s. Command: `%s`.\n\n", machineDescription().c_str(),
-                    command.c_str());
-        if (loadAverage1() > 1.5)
+        if (speaks)
+            std::printf("# isocut-bench\n\nMachine: %s. Command: `%s`.\n\n", machineDescription().c_str(),
+                        command.c_str());
+        if (speaks && loadAverage1() > 1.5)
             std::printf("Note: load average %.2f > 1.5 at the start: the machine is busy, expect noise.\n\n",
                         loadAverage1());
         for (std::size_t i = 0; i < suites.size(); ++i) {
             // `all` runs the sparse sweep once, inside scaling.
-            const bool inAll = all->parsed() && std::string(suites[i].name) != "sparse";
+            const bool inAll = all->parsed() && std::string(suites[i].name) != "sparse" &&
+                               std::string(suites[i].name) != "distributed";
             if (!subs[i]->parsed() && !inAll) continue;
             const auto t0 = std::chrono::steady_clock::now();
             const std::vector<Table> tables = suites[i].run(opt);
+            if (!speaks) continue;
             if (opt.status && tty) std::fputs("\r\033[K", stderr);
             for (const Table& t : tables) std::printf("%s\n", t.markdown().c_str());
             writeResults(results, suites[i].name, command, tables);
@@ -99,7 +124,7 @@ int main(int argc, char** argv)
             std::fflush(stdout);
         }
     } catch (const Error& e) {
-        std::fprintf(stderr, "isocut-bench: %s\n", e.what());
+        if (speaks) std::fprintf(stderr, "isocut-bench: %s\n", e.what());
         return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "isocut-bench: internal error: %s\n", e.what());

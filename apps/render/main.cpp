@@ -21,10 +21,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 
 namespace fs = std::filesystem;
 using namespace isocut;
@@ -99,10 +99,12 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
         printMemory(vol);
         const double pixels = double(buffer.pixelCount());
         if (precast)
-            std::printf("buffer     merged %dx%d from the bricks in %.4f s: %s hits, %.2f hits/pixel, %s (%d bytes/hit)%s\n",
-                        buffer.width(), buffer.height(), tBuffer, withCommas(buffer.hitCount()).c_str(),
-                        double(buffer.hitCount()) / pixels, megabytes(buffer.size()).c_str(), buffer.bytesPerHit(),
-                        buffer.droppedHits() ? (", " + withCommas(buffer.droppedHits()) + " dropped").c_str() : "");
+            std::printf(
+                "buffer     merged %dx%d from the bricks in %.4f s: %s hits, %.2f hits/pixel, %s (%d "
+                "bytes/hit)%s\n",
+                buffer.width(), buffer.height(), tBuffer, withCommas(buffer.hitCount()).c_str(),
+                double(buffer.hitCount()) / pixels, megabytes(buffer.size()).c_str(), buffer.bytesPerHit(),
+                buffer.droppedHits() ? (", " + withCommas(buffer.droppedHits()) + " dropped").c_str() : "");
         else if (loadBuffer.empty())
             std::printf(
                 "buffer     cast %dx%d in %.4f s (finder %s, traversal %s): %s hits, %.2f hits/pixel, "
@@ -151,8 +153,9 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
     const double tAll = secondsSince(t0);
     if (mpi.rank() != 0) return 0;
     if (!quiet) {
-        std::printf("ranks      %-4s %-13s %9s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes", "voxels",
-                    "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent", "peak RSS");
+        std::printf("ranks      %-4s %-13s %9s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes",
+                    "voxels", "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent",
+                    "peak RSS");
         for (const RankReport& r : d.reports)
             std::printf("ranks      %-4d %5d..%-6d %9s %8.3f %8.3f %9.3f %8.3f %8.3f %11s %10s %9s\n", r.rank,
                         r.owned.lo[std::size_t(d.plan.axis)], r.owned.hi[std::size_t(d.plan.axis)],
@@ -312,8 +315,8 @@ int main(int argc, char** argv)
             turntableAxis(Camera{}, axis == "up" ? "x" : axis);  // an unknown axis, before the load
 
         if (mpi) {
-            const bool plain = raysFile.empty() && loadBuffer.empty() && turntable == 0 && cameraPath.empty() &&
-                               hits.empty() && scene.output.hits.empty() && !direct;
+            const bool plain = raysFile.empty() && loadBuffer.empty() && turntable == 0 &&
+                               cameraPath.empty() && hits.empty() && scene.output.hits.empty() && !direct;
             agree(*mpi, plain,
                   "under mpirun isocut-render casts the intersection buffer and extracts its images: "
                   "--rays, --load-buffer, --turntable, --camera-path, --hits and --direct need one process");

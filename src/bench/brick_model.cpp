@@ -39,7 +39,8 @@ CubeBox toBox(const openvdb::CoordBBox& b)
 bool sameBuffers(const HitBuffer& a, const HitBuffer& b)
 {
     const auto eq = [](const auto& x, const auto& y) {
-        return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+        return x.size() == y.size() &&
+               (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
     };
     const HitChannels &x = a.channels(), &y = b.channels();
     return a.width() == b.width() && a.height() == b.height() && eq(x.offsets, y.offsets) &&
@@ -64,7 +65,8 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         }
         // A sparse volume: a narrow-band level set, R = 300 voxels.
         opt.say("bricks: a level-set sphere");
-        auto ls = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(300.f, openvdb::Vec3f(0), 1.f, 3.f);
+        auto ls =
+            openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(300.f, openvdb::Vec3f(0), 1.f, 3.f);
         BenchDataset d;
         d.name = "level set R=300";
         d.source = "createLevelSetSphere";
@@ -77,9 +79,11 @@ std::vector<Table> runBricks(const BenchOptions& opt)
 
     Table t;
     t.name = "bricks";
-    t.title = "The cast over N bricks, measured brick by brick in one process (" + std::to_string(size) + "², linear finder, every hit), and the model of N nodes";
-    t.columns = {"dataset", "bricks", "whole ms", "slowest brick ms", "bricks' sum ms", "merge ms",
-                 "sent bytes/pixel", "largest brick memory", "model ms", "model speed-up", "identical"};
+    t.title = "The cast over N bricks, measured brick by brick in one process (" + std::to_string(size) +
+              "², linear finder, every hit), and the model of N nodes";
+    t.columns = {"dataset",        "bricks",         "whole ms",         "slowest brick ms",
+                 "bricks' sum ms", "merge ms",       "sent bytes/pixel", "largest brick memory",
+                 "model ms",       "model speed-up", "identical"};
     for (const BenchDataset& d : sets) {
         const RenderVolume& whole = *d.volume;
         const Camera cam = d.camera(size);
@@ -88,7 +92,8 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         const CubeBox cubes = whole.cubeBox();
         const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
         const int axis = longestAxis(cubes);
-        std::vector<std::uint64_t> weights(std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
+        std::vector<std::uint64_t> weights(
+            std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
         for (auto it = whole.unionMask().tree().cbeginValueOn(); it; ++it) {
             openvdb::CoordBBox b;
             it.getBoundingBox(b);
@@ -110,18 +115,23 @@ std::vector<Table> runBricks(const BenchOptions& opt)
             for (int b = 0; b < n; ++b) {
                 const openvdb::CoordBBox voxels = plan.voxels(b, domain);
                 openvdb::FloatGrid::Ptr g = whole.density().deepCopy();
-                if (voxels.empty()) g->clear(); else g->clip(voxels);
-                bricks.push_back(std::make_shared<const RenderVolume>(
-                    g, Ts, BrickRegion{domain, plan.owned(b, cubes)}));
+                if (voxels.empty())
+                    g->clear();
+                else
+                    g->clip(voxels);
+                bricks.push_back(
+                    std::make_shared<const RenderVolume>(g, Ts, BrickRegion{domain, plan.owned(b, cubes)}));
                 largest = std::max(largest, bricks.back()->bytes());
             }
             std::vector<HitBuffer> parts(static_cast<std::size_t>(n));
             std::vector<std::function<void()>> fns{[&] { castBuffer(whole, cam, o); }};
             for (int b = 0; b < n; ++b)
-                fns.push_back([&, b] { parts[std::size_t(b)] = castBuffer(*bricks[std::size_t(b)], cam, o); });
+                fns.push_back(
+                    [&, b] { parts[std::size_t(b)] = castBuffer(*bricks[std::size_t(b)], cam, o); });
             const std::vector<Timing> tm = timeSideBySide(repeats, fns);
             HitBuffer merged;
-            const Timing merge = timeRepeats(repeats, [&] { merged = mergeBricks(parts, order, o.maxHitsPerRay); });
+            const Timing merge =
+                timeRepeats(repeats, [&] { merged = mergeBricks(parts, order, o.maxHitsPerRay); });
             double slowest = 0, sum = 0;
             std::size_t sentMax = 0;
             for (int b = 0; b < n; ++b) {
@@ -132,7 +142,8 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                 sentMax = std::max(sentMax, bytes - bytes / std::size_t(n));
             }
             const double gatherBytes = double(packBuffer(merged).size()) / n;
-            const double model = slowest + (double(sentMax) + gatherBytes) / kLinkBytesPerSecond + merge.median / n;
+            const double model =
+                slowest + (double(sentMax) + gatherBytes) / kLinkBytesPerSecond + merge.median / n;
             const double pixels = double(cam.width) * cam.height;
             t.add({d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
                    Cell::integer(n), Cell::ms(tm[0]), Cell::number(slowest * 1e3), Cell::number(sum * 1e3),
@@ -142,11 +153,12 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                    sameBuffers(merged, reference) ? "yes" : "NO"});
         }
     }
-    t.notes = {"Each brick is cast alone with every core of this machine, as one node of N would; the whole "
-               "volume's cast is timed in the same rounds. model ms = slowest brick + (its bytes sent + its "
-               "share of the gather) / 12.5 GB/s (a 100 Gb/s link, assumed) + merge / N. largest brick "
-               "memory: its RenderVolume's bytes against the whole one's. identical: the merged buffer equals "
-               "the whole volume's, bit for bit."};
+    t.notes = {
+        "Each brick is cast alone with every core of this machine, as one node of N would; the whole "
+        "volume's cast is timed in the same rounds. model ms = slowest brick + (its bytes sent + its "
+        "share of the gather) / 12.5 GB/s (a 100 Gb/s link, assumed) + merge / N. largest brick "
+        "memory: its RenderVolume's bytes against the whole one's. identical: the merged buffer equals "
+        "the whole volume's, bit for bit."};
     return {t};
 }
 

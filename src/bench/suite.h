@@ -16,6 +16,8 @@
 //              a new cut as clip + rebuild + frame against an extraction
 //   bricks     the cast over N bricks, brick by brick, the merge, the bytes
 //              sent, and the model of N nodes built from them
+//   distributed (under mpirun -np N) the cast over N ranks against one
+//              process's cast on rank 0 with the node's cores, per phase
 #pragma once
 
 #include "bench/table.h"
@@ -27,6 +29,8 @@
 
 namespace isocut {
 
+class MpiSession;
+
 struct BenchOptions {
     bool quick = false;
     int repeats = 7;  // timed runs per figure (quick: 3)
@@ -35,6 +39,10 @@ struct BenchOptions {
     // Where a suite writes pictures for a person to look at (the app: the
     // results directory, beside the tables); empty: none are written.
     std::filesystem::path picturesDir;
+    // Under mpirun: the session (the distributed suite), and the scenes it
+    // casts (empty: its defaults).
+    MpiSession* mpi = nullptr;
+    std::vector<std::filesystem::path> scenes;
     // A line of what is being measured now, for the terminal (may be empty).
     std::function<void(const std::string&)> status;
 
@@ -58,5 +66,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& options);
 // The cast over N bricks measured brick by brick, the merge, and the model of
 // N nodes (src/bench/brick_model.cpp).
 std::vector<Table> runBricks(const BenchOptions& options);
+// Under mpirun: the distributed cast against one process's cast of the same
+// scene, side by side in one run (src/bench/distributed.cpp).
+std::vector<Table> runDistributed(const BenchOptions& options);
 
 }  // namespace isocut

@@ -56,15 +56,17 @@ void copyHit(HitChannels& to, std::size_t i, const HitChannels& from, std::size_
 std::uint32_t checkedOffset(std::uint64_t n)
 {
     if (n > std::numeric_limits<std::uint32_t>::max())
-        throw Error("hit buffer: " + std::to_string(n) +
-                    " hits pass the 2^32 its 32-bit offsets hold; cast a smaller image or cap the hits per ray "
-                    "(effects.maxHitsPerRay)");
+        throw Error(
+            "hit buffer: " + std::to_string(n) +
+            " hits pass the 2^32 its 32-bit offsets hold; cast a smaller image or cap the hits per ray "
+            "(effects.maxHitsPerRay)");
     return std::uint32_t(n);
 }
 
 }  // namespace
 
-std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0, int y1)
+std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0,
+                                    int y1)
 {
     const RayGenerator gen(camera);
     const int w = camera.width;
@@ -143,7 +145,8 @@ HitBuffer bufferRows(const HitBuffer& b, int y0, int y1)
     if (y0 < 0 || y1 < y0 || y1 > b.height())
         throw Error("hit buffer: rows " + std::to_string(y0) + ".." + std::to_string(y1) + " of " +
                     std::to_string(b.height()));
-    const std::size_t p0 = std::size_t(y0) * std::size_t(b.width()), p1 = std::size_t(y1) * std::size_t(b.width());
+    const std::size_t p0 = std::size_t(y0) * std::size_t(b.width()),
+                      p1 = std::size_t(y1) * std::size_t(b.width());
     const std::uint32_t h0 = b.offsets()[p0];
     const std::uint32_t h1 = b.offsets()[p1];
     HitChannels c;
@@ -205,8 +208,8 @@ struct PackHeader {
 
 std::vector<std::uint8_t> packBuffer(const HitBuffer& b)
 {
-    const PackHeader h{b.width(), b.height(), b.layout().channels, b.maxHitsPerRay(), b.hitCount(),
-                       b.droppedHits()};
+    const PackHeader h{b.width(),         b.height(),   b.layout().channels,
+                       b.maxHitsPerRay(), b.hitCount(), b.droppedHits()};
     std::size_t size = sizeof h + b.offsets().size_bytes();
     forEachChannel(b.channels(), [&](const auto& v) { size += v.size() * sizeof(v[0]); });
     std::vector<std::uint8_t> out(size);

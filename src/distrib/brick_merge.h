@@ -30,12 +30,14 @@ class RenderVolume;
 // meets slabs along axis: +1 ascending brick index, -1 descending. The ray is
 // the camera's through the pixel centre, in the volume's index space (the
 // traversal's own rays).
-std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0, int y1);
+std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0,
+                                    int y1);
 
 // parts[b]: brick b's buffer of the same pixels (same size and layout).
 // Throws isocut::Error when they differ or the merged buffer would pass 2^32
 // hits (its offsets are 32-bit).
-HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int8_t> order, int maxHitsPerRay);
+HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int8_t> order,
+                      int maxHitsPerRay);
 
 // Rows y0 .. y1 - 1 of a buffer, as a buffer of width x (y1 - y0).
 HitBuffer bufferRows(const HitBuffer& buffer, int y0, int y1);

@@ -35,8 +35,7 @@ void checkPlan(const BrickPlan& plan, const CubeBox& cubes)
         throw Error("brick plan: cuts " + std::to_string(plan.cuts.front()) + ".." +
                     std::to_string(plan.cuts.back()) + " do not cover cubes " + std::to_string(cubes.lo[a]) +
                     ".." + std::to_string(cubes.hi[a]));
-    if (!std::is_sorted(plan.cuts.begin(), plan.cuts.end()))
-        throw Error("brick plan: cuts are not in order");
+    if (!std::is_sorted(plan.cuts.begin(), plan.cuts.end())) throw Error("brick plan: cuts are not in order");
 }
 
 BrickPlan evenBricks(const CubeBox& cubes, int axis, int n)
@@ -87,7 +86,8 @@ BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::ui
         const std::size_t end = candidates.size() - std::min(std::size_t(n - 1 - b), avail - 1);
         std::size_t best = next;
         for (std::size_t k = next + 1; k < end; ++k)
-            if (std::abs(double(before(candidates[k])) - want) < std::abs(double(before(candidates[best])) - want))
+            if (std::abs(double(before(candidates[k])) - want) <
+                std::abs(double(before(candidates[best])) - want))
                 best = k;
         p.cuts.push_back(candidates[best]);
         next = best + 1;

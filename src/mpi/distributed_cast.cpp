@@ -9,9 +9,9 @@
 #include "volume/open_volume.h"
 
 #include <mpi.h>
-#include <tbb/global_control.h>
 #include <sched.h>
 #include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cstdio>
@@ -81,7 +81,8 @@ template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
 // Transverse cubes per layer along axis of a brick's own cubes.
 std::vector<std::uint64_t> layerWeights(const RenderVolume& v, const CubeBox& cubes, int axis)
 {
-    std::vector<std::uint64_t> w(cubes.empty() ? 0 : std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
+    std::vector<std::uint64_t> w(
+        cubes.empty() ? 0 : std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
     const CubeBox& own = v.ownedCubes();
     for (auto it = v.unionMask().tree().cbeginValueOn(); it; ++it) {
         openvdb::CoordBBox b;
@@ -130,10 +131,28 @@ MpiSession::MpiSession(int& argc, char**& argv)
     // core when there are two ranks or fewer): TBB stays within them.
     cpu_set_t set;
     CPU_ZERO(&set);
-    const int bound = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : cores;
-    threads_ = std::max(1, std::min(bound, cores / local));
+    bound_ = std::max(1, sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : cores);
+    share_ = std::max(1, std::min(bound_, cores / local));
+    setThreads(0);
+}
+
+void MpiSession::setThreads(int threads)
+{
+    threads_ = threads > 0 ? threads : share_;
+    threadLimit_.reset();  // limits combine by minimum: the old one goes first
     threadLimit_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                          std::size_t(threads_));
+}
+
+void MpiSession::idleBarrier() const
+{
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+        if (done) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
 }
 
 MpiSession::~MpiSession()
@@ -161,7 +180,8 @@ void agree(const MpiSession& s, bool ok, const std::string& message)
     std::string all_(std::size_t(s.rank() == 0 ? total : 0), '\0');
     MPI_Gatherv(text.data(), len, MPI_CHAR, all_.data(), lens.data(), displs.data(), MPI_CHAR, 0,
                 MPI_COMM_WORLD);
-    if (s.rank() != 0) throw Error("rank " + std::to_string(s.rank()) + ": " + (ok ? "stopped with the others" : message));
+    if (s.rank() != 0)
+        throw Error("rank " + std::to_string(s.rank()) + ": " + (ok ? "stopped with the others" : message));
     std::string out;
     for (int r = 0; r < s.size(); ++r)
         if (lens[std::size_t(r)])
@@ -187,7 +207,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     const openvdb::CoordBBox domain = together(s, [&] { return sceneVolumeDomain(scene); });
     const CubeBox cubes = toCubeBox(cubesOf(domain));
     if (cubes.empty()) agree(s, false, "the volume has no cubes (fewer than 2 voxels along an axis)");
-    const int axis = splitAxis(scene, cubes);
+    const int axis = together(s, [&] { return splitAxis(scene, cubes); });
     const auto open = [&](const BrickPlan& plan) {
         return together(s, [&] {
             try {
@@ -195,8 +215,8 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
                                          plan.voxels(me, domain));
             } catch (const std::exception& e) {
                 const CubeBox own = plan.owned(me, cubes);
-                throw Error("cannot read its brick (cubes " + std::to_string(own.lo[std::size_t(axis)]) + ".." +
-                            std::to_string(own.hi[std::size_t(axis)]) + " along " + "xyz"[axis] +
+                throw Error("cannot read its brick (cubes " + std::to_string(own.lo[std::size_t(axis)]) +
+                            ".." + std::to_string(own.hi[std::size_t(axis)]) + " along " + "xyz"[axis] +
                             "): " + e.what());
             }
         });
@@ -226,7 +246,8 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     t = Clock::now();
     CastOptions opts = prepared.cast;
     opts.maxHitsPerRay = 0;
-    const HitBuffer partial = together(s, [&] { return castBuffer(*prepared.volume, prepared.camera, opts); });
+    const HitBuffer partial =
+        together(s, [&] { return castBuffer(*prepared.volume, prepared.camera, opts); });
     rep.cast = since(t);
     rep.hits = partial.hitCount();
     MPI_Barrier(MPI_COMM_WORLD);
@@ -238,24 +259,31 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     const auto bandStart = [&](int r) { return int(std::int64_t(H) * r / N); };
     const std::size_t ranks = std::size_t(N);
     std::vector<int> sendCounts(ranks), sendDispls(ranks), recvCounts(ranks), recvDispls(ranks);
-    std::vector<std::uint8_t> sendBuf;
-    for (int r = 0; r < N; ++r) {
-        const std::vector<std::uint8_t> bytes = packBuffer(bufferRows(partial, bandStart(r), bandStart(r + 1)));
-        sendDispls[std::size_t(r)] = checkedCount(sendBuf.size(), "exchange");
-        sendCounts[std::size_t(r)] = checkedCount(bytes.size(), "exchange");
-        sendBuf.insert(sendBuf.end(), bytes.begin(), bytes.end());
-        if (r != me) rep.bytesSent += bytes.size();
-    }
+    // Every step that can fail on one rank runs through together(), so the
+    // others never wait in a collective it will not reach.
+    std::vector<std::uint8_t> sendBuf, recvBuf;
+    together(s, [&] {
+        for (int r = 0; r < N; ++r) {
+            const std::vector<std::uint8_t> bytes =
+                packBuffer(bufferRows(partial, bandStart(r), bandStart(r + 1)));
+            sendDispls[std::size_t(r)] = checkedCount(sendBuf.size(), "exchange");
+            sendCounts[std::size_t(r)] = checkedCount(bytes.size(), "exchange");
+            sendBuf.insert(sendBuf.end(), bytes.begin(), bytes.end());
+            if (r != me) rep.bytesSent += bytes.size();
+        }
+    });
     MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    std::size_t recvTotal = 0;
-    for (int r = 0; r < N; ++r) {
-        recvDispls[std::size_t(r)] = checkedCount(recvTotal, "exchange");
-        recvTotal += std::size_t(recvCounts[std::size_t(r)]);
-    }
-    checkedCount(recvTotal, "exchange");
-    std::vector<std::uint8_t> recvBuf(recvTotal);
-    MPI_Alltoallv(sendBuf.data(), sendCounts.data(), sendDispls.data(), MPI_BYTE, recvBuf.data(), recvCounts.data(),
-                  recvDispls.data(), MPI_BYTE, MPI_COMM_WORLD);
+    together(s, [&] {
+        std::size_t recvTotal = 0;
+        for (int r = 0; r < N; ++r) {
+            recvDispls[std::size_t(r)] = checkedCount(recvTotal, "exchange");
+            recvTotal += std::size_t(recvCounts[std::size_t(r)]);
+        }
+        checkedCount(recvTotal, "exchange");
+        recvBuf.resize(recvTotal);
+    });
+    MPI_Alltoallv(sendBuf.data(), sendCounts.data(), sendDispls.data(), MPI_BYTE, recvBuf.data(),
+                  recvCounts.data(), recvDispls.data(), MPI_BYTE, MPI_COMM_WORLD);
     sendBuf = {};
     rep.exchange = since(t);
 
@@ -266,7 +294,8 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
         for (int r = 0; r < N; ++r)
             parts.push_back(unpackBuffer(std::span<const std::uint8_t>(
                 recvBuf.data() + recvDispls[std::size_t(r)], std::size_t(recvCounts[std::size_t(r)]))));
-        const auto order = brickOrder(*prepared.volume, prepared.camera, axis, bandStart(me), bandStart(me + 1));
+        const auto order =
+            brickOrder(*prepared.volume, prepared.camera, axis, bandStart(me), bandStart(me + 1));
         return mergeBricks(parts, order, prepared.cast.maxHitsPerRay);
     });
     recvBuf = {};
@@ -274,31 +303,40 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
 
     // The merged bands to rank 0.
     t = Clock::now();
-    const std::vector<std::uint8_t> mine = packBuffer(band);
-    const int myCount = checkedCount(mine.size(), "gather");
+    std::vector<std::uint8_t> mine, gathered;
+    int myCount = 0;
+    together(s, [&] {
+        mine = packBuffer(band);
+        myCount = checkedCount(mine.size(), "gather");
+    });
     std::vector<int> counts(ranks), displs(ranks);
     MPI_Gather(&myCount, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::size_t total = 0;
-    if (me == 0)
-        for (int r = 0; r < N; ++r) {
-            displs[std::size_t(r)] = checkedCount(total, "gather");
-            total += std::size_t(counts[std::size_t(r)]);
-        }
-    std::vector<std::uint8_t> gathered(me == 0 ? total : 0);
+    together(s, [&] {
+        std::size_t total = 0;
+        if (me == 0)
+            for (int r = 0; r < N; ++r) {
+                displs[std::size_t(r)] = checkedCount(total, "gather");
+                total += std::size_t(counts[std::size_t(r)]);
+            }
+        checkedCount(total, "gather");
+        gathered.resize(me == 0 ? total : 0);
+    });
     MPI_Gatherv(mine.data(), myCount, MPI_BYTE, gathered.data(), counts.data(), displs.data(), MPI_BYTE, 0,
                 MPI_COMM_WORLD);
-    if (me == 0) {
+    together(s, [&] {
+        if (me != 0) return;
         std::vector<HitBuffer> bands;
         for (int r = 0; r < N; ++r)
-            bands.push_back(unpackBuffer(std::span<const std::uint8_t>(gathered.data() + displs[std::size_t(r)],
-                                                                       std::size_t(counts[std::size_t(r)]))));
+            bands.push_back(unpackBuffer(std::span<const std::uint8_t>(
+                gathered.data() + displs[std::size_t(r)], std::size_t(counts[std::size_t(r)]))));
         out.buffer = stackRows(bands);
-    }
+    });
     rep.gather = since(t);
     rep.peakRssBytes = peakRss();
 
     out.reports.resize(me == 0 ? std::size_t(N) : 0);
-    MPI_Gather(&rep, int(sizeof rep), MPI_BYTE, out.reports.data(), int(sizeof rep), MPI_BYTE, 0, MPI_COMM_WORLD);
+    MPI_Gather(&rep, int(sizeof rep), MPI_BYTE, out.reports.data(), int(sizeof rep), MPI_BYTE, 0,
+               MPI_COMM_WORLD);
     out.prepared = std::move(prepared);
     out.plan = std::move(plan);
     return out;

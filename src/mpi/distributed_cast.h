@@ -49,9 +49,17 @@ class MpiSession {
     int rank() const { return rank_; }
     int size() const { return size_; }
     int threads() const { return threads_; }  // TBB threads of this rank
+    // Every core this rank may run on (its binding), for a one-process
+    // reference cast while the other ranks wait (the distributed bench).
+    int boundCores() const { return bound_; }
+    // Changes the rank's TBB thread limit (0: back to its share).
+    void setThreads(int threads);
+    // A barrier the ranks that arrive first sleep through (polling every
+    // millisecond) instead of spinning on a core another rank is timing.
+    void idleBarrier() const;
 
   private:
-    int rank_ = 0, size_ = 1, threads_ = 1;
+    int rank_ = 0, size_ = 1, threads_ = 1, share_ = 1, bound_ = 1;
     std::shared_ptr<void> threadLimit_;
 };
 
@@ -73,8 +81,8 @@ struct RankReport {
 struct DistributedCast {
     PreparedScene prepared;  // this rank's brick; the camera and options are every rank's
     BrickPlan plan;
-    HitBuffer buffer;                  // rank 0: the merged buffer (empty elsewhere)
-    std::vector<RankReport> reports;   // rank 0: every rank's, by rank
+    HitBuffer buffer;                 // rank 0: the merged buffer (empty elsewhere)
+    std::vector<RankReport> reports;  // rank 0: every rank's, by rank
 };
 
 // Collective: every rank calls it with the same scene. An error on any rank

@@ -235,8 +235,8 @@ openvdb::CoordBBox sceneVolumeDomain(const Scene& scene)
     const VolumeSpec& v = scene.volume;
     if (!v.generate.empty() || v.path.empty()) {
         const GeneratorSpec g = parseGeneratorSpec(v.generate.empty() ? "nested:res=128" : v.generate);
-        return openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(g.grid.res[0] - 1, g.grid.res[1] - 1,
-                                                                    g.grid.res[2] - 1));
+        return openvdb::CoordBBox(openvdb::Coord(0),
+                                  openvdb::Coord(g.grid.res[0] - 1, g.grid.res[1] - 1, g.grid.res[2] - 1));
     }
     return volumeDomain(requestFor(v));
 }
@@ -253,7 +253,8 @@ PreparedScene prepareScene(const Scene& scene)
     return prepareOpened(scene, openSceneVolume(scene.volume), nullptr);
 }
 
-PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region, const openvdb::CoordBBox& voxels)
+PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region,
+                                const openvdb::CoordBBox& voxels)
 {
     initOpenVDB();
     if (scene.effects.texture)
@@ -261,7 +262,8 @@ PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region, c
                     "it in one process");
     // An empty brick still needs the volume's transform (its camera, its
     // merge order): it reads one voxel.
-    const openvdb::CoordBBox read = voxels.empty() ? openvdb::CoordBBox(region.domain.min(), region.domain.min()) : voxels;
+    const openvdb::CoordBBox read =
+        voxels.empty() ? openvdb::CoordBBox(region.domain.min(), region.domain.min()) : voxels;
     return prepareOpened(scene, openSceneVolume(scene.volume, &read), &region);
 }
 

@@ -42,7 +42,8 @@ openvdb::CoordBBox sceneVolumeDomain(const Scene& scene);
 // (region.domain), so every brick's camera is the same. The thresholds must
 // come from the scene (or a generator), as every brick must use the same.
 // Throws isocut::Error for what bricks do not yet do (a texture).
-PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region, const openvdb::CoordBBox& voxels);
+PreparedScene prepareBrickScene(const Scene& scene, const BrickRegion& region,
+                                const openvdb::CoordBBox& voxels);
 
 // Sets every option the scene's specs decide (finder, traversal, normals,
 // shading, lights — point lights "at the eye" placed at camera.eye —,

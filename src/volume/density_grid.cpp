@@ -82,8 +82,9 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, const openvdb::Coo
 {
     initOpenVDB();
     if ((offset.x() & 7) || (offset.y() & 7) || (offset.z() & 7))
-        throw Error("density grid: offset (" + std::to_string(offset.x()) + ", " + std::to_string(offset.y()) +
-                    ", " + std::to_string(offset.z()) + ") is not on leaf boundaries");
+        throw Error("density grid: offset (" + std::to_string(offset.x()) + ", " +
+                    std::to_string(offset.y()) + ", " + std::to_string(offset.z()) +
+                    ") is not on leaf boundaries");
     using LeafT = openvdb::FloatTree::LeafNodeType;
     const auto range = valueRange(v);
     auto grid = openvdb::FloatGrid::create(range.min);

@@ -147,10 +147,9 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         // set's interior: a disc of leaves per brick face).
         std::optional<openvdb::CoordBBox> leafClip = req.clip;
         if (leafClip && !leafClip->empty())
-            leafClip = openvdb::CoordBBox(openvdb::Coord(leafClip->min().x() & ~7, leafClip->min().y() & ~7,
-                                                         leafClip->min().z() & ~7),
-                                          openvdb::Coord(leafClip->max().x() | 7, leafClip->max().y() | 7,
-                                                         leafClip->max().z() | 7));
+            leafClip = openvdb::CoordBBox(
+                openvdb::Coord(leafClip->min().x() & ~7, leafClip->min().y() & ~7, leafClip->min().z() & ~7),
+                openvdb::Coord(leafClip->max().x() | 7, leafClip->max().y() | 7, leafClip->max().z() | 7));
         openvdb::FloatGrid::Ptr grid =
             readVdb(req.path, req.gridName, req.replaceNonFinite, leafClip ? &*leafClip : nullptr);
         applyInside(*grid, req.inside);
@@ -171,8 +170,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         const RawLayout layout = rawLayoutOf(req);
         if (req.clip) {
             for (int a = 0; a < 3; ++a)
-                dims[std::size_t(a)] = int(std::min<long long>(dims[std::size_t(a)],
-                                                               layout.dims[std::size_t(a)] - lo[std::size_t(a)]));
+                dims[std::size_t(a)] = int(std::min<long long>(
+                    dims[std::size_t(a)], layout.dims[std::size_t(a)] - lo[std::size_t(a)]));
             v = readRawBox(req.path, layout, lo, dims, req.replaceNonFinite);
         } else {
             v = readRaw(req.path, layout, req.replaceNonFinite);
@@ -202,7 +201,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     checkAxes(v.axes, req.path.string());
     if (req.clip && format != "raw") {
         for (int a = 0; a < 3; ++a)
-            dims[std::size_t(a)] = std::min(dims[std::size_t(a)], v.dims[std::size_t(a)] - lo[std::size_t(a)]);
+            dims[std::size_t(a)] =
+                std::min(dims[std::size_t(a)], v.dims[std::size_t(a)] - lo[std::size_t(a)]);
         v = cropVolume(v, lo, dims);
     }
     openvdb::FloatGrid::Ptr grid = makeDensityGrid(v, openvdb::Coord(lo[0], lo[1], lo[2]));
@@ -216,9 +216,9 @@ openvdb::CoordBBox volumeDomain(const VolumeRequest& req)
     if (format == "raw") {
         const RawLayout layout = rawLayoutOf(req);
         checkedVoxelCount(layout.dims, bytesPerVoxel(layout.type), req.path.string());
-        return openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(int(layout.dims[0]) - 1,
-                                                                    int(layout.dims[1]) - 1,
-                                                                    int(layout.dims[2]) - 1));
+        return openvdb::CoordBBox(
+            openvdb::Coord(0),
+            openvdb::Coord(int(layout.dims[0]) - 1, int(layout.dims[1]) - 1, int(layout.dims[2]) - 1));
     }
     if (format == "vdb")
         if (const auto box = vdbActiveBox(req.path, req.gridName)) return *box;

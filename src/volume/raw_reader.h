@@ -39,8 +39,9 @@ DenseVolume readRaw(const std::filesystem::path& path, const RawLayout& layout,
 // the whole volume's geometry (cropVolume). An uncompressed file of the
 // expected size is read row by row, just those bytes; a compressed one is
 // inflated whole and cropped. The same errors as readRaw, for the box.
-DenseVolume readRawBox(const std::filesystem::path& path, const RawLayout& layout, const std::array<int, 3>& lo,
-                       const std::array<int, 3>& dims, std::optional<float> replaceNonFinite = std::nullopt);
+DenseVolume readRawBox(const std::filesystem::path& path, const RawLayout& layout,
+                       const std::array<int, 3>& lo, const std::array<int, 3>& dims,
+                       std::optional<float> replaceNonFinite = std::nullopt);
 
 // Decodes bytes (already decompressed) laid out as layout says; size must be
 // exactly headerBytes + voxels × type size. `what` names the source in messages

@@ -39,7 +39,8 @@ openvdb::FloatGrid::Ptr readVdb(const std::filesystem::path& path, const std::st
 // The active voxels' bounding box of the grid readVdb would read, from the
 // file's grid statistics (file_bbox_min/max) without reading the tree; nullopt
 // when the file was written without them.
-std::optional<openvdb::CoordBBox> vdbActiveBox(const std::filesystem::path& path, const std::string& gridName = "");
+std::optional<openvdb::CoordBBox> vdbActiveBox(const std::filesystem::path& path,
+                                               const std::string& gridName = "");
 
 // Non-finite values of a grid (active or not, tiles counted by the voxels they
 // cover, and the background): throws isocut::Error with the count and the first

@@ -36,8 +36,13 @@ std::string readBytes(const fs::path& p)
 // single-copy shared memory, which containers often forbid).
 isocut::testing::RunResult runMpi(int n, const std::vector<std::string>& args)
 {
-    std::vector<std::string> all{"-np", std::to_string(n), "--oversubscribe", "--allow-run-as-root",
-                                 "--mca", "btl_vader_single_copy_mechanism", "none",
+    std::vector<std::string> all{"-np",
+                                 std::to_string(n),
+                                 "--oversubscribe",
+                                 "--allow-run-as-root",
+                                 "--mca",
+                                 "btl_vader_single_copy_mechanism",
+                                 "none",
                                  (isocut::testing::binDir() / "isocut-render").string()};
     all.insert(all.end(), args.begin(), args.end());
     return isocut::testing::runProgram("mpirun", all);
@@ -61,9 +66,9 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
     const fs::path dir = scratchDir();
     const auto withOut = [&](const std::string& tag) {
         std::vector<std::string> a = args;
-        for (const std::string& x : {std::string("-o"), (dir / tag / "img.png").string(), std::string("--depth"),
-                                     (dir / tag / "depth.exr").string(), std::string("--buffer"),
-                                     (dir / tag / "hits.ibuf").string()})
+        for (const std::string& x : {std::string("-o"), (dir / tag / "img.png").string(),
+                                     std::string("--depth"), (dir / tag / "depth.exr").string(),
+                                     std::string("--buffer"), (dir / tag / "hits.ibuf").string()})
             a.push_back(x);
         fs::create_directories(dir / tag);
         return a;
@@ -89,9 +94,8 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
 
 TEST(MpiRender, GeneratedVolumeWithCapsAndCutSets)
 {
-    expectRanksMatchOneProcess({(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size",
-                                "120x100"},
-                               5);
+    expectRanksMatchOneProcess(
+        {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 5);
 }
 
 TEST(MpiRender, CTheadTwoSurfacesLinearFinder)
@@ -110,8 +114,8 @@ TEST(MpiRender, LevelSetClippedOnRead)
     ls->setName("density");
     openvdb::io::File((dir / "sphere.vdb").string()).write({ls});
     for (const char* traversal : {"hdda", "flat"})
-        expectRanksMatchOneProcess({"--volume", (dir / "sphere.vdb").string(), "-T", "0", "--traversal", traversal,
-                                    "--size", "96x96"},
+        expectRanksMatchOneProcess({"--volume", (dir / "sphere.vdb").string(), "-T", "0", "--traversal",
+                                    traversal, "--size", "96x96"},
                                    3);
     fs::remove_all(dir);
 }

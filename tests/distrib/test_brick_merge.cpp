@@ -191,7 +191,8 @@ TEST(BrickMerge, TwoSurfacesCapsNormalsAndACapAfterTheMerge)
         int k = 0;
         for (const Camera& cam : cameras(whole, 28))
             expectMergedEqualsWhole(grid, Ts, plan, cam, o,
-                                    "two surfaces, cap " + std::to_string(cap) + " camera " + std::to_string(k++));
+                                    "two surfaces, cap " + std::to_string(cap) + " camera " +
+                                        std::to_string(k++));
     }
 }
 
@@ -227,7 +228,8 @@ TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
     const openvdb::CoordBBox domain = sceneVolumeDomain(scene);
     EXPECT_EQ(domain, one.volume->density().evalActiveVoxelBoundingBox());
     const std::vector<std::uint64_t> weights = [&] {
-        std::vector<std::uint64_t> w(std::size_t(one.volume->cubeBox().hi[2] - one.volume->cubeBox().lo[2] + 1));
+        std::vector<std::uint64_t> w(
+            std::size_t(one.volume->cubeBox().hi[2] - one.volume->cubeBox().lo[2] + 1));
         for (auto it = one.volume->unionMask().tree().cbeginValueOn(); it; ++it)
             ++w[std::size_t(it.getCoord().z() - one.volume->cubeBox().lo[2])];
         return w;
@@ -235,8 +237,8 @@ TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
     const BrickPlan plan = balancedBricks(one.volume->cubeBox(), 2, weights, 3);
     std::vector<HitBuffer> parts;
     for (int b = 0; b < plan.count(); ++b) {
-        const PreparedScene p =
-            prepareBrickScene(scene, BrickRegion{domain, plan.owned(b, one.volume->cubeBox())}, plan.voxels(b, domain));
+        const PreparedScene p = prepareBrickScene(
+            scene, BrickRegion{domain, plan.owned(b, one.volume->cubeBox())}, plan.voxels(b, domain));
         EXPECT_EQ(p.camera, one.camera);
         const openvdb::CoordBBox held = p.volume->density().evalActiveVoxelBoundingBox();
         EXPECT_LE(held.dim().z(), plan.voxels(b, domain).dim().z() + 7) << "brick " << b << " read too much";
@@ -267,7 +269,8 @@ TEST(BrickPlan, BalancedCutsFallOnLeavesAndShareTheWeight)
     const BrickPlan q = balancedBricks(cubes, 2, one, 3);
     for (int b = 0; b < 3; ++b) EXPECT_LT(q.cuts[std::size_t(b)], q.cuts[std::size_t(b) + 1]) << b;
     // More bricks than leaf faces: the last ones stay empty.
-    const BrickPlan thin = balancedBricks(CubeBox{{0, 0, 0}, {9, 9, 9}}, 2, std::vector<std::uint64_t>(10, 1), 4);
+    const BrickPlan thin =
+        balancedBricks(CubeBox{{0, 0, 0}, {9, 9, 9}}, 2, std::vector<std::uint64_t>(10, 1), 4);
     EXPECT_EQ(thin.cuts, (std::vector<int>{0, 8, 10, 10, 10}));
     EXPECT_THROW(checkPlan(BrickPlan{2, {1, 100}}, cubes), Error);
     EXPECT_THROW(balancedBricks(cubes, 2, std::vector<std::uint64_t>(3, 1), 2), Error);
