@@ -93,6 +93,13 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
                     std::to_string(pixels) + " pixels");
     const int n = int(parts.size());
     const std::uint32_t cap = maxHitsPerRay > 0 ? std::uint32_t(maxHitsPerRay) : 0;
+    if (n == 1) {  // one brick (one rank): its buffer is the merge, unless the cap cuts it
+        bool fits = true;
+        for (std::size_t p = 0; fits && cap && p < pixels; ++p) fits = first.count(p) <= cap;
+        if (fits)
+            return HitBuffer(first.width(), first.height(), first.layout(), first.channels(), first.droppedHits(),
+                             maxHitsPerRay);
+    }
 
     // Counts, then offsets, then every pixel's hits in place (in parallel).
     HitChannels out;

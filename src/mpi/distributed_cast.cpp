@@ -235,6 +235,12 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             prepared = open(plan);
         }
     }
+    // The flat traversal's bits are built here, in the open, not inside the
+    // first cast (and a brick over their budget is refused on every rank).
+    together(s, [&] {
+        if (resolveTraversal(*prepared.volume, prepared.cast.traversal) == TraversalKind::Flat)
+            (void)prepared.volume->flatBits();
+    });
     rep.owned = plan.owned(me, cubes);
     rep.voxelsHeld = prepared.volume->density().activeVoxelCount();
     rep.open = since(t);
@@ -246,6 +252,9 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     t = Clock::now();
     CastOptions opts = prepared.cast;
     opts.maxHitsPerRay = 0;
+    // The caps' colour is the extraction's business: a density range found
+    // from one brick's values would be wrong and costs a pass over its tree.
+    opts.capColour = CapColour::Surface;
     const HitBuffer partial =
         together(s, [&] { return castBuffer(*prepared.volume, prepared.camera, opts); });
     rep.cast = since(t);

@@ -181,19 +181,21 @@ TEST(BrickMerge, TwoSurfacesCapsNormalsAndACapAfterTheMerge)
     const std::vector<float> Ts{0.0f, 0.04f};
     const RenderVolume whole(grid, Ts);
     const CubeBox cubes = whole.cubeBox();
-    BrickPlan plan{2, {cubes.lo[2], 5, 11, 18, 27, cubes.hi[2] + 1}};
-    for (int cap : {0, 1, 3}) {
-        CastOptions o;
-        o.finder = HitFinder::parse("linear");
-        o.caps = true;
-        o.relight = true;
-        o.maxHitsPerRay = cap;
-        int k = 0;
-        for (const Camera& cam : cameras(whole, 28))
-            expectMergedEqualsWhole(grid, Ts, plan, cam, o,
-                                    "two surfaces, cap " + std::to_string(cap) + " camera " +
-                                        std::to_string(k++));
-    }
+    // Five bricks, and one (a single rank: its buffer is the merge unless the cap cuts it).
+    for (const BrickPlan& plan : {BrickPlan{2, {cubes.lo[2], 5, 11, 18, 27, cubes.hi[2] + 1}},
+                                  BrickPlan{2, {cubes.lo[2], cubes.hi[2] + 1}}})
+        for (int cap : {0, 1, 3}) {
+            CastOptions o;
+            o.finder = HitFinder::parse("linear");
+            o.caps = true;
+            o.relight = true;
+            o.maxHitsPerRay = cap;
+            int k = 0;
+            for (const Camera& cam : cameras(whole, 28))
+                expectMergedEqualsWhole(grid, Ts, plan, cam, o,
+                                        std::to_string(plan.count()) + " bricks, two surfaces, cap " +
+                                            std::to_string(cap) + " camera " + std::to_string(k++));
+        }
 }
 
 TEST(BrickMerge, PlateauFieldWithHitsOnFaces)
