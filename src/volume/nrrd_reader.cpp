@@ -6,6 +6,7 @@
 #include "volume/gzip.h"
 #include "volume/raw_reader.h"
 
+#include <fstream>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -359,9 +360,57 @@ DenseVolume decodeAscii(const unsigned char* data, std::size_t size, const NrrdH
 
 }  // namespace
 
+namespace {
+
+// The header's bytes: a prefix of the file when the header ends in it (the
+// empty line that ends an attached header), else the whole file.
+Bytes headerBytes(const fs::path& path)
+{
+    constexpr std::uint64_t kPrefix = 1 << 20;
+    const std::uint64_t size = fileSize(path);
+    if (size <= kPrefix) return readFileBytes(path);
+    std::ifstream in(path, std::ios::binary);
+    Bytes head(kPrefix);
+    in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+    if (!in) return readFileBytes(path);
+    for (std::size_t i = 1; i < head.size(); ++i)
+        if (head[i] == '\n' && (head[i - 1] == '\n' || (i > 1 && head[i - 1] == '\r' && head[i - 2] == '\n')))
+            return head;
+    return readFileBytes(path);  // a header longer than the prefix (or a detached .nhdr)
+}
+
+}  // namespace
+
 NrrdHeader readNrrdHeader(const fs::path& path)
 {
-    return parseHeader(path, readFileBytes(path));
+    return parseHeader(path, headerBytes(path));
+}
+
+DenseVolume readNrrdBox(const fs::path& path, const std::array<int, 3>& lo, const std::array<int, 3>& dims,
+                        std::optional<float> replaceNonFinite)
+{
+    const NrrdHeader h = readNrrdHeader(path);
+    if (h.encoding != NrrdHeader::Encoding::Raw || h.lineSkip != 0)
+        return cropVolume(readNrrd(path, replaceNonFinite), lo, dims);
+    const fs::path data = h.dataFile.empty() ? path : h.dataFile;
+    const std::uint64_t base = h.dataFile.empty() ? h.dataOffset : 0;
+    const std::uint64_t voxelBytes =
+        std::uint64_t(checkedVoxelCount(h.sizes, bytesPerVoxel(h.type), path.string())) * bytesPerVoxel(h.type);
+    std::uint64_t skip = std::uint64_t(h.byteSkip);
+    if (h.byteSkip == -1) {
+        const std::uint64_t size = fileSize(data);
+        skip = size >= base + voxelBytes ? size - base - voxelBytes : 0;
+    }
+    RawLayout layout;
+    layout.dims = h.sizes;
+    layout.type = h.type;
+    layout.order = h.order;
+    layout.headerBytes = base + skip;
+    layout.spacing = h.spacing;
+    layout.origin = h.origin;
+    DenseVolume v = readRawBox(data, layout, lo, dims, replaceNonFinite);
+    v.source = path.string();
+    return v;
 }
 
 DenseVolume readNrrd(const fs::path& path, std::optional<float> replaceNonFinite)

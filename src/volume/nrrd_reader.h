@@ -33,7 +33,8 @@ struct NrrdHeader {
     long long byteSkip = 0;  // bytes skipped (of the decompressed stream for gzip); -1: data at the end
 };
 
-// Parses the header at the start of path. Throws isocut::Error naming the file,
+// Parses the header at the start of path (reading the file only as far as
+// the header goes). Throws isocut::Error naming the file,
 // the line and the field: no NRRD magic, a missing required field (dimension,
 // type, sizes, encoding, endian for multi-byte raw data), a number that does not
 // parse, an unsupported dimension, type or encoding.
@@ -43,5 +44,12 @@ NrrdHeader readNrrdHeader(const std::filesystem::path& path);
 // that is missing or of the wrong size (both byte counts), corrupt gzip, and
 // NaN/Inf samples unless replaceNonFinite is given.
 DenseVolume readNrrd(const std::filesystem::path& path, std::optional<float> replaceNonFinite = std::nullopt);
+
+// Only the voxels lo .. lo + dims - 1 (a brick, distrib/), with the volume's
+// geometry (cropVolume). Raw-encoded data without a line skip is read row by
+// row (readRawBox), just those bytes; gzip, ascii and line-skipped data are
+// read whole and cropped. The same errors as readNrrd.
+DenseVolume readNrrdBox(const std::filesystem::path& path, const std::array<int, 3>& lo,
+                        const std::array<int, 3>& dims, std::optional<float> replaceNonFinite = std::nullopt);
 
 }  // namespace isocut

@@ -180,7 +180,15 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         const std::optional<fs::path> prefix = stanfordPrefix(req.path);
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
     } else if (format == "nrrd") {
-        v = readNrrd(req.path, req.replaceNonFinite);
+        if (req.clip) {
+            const NrrdHeader h = readNrrdHeader(req.path);
+            for (int a = 0; a < 3; ++a)
+                dims[std::size_t(a)] =
+                    int(std::min<long long>(dims[std::size_t(a)], h.sizes[std::size_t(a)] - lo[std::size_t(a)]));
+            v = readNrrdBox(req.path, lo, dims, req.replaceNonFinite);
+        } else {
+            v = readNrrd(req.path, req.replaceNonFinite);
+        }
     } else if (format == "dicom" || format == "dcm") {
         v = readDicom(req.path, req.series, req.replaceNonFinite);
     } else if (format == "nifti" || format == "nii") {
@@ -199,7 +207,7 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     }
     if (req.spacing) v.spacing = *req.spacing;
     checkAxes(v.axes, req.path.string());
-    if (req.clip && format != "raw") {
+    if (req.clip && format != "raw" && format != "nrrd") {
         for (int a = 0; a < 3; ++a)
             dims[std::size_t(a)] =
                 std::min(dims[std::size_t(a)], v.dims[std::size_t(a)] - lo[std::size_t(a)]);
@@ -219,6 +227,12 @@ openvdb::CoordBBox volumeDomain(const VolumeRequest& req)
         return openvdb::CoordBBox(
             openvdb::Coord(0),
             openvdb::Coord(int(layout.dims[0]) - 1, int(layout.dims[1]) - 1, int(layout.dims[2]) - 1));
+    }
+    if (format == "nrrd") {
+        const NrrdHeader h = readNrrdHeader(req.path);
+        checkedVoxelCount(h.sizes, bytesPerVoxel(h.type), req.path.string());
+        return openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(int(h.sizes[0]) - 1, int(h.sizes[1]) - 1,
+                                                                    int(h.sizes[2]) - 1));
     }
     if (format == "vdb")
         if (const auto box = vdbActiveBox(req.path, req.gridName)) return *box;

@@ -45,9 +45,9 @@ struct VolumeRequest {
     // Replaces the spacing the file states or the layout gives (not for VDB).
     std::optional<std::array<double, 3>> spacing;
     // Only these voxels (index space; a brick of the volume, distrib/), each at
-    // its own index, with the volume's transform: raw files read just those
-    // rows, VDB files clip on read, the other formats are read whole and
-    // cropped. The grid then holds the box (widened to leaf boundaries: down
+    // its own index, with the volume's transform: raw files and raw-encoded
+    // NRRD read just those rows, VDB files clip on read, the other formats
+    // are read whole and cropped. The grid then holds the box (widened to leaf boundaries: down
     // for dense formats, both ways for VDB), not the volume's domain: see
     // volumeDomain.
     std::optional<openvdb::CoordBBox> clip;
@@ -55,7 +55,8 @@ struct VolumeRequest {
 
 // The voxels the volume spans (the active voxels' bounding box of the grid
 // openVolume returns without a clip), from the header where the format has
-// one that says (raw layouts, VDB grid statistics), else by reading it.
+// one that says (raw layouts, NRRD sizes, VDB grid statistics), else by
+// reading it.
 openvdb::CoordBBox volumeDomain(const VolumeRequest& request);
 
 // The format a path is read as: .raw .raw.gz .bin .bin.gz → "raw"; .nrrd .nhdr →

@@ -2,8 +2,9 @@
 // saved intersection buffer and every image written (the scene's cuts and
 // each cut set, the depth EXR) are byte for byte those of one process — on a
 // generated volume with caps and cut sets, on CThead (two surfaces, the
-// paper's linear finder, slices read whole by each rank), and on a level set
-// read from a .vdb by clipping on read. A rank that cannot read its brick
+// paper's linear finder, slices read whole by each rank), on a detached NRRD
+// (its brick's rows only), and on a level set read from a .vdb by clipping
+// on read. A rank that cannot read its brick
 // stops every rank with one message and a non-zero exit, writing nothing.
 #include "image/image_file.h"
 #include "support/test_support.h"
@@ -104,6 +105,14 @@ TEST(MpiRender, CTheadTwoSurfacesLinearFinder)
     (void)vols;
     expectRanksMatchOneProcess(
         {(isocut::testing::sourceDir() / "volumes/scenes/cthead.json").string(), "--size", "160x160"}, 5);
+}
+
+TEST(MpiRender, NrrdReadRowByRow)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
+    expectRanksMatchOneProcess({"--volume", (vols / "nucleon" / "nucleon.nrrd").string(), "-T", "100", "--size",
+                                "80x80", "--finder", "linear"},
+                               3);
 }
 
 TEST(MpiRender, LevelSetClippedOnRead)

@@ -206,5 +206,36 @@ TEST(NrrdReader, RealNucleonDetachedHeader)
     EXPECT_EQ(r.max, 249.0f);
 }
 
+// A brick's voxels (distrib/): the same floats as a crop of the whole read,
+// whether read row by row (raw, attached or detached, byte skip) or read
+// whole (gzip), with the volume's geometry.
+TEST(NrrdReader, ABoxIsTheCropOfTheWholeVolume)
+{
+    const fs::path dir = scratchDir();
+    const auto values = ramp(24, 3);
+    const std::string h = header("short", "raw", "spacings: 0.5 1 2.5\n\n");
+    writeBytes(dir / "a.nrrd", concat(ByteVec(h.begin(), h.end()), encode<std::int16_t>(values, ByteOrder::Big)));
+    const std::string g = header("float", "gzip", "\n");
+    writeBytes(dir / "g.nrrd", concat(ByteVec(g.begin(), g.end()), gzipBytes(encode<float>(values, ByteOrder::Big))));
+    writeBytes(dir / "tail.raw", concat(ByteVec(17, 0xAB), encode<std::int32_t>(values, ByteOrder::Little)));
+    writeText(dir / "tail.nhdr",
+              "NRRD0004\ntype: int\ndimension: 3\nsizes: 4 3 2\nendian: little\nencoding: raw\nbyteskip: -1\n"
+              "data file: tail.raw\n");
+    for (const char* name : {"a.nrrd", "g.nrrd", "tail.nhdr"}) {
+        const DenseVolume whole = readNrrd(dir / name);
+        for (const auto& [lo, dims] : {std::pair{std::array<int, 3>{1, 0, 1}, std::array<int, 3>{3, 2, 1}},
+                                       std::pair{std::array<int, 3>{0, 2, 0}, std::array<int, 3>{4, 1, 2}}}) {
+            const DenseVolume box = readNrrdBox(dir / name, lo, dims);
+            const DenseVolume want = cropVolume(whole, lo, dims);
+            EXPECT_EQ(box.dims, want.dims) << name;
+            EXPECT_EQ(box.values, want.values) << name;
+            EXPECT_EQ(box.spacing, whole.spacing) << name;
+            EXPECT_EQ(box.origin, whole.origin) << name;
+        }
+    }
+    EXPECT_EQ(readNrrdHeader(dir / "a.nrrd").sizes, (std::array<long long, 3>{4, 3, 2}));
+    EXPECT_THROW(readNrrdBox(dir / "a.nrrd", {2, 0, 0}, {3, 1, 1}), Error);  // passes the volume
+}
+
 }  // namespace
 }  // namespace isocut
