@@ -36,18 +36,6 @@ CubeBox toBox(const openvdb::CoordBBox& b)
     return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
 }
 
-bool sameBuffers(const HitBuffer& a, const HitBuffer& b)
-{
-    const auto eq = [](const auto& x, const auto& y) {
-        return x.size() == y.size() &&
-               (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-    };
-    const HitChannels &x = a.channels(), &y = b.channels();
-    return a.width() == b.width() && a.height() == b.height() && eq(x.offsets, y.offsets) &&
-           eq(x.depth, y.depth) && eq(x.intensity, y.intensity) && eq(x.normal, y.normal) &&
-           eq(x.surfaceKind, y.surfaceKind) && eq(x.texture, y.texture);
-}
-
 }  // namespace
 
 std::vector<Table> runBricks(const BenchOptions& opt)
@@ -92,18 +80,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         const CubeBox cubes = whole.cubeBox();
         const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
         const int axis = longestAxis(cubes);
-        std::vector<std::uint64_t> weights(
-            std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
-        for (auto it = whole.unionMask().tree().cbeginValueOn(); it; ++it) {
-            openvdb::CoordBBox b;
-            it.getBoundingBox(b);
-            for (int c = b.min()[axis]; c <= b.max()[axis]; ++c) {
-                std::uint64_t across = 1;
-                for (int a = 0; a < 3; ++a)
-                    if (a != axis) across *= std::uint64_t(b.dim()[a]);
-                weights[std::size_t(c - cubes.lo[std::size_t(axis)])] += across;
-            }
-        }
+        const std::vector<std::uint64_t> weights = layerWeights(whole, cubes, axis);
         std::vector<float> Ts;
         for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
         const auto order = brickOrder(whole, cam, axis, 0, cam.height);
@@ -150,7 +127,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                    Cell::ms(merge), Cell::number(double(sentMax) / pixels),
                    Cell::percent(double(largest) / double(std::max<std::size_t>(1, whole.bytes()))),
                    Cell::number(model * 1e3), Cell::number(tm[0].median / model),
-                   sameBuffers(merged, reference) ? "yes" : "NO"});
+                   bitwiseEqual(merged, reference) ? "yes" : "NO"});
         }
     }
     t.notes = {

@@ -29,18 +29,6 @@ double secondsSince(Clock::time_point t)
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-bool sameBuffers(const HitBuffer& a, const HitBuffer& b)
-{
-    const auto eq = [](const auto& x, const auto& y) {
-        return x.size() == y.size() &&
-               (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-    };
-    const HitChannels &x = a.channels(), &y = b.channels();
-    return a.width() == b.width() && a.height() == b.height() && eq(x.offsets, y.offsets) &&
-           eq(x.depth, y.depth) && eq(x.intensity, y.intensity) && eq(x.normal, y.normal) &&
-           eq(x.surfaceKind, y.surfaceKind) && eq(x.texture, y.texture);
-}
-
 double median(std::vector<double> v)
 {
     std::sort(v.begin(), v.end());
@@ -68,11 +56,13 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
 
     Table t;
     t.name = "distributed";
-    t.title = "mpirun -np " + std::to_string(mpi.size()) + ": the cast over the ranks against one process on rank 0 (" +
-              std::to_string(size) + "², every hit; median of " + std::to_string(repeats) + " interleaved rounds)";
-    t.columns = {"scene", "ranks", "threads a rank", "one process ms", "ranks ms", "speed-up", "open ms",
-                 "cast ms", "exchange ms", "merge ms", "gather ms", "sent bytes/pixel", "peak RSS MB",
-                 "identical"};
+    t.title = "mpirun -np " + std::to_string(mpi.size()) +
+              ": the cast over the ranks against one process on rank 0 (" + std::to_string(size) +
+              "², every hit; median of " + std::to_string(repeats) + " interleaved rounds)";
+    t.columns = {"scene",       "ranks",    "threads a rank", "one process ms",
+                 "ranks ms",    "speed-up", "open ms",        "cast ms",
+                 "exchange ms", "merge ms", "gather ms",      "sent bytes/pixel",
+                 "peak RSS MB", "identical"};
     for (auto& [name, scene] : scenes) {
         scene.camera.width = scene.camera.height = size;
         opt.say("distributed: " + name);
@@ -97,7 +87,7 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
             }
             mpi.idleBarrier();
             if (mpi.rank() != 0 || round == 0) continue;
-            identical = identical && sameBuffers(d.buffer, reference);
+            identical = identical && bitwiseEqual(d.buffer, reference);
             double o = 0, c = 0, e = 0, m = 0, g = 0, work = 0;
             for (const RankReport& r : d.reports) {
                 o = std::max(o, r.open);

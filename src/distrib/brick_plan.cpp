@@ -1,5 +1,6 @@
 #include "distrib/brick_plan.h"
 
+#include "render/render_volume.h"
 #include "util/error.h"
 
 #include <algorithm>
@@ -94,6 +95,23 @@ BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::ui
     }
     p.cuts.push_back(hi + 1);
     return p;
+}
+
+std::vector<std::uint64_t> layerWeights(const RenderVolume& v, const CubeBox& cubes, int axis)
+{
+    const auto a = std::size_t(axis);
+    std::vector<std::uint64_t> w(cubes.empty() ? 0 : std::size_t(cubes.hi[a] - cubes.lo[a] + 1), 0);
+    const CubeBox& own = v.ownedCubes();
+    for (auto it = v.unionMask().tree().cbeginValueOn(); it; ++it) {
+        openvdb::CoordBBox b;
+        it.getBoundingBox(b);
+        std::uint64_t across = 1;
+        for (int k = 0; k < 3; ++k)
+            if (k != axis) across *= std::uint64_t(b.dim()[k]);
+        for (int c = std::max(b.min()[axis], own.lo[a]); c <= std::min(b.max()[axis], own.hi[a]); ++c)
+            w[std::size_t(c - cubes.lo[a])] += across;
+    }
+    return w;
 }
 
 int longestAxis(const CubeBox& cubes)

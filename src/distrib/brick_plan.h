@@ -26,6 +26,8 @@
 
 namespace isocut {
 
+class RenderVolume;
+
 struct BrickPlan {
     int axis = 2;
     // count() + 1 cube coordinates along axis, non-decreasing: brick b owns the
@@ -53,6 +55,13 @@ BrickPlan evenBricks(const CubeBox& cubes, int axis, int n);
 // bricks stay empty.
 BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::uint64_t> weights, int n,
                          int align = 8);
+
+// The weights balancedBricks takes: per layer of `cubes` along axis, the
+// transverse cubes of the brick's own cubes (RenderVolume::ownedCubes; the
+// whole box for a volume that is not a brick) in its union mask, active
+// tiles counted by the cubes they cover. Summed over the bricks of any plan
+// (MPI_Allreduce), the whole volume's.
+std::vector<std::uint64_t> layerWeights(const RenderVolume& volume, const CubeBox& cubes, int axis);
 
 // The axis a volume of these cube extents is best split along: the longest
 // (fewest cubes per cut face, so the least ghost data), z on ties.

@@ -3,6 +3,7 @@
 #include "util/error.h"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 namespace isocut {
@@ -69,6 +70,19 @@ HitSample HitBuffer::hit(std::size_t i) const
     }
     if (!c_.texture.empty()) h.texture = c_.texture[i];
     return h;
+}
+
+bool bitwiseEqual(const HitBuffer& a, const HitBuffer& b)
+{
+    const auto same = [](const auto& x, const auto& y) {
+        return x.size() == y.size() &&
+               (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+    };
+    const HitChannels &x = a.channels(), &y = b.channels();
+    return a.width() == b.width() && a.height() == b.height() && a.layout() == b.layout() &&
+           a.droppedHits() == b.droppedHits() && a.maxHitsPerRay() == b.maxHitsPerRay() &&
+           same(x.offsets, y.offsets) && same(x.depth, y.depth) && same(x.intensity, y.intensity) &&
+           same(x.normal, y.normal) && same(x.surfaceKind, y.surfaceKind) && same(x.texture, y.texture);
 }
 
 }  // namespace isocut

@@ -77,4 +77,8 @@ class HitBuffer {
     int maxHitsPerRay_ = 0;
 };
 
+// The same size, layout, offsets and every channel's bits, the dropped count
+// and the cap: what one process and a merge over bricks must agree on.
+bool bitwiseEqual(const HitBuffer& a, const HitBuffer& b);
+
 }  // namespace isocut

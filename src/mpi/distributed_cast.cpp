@@ -78,26 +78,6 @@ template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
     }
 }
 
-// Transverse cubes per layer along axis of a brick's own cubes.
-std::vector<std::uint64_t> layerWeights(const RenderVolume& v, const CubeBox& cubes, int axis)
-{
-    std::vector<std::uint64_t> w(
-        cubes.empty() ? 0 : std::size_t(cubes.hi[std::size_t(axis)] - cubes.lo[std::size_t(axis)] + 1), 0);
-    const CubeBox& own = v.ownedCubes();
-    for (auto it = v.unionMask().tree().cbeginValueOn(); it; ++it) {
-        openvdb::CoordBBox b;
-        it.getBoundingBox(b);
-        for (int c = b.min()[axis]; c <= b.max()[axis]; ++c) {
-            if (c < own.lo[std::size_t(axis)] || c > own.hi[std::size_t(axis)]) continue;
-            std::uint64_t across = 1;
-            for (int a = 0; a < 3; ++a)
-                if (a != axis) across *= std::uint64_t(b.dim()[a]);
-            w[std::size_t(c - cubes.lo[std::size_t(axis)])] += across;
-        }
-    }
-    return w;
-}
-
 // Dense files keep z slowest, so a z-slab is whole rows of the file; a VDB
 // tree is cut across its longest axis (the smallest faces, the fewest ghosts).
 int splitAxis(const Scene& scene, const CubeBox& cubes)

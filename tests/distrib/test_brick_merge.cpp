@@ -229,13 +229,17 @@ TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
     const HitBuffer reference = castBuffer(*one.volume, one.camera, one.cast);
     const openvdb::CoordBBox domain = sceneVolumeDomain(scene);
     EXPECT_EQ(domain, one.volume->density().evalActiveVoxelBoundingBox());
-    const std::vector<std::uint64_t> weights = [&] {
-        std::vector<std::uint64_t> w(
-            std::size_t(one.volume->cubeBox().hi[2] - one.volume->cubeBox().lo[2] + 1));
-        for (auto it = one.volume->unionMask().tree().cbeginValueOn(); it; ++it)
-            ++w[std::size_t(it.getCoord().z() - one.volume->cubeBox().lo[2])];
-        return w;
-    }();
+    const std::vector<std::uint64_t> weights = layerWeights(*one.volume, one.volume->cubeBox(), 2);
+    {  // against a count of the mask's cubes one by one
+        const CubeBox& c = one.volume->cubeBox();
+        std::vector<std::uint64_t> counted(std::size_t(c.hi[2] - c.lo[2] + 1), 0);
+        for (auto it = one.volume->unionMask().tree().cbeginValueOn(); it; ++it) {
+            openvdb::CoordBBox b;
+            it.getBoundingBox(b);
+            for (auto v = b.begin(); v; ++v) ++counted[std::size_t((*v).z() - c.lo[2])];
+        }
+        EXPECT_EQ(weights, counted);
+    }
     const BrickPlan plan = balancedBricks(one.volume->cubeBox(), 2, weights, 3);
     std::vector<HitBuffer> parts;
     for (int b = 0; b < plan.count(); ++b) {

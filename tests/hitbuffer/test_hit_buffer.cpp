@@ -4,6 +4,7 @@
 
 #include "util/error.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
@@ -174,6 +175,28 @@ TEST(HitBufferBuilder, RefusesMisuse)
     builder.submit(std::move(a));
     builder.submit(std::move(b));
     EXPECT_THROW(builder.assemble(), std::logic_error);
+}
+
+TEST(HitBuffer, BitwiseEqualSeesEveryBitOfEveryChannel)
+{
+    HitChannels c;
+    c.offsets = {0, 1, 3};
+    c.depth = {1.0f, 2.0f, 3.0f};
+    c.intensity = {1, 2, 3};
+    const HitBuffer a(2, 1, HitLayout{kI}, c);
+    EXPECT_TRUE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, c)));
+    HitChannels d = c;
+    d.depth[2] = std::nextafter(3.0f, 4.0f);
+    EXPECT_FALSE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, d)));
+    d = c;
+    d.intensity[0] = 9;
+    EXPECT_FALSE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, d)));
+    d = c;
+    d.offsets = {0, 2, 3};
+    EXPECT_FALSE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, d)));
+    EXPECT_FALSE(bitwiseEqual(a, HitBuffer(1, 2, HitLayout{kI}, c)));
+    EXPECT_FALSE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, c, 1)));     // dropped hits
+    EXPECT_FALSE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, c, 0, 4)));  // the cap
 }
 
 TEST(HitBuffer, ConstructorRefusesArraysThatAreNotABuffer)
