@@ -84,8 +84,13 @@ OpenedVolume openSceneVolume(const VolumeSpec& v, const openvdb::CoordBBox* clip
     VolumeRequest req = requestFor(v);
     const std::string format = v.format.empty() ? volumeFormatFor(v.path) : v.format;
     if (format == "vdb" && clip) {
+        // A brick: its part of the density; the masks' thresholds from the
+        // file's metadata (the brick classifies its own cubes).
         req.clip = *clip;
         out.density = openVolume(req);
+        const ConvertedHeader h = readConvertedHeader(v.path, v.grid);
+        if (!h.thresholds.empty() && insideBelow(*out.density) == h.insideBelow)
+            out.defaultThreshold = thresholdFor(*out.density, h.thresholds.front());
     } else if (format == "vdb") {
         // A converted file brings its masks along (with its "density" grid).
         ConvertedVolume cv = readConverted(v.path, v.grid, req.replaceNonFinite);

@@ -90,4 +90,35 @@ ConvertedVolume readConverted(const std::filesystem::path& path, const std::stri
     return out;
 }
 
+ConvertedHeader readConvertedHeader(const std::filesystem::path& path, const std::string& gridName)
+{
+    initOpenVDB();
+    ConvertedHeader out;
+    try {
+        openvdb::io::File file(path.string());
+        file.open(false);
+        if (!file.hasGrid("density") || (!gridName.empty() && gridName != "density")) return out;
+        const openvdb::GridBase::Ptr density = file.readGridMetadata("density");
+        const auto inside = density->getMetadata<openvdb::StringMetadata>("isocut_inside");
+        out.insideBelow = inside && inside->value() == "below";
+        std::vector<std::pair<std::size_t, float>> masks;
+        for (auto name = file.beginName(); name != file.endName(); ++name) {
+            const std::string n = name.gridName();
+            if (n.rfind("transverse", 0) != 0) continue;
+            const openvdb::GridBase::Ptr m = file.readGridMetadata(n);
+            const auto T = m->getMetadata<openvdb::FloatMetadata>("threshold");
+            if (!m->isType<openvdb::MaskGrid>() || !T) continue;
+            masks.emplace_back(n == "transverse" ? 0 : std::stoul(n.substr(11)), T->value());
+        }
+        file.close();
+        std::sort(masks.begin(), masks.end());
+        for (const auto& [i, T] : masks) out.thresholds.push_back(T);
+    } catch (const openvdb::Exception& e) {
+        throw Error("'" + path.string() + "': not a readable OpenVDB file (" + e.what() + ")");
+    } catch (const std::logic_error&) {
+        throw Error("'" + path.string() + "': malformed transverse grid name");
+    }
+    return out;
+}
+
 }  // namespace isocut

@@ -36,4 +36,14 @@ ConvertedVolume readConverted(const std::filesystem::path& path, const std::stri
 
 std::string maskGridName(std::size_t surfaceIndex);
 
+// What a converted file says without reading any tree (a brick reads only its
+// part of the density, distrib/): the thresholds of its masks, in order, when
+// the density read is the file's "density" grid (the rule of readConverted),
+// and whether that grid is held negated (isocut_inside "below").
+struct ConvertedHeader {
+    std::vector<float> thresholds;
+    bool insideBelow = false;
+};
+ConvertedHeader readConvertedHeader(const std::filesystem::path& path, const std::string& gridName = "");
+
 }  // namespace isocut

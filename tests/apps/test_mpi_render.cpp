@@ -110,8 +110,8 @@ TEST(MpiRender, CTheadTwoSurfacesLinearFinder)
 TEST(MpiRender, NrrdReadRowByRow)
 {
     ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
-    expectRanksMatchOneProcess({"--volume", (vols / "nucleon" / "nucleon.nrrd").string(), "-T", "100", "--size",
-                                "80x80", "--finder", "linear"},
+    expectRanksMatchOneProcess({"--volume", (vols / "nucleon" / "nucleon.nrrd").string(), "-T", "100",
+                                "--size", "80x80", "--finder", "linear"},
                                3);
 }
 
@@ -126,6 +126,18 @@ TEST(MpiRender, LevelSetClippedOnRead)
         expectRanksMatchOneProcess({"--volume", (dir / "sphere.vdb").string(), "-T", "0", "--traversal",
                                     traversal, "--size", "96x96"},
                                    3);
+    fs::remove_all(dir);
+}
+
+TEST(MpiRender, AConvertedFileKeepsItsThreshold)
+{
+    // No -T: the surface comes from the converted file's first mask, which the
+    // ranks read from its metadata only.
+    const fs::path dir = scratchDir();
+    const auto c = runApp("isocut-convert", {"-g", "torus:res=48", "-T", "0.05", "-T", "0", "-o",
+                                             (dir / "torus.vdb").string()});
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    expectRanksMatchOneProcess({"--volume", (dir / "torus.vdb").string(), "--size", "72x64"}, 3);
     fs::remove_all(dir);
 }
 
