@@ -97,8 +97,8 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
         bool fits = true;
         for (std::size_t p = 0; fits && cap && p < pixels; ++p) fits = first.count(p) <= cap;
         if (fits)
-            return HitBuffer(first.width(), first.height(), first.layout(), first.channels(), first.droppedHits(),
-                             maxHitsPerRay);
+            return HitBuffer(first.width(), first.height(), first.layout(), first.channels(),
+                             first.droppedHits(), maxHitsPerRay);
     }
 
     // Counts, then offsets, then every pixel's hits in place (in parallel).
@@ -125,6 +125,16 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
             const std::uint32_t want = out.offsets[p + 1] - out.offsets[p];
             if (want == 0) continue;
+            // Most pixels meet one brick's cubes only: theirs is the merge.
+            int only = -1;
+            for (int b = 0; b < n && only != -2; ++b)
+                if (parts[std::size_t(b)].count(p)) only = only == -1 ? b : -2;
+            if (only >= 0) {
+                const HitBuffer& part = parts[std::size_t(only)];
+                for (std::uint32_t k = 0; k < want; ++k)
+                    copyHit(out, out.offsets[p] + k, part.channels(), part.begin(p) + k);
+                continue;
+            }
             refs.clear();
             for (int k = 0; k < n; ++k) {
                 const int b = order[p] < 0 ? n - 1 - k : k;  // the order the ray meets the bricks

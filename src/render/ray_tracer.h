@@ -68,15 +68,20 @@ template <class Finder> class RayTracer {
   private:
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
     {
-        if (brick_ && !volume_->ownedCubes().contains(span.cube)) {
-            visitGhost(ray, span);
-            return true;
-        }
         const auto& surfaces = volume_->surfaces();
         const CubeCorners corners = samples_.corners(span.cube);
         const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
                          span.tIn, span.tOut};
         const int n = int(surfaces.size());
+        if (brick_ && !volume_->ownedCubes().contains(span.cube)) {
+            // A ghost cube: the finders see it (their per-ray state), the sink does not.
+            for (int s = 0; s < n; ++s)
+                if (n == 1 || masks_[std::size_t(s)].isValueOn(
+                                  openvdb::Coord(span.cube[0], span.cube[1], span.cube[2])))
+                    (void)finders_[std::size_t(s)].find(corners, cr,
+                                                        double(surfaces[std::size_t(s)].threshold));
+            return true;
+        }
         if (n == 1) {
             for (const Hit& h : finders_[0].find(corners, cr, double(surfaces[0].threshold)))
                 if (!sink(SurfaceHit{h.t, 0, h.kind, span.cube, h.point})) return false;
@@ -97,21 +102,6 @@ template <class Finder> class RayTracer {
         for (const SurfaceHit& h : hits_)
             if (!sink(h)) return false;
         return true;
-    }
-
-    // A ghost cube: the finders see it (their per-ray state), the sink does not.
-    void visitGhost(const IndexRay& ray, const CubeSpan& span)
-    {
-        const auto& surfaces = volume_->surfaces();
-        const CubeCorners corners = samples_.corners(span.cube);
-        const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
-                         span.tIn, span.tOut};
-        for (std::size_t s = 0; s < surfaces.size(); ++s) {
-            if (surfaces.size() > 1 &&
-                !masks_[s].isValueOn(openvdb::Coord(span.cube[0], span.cube[1], span.cube[2])))
-                continue;
-            (void)finders_[s].find(corners, cr, double(surfaces[s].threshold));
-        }
     }
 
     const RenderVolume* volume_;
