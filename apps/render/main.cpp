@@ -222,15 +222,16 @@ int renderFrames(const Scene& scene, const PreparedScene& prepared, const fs::pa
 
 int main(int argc, char** argv)
 {
-    CLI::App app{"isocut-render: render the isosurfaces of a volume directly from its transverse cubes.\n\n"
-                 "Give a scene file (docs/SCENE.md) or flags; flags override the scene. With neither,\n"
-                 "the embedded default volume (nested spheres) is rendered.\n\n"
-                 "Examples:\n"
-                 "  isocut-render volumes/scenes/torus.json -o torus.png\n"
-                 "  isocut-render -g torus:res=128 --size 512x512 -o torus.png --depth torus-depth.exr\n"
-                 "  isocut-render --volume cthead.vdb -T 600 --finder linear --traversal flat -o skin.png\n"
-                 "  isocut-render --volume cthead.vdb --rays rays.txt --csv hits.csv   # probe mode\n"
-                 "  mpirun -np 4 isocut-render scene.json --buffer s.ibuf   # over 4 bricks, the same output\n"};
+    CLI::App app{
+        "isocut-render: render the isosurfaces of a volume directly from its transverse cubes.\n\n"
+        "Give a scene file (docs/SCENE.md) or flags; flags override the scene. With neither,\n"
+        "the embedded default volume (nested spheres) is rendered.\n\n"
+        "Examples:\n"
+        "  isocut-render volumes/scenes/torus.json -o torus.png\n"
+        "  isocut-render -g torus:res=128 --size 512x512 -o torus.png --depth torus-depth.exr\n"
+        "  isocut-render --volume cthead.vdb -T 600 --finder linear --traversal flat -o skin.png\n"
+        "  isocut-render --volume cthead.vdb --rays rays.txt --csv hits.csv   # probe mode\n"
+        "  mpirun -np 4 isocut-render scene.json --buffer s.ibuf   # over 4 bricks, the same output\n"};
     app.get_formatter()->column_width(34);
     std::string sceneFile, output, depth, hits, raysFile, csv;
     SceneOverrides overrides;

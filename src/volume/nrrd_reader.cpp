@@ -6,11 +6,11 @@
 #include "volume/gzip.h"
 #include "volume/raw_reader.h"
 
-#include <fstream>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -395,7 +395,8 @@ DenseVolume readNrrdBox(const fs::path& path, const std::array<int, 3>& lo, cons
     const fs::path data = h.dataFile.empty() ? path : h.dataFile;
     const std::uint64_t base = h.dataFile.empty() ? h.dataOffset : 0;
     const std::uint64_t voxelBytes =
-        std::uint64_t(checkedVoxelCount(h.sizes, bytesPerVoxel(h.type), path.string())) * bytesPerVoxel(h.type);
+        std::uint64_t(checkedVoxelCount(h.sizes, bytesPerVoxel(h.type), path.string())) *
+        bytesPerVoxel(h.type);
     std::uint64_t skip = std::uint64_t(h.byteSkip);
     if (h.byteSkip == -1) {
         const std::uint64_t size = fileSize(data);

@@ -183,8 +183,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         if (req.clip) {
             const NrrdHeader h = readNrrdHeader(req.path);
             for (int a = 0; a < 3; ++a)
-                dims[std::size_t(a)] =
-                    int(std::min<long long>(dims[std::size_t(a)], h.sizes[std::size_t(a)] - lo[std::size_t(a)]));
+                dims[std::size_t(a)] = int(
+                    std::min<long long>(dims[std::size_t(a)], h.sizes[std::size_t(a)] - lo[std::size_t(a)]));
             v = readNrrdBox(req.path, lo, dims, req.replaceNonFinite);
         } else {
             v = readNrrd(req.path, req.replaceNonFinite);
@@ -231,8 +231,8 @@ openvdb::CoordBBox volumeDomain(const VolumeRequest& req)
     if (format == "nrrd") {
         const NrrdHeader h = readNrrdHeader(req.path);
         checkedVoxelCount(h.sizes, bytesPerVoxel(h.type), req.path.string());
-        return openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(int(h.sizes[0]) - 1, int(h.sizes[1]) - 1,
-                                                                    int(h.sizes[2]) - 1));
+        return openvdb::CoordBBox(
+            openvdb::Coord(0), openvdb::Coord(int(h.sizes[0]) - 1, int(h.sizes[1]) - 1, int(h.sizes[2]) - 1));
     }
     if (format == "vdb")
         if (const auto box = vdbActiveBox(req.path, req.gridName)) return *box;

@@ -214,9 +214,11 @@ TEST(NrrdReader, ABoxIsTheCropOfTheWholeVolume)
     const fs::path dir = scratchDir();
     const auto values = ramp(24, 3);
     const std::string h = header("short", "raw", "spacings: 0.5 1 2.5\n\n");
-    writeBytes(dir / "a.nrrd", concat(ByteVec(h.begin(), h.end()), encode<std::int16_t>(values, ByteOrder::Big)));
+    writeBytes(dir / "a.nrrd",
+               concat(ByteVec(h.begin(), h.end()), encode<std::int16_t>(values, ByteOrder::Big)));
     const std::string g = header("float", "gzip", "\n");
-    writeBytes(dir / "g.nrrd", concat(ByteVec(g.begin(), g.end()), gzipBytes(encode<float>(values, ByteOrder::Big))));
+    writeBytes(dir / "g.nrrd",
+               concat(ByteVec(g.begin(), g.end()), gzipBytes(encode<float>(values, ByteOrder::Big))));
     writeBytes(dir / "tail.raw", concat(ByteVec(17, 0xAB), encode<std::int32_t>(values, ByteOrder::Little)));
     writeText(dir / "tail.nhdr",
               "NRRD0004\ntype: int\ndimension: 3\nsizes: 4 3 2\nendian: little\nencoding: raw\nbyteskip: -1\n"
