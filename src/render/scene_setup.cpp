@@ -32,12 +32,10 @@ openvdb::FloatGrid::Ptr generatedGrid(const GeneratorSpec& g, const openvdb::Coo
 {
     DenseVolume v = generate(g);
     if (!clip) return makeDensityGrid(v);
-    std::array<int, 3> lo{}, dims{};
-    for (int a = 0; a < 3; ++a) {
-        lo[std::size_t(a)] = std::max(0, clip->min()[a]) & ~7;
-        dims[std::size_t(a)] = std::min(clip->max()[a], v.dims[std::size_t(a)] - 1) - lo[std::size_t(a)] + 1;
-    }
-    return makeDensityGrid(cropVolume(v, lo, dims), openvdb::Coord(lo[0], lo[1], lo[2]));
+    const VoxelBox b = leafAlignedBox({clip->min().x(), clip->min().y(), clip->min().z()},
+                                      {clip->max().x(), clip->max().y(), clip->max().z()},
+                                      {v.dims[0], v.dims[1], v.dims[2]});
+    return makeDensityGrid(cropVolume(v, b.lo, b.dims), openvdb::Coord(b.lo[0], b.lo[1], b.lo[2]));
 }
 
 VolumeRequest requestFor(const VolumeSpec& v)

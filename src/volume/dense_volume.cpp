@@ -2,6 +2,7 @@
 
 #include "util/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -102,6 +103,17 @@ DenseVolume cropVolume(const DenseVolume& v, const std::array<int, 3>& lo, const
         for (int j = 0; j < dims[1]; ++j)
             for (int i = 0; i < dims[0]; ++i) out.at(i, j, k) = v.at(lo[0] + i, lo[1] + j, lo[2] + k);
     return out;
+}
+
+VoxelBox leafAlignedBox(const std::array<int, 3>& min, const std::array<int, 3>& max,
+                        const std::array<long long, 3>& extent)
+{
+    VoxelBox b;
+    for (std::size_t a = 0; a < 3; ++a) {
+        b.lo[a] = std::max(0, min[a]) & ~7;
+        b.dims[a] = int(std::min<long long>(max[a], extent[a] - 1) - b.lo[a] + 1);
+    }
+    return b;
 }
 
 }  // namespace isocut

@@ -41,6 +41,16 @@ std::size_t checkedVoxelCount(const std::array<long long, 3>& dims, std::size_t 
 // at index lo (makeDensityGrid's offset) keeps every voxel's world position.
 DenseVolume cropVolume(const DenseVolume& v, const std::array<int, 3>& lo, const std::array<int, 3>& dims);
 
+// The voxels min .. max (inclusive) of a volume of `extent` voxels, widened
+// down to leaf boundaries (multiples of 8) and cut at the volume's end: the
+// box a brick reads of a dense file, so its blocks are leaves at their own
+// index (makeDensityGrid's offset).
+struct VoxelBox {
+    std::array<int, 3> lo{0, 0, 0}, dims{0, 0, 0};
+};
+VoxelBox leafAlignedBox(const std::array<int, 3>& min, const std::array<int, 3>& max,
+                        const std::array<long long, 3>& extent);
+
 // Non-finite voxels: a count and the first one's coordinate.
 struct NonFiniteReport {
     std::size_t count = 0;

@@ -156,23 +156,18 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         return grid;
     }
 
-    // Dense formats with a clip: the box widened down to leaf boundaries, so
-    // the grid's blocks are leaves at their own index.
-    std::array<int, 3> lo{0, 0, 0}, dims{0, 0, 0};
-    if (req.clip) {
-        for (int a = 0; a < 3; ++a) {
-            lo[std::size_t(a)] = std::max(0, req.clip->min()[a]) & ~7;
-            dims[std::size_t(a)] = req.clip->max()[a] - lo[std::size_t(a)] + 1;
-        }
-    }
+    // Dense formats with a clip read (or crop) leafAlignedBox of it.
+    VoxelBox box;
+    const auto clipIn = [&](const std::array<long long, 3>& extent) {
+        box = leafAlignedBox({req.clip->min().x(), req.clip->min().y(), req.clip->min().z()},
+                             {req.clip->max().x(), req.clip->max().y(), req.clip->max().z()}, extent);
+    };
     DenseVolume v;
     if (format == "raw") {
         const RawLayout layout = rawLayoutOf(req);
         if (req.clip) {
-            for (int a = 0; a < 3; ++a)
-                dims[std::size_t(a)] = int(std::min<long long>(
-                    dims[std::size_t(a)], layout.dims[std::size_t(a)] - lo[std::size_t(a)]));
-            v = readRawBox(req.path, layout, lo, dims, req.replaceNonFinite);
+            clipIn(layout.dims);
+            v = readRawBox(req.path, layout, box.lo, box.dims, req.replaceNonFinite);
         } else {
             v = readRaw(req.path, layout, req.replaceNonFinite);
         }
@@ -181,11 +176,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         v = readStanford(prefix ? *prefix : req.path, req.stanford, req.replaceNonFinite);
     } else if (format == "nrrd") {
         if (req.clip) {
-            const NrrdHeader h = readNrrdHeader(req.path);
-            for (int a = 0; a < 3; ++a)
-                dims[std::size_t(a)] = int(
-                    std::min<long long>(dims[std::size_t(a)], h.sizes[std::size_t(a)] - lo[std::size_t(a)]));
-            v = readNrrdBox(req.path, lo, dims, req.replaceNonFinite);
+            clipIn(readNrrdHeader(req.path).sizes);
+            v = readNrrdBox(req.path, box.lo, box.dims, req.replaceNonFinite);
         } else {
             v = readNrrd(req.path, req.replaceNonFinite);
         }
@@ -208,12 +200,10 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
     if (req.spacing) v.spacing = *req.spacing;
     checkAxes(v.axes, req.path.string());
     if (req.clip && format != "raw" && format != "nrrd") {
-        for (int a = 0; a < 3; ++a)
-            dims[std::size_t(a)] =
-                std::min(dims[std::size_t(a)], v.dims[std::size_t(a)] - lo[std::size_t(a)]);
-        v = cropVolume(v, lo, dims);
+        clipIn({v.dims[0], v.dims[1], v.dims[2]});
+        v = cropVolume(v, box.lo, box.dims);
     }
-    openvdb::FloatGrid::Ptr grid = makeDensityGrid(v, openvdb::Coord(lo[0], lo[1], lo[2]));
+    openvdb::FloatGrid::Ptr grid = makeDensityGrid(v, openvdb::Coord(box.lo[0], box.lo[1], box.lo[2]));
     applyInside(*grid, req.inside);
     return grid;
 }

@@ -166,3 +166,16 @@ TEST(DensityGrid, CTheadAirBecomesTiles)
 }
 
 }  // namespace isocut
+
+namespace isocut {
+namespace {
+
+TEST(LeafAlignedBox, WidensDownToLeavesAndStopsAtTheVolumesEnd)
+{
+    const VoxelBox b = leafAlignedBox({9, -3, 16}, {20, 5, 40}, {30, 30, 33});
+    EXPECT_EQ(b.lo, (std::array<int, 3>{8, 0, 16}));
+    EXPECT_EQ(b.dims, (std::array<int, 3>{13, 6, 17}));  // z: 16 .. 32, the volume's last voxel
+}
+
+}  // namespace
+}  // namespace isocut
