@@ -27,6 +27,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,12 +46,21 @@ double msSince(Clock::time_point t)
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-// What the worker hands back: the buffer and the prepared scene it was cast
-// from (a new threshold re-prepares the volume in the worker too).
+// The worker's passes for each view. While the view moves, the person sees
+// images cast directly with the current cut (cheap: each ray stops once its
+// pixel is decided); once it rests, the hit buffer every later cut is
+// extracted from. The image and the buffer's extraction are the same pixels
+// (render/cast_image.h), so the change from one to the other does not show.
+enum Pass { kPreviewPass = 0, kImagePass = 1, kBufferPass = 2 };
+
+// What the worker hands back: the buffer (or an image pass's image) and the
+// prepared scene it was cast from (a new threshold re-prepares the volume in
+// the worker too).
 struct Cast {
     std::shared_ptr<const PreparedScene> prepared;
     HitBuffer buffer;
     BufferStats stats;
+    std::optional<CastImage> image;  // the image passes
 };
 
 // The cast options for the scene as it is now, over a prepared scene: the
@@ -126,11 +136,20 @@ class Viewer {
     Scene scene_;
     std::shared_ptr<const PreparedScene> prepared_;
     Camera camera_, home_;
-    Camera submitted_;  // the view of the newest cast asked for
-    CastWorker<Cast> worker_{4};
-    std::optional<Cast> cast_;  // what is shown
-    Camera castCamera_;         // its camera (a preview's is smaller)
+    Camera submitted_;                                    // the view of the newest cast asked for
+    CastWorker<Cast> worker_{std::vector<int>{4, 1, 1}};  // Pass: preview, image, buffer
+    std::optional<Cast> cast_;                            // the newest buffer: what cuts are extracted from
+    Camera castCamera_;                                   // its camera (a preview's is smaller)
     bool preview_ = false;
+    // An image pass's image, shown while the view moves (until its buffer comes);
+    // cuts, picks and the slice's crosshair wait for the buffer.
+    std::optional<CastImage> viewImage_;
+    Camera viewImageCamera_;
+    bool showingImage() const { return viewImage_.has_value(); }
+    // Script "hold-buffer on": the buffer pass waits (cancellable) instead of casting.
+    std::shared_ptr<std::atomic<bool>> holdBuffer_ = std::make_shared<std::atomic<bool>>(false);
+    void waitShown();   // until the current view's frame is done (the script's waits)
+    void waitBuffer();  // until the current view's buffer is done, holding it no longer
     CutImage image_;
     // The extraction settings of the last frame and what they were built from:
     // rebuilt when looks, lights, effects or the cast change, not per frame.
@@ -236,16 +255,45 @@ Scene Viewer::sceneShown() const
 
 void Viewer::recast(bool reprepare)
 {
-    std::shared_ptr<const PreparedScene> prepared = reprepare ? nullptr : prepared_;
+    // Shared by the view's passes (run one after the other on the worker), so
+    // a new threshold prepares the volume once.
+    auto prepared = std::make_shared<std::shared_ptr<const PreparedScene>>(reprepare ? nullptr : prepared_);
     const Scene scene = sceneShown();
     submitted_ = camera_;
-    worker_.submit(camera_, [prepared, scene](const Camera& camera, const CastControl& control) {
+    worker_.submit(camera_, [prepared, scene, hold = holdBuffer_](const Camera& camera, int pass,
+                                                                  const CastControl& control) {
         Cast c;
-        c.prepared = prepared ? prepared : std::make_shared<const PreparedScene>(prepareScene(scene));
-        const CastOptions o = optionsFor(scene, *c.prepared, camera);
-        c.buffer = castBuffer(*c.prepared->volume, camera, o, &c.stats, control);
+        if (!*prepared) *prepared = std::make_shared<const PreparedScene>(prepareScene(scene));
+        c.prepared = *prepared;
+        CastOptions o = optionsFor(scene, *c.prepared, camera);
+        if (pass == kBufferPass) {
+            while (hold->load() && !control.cancel->load())
+                std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            if (control.cancel->load()) return c;  // an empty buffer: cancelled
+            c.buffer = castBuffer(*c.prepared->volume, camera, o, &c.stats, control);
+        } else {
+            o.depth = true;  // a pick's depth while the image is shown
+            c.image = castImage(*c.prepared->volume, camera, o, control);
+            c.stats.cast = c.image->stats;
+        }
         return c;
     });
+}
+
+void Viewer::waitShown()
+{
+    if (*holdBuffer_)
+        worker_.waitPass(kImagePass);
+    else
+        worker_.waitIdle();
+    takeCast();
+}
+
+void Viewer::waitBuffer()
+{
+    *holdBuffer_ = false;
+    worker_.waitIdle();
+    takeCast();
 }
 
 void Viewer::takeCast()
@@ -258,15 +306,26 @@ void Viewer::takeCast()
         if (opt_.scripted) ++scriptFailures_;
         return;
     }
-    if (f->result->buffer.width() == 0) return;  // cancelled
-    settings_.reset();                           // they point into the old cast's volume
-    cast_ = std::move(*f->result);
-    prepared_ = cast_->prepared;
-    castCamera_ = f->camera;
+    Cast& c = *f->result;
+    if (c.image) {
+        if (c.image->colour.width == 0) return;  // cancelled
+        if (c.prepared != prepared_) settings_.reset();
+        prepared_ = c.prepared;
+        viewImage_ = std::move(*c.image);
+        viewImageCamera_ = f->camera;
+    } else {
+        if (c.buffer.width() == 0) return;  // cancelled
+        settings_.reset();                  // they point into the old cast's volume
+        cast_ = std::move(c);
+        prepared_ = cast_->prepared;
+        castCamera_ = f->camera;
+        viewImage_.reset();
+    }
     preview_ = f->preview;
     castSeconds_ = f->seconds;
     status_.clear();
     dirty_ = true;
+    pickDirty_ = true;
 }
 
 const ExtractSettings& Viewer::settingsFor(const CastOptions& o)
@@ -286,6 +345,19 @@ const ExtractSettings& Viewer::settingsFor(const CastOptions& o)
 
 void Viewer::extractNow()
 {
+    if (showingImage()) {
+        // Cast with the cut as it was at the view's submit; a cut changed since
+        // shows with the buffer.
+        dirty_ = false;
+        const auto t0 = Clock::now();
+        image_.colour = viewImage_->colour;
+        drawMeasurements(image_.colour, viewImageCamera_, scene_.measurements);
+        extractMs_ = msSince(t0);
+        const auto t1 = Clock::now();
+        quad_->upload(image_.colour);
+        uploadMs_ = msSince(t1);
+        return;
+    }
     if (!cast_) return;
     dirty_ = false;
     const auto t0 = Clock::now();
@@ -308,7 +380,13 @@ glm::dvec3 Viewer::pointUnderMouse() const
 {
     const glm::dvec2 p = glm::clamp(mouse_, glm::dvec2(0), glm::dvec2(camera_.width - 1, camera_.height - 1));
     double t = camera_.distance();
-    if (cast_) {
+    if (showingImage()) {
+        const Camera& c = viewImageCamera_;
+        const int x = std::clamp(int(p.x * c.width / camera_.width), 0, c.width - 1);
+        const int y = std::clamp(int(p.y * c.height / camera_.height), 0, c.height - 1);
+        const float d = viewImage_->depth.at(x, y, 0);
+        if (std::isfinite(d)) t = d;
+    } else if (cast_) {
         // Frames skip the depth image (4 bytes a pixel written every frame for a
         // rare pick): a pick extracts it once.
         CastOptions o = options();
@@ -578,13 +656,15 @@ void Viewer::screenshot(const std::string& stem)
     writePng(png, shot);
     if (!window) saveSceneAs(opt_.outDir / (stem + ".json"));
     status_ = "wrote " + png.string();
-    std::printf("screenshot %s%s\n", png.string().c_str(), preview_ ? " (preview)" : "");
+    std::printf("screenshot %s%s\n", png.string().c_str(),
+                preview_         ? " (preview)"
+                : showingImage() ? " (image pass)"
+                                 : "");
 }
 
 void Viewer::benchDrag(int count)
 {
-    worker_.waitIdle();
-    takeCast();
+    waitBuffer();
     if (!cast_) return;
     if (selected_ < 0) {
         scene_.cuts.push_back(planeFacingViewer(camera_, camera_.target));
@@ -629,20 +709,21 @@ void Viewer::benchDrag(int count)
 
 // Issue 15's orbit target: the view turned 2 degrees a step, each step timed
 // from the event to its full-resolution frame on screen (the viewer's own
-// path: the background worker's preview, then the full buffer cast, the
-// extraction, upload, draw and swap), so the median is the orbit's frame time
-// at full resolution.
+// path: the background worker's preview, then the full image cast with the
+// cut, its upload, draw and swap), so the median is the orbit's frame time at
+// full resolution. Each step's event cancels the hit buffer the last one
+// started, as a moving view does; once the view rests, the buffer the cuts
+// are extracted from follows (timed at the end).
 void Viewer::benchOrbit(int count)
 {
-    worker_.waitIdle();
-    takeCast();
+    waitBuffer();
     if (!cast_) return;
     std::vector<double> total, cast;
     for (int i = 0; i < count; ++i) {
         const auto t0 = Clock::now();
         camera_ = orbit(camera_, 2.0, 0.0);
         recast(false);
-        worker_.waitIdle();
+        worker_.waitPass(kImagePass);
         takeCast();
         extractNow();
         quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
@@ -651,15 +732,21 @@ void Viewer::benchOrbit(int count)
         total.push_back(msSince(t0));
         cast.push_back(castSeconds_ * 1e3);
     }
+    const auto rest = Clock::now();
+    worker_.waitIdle();
+    takeCast();
+    const double bufferMs = msSince(rest);
+    extractNow();
     std::sort(total.begin(), total.end());
     std::sort(cast.begin(), cast.end());
     const double median = total[total.size() / 2];
     std::printf("bench-orbit %dx%d, %d steps, %s\n"
                 "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
-                "  full buffer cast     median %7.1f ms\n",
+                "  full image cast      median %7.1f ms\n"
+                "  hit buffer at rest   %7.1f ms after the last step (%.0f ms cast)\n",
                 camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), median,
                 total[std::min(total.size() - 1, total.size() * 95 / 100)], total.back(), 1e3 / median,
-                cast[cast.size() / 2]);
+                cast[cast.size() / 2], bufferMs, castSeconds_ * 1e3);
 }
 
 // Issue 17's budget for a linked slice: the selected cut (a facing one through
@@ -733,18 +820,18 @@ bool Viewer::stepScript()
             scriptWait_ = std::max(0, e.count - 1);
             return true;
         case K::WaitCast:
-            worker_.waitIdle();
-            takeCast();
+            waitShown();
+            break;
+        case K::HoldBuffer:
+            *holdBuffer_ = e.count != 0;  // off: a held buffer pass goes on
             break;
         case K::Screenshot:
             // The image the scene gives, at full resolution: wait for it.
-            worker_.waitIdle();
-            takeCast();
+            waitShown();
             pendingShot_ = e.name;
             return true;
         case K::WindowShot:
-            worker_.waitIdle();
-            takeCast();
+            waitShown();
             pendingShot_ = e.name;
             windowShot_ = true;
             return true;
@@ -777,18 +864,15 @@ bool Viewer::stepScript()
             writeSlice(e.name);
             break;
         case K::BigShot:
-            worker_.waitIdle();
-            takeCast();
+            waitBuffer();
             bigShot(e.name, e.count, true);
             break;
         case K::BenchSlice:
-            worker_.waitIdle();
-            takeCast();
+            waitBuffer();
             benchSlice(e.count, e.key);
             break;
         case K::Turntable:
-            worker_.waitIdle();
-            takeCast();
+            waitBuffer();
             turntable(e.name, e.count, true);
             break;
         case K::Resize:
@@ -814,7 +898,10 @@ void Viewer::drawPanel()
                      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
         const auto st = worker_.status();
         if (st.busy)
-            ImGui::ProgressBar(float(st.progress), ImVec2(-1, 0), st.preview ? "preview cast" : "casting");
+            ImGui::ProgressBar(float(st.progress), ImVec2(-1, 0),
+                               st.pass == kPreviewPass ? "preview"
+                               : st.pass == kImagePass ? "image"
+                                                       : "hit buffer (cuts wait for it)");
         else
             ImGui::Text(preview_ ? "preview" : "full resolution");
         ImGui::Text("cast %.3f s  extract %.2f ms  upload %.2f ms  %.0f fps", castSeconds_, extractMs_,
@@ -1118,7 +1205,7 @@ void Viewer::updatePick()
 {
     pickDirty_ = false;
     pick_ = Pick{};
-    if (!cast_) return;
+    if (!cast_ || showingImage()) return;  // the buffer of this view is still being cast
     const HitBuffer& b = cast_->buffer;
     const auto px = bufferPixel(mouse_, camera_.width, camera_.height, b.width(), b.height());
     if (!px) return;
@@ -1333,7 +1420,7 @@ void Viewer::slicePick(double px, double py)
     sp.world = sliceFrame_.world(px, py);
     sp.density = sliceSampler_->at(sp.world);
     // In 3D: the pick at the point's pixel, from the buffer like a mouse pick.
-    if (cast_)
+    if (cast_ && !showingImage())  // else the buffer is of the view before
         if (const auto q = RayGenerator(castCamera_).project(sp.world))
             if (q->x >= 0 && q->y >= 0 && q->x < castCamera_.width && q->y < castCamera_.height) try {
                     const CastOptions o = options();

@@ -217,6 +217,30 @@ template <class Hits>
     return style_.translucency ? compositeHits<true>(hits, rc, x, y) : compositeHits<false>(hits, rc, x, y);
 }
 
+// The cut faces of a ray that a cap can be drawn on: the near face of a
+// group's kept span, fn(t, 1 << g, -1 - g), and the far face of removed
+// interval i, fn(t, its groups, i).
+template <class Fn> [[gnu::always_inline]] inline void forEachCapFace(const RayCut& rc, Fn&& fn)
+{
+    for (int g = 0; g < rc.groupCount(); ++g) {
+        const float n = rc.near(g);
+        if (n > 0.0f && n < kInf && n <= rc.far(g)) fn(n, std::uint8_t(1u << g), -1 - g);
+    }
+    for (int i = 0; i < rc.removedCount(); ++i) {
+        const RayCut::Removed& r = rc.removed(i);
+        if (r.t0 < r.t1 && r.t1 > 0.0f && r.t1 < kInf) fn(r.t1, r.groups, i);
+    }
+}
+
+CutShader::Trace CutShader::traceFor(const RayCut& rc) const
+{
+    if (!composite_) return Trace::FirstKept;
+    if (style_.translucency) return Trace::All;
+    bool face = false;
+    forEachCapFace(rc, [&](float, std::uint8_t, int) { face = true; });
+    return face ? Trace::UntilCrossed : Trace::FirstKept;
+}
+
 // Translucency and/or caps: hits and cut faces in depth order.
 template <bool kTranslucent, class Hits>
 [[gnu::always_inline]] inline CutShader::Pixel CutShader::compositeHits(const Hits& hits, const RayCut& rc,
@@ -253,16 +277,11 @@ template <bool kTranslucent, class Hits>
     int faceCount = 0, next = 0;
     InsideStack inside;
     if (caps) {
-        for (int g = 0; g < rc.groupCount(); ++g) {
-            const float n = rc.near(g);
-            if (n > 0.0f && n < kInf && n <= rc.far(g))
-                faces[std::size_t(faceCount++)] = {n, std::uint8_t(1u << g), &cuts.keepPlanes(g)};
-        }
-        for (int i = 0; i < rc.removedCount(); ++i) {
-            const RayCut::Removed& r = rc.removed(i);
-            if (r.t0 < r.t1 && r.t1 > 0.0f && r.t1 < kInf)
-                faces[std::size_t(faceCount++)] = {r.t1, r.groups, &cuts.intervals()[std::size_t(i)].planes};
-        }
+        forEachCapFace(rc, [&](float t, std::uint8_t groups, int which) {
+            faces[std::size_t(faceCount++)] = {t, groups,
+                                               which < 0 ? &cuts.keepPlanes(-1 - which)
+                                                         : &cuts.intervals()[std::size_t(which)].planes};
+        });
         std::sort(faces.begin(), faces.begin() + faceCount,
                   [](const Face& a, const Face& b) { return a.t < b.t; });
     }

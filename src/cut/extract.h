@@ -99,6 +99,19 @@ class CutShader {
     // so a renderer may stop tracing a ray there.
     bool stopsAtFirstKeptHit() const { return !composite_; }
 
+    // How much of a ray a renderer casting the cut directly must trace for
+    // this pixel (with caps or translucency; else stopsAtFirstKeptHit):
+    //  - FirstKept: the ray has no cut face, so no cap can be drawn and, opaque,
+    //    the pixel is its first kept hit;
+    //  - UntilCrossed: opaque caps on a ray with a cut face: the hits up to its
+    //    first kept hit (or past cut.end()) and at least one crossing of every
+    //    surface, since which solids hold the eye is read from each surface's
+    //    first crossing;
+    //  - All: translucency.
+    // Hits that are not visible() are never shown, only counted as crossings.
+    enum class Trace { FirstKept, UntilCrossed, All };
+    Trace traceFor(const RayCut& cut) const;
+
     const CutView& view() const { return view_; }
     const ExtractStyle& style() const { return style_; }
 

@@ -20,14 +20,6 @@ struct BufferStats {
     std::uint64_t droppedHits = 0;  // beyond maxHitsPerRay
 };
 
-// Cancel and progress for long casts (the viewer's background worker): cancel
-// is polled once per tile; progress gets the fraction of tiles done, called
-// from the cast's threads but one call at a time, increasing.
-struct CastControl {
-    const std::atomic<bool>* cancel = nullptr;
-    std::function<void(double)> progress;
-};
-
 // Every hit of every pixel's ray. options.cuts are ignored (the buffer is
 // uncut); the layout follows options (relight → normals, several surfaces or
 // caps → surface and crossing, texture → texture coordinate). Returns an

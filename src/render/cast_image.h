@@ -23,7 +23,9 @@
 
 #include <glm/mat4x4.hpp>
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -87,9 +89,19 @@ struct CastImage {
     CastStats stats;
 };
 
+// Cancel and progress for long casts (the viewer's background worker): cancel
+// is polled once per tile; progress gets the fraction of tiles done, called
+// from the cast's threads but one call at a time, increasing.
+struct CastControl {
+    const std::atomic<bool>* cancel = nullptr;
+    std::function<void(double)> progress;
+};
+
 // Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h).
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested);
 
-CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& options);
+// Cancelled through control (polled per tile, as castBuffer): an empty image (0x0).
+CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& options,
+                    const CastControl& control = {});
 
 }  // namespace isocut

@@ -43,10 +43,7 @@ class SampleMaker {
 
     HitSample make(const SurfaceHit& h, const glm::dvec3& worldDir)
     {
-        HitSample s;
-        s.depth = float(h.t);
-        s.surface = h.surface;
-        s.crossing = h.kind == HitKind::Exit ? Crossing::Exit : Crossing::Enter;
+        HitSample s = bare(h);
         const bool wantNormal =
             layout_.has(Channel::Normal) || (layout_.has(Channel::Intensity) && o_.shading);
         glm::dvec3 pos{0.0};
@@ -66,6 +63,17 @@ class SampleMaker {
             s.texture = quantizeUnit16(ValueRange{o_.texture->lo, o_.texture->hi}.toUnit(v));
             ++textureLookups;
         }
+        return s;
+    }
+
+    // A hit that is never shown (cut away), only counted as a crossing: its
+    // depth, surface and crossing, and none of the effects' work.
+    static HitSample bare(const SurfaceHit& h)
+    {
+        HitSample s;
+        s.depth = float(h.t);
+        s.surface = h.surface;
+        s.crossing = h.kind == HitKind::Exit ? Crossing::Exit : Crossing::Enter;
         return s;
     }
 

@@ -1,18 +1,21 @@
-// The viewer's background cast: one std::thread that casts the current view,
-// a quarter-resolution preview first and then the full image, while the frame
-// loop stays responsive. Each submit() starts a new generation; a newer view
-// supersedes an older one: the cast in flight is told to stop through its
-// CastControl (render/cast_buffer.h, polled per tile), whatever an outdated
-// cast returns is discarded, and an outdated full cast never starts.
+// The viewer's background cast: one std::thread that casts the current view
+// in passes while the frame loop stays responsive. The passes of a view run in
+// order, each at its own image size (a quarter-resolution preview, then the
+// full image, then the full hit buffer: the caller's cast function is told
+// which pass it runs); each pass's result replaces the one before it. Each
+// submit() starts a new generation; a newer view supersedes an older one: the
+// cast in flight is told to stop through its CastControl (render/cast_image.h,
+// polled per tile), whatever an outdated cast returns is discarded, and an
+// outdated pass never starts.
 //
 // Result is whatever the cast function returns (a CastImage, a HitBuffer):
 // the worker only orders and hands over. The frame loop calls take() each
-// frame; a script calls waitIdle() at its "wait-cast" points, which makes a
-// replayed session independent of timing.
+// frame; a script calls waitIdle() (or waitPass()) at its "wait-cast" points,
+// which makes a replayed session independent of timing.
 #pragma once
 
 #include "camera/camera.h"
-#include "render/cast_buffer.h"
+#include "render/cast_image.h"
 
 #include <algorithm>
 #include <atomic>
@@ -26,6 +29,7 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 namespace isocut {
 
@@ -40,13 +44,16 @@ inline Camera previewCamera(Camera camera, int divisor)
 
 template <class Result> class CastWorker {
   public:
-    // The cast polls control.cancel and reports control.progress (0..1).
-    using Cast = std::function<Result(const Camera&, const CastControl& control)>;
+    // The cast casts pass `pass` (an index into the passes) at camera's size,
+    // polls control.cancel and reports control.progress (0..1).
+    using Cast = std::function<Result(const Camera&, int pass, const CastControl& control)>;
 
     struct Frame {
         std::uint64_t generation = 0;
-        bool preview = false;
-        Camera camera;  // the camera the result was cast with
+        int pass = 0;
+        bool preview = false;  // cast smaller than the view
+        bool last = false;     // the view's last pass: nothing more comes for it
+        Camera camera;         // the camera the result was cast with
         std::optional<Result> result;
         std::string error;   // the cast's exception message; result is then empty
         double seconds = 0;  // cast time
@@ -54,16 +61,25 @@ template <class Result> class CastWorker {
 
     struct Status {
         std::uint64_t generation = 0;  // of the newest submit
-        bool busy = false;             // a cast of the newest generation is pending or running
-        bool preview = false;          // the running cast is the preview
-        double elapsed = 0;            // seconds since the running cast started
-        double progress = 0;           // of the running cast, 0..1
+        bool busy = false;             // a pass of the newest generation is pending or running
+        int pass = -1;                 // the running pass
+        bool preview = false;          // the running pass is a preview
+        double elapsed = 0;            // seconds since the running pass started
+        double progress = 0;           // of the running pass, 0..1
     };
 
-    // previewDivisor 1 = no preview.
-    explicit CastWorker(int previewDivisor = 4) : divisor_(std::max(1, previewDivisor))
+    // Passes by their image divisor, in order (1 = full size). A pass with a
+    // divisor above 1 is skipped for views under 4 x divisor pixels each way.
+    explicit CastWorker(std::vector<int> passDivisors) : divisors_(std::move(passDivisors))
     {
+        if (divisors_.empty()) divisors_.push_back(1);
+        for (int& d : divisors_) d = std::max(1, d);
         thread_ = std::thread([this] { run(); });
+    }
+    // A preview (previewDivisor > 1), then the full size.
+    explicit CastWorker(int previewDivisor = 4)
+        : CastWorker(previewDivisor > 1 ? std::vector<int>{previewDivisor, 1} : std::vector<int>{1})
+    {
     }
     ~CastWorker()
     {
@@ -77,21 +93,23 @@ template <class Result> class CastWorker {
     CastWorker(const CastWorker&) = delete;
     CastWorker& operator=(const CastWorker&) = delete;
 
+    int passCount() const { return int(divisors_.size()); }
+
     // A new view: supersedes everything submitted before. Returns its generation.
     std::uint64_t submit(const Camera& camera, Cast cast)
     {
         std::lock_guard lock(mutex_);
         ++generation_;
         cancel_ = true;  // whatever runs now is outdated
-        job_ = Job{generation_, camera, std::move(cast),
-                   divisor_ > 1 && camera.width >= 4 * divisor_ && camera.height >= 4 * divisor_};
+        job_ = Job{generation_, camera, std::move(cast), nextPass(camera, 0)};
         ready_.reset();
+        finishedPass_ = -1;
         wake_.notify_all();
         return generation_;
     }
 
-    // The newest result of the newest generation not taken yet (a full image
-    // replaces a preview not yet taken).
+    // The newest result of the newest generation not taken yet (a later pass
+    // replaces an earlier one not yet taken).
     std::optional<Frame> take()
     {
         std::lock_guard lock(mutex_);
@@ -100,12 +118,20 @@ template <class Result> class CastWorker {
         return f;
     }
 
-    // Blocks until the newest generation's full cast is done (its frame then
+    // Blocks until the newest generation's last pass is done (its frame then
     // waits in take()).
     void waitIdle()
     {
         std::unique_lock lock(mutex_);
         done_.wait(lock, [this] { return !job_ && !running_; });
+    }
+
+    // Blocks until the newest generation has finished pass `pass` or a later
+    // one (or has nothing more to cast); its frame then waits in take().
+    void waitPass(int pass)
+    {
+        std::unique_lock lock(mutex_);
+        done_.wait(lock, [&] { return finishedPass_ >= pass || (!job_ && !running_); });
     }
 
     Status status() const
@@ -114,8 +140,11 @@ template <class Result> class CastWorker {
         Status s;
         s.generation = generation_;
         s.busy = job_.has_value() || (running_ && runningGeneration_ == generation_);
-        s.preview = running_ && runningPreview_;
-        if (running_) s.elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
+        if (running_) {
+            s.pass = runningPass_;
+            s.preview = divisors_[std::size_t(runningPass_)] > 1;
+            s.elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
+        }
         s.progress = progress_.load();
         return s;
     }
@@ -126,8 +155,18 @@ template <class Result> class CastWorker {
         std::uint64_t generation;
         Camera camera;
         Cast cast;
-        bool preview;  // the preview is still to be cast
+        int pass;  // the next pass to cast
     };
+
+    // The first pass from `from` on that this view casts (passCount() = none).
+    int nextPass(const Camera& camera, int from) const
+    {
+        for (int p = from; p < passCount(); ++p) {
+            const int d = divisors_[std::size_t(p)];
+            if (d == 1 || (camera.width >= 4 * d && camera.height >= 4 * d)) return p;
+        }
+        return passCount();
+    }
 
     void run()
     {
@@ -136,17 +175,17 @@ template <class Result> class CastWorker {
             wake_.wait(lock, [this] { return stop_ || job_.has_value(); });
             if (stop_) return;
             Job& job = *job_;
-            const bool preview = job.preview;
-            const Camera camera = preview ? previewCamera(job.camera, divisor_) : job.camera;
+            const int pass = job.pass;
+            const int divisor = divisors_[std::size_t(pass)];
+            const Camera camera = divisor > 1 ? previewCamera(job.camera, divisor) : job.camera;
             const std::uint64_t generation = job.generation;
             Cast cast = job.cast;
-            if (preview)
-                job.preview = false;
-            else
-                job_.reset();
+            job.pass = nextPass(job.camera, pass + 1);
+            const bool last = job.pass >= passCount();
+            if (last) job_.reset();
             running_ = true;
             runningGeneration_ = generation;
-            runningPreview_ = preview;
+            runningPass_ = pass;
             started_ = Clock::now();
             cancel_ = false;
             progress_ = 0.0;
@@ -154,14 +193,16 @@ template <class Result> class CastWorker {
 
             Frame f;
             f.generation = generation;
-            f.preview = preview;
+            f.pass = pass;
+            f.preview = divisor > 1;
+            f.last = last;
             f.camera = camera;
             const auto t0 = Clock::now();
             try {
                 CastControl control;
                 control.cancel = &cancel_;
                 control.progress = [this](double p) { progress_ = p; };
-                f.result.emplace(cast(camera, control));
+                f.result.emplace(cast(camera, pass, control));
             } catch (const std::exception& e) {
                 f.error = e.what();
             }
@@ -171,22 +212,28 @@ template <class Result> class CastWorker {
             running_ = false;
             if (generation == generation_) {
                 const bool failed = !f.error.empty();
-                // A preview never replaces a full image of the same view.
-                if (!(f.preview && ready_ && !ready_->preview)) ready_ = std::move(f);
-                if (failed) job_.reset();  // a failed preview would fail at full size too
+                if (failed) {
+                    f.last = true;
+                    job_.reset();  // a failed pass would fail in the later ones too
+                }
+                // An earlier pass never replaces a later one of the same view.
+                if (!(ready_ && ready_->generation == generation && ready_->pass > pass))
+                    ready_ = std::move(f);
+                finishedPass_ = pass;
             }
-            if (!job_) done_.notify_all();
+            done_.notify_all();
         }
     }
 
-    const int divisor_;
+    std::vector<int> divisors_;
     mutable std::mutex mutex_;
     std::condition_variable wake_, done_;
     std::optional<Job> job_;
     std::optional<Frame> ready_;
     std::uint64_t generation_ = 0;
+    int finishedPass_ = -1;  // of the newest generation
     bool running_ = false;
-    bool runningPreview_ = false;
+    int runningPass_ = 0;
     std::uint64_t runningGeneration_ = 0;
     Clock::time_point started_;
     bool stop_ = false;

@@ -181,6 +181,11 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
         } else if (cmd == "wait-cast") {
             line.expectCount(1, 1, "wait-cast");
             push(ScriptEvent::Kind::WaitCast);
+        } else if (cmd == "hold-buffer") {
+            line.expectCount(2, 2, "hold-buffer on|off");
+            if (words[1] != "on" && words[1] != "off") line.fail("hold-buffer takes on or off");
+            e.count = words[1] == "on" ? 1 : 0;
+            push(ScriptEvent::Kind::HoldBuffer);
         } else if (cmd == "slice-pick") {
             line.expectCount(3, 3, "slice-pick X Y");
             e.x = line.number(1);

@@ -15,13 +15,16 @@
 //                                 up down pageup pagedown home end space
 //                                 minus equal comma period
 //   wait N                        render N frames
-//   wait-cast                     until the cast of the current view is done
+//   wait-cast                     until the cast of the current view is done (its hit
+//                                 buffer; with hold-buffer on, its full image)
+//   hold-buffer on|off            on: the view's hit buffer is not cast (a moving view's
+//                                 image pass stays shown, as when the next event comes first)
 //   screenshot NAME               NAME.png (the image region) + NAME.json (the scene shown)
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
 //   bench-orbit N                 N orbit steps of 2 degrees, each timed from the event to the
-//                                 full-resolution frame on screen (preview and full cast)
+//                                 full-resolution frame on screen (preview and full image)
 //   bench-slice N S               N linked slices of S x S along a dragged cut, each timed
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
@@ -60,6 +63,7 @@ struct ScriptEvent {
         Key,
         Wait,
         WaitCast,
+        HoldBuffer,
         Screenshot,
         WindowShot,
         SaveScene,

@@ -86,6 +86,10 @@ TEST(CastBuffer, ExtractionEqualsDirectCastForRandomCuts)
     const std::vector<Case> cases = {
         {vol, view(64, 48, {0.4, -2.8, 1.2}), {0, 0, 0}, 1.6},
         {vol2, view(48, 48, {2.2, -1.4, 1.6}), {0, 0, 0}, 1.6},
+        // The eye inside the solids: each ray's first crossing of a shell is an
+        // exit, which a direct cast with caps must trace to before it stops.
+        {vol, view(48, 48, {0.05, -0.1, 0.08}, {0.3, 1.0, 0.2}), {0.2, 0.5, 0.1}, 1.0},
+        {vol2, view(48, 48, {0.1, 0.2, -0.1}, {0.8, -0.5, 0.3}), {0.3, 0, 0}, 1.2},
     };
     for (const Case& c : cases)
         for (const char* finder : {"exact", "linear"})

@@ -2,6 +2,7 @@
 // Xvfb + Mesa: the window opens and closes with no GL error, and every frame
 // the script captures equals isocut-render of the scene the viewer saved with
 // it, pixel for pixel (the viewer draws the extracted image 1:1).
+#include "image/image_compare.h"
 #include "image/image_file.h"
 #include "support/test_support.h"
 
@@ -456,4 +457,28 @@ TEST(ViewSession, BenchOrbitTurnsTheViewAndTimesEachFullFrame)
     // Three steps of 2 degrees: the view has turned, and the frame shown is the full one.
     EXPECT_NE(readRgb8(dir / "before.png"), readRgb8(dir / "after.png"));
     EXPECT_EQ(s.out.find("(preview)"), std::string::npos) << s.out;
+}
+
+// A moving view shows images cast directly with the cut, and the hit buffer
+// follows once it rests: the default scene (shells, a carved corner, caps)
+// turned with the buffer held back shows the image pass, and it is the same
+// picture, pixel for pixel, as the buffer's extraction after the release.
+TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "moving.txt";
+    std::ofstream(script) << "wait-cast\nscreenshot before\nhold-buffer on\n"
+                             "drag left 80 80 110 60 3\nwait-cast\nscreenshot moving\npick 100 100\n"
+                             "hold-buffer off\nwait-cast\nscreenshot rest\nquit\n";
+    const Session s =
+        runViewer({"--size", "200x160", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("moving.png (image pass)"), std::string::npos) << s.out;
+    EXPECT_EQ(s.out.find("rest.png (image pass)"), std::string::npos) << s.out;
+    // Picks read the buffer, which the moving view does not have yet.
+    EXPECT_NE(s.out.find("pick 100 100: nothing"), std::string::npos) << s.out;
+    const Rgb8Image moving = readRgb8(dir / "moving.png"), rest = readRgb8(dir / "rest.png");
+    EXPECT_NE(readRgb8(dir / "before.png"), rest);
+    const ImageDifference d = compareImages(moving, rest);
+    EXPECT_TRUE(d.identical()) << d.pixelsOverTolerance << " pixels differ";
 }

@@ -7,7 +7,10 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <mutex>
 #include <thread>
+#include <utility>
+#include <vector>
 
 using namespace isocut;
 
@@ -32,8 +35,8 @@ int sizeCast(const Camera& c)
 TEST(CastWorker, PreviewThenFullResolution)
 {
     CastWorker<int> worker(4);
-    const auto g =
-        worker.submit(cameraOf(256, 128), [](const Camera& c, const CastControl&) { return sizeCast(c); });
+    const auto g = worker.submit(cameraOf(256, 128),
+                                 [](const Camera& c, int, const CastControl&) { return sizeCast(c); });
     worker.waitIdle();
     auto f = worker.take();
     ASSERT_TRUE(f);
@@ -51,7 +54,7 @@ TEST(CastWorker, PreviewComesFirstAtAQuarterOfTheSize)
     std::promise<void> release;
     std::shared_future<void> gate = release.get_future().share();
     std::atomic<int> calls{0};
-    worker.submit(cameraOf(256, 128), [&](const Camera& c, const CastControl&) {
+    worker.submit(cameraOf(256, 128), [&](const Camera& c, int, const CastControl&) {
         if (calls++ == 1) gate.wait();  // hold the full cast
         return sizeCast(c);
     });
@@ -74,21 +77,93 @@ TEST(CastWorker, PreviewComesFirstAtAQuarterOfTheSize)
     EXPECT_EQ(calls.load(), 2);
 }
 
+// The viewer's passes: a preview image, the full image, the full buffer. Each
+// pass is told its index and comes out in order; waitPass returns once the
+// asked pass is done, while later ones still run; a newer view cancels the
+// pass in flight and the rest of the old view never runs.
+TEST(CastWorker, PassesRunInOrderAndWaitPassStopsAtOne)
+{
+    CastWorker<int> worker(std::vector<int>{4, 1, 1});
+    EXPECT_EQ(worker.passCount(), 3);
+    std::promise<void> release;
+    std::shared_future<void> gate = release.get_future().share();
+    std::mutex m;
+    std::vector<std::pair<int, int>> seen;  // (pass, width)
+    worker.submit(cameraOf(256, 128), [&](const Camera& c, int pass, const CastControl& control) {
+        {
+            const std::lock_guard lock(m);
+            seen.emplace_back(pass, c.width);
+        }
+        if (pass == 2) {
+            // The buffer pass: held until the test lets it go or a newer view cancels it.
+            while (!control.cancel->load() &&
+                   gate.wait_for(std::chrono::milliseconds(1)) != std::future_status::ready) {
+            }
+        }
+        return pass * 1000000 + sizeCast(c);
+    });
+    worker.waitPass(1);
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->pass, 1);
+    EXPECT_FALSE(f->preview);
+    EXPECT_FALSE(f->last);
+    EXPECT_EQ(*f->result, 1000000 + 256 * 10000 + 128);
+    EXPECT_TRUE(worker.status().busy);  // the buffer pass still runs
+    release.set_value();
+    worker.waitIdle();
+    f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->pass, 2);
+    EXPECT_TRUE(f->last);
+    const std::lock_guard lock(m);
+    ASSERT_EQ(seen.size(), 3u);
+    EXPECT_EQ(seen[0], std::make_pair(0, 64));
+    EXPECT_EQ(seen[1], std::make_pair(1, 256));
+    EXPECT_EQ(seen[2], std::make_pair(2, 256));
+}
+
+TEST(CastWorker, ANewerViewCancelsTheLaterPassesOfTheOldOne)
+{
+    CastWorker<int> worker(std::vector<int>{1, 1});
+    std::atomic<int> buffersDone{0};
+    std::atomic<bool> inBuffer{false};
+    worker.submit(cameraOf(100, 100), [&](const Camera& c, int pass, const CastControl& control) {
+        if (pass == 1) {
+            inBuffer = true;
+            while (!control.cancel->load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            return -1;  // cancelled
+        }
+        return sizeCast(c);
+    });
+    while (!inBuffer.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto g = worker.submit(cameraOf(20, 10), [&](const Camera& c, int pass, const CastControl&) {
+        if (pass == 1) ++buffersDone;
+        return pass * 1000000 + sizeCast(c);
+    });
+    worker.waitIdle();
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->generation, g);
+    EXPECT_EQ(*f->result, 1000000 + 20 * 10000 + 10);  // the old view's -1 never shows
+    EXPECT_EQ(buffersDone.load(), 1);
+}
+
 TEST(CastWorker, ANewerViewDiscardsTheOutdatedCast)
 {
     CastWorker<int> worker(1);  // no preview
     std::promise<void> release;
     std::shared_future<void> gate = release.get_future().share();
     std::atomic<int> started{0};
-    worker.submit(cameraOf(100, 100), [&](const Camera& c, const CastControl&) {
+    worker.submit(cameraOf(100, 100), [&](const Camera& c, int, const CastControl&) {
         ++started;
         gate.wait();
         return sizeCast(c);
     });
     while (started.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const auto g2 =
-        worker.submit(cameraOf(50, 40), [](const Camera& c, const CastControl&) { return sizeCast(c); });
-    const auto g3 = worker.submit(cameraOf(30, 20), [](const Camera& c, const CastControl&) {
+        worker.submit(cameraOf(50, 40), [](const Camera& c, int, const CastControl&) { return sizeCast(c); });
+    const auto g3 = worker.submit(cameraOf(30, 20), [](const Camera& c, int, const CastControl&) {
         return sizeCast(c);
     });  // g2 never starts
     release.set_value();
@@ -106,7 +181,7 @@ TEST(CastWorker, ANewerViewCancelsTheCastInFlight)
     CastWorker<int> worker(1);
     std::atomic<int> started{0};
     std::atomic<bool> sawCancel{false};
-    worker.submit(cameraOf(100, 100), [&](const Camera& c, const CastControl& control) {
+    worker.submit(cameraOf(100, 100), [&](const Camera& c, int, const CastControl& control) {
         ++started;
         control.progress(0.5);
         // A cast that ends only when told to, as a cast polling per tile.
@@ -116,7 +191,7 @@ TEST(CastWorker, ANewerViewCancelsTheCastInFlight)
     });
     while (worker.status().progress != 0.5) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const auto g =
-        worker.submit(cameraOf(20, 10), [](const Camera& c, const CastControl&) { return sizeCast(c); });
+        worker.submit(cameraOf(20, 10), [](const Camera& c, int, const CastControl&) { return sizeCast(c); });
     worker.waitIdle();
     EXPECT_TRUE(sawCancel.load());
     auto f = worker.take();
@@ -128,7 +203,7 @@ TEST(CastWorker, ANewerViewCancelsTheCastInFlight)
 TEST(CastWorker, ACastErrorIsReportedAndTheWorkerGoesOn)
 {
     CastWorker<int> worker(4);
-    worker.submit(cameraOf(256, 256), [](const Camera&, const CastControl&) -> int {
+    worker.submit(cameraOf(256, 256), [](const Camera&, int, const CastControl&) -> int {
         throw Error("threshold 1e9 is above the data");
     });
     worker.waitIdle();
@@ -136,7 +211,7 @@ TEST(CastWorker, ACastErrorIsReportedAndTheWorkerGoesOn)
     ASSERT_TRUE(f);
     EXPECT_FALSE(f->result);
     EXPECT_EQ(f->error, "threshold 1e9 is above the data");
-    worker.submit(cameraOf(8, 8), [](const Camera& c, const CastControl&) {
+    worker.submit(cameraOf(8, 8), [](const Camera& c, int, const CastControl&) {
         return sizeCast(c);
     });  // too small for a preview
     worker.waitIdle();
