@@ -712,41 +712,55 @@ void Viewer::benchDrag(int count)
 // path: the background worker's preview, then the full image cast with the
 // cut, its upload, draw and swap), so the median is the orbit's frame time at
 // full resolution. Each step's event cancels the hit buffer the last one
-// started, as a moving view does; once the view rests, the buffer the cuts
-// are extracted from follows (timed at the end).
+// started, as a moving view does. Interleaved with these, as the baseline of
+// the same run, steps that wait for the full hit buffer and extract the frame
+// from it (what every view change cost before the image pass).
 void Viewer::benchOrbit(int count)
 {
     waitBuffer();
     if (!cast_) return;
-    std::vector<double> total, cast;
-    for (int i = 0; i < count; ++i) {
-        const auto t0 = Clock::now();
-        camera_ = orbit(camera_, 2.0, 0.0);
-        recast(false);
-        worker_.waitPass(kImagePass);
-        takeCast();
+    std::vector<double> total, cast, viaBuffer, bufferCast;
+    auto show = [&] {
         extractNow();
         quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
         glfwSwapBuffers(window_);
         glFinish();
+    };
+    for (int i = 0; i < count; ++i) {
+        auto t0 = Clock::now();
+        camera_ = orbit(camera_, 2.0, 0.0);
+        recast(false);
+        worker_.waitPass(kImagePass);
+        takeCast();
+        show();
         total.push_back(msSince(t0));
         cast.push_back(castSeconds_ * 1e3);
+
+        t0 = Clock::now();
+        camera_ = orbit(camera_, 2.0, 0.0);
+        recast(false);
+        worker_.waitIdle();
+        takeCast();
+        show();
+        viaBuffer.push_back(msSince(t0));
+        bufferCast.push_back(castSeconds_ * 1e3);
     }
-    const auto rest = Clock::now();
-    worker_.waitIdle();
-    takeCast();
-    const double bufferMs = msSince(rest);
-    extractNow();
-    std::sort(total.begin(), total.end());
-    std::sort(cast.begin(), cast.end());
-    const double median = total[total.size() / 2];
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    std::vector<double> sorted = total;
+    std::sort(sorted.begin(), sorted.end());
+    const double m = median(total), mb = median(viaBuffer);
     std::printf("bench-orbit %dx%d, %d steps, %s\n"
                 "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
                 "  full image cast      median %7.1f ms\n"
-                "  hit buffer at rest   %7.1f ms after the last step (%.0f ms cast)\n",
-                camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), median,
-                total[std::min(total.size() - 1, total.size() * 95 / 100)], total.back(), 1e3 / median,
-                cast[cast.size() / 2], bufferMs, castSeconds_ * 1e3);
+                "  baseline, interleaved: each step waits for the hit buffer and extracts\n"
+                "  event-to-buffer-frame median %7.1f ms  (%.2f frames/s; buffer cast %.1f ms)\n"
+                "  image pass / buffer   %.3f\n",
+                camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), m,
+                sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
+                median(cast), mb, 1e3 / mb, median(bufferCast), m / mb);
 }
 
 // Issue 17's budget for a linked slice: the selected cut (a facing one through
