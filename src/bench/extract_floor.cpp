@@ -12,9 +12,10 @@ void extractFloorFirstHit(const HitBuffer& buffer, const ShadeTable& shade, Rgb8
         for (int y = rows.begin(); y < rows.end(); ++y) {
             std::uint8_t* rgb = out.pixel(0, y);
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
-            const std::uint8_t* intensity = buffer.intensity().data();
+            const std::uint32_t o0 = off[0];
+            const std::uint8_t* intensity = buffer.intensity().data() + buffer.rowStart(y);
             for (int x = 0; x < w; ++x) {
-                const Rgb8 c = off[x + 1] > off[x] ? shade(0, intensity[off[x]]) : Rgb8{0, 0, 0};
+                const Rgb8 c = off[x + 1] != off[x] ? shade(0, intensity[off[x] - o0]) : Rgb8{0, 0, 0};
                 rgb[3 * x] = c.r;
                 rgb[3 * x + 1] = c.g;
                 rgb[3 * x + 2] = c.b;

@@ -24,22 +24,23 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // One pixel's hits in the buffer.
 struct BufferHits {
     const HitBuffer& buffer;
-    std::uint32_t begin, count;
+    HitOffset begin;
+    std::uint32_t count;
 
     int size() const { return int(count); }
-    float depth(int i) const { return buffer.depth()[begin + std::uint32_t(i)]; }
+    float depth(int i) const { return buffer.depth()[begin + HitOffset(i)]; }
     int surface(int i) const
     {
-        return buffer.surfaceKind().empty() ? 0 : surfaceOf(buffer.surfaceKind()[begin + std::uint32_t(i)]);
+        return buffer.surfaceKind().empty() ? 0 : surfaceOf(buffer.surfaceKind()[begin + HitOffset(i)]);
     }
     Crossing crossing(int i) const
     {
         return buffer.surfaceKind().empty() ? Crossing::Enter
-                                            : crossingOf(buffer.surfaceKind()[begin + std::uint32_t(i)]);
+                                            : crossingOf(buffer.surfaceKind()[begin + HitOffset(i)]);
     }
-    std::uint8_t intensity(int i) const { return buffer.intensity()[begin + std::uint32_t(i)]; }
-    std::uint32_t normal(int i) const { return buffer.normal()[begin + std::uint32_t(i)]; }
-    std::uint16_t texture(int i) const { return buffer.texture()[begin + std::uint32_t(i)]; }
+    std::uint8_t intensity(int i) const { return buffer.intensity()[begin + HitOffset(i)]; }
+    std::uint32_t normal(int i) const { return buffer.normal()[begin + HitOffset(i)]; }
+    std::uint16_t texture(int i) const { return buffer.texture()[begin + HitOffset(i)]; }
 };
 
 // A renderer's hits, read as a buffer of that layout would return them.
@@ -111,7 +112,7 @@ struct InsideStack {
 
 // Ask early for the hits of a pixel further on: in the general path each
 // pixel's work is long and branchy enough to hide nothing on its own.
-void prefetchHits(const HitBuffer& b, std::uint32_t h)
+void prefetchHits(const HitBuffer& b, HitOffset h)
 {
     __builtin_prefetch(b.depth().data() + h);
     if (!b.intensity().empty()) __builtin_prefetch(b.intensity().data() + h);
@@ -328,21 +329,24 @@ void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, st
                         const ShadeTable& shade) const
 {
     const int width = buf.width();
+    // Hits indexed from the row's first (hit_buffer.h: offsets are mod 2^32).
     const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
-    const float* depth = buf.depth().data();
-    const std::uint8_t* kind = buf.surfaceKind().data();
-    const std::uint8_t* intensity = buf.intensity().data();
+    const std::uint32_t o0 = off[0];
+    const HitOffset base = buf.rowStart(y);
+    const float* depth = buf.depth().data() + base;
+    const std::uint8_t* kind = buf.surfaceKind().data() + base;
+    const std::uint8_t* intensity = buf.intensity().data() + base;
     const float* nearT = row.near(0);
     const float* farT = row.far(0);
     const float* length = row.length();
     const std::vector<int>& planes = view_.cuts().keepPlanes(0);
     for (int x = 0; x < width; ++x) {
         const float n = nearT[x], f = farT[x];
-        std::uint32_t h = off[x];
-        const std::uint32_t e = off[x + 1];
+        std::uint32_t h = off[x] - o0;
+        const std::uint32_t e = off[x + 1] - o0;
         if (n > 0.0f && n < kInf && n <= f) {
             InsideStack inside;
-            inside.aroundEye(BufferHits{buf, h, e - h});
+            inside.aroundEye(BufferHits{buf, base + h, e - h});
             for (; h < e && depth[h] < n; ++h) inside.cross(crossingOf(kind[h]), surfaceOf(kind[h]));
             if (inside.n > 0) {
                 write(rgb, z, x, capColour(planes, n, inside.s[std::size_t(inside.n - 1)], length[x], x, y),
@@ -368,15 +372,20 @@ namespace {
 // passes per row: first each pixel's shown hit (a tight loop of compares over
 // depths), then its colour (lookups). Split, each loop keeps its values in
 // registers; the hardware prefetcher follows both, as a row's hits are
-// consecutive in memory.
-template <class Keep>
-void firstKeptRow(const std::uint32_t* off, const float* depth, const float* nearT, const float* farT,
-                  int width, Keep keep, std::uint32_t* shown)
+// consecutive in memory. Hit indices are from the row's first hit: depth
+// points at it and off[x] - o0 is pixel x's first (hit_buffer.h). Below 2^32
+// hits in the buffer the offsets are the indices themselves (kWide false: o0
+// = 0 and depth the array's start), and the row loop keeps the registers the
+// subtraction would take (measured: 15% more instructions per pixel).
+template <bool kWide, class Keep>
+void firstKeptRow(const std::uint32_t* off, std::uint32_t o0, const float* depth, const float* nearT,
+                  const float* farT, int width, Keep keep, std::uint32_t* shown)
 {
+    if constexpr (!kWide) o0 = 0;
     for (int x = 0; x < width; ++x) {
         const float n = nearT[x], f = farT[x];
         std::uint32_t s = kNone;
-        for (std::uint32_t h = off[x], e = off[x + 1]; h < e; ++h) {
+        for (std::uint32_t h = off[x] - o0, e = off[x + 1] - o0; h < e; ++h) {
             const float t = depth[h];
             if (t > f) break;
             if (t >= n && keep(x, t)) {
@@ -388,12 +397,14 @@ void firstKeptRow(const std::uint32_t* off, const float* depth, const float* nea
     }
 }
 
-void shadeRow(const HitBuffer& buf, const std::uint32_t* shown, int width, std::uint8_t* rgb, float* z,
-              Rgb8 background, const ShadeTable& shade)
+// shown[x]: pixel x's hit from base, or kNone.
+[[gnu::always_inline]] inline void shadeRow(const HitBuffer& buf, HitOffset base, const std::uint32_t* shown,
+                                            int width, std::uint8_t* rgb, float* z, Rgb8 background,
+                                            const ShadeTable& shade)
 {
-    const float* depth = buf.depth().data();
-    const std::uint8_t* intensity = buf.intensity().data();
-    const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data();
+    const float* depth = buf.depth().data() + base;
+    const std::uint8_t* intensity = buf.intensity().data() + base;
+    const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data() + base;
     for (int x = 0; x < width; ++x) {
         const std::uint32_t h = shown[x];
         if (h == kNone) {
@@ -405,31 +416,29 @@ void shadeRow(const HitBuffer& buf, const std::uint32_t* shown, int width, std::
     }
 }
 
-// Not inlined into extract()'s row loop: there, next to the general and the
-// caps paths, GCC allocates its registers worse (measured: 10% more
-// instructions per pixel).
-[[gnu::noinline]] void plainRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y,
-                                std::uint8_t* rgb, float* z, Rgb8 background, const ShadeTable& shade,
-                                std::vector<std::uint32_t>& shown)
+template <bool kWide>
+void plainRowT(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
+               float* z, Rgb8 background, const ShadeTable& shade, std::vector<std::uint32_t>& shown)
 {
     const int width = buf.width();
     shown.resize(std::size_t(width));
     const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
-    const float* depth = buf.depth().data();
+    const std::uint32_t o0 = off[0];
+    const float* depth = buf.depth().data() + (kWide ? buf.rowStart(y) : 0);
     const float* nearT = row.near(0);
     const float* farT = row.far(0);
     if (intervals == 0) {
-        firstKeptRow(
-            off, depth, nearT, farT, width, [](int, float) { return true; }, shown.data());
+        firstKeptRow<kWide>(
+            off, o0, depth, nearT, farT, width, [](int, float) { return true; }, shown.data());
     } else if (intervals == 1) {
         const float* t0 = row.t0(0);
         const float* t1 = row.t1(0);
-        firstKeptRow(
-            off, depth, nearT, farT, width, [&](int x, float t) { return !(t0[x] < t && t < t1[x]); },
+        firstKeptRow<kWide>(
+            off, o0, depth, nearT, farT, width, [&](int x, float t) { return !(t0[x] < t && t < t1[x]); },
             shown.data());
     } else {
-        firstKeptRow(
-            off, depth, nearT, farT, width,
+        firstKeptRow<kWide>(
+            off, o0, depth, nearT, farT, width,
             [&](int x, float t) {
                 for (int i = 0; i < intervals; ++i)
                     if (row.t0(i)[x] < t && t < row.t1(i)[x]) return false;
@@ -437,7 +446,20 @@ void shadeRow(const HitBuffer& buf, const std::uint32_t* shown, int width, std::
             },
             shown.data());
     }
-    shadeRow(buf, shown.data(), width, rgb, z, background, shade);
+    shadeRow(buf, kWide ? buf.rowStart(y) : 0, shown.data(), width, rgb, z, background, shade);
+}
+
+// Not inlined into extract()'s row loop: there, next to the general and the
+// caps paths, GCC allocates its registers worse (measured: 10% more
+// instructions per pixel).
+[[gnu::noinline]] void plainRow(const HitBuffer& buf, const CutView::Row& row, int intervals, int y,
+                                std::uint8_t* rgb, float* z, Rgb8 background, const ShadeTable& shade,
+                                std::vector<std::uint32_t>& shown)
+{
+    if (buf.wide())
+        plainRowT<true>(buf, row, intervals, y, rgb, z, background, shade, shown);
+    else
+        plainRowT<false>(buf, row, intervals, y, rgb, z, background, shade, shown);
 }
 
 }  // namespace
@@ -493,9 +515,11 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
+            const std::uint32_t o0 = off[0];
+            const HitOffset base = buffer.rowStart(y);
             for (int x = 0; x < w; ++x) {
-                if (x + 32 < w) prefetchHits(buffer, off[x + 32]);
-                const BufferHits hits{buffer, off[x], off[x + 1] - off[x]};
+                if (x + 32 < w) prefetchHits(buffer, base + std::uint32_t(off[x + 32] - o0));
+                const BufferHits hits{buffer, base + std::uint32_t(off[x] - o0), off[x + 1] - off[x]};
                 const CutShader::Pixel p = shader.shadeHits(hits, row.at(x), x, y);
                 write(rgb, z, x, p.colour, p.depth);
             }

@@ -53,16 +53,6 @@ void copyHit(HitChannels& to, std::size_t i, const HitChannels& from, std::size_
     if (!to.texture.empty()) to.texture[i] = from.texture[j];
 }
 
-std::uint32_t checkedOffset(std::uint64_t n)
-{
-    if (n > std::numeric_limits<std::uint32_t>::max())
-        throw Error(
-            "hit buffer: " + std::to_string(n) +
-            " hits pass the 2^32 its 32-bit offsets hold; cast a smaller image or cap the hits per ray "
-            "(effects.maxHitsPerRay)");
-    return std::uint32_t(n);
-}
-
 }  // namespace
 
 std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0,
@@ -102,16 +92,22 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
     }
 
     // Counts, then offsets, then every pixel's hits in place (in parallel).
+    // at[p]: pixel p's first hit (64-bit); the buffer's offsets are it mod 2^32.
     HitChannels out;
     out.offsets.assign(pixels + 1, 0);
+    std::vector<HitOffset> at(pixels + 1, 0);
     std::uint64_t total = 0, dropped = 0;
     for (std::size_t p = 0; p < pixels; ++p) {
         std::uint64_t c = 0;
         for (const HitBuffer& b : parts) c += b.count(p);
         const std::uint64_t kept = cap ? std::min<std::uint64_t>(c, cap) : c;
+        if (kept > std::numeric_limits<std::uint32_t>::max())
+            throw Error("hit buffer: pixel " + std::to_string(p) + " would hold " + std::to_string(kept) +
+                        " hits, more than 2^32; cap the hits per ray (effects.maxHitsPerRay)");
         dropped += c - kept;
         total += kept;
-        out.offsets[p + 1] = checkedOffset(total);
+        at[p + 1] = total;
+        out.offsets[p + 1] = std::uint32_t(total);
     }
     sizeChannels(out, first.layout(), std::size_t(total));
 
@@ -119,7 +115,7 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
         struct Ref {
             float depth;
             int part;
-            std::uint32_t index;
+            HitOffset index;
         };
         std::vector<Ref> refs;
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
@@ -131,24 +127,23 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
                 if (parts[std::size_t(b)].count(p)) only = only == -1 ? b : -2;
             if (only >= 0) {
                 const HitBuffer& part = parts[std::size_t(only)];
-                for (std::uint32_t k = 0; k < want; ++k)
-                    copyHit(out, out.offsets[p] + k, part.channels(), part.begin(p) + k);
+                const HitOffset from = part.begin(p);
+                for (std::uint32_t k = 0; k < want; ++k) copyHit(out, at[p] + k, part.channels(), from + k);
                 continue;
             }
             refs.clear();
             for (int k = 0; k < n; ++k) {
                 const int b = order[p] < 0 ? n - 1 - k : k;  // the order the ray meets the bricks
                 const HitBuffer& part = parts[std::size_t(b)];
-                for (std::uint32_t i = part.begin(p); i != part.end(p); ++i)
+                for (HitOffset i = part.begin(p), e = part.end(p); i != e; ++i)
                     refs.push_back({part.depth()[i], b, i});
             }
             // Each part is sorted; a stable sort keeps equal depths in the
             // order the ray met them (the file comment).
             std::stable_sort(refs.begin(), refs.end(),
                              [](const Ref& a, const Ref& b) { return a.depth < b.depth; });
-            std::size_t at = out.offsets[p];
             for (std::uint32_t k = 0; k < want; ++k)
-                copyHit(out, at + k, parts[std::size_t(refs[k].part)].channels(), refs[k].index);
+                copyHit(out, at[p] + k, parts[std::size_t(refs[k].part)].channels(), refs[k].index);
         }
     });
     std::uint64_t before = 0;
@@ -164,11 +159,11 @@ HitBuffer bufferRows(const HitBuffer& b, int y0, int y1)
                     std::to_string(b.height()));
     const std::size_t p0 = std::size_t(y0) * std::size_t(b.width()),
                       p1 = std::size_t(y1) * std::size_t(b.width());
-    const std::uint32_t h0 = b.offsets()[p0];
-    const std::uint32_t h1 = b.offsets()[p1];
+    const HitOffset h0 = b.rowStart(y0), h1 = b.rowStart(y1);
     HitChannels c;
     c.offsets.resize(p1 - p0 + 1);
-    for (std::size_t p = p0; p <= p1; ++p) c.offsets[p - p0] = b.offsets()[p] - h0;
+    // Differences mod 2^32 are the band's own offsets mod 2^32 (hit_buffer.h).
+    for (std::size_t p = p0; p <= p1; ++p) c.offsets[p - p0] = b.offsets()[p] - b.offsets()[p0];
     const HitChannels& s = b.channels();
     const auto slice = [&](const auto& from, auto& to) {
         if (!from.empty()) to.assign(from.begin() + h0, from.begin() + h1);
@@ -194,14 +189,14 @@ HitBuffer stackRows(std::span<const HitBuffer> bands)
         hits += b.hitCount();
         dropped += b.droppedHits();
     }
-    checkedOffset(hits);
     HitChannels c;
     c.offsets.reserve(std::size_t(height) * std::size_t(first.width()) + 1);
     c.offsets.push_back(0);
-    std::uint32_t base = 0;
+    HitOffset base = 0;
     for (const HitBuffer& b : bands) {
-        for (std::size_t p = 0; p < b.pixelCount(); ++p) c.offsets.push_back(base + b.offsets()[p + 1]);
-        base += std::uint32_t(b.hitCount());
+        for (std::size_t p = 0; p < b.pixelCount(); ++p)
+            c.offsets.push_back(std::uint32_t(base) + (b.offsets()[p + 1] - b.offsets()[0]));  // mod 2^32
+        base += b.hitCount();
         const HitChannels& s = b.channels();
         c.depth.insert(c.depth.end(), s.depth.begin(), s.depth.end());
         c.intensity.insert(c.intensity.end(), s.intensity.begin(), s.intensity.end());

@@ -34,8 +34,7 @@ std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& ca
                                     int y1);
 
 // parts[b]: brick b's buffer of the same pixels (same size and layout).
-// Throws isocut::Error when they differ or the merged buffer would pass 2^32
-// hits (its offsets are 32-bit).
+// Throws isocut::Error when they differ.
 HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int8_t> order,
                       int maxHitsPerRay);
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 namespace isocut {
@@ -40,19 +41,35 @@ HitBuffer::HitBuffer(int width, int height, HitLayout layout, HitChannels channe
     requireLength(c_.normal.size(), layout.has(Channel::Normal), hits, "normal");
     requireLength(c_.surfaceKind.size(), layout.has(Channel::SurfaceKind), hits, "surfaceKind");
     requireLength(c_.texture.size(), layout.has(Channel::Texture), hits, "texture");
-    if (c_.offsets[0] != 0 || c_.offsets[pixels] != hits)
-        throw Error("hit buffer: offsets run from " + std::to_string(c_.offsets[0]) + " to " +
-                    std::to_string(c_.offsets[pixels]) + ", expected 0 to " + std::to_string(hits));
-    for (std::size_t p = 0; p < pixels; ++p) {
-        const std::uint32_t b = c_.offsets[p], e = c_.offsets[p + 1];
-        if (e < b) throw Error("hit buffer: offsets decrease at pixel " + std::to_string(p));
-        for (std::uint32_t i = b; i < e; ++i) {
-            if (std::isnan(c_.depth[i]))
-                throw Error("hit buffer: hit " + std::to_string(i) + " has a NaN depth");
-            if (i > b && c_.depth[i] < c_.depth[i - 1])
-                throw Error("hit buffer: hits of pixel " + std::to_string(p) + " are not in depth order");
+    // Row starts from the counts (each mod 2^32; see the header), and each
+    // pixel's depths checked on the way; a row of 2^32 hits or more, or
+    // counts that do not add up to the hits, is refused.
+    const std::size_t w = std::size_t(width);
+    rows_.assign(std::size_t(height) + 1, 0);
+    HitOffset at = 0;
+    for (std::size_t y = 0; y < std::size_t(height); ++y) {
+        for (std::size_t p = y * w; p < (y + 1) * w; ++p) {
+            const std::uint32_t n = c_.offsets[p + 1] - c_.offsets[p];
+            if (n > hits - at)
+                throw Error("hit buffer: the offsets reach past the " + std::to_string(hits) +
+                            " hits at pixel " + std::to_string(p) + " (or decrease)");
+            for (HitOffset i = at; i < at + n; ++i) {
+                if (std::isnan(c_.depth[i]))
+                    throw Error("hit buffer: hit " + std::to_string(i) + " has a NaN depth");
+                if (i > at && c_.depth[i] < c_.depth[i - 1])
+                    throw Error("hit buffer: hits of pixel " + std::to_string(p) + " are not in depth order");
+            }
+            at += n;
         }
+        if (at - rows_[y] > std::numeric_limits<std::uint32_t>::max())
+            throw Error("hit buffer: row " + std::to_string(y) + " holds " + std::to_string(at - rows_[y]) +
+                        " hits, more than a row's 2^32");
+        rows_[y + 1] = at;
     }
+    if (at != hits)
+        throw Error("hit buffer: the offsets count " + std::to_string(at) + " hits, expected " +
+                    std::to_string(hits));
+    wide_ = c_.offsets[0] != 0 || hits > std::numeric_limits<std::uint32_t>::max();
     for (std::size_t i = 0; i < c_.surfaceKind.size(); ++i)
         if (unsigned(crossingOf(c_.surfaceKind[i])) > unsigned(Crossing::Touch))
             throw Error("hit buffer: hit " + std::to_string(i) + " has an invalid crossing");

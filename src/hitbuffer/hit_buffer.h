@@ -1,10 +1,22 @@
 // The intersection buffer (paper §4, Fig. 5): every hit of every pixel's ray,
 // in depth order, so that any cut becomes an image by comparisons alone.
 //
-// Structure of arrays: offsets[p] .. offsets[p + 1] are pixel p's hits (pixel
-// p = y * width + x, y = 0 the top row) in flat per-channel arrays; channels
-// the layout leaves out are empty. Build one with HitBufferBuilder (parallel,
+// Structure of arrays: pixel p's hits (p = y * width + x, y = 0 the top row)
+// lie at begin(p) .. end(p) in flat per-channel arrays; channels the layout
+// leaves out are empty. Build one with HitBufferBuilder (parallel,
 // hitbuffer/hit_buffer_builder.h) or load one (hitbuffer/ibuf_file.h).
+//
+// Offsets. A buffer may hold more than 2^32 hits (a 4K image of a dense scan,
+// a merge over many bricks), so hit indices are 64-bit (HitOffset). The
+// per-pixel offsets stay 32-bit, as the hit index mod 2^32, so the extraction's
+// row loops read 4 bytes a pixel, not 8 (measured: 8-byte offsets made the
+// uncut 1024² extraction 15-25% slower). Within a row the wrap-around difference of
+// two of them is exact as long as a row holds fewer than 2^32 hits, which the
+// constructor checks. rowStart(y) is the 64-bit index of row y's first hit.
+// Offsets may start at any origin (offsets[0]; the builder's is 0), which lets
+// tests run the wrapping paths on a few hits. With origin 0 and fewer than
+// 2^32 hits the offsets are the hit indices themselves (!wide()), and the
+// extraction's tightest loop uses them as such.
 #pragma once
 
 #include "hitbuffer/hit_layout.h"
@@ -17,8 +29,10 @@
 namespace isocut {
 
 // The raw arrays, as the builder and the loader produce them.
+using HitOffset = std::uint64_t;
+
 struct HitChannels {
-    std::vector<std::uint32_t> offsets;  // pixelCount + 1 entries, offsets[0] = 0
+    std::vector<std::uint32_t> offsets;  // pixelCount + 1 entries: origin + hit index, mod 2^32
     std::vector<float> depth;
     std::vector<std::uint8_t> intensity;
     std::vector<std::uint32_t> normal;
@@ -30,8 +44,9 @@ class HitBuffer {
   public:
     HitBuffer() = default;
 
-    // Checks that the arrays form a buffer: offsets of width*height+1 entries,
-    // non-decreasing from 0 to the hit count, every present channel that long,
+    // Checks that the arrays form a buffer: offsets of width*height+1 entries
+    // whose differences (mod 2^32, fewer than 2^32 hits a row) add up to the
+    // hit count, every present channel that long,
     // absent ones empty, depths non-NaN and sorted per pixel, surface kinds
     // valid. Throws isocut::Error naming what is wrong.
     HitBuffer(int width, int height, HitLayout layout, HitChannels channels, std::uint64_t droppedHits = 0,
@@ -47,10 +62,22 @@ class HitBuffer {
     std::uint64_t droppedHits() const { return dropped_; }
     int maxHitsPerRay() const { return maxHitsPerRay_; }
 
-    std::uint32_t begin(std::size_t pixel) const { return c_.offsets[pixel]; }
-    std::uint32_t end(std::size_t pixel) const { return c_.offsets[pixel + 1]; }
-    std::uint32_t count(std::size_t pixel) const { return end(pixel) - begin(pixel); }
+    // The 64-bit index of pixel p's first hit, and one past its last.
+    HitOffset begin(std::size_t pixel) const
+    {
+        const std::size_t y = pixel / std::size_t(width_), first = y * std::size_t(width_);
+        return rows_[y] + std::uint32_t(c_.offsets[pixel] - c_.offsets[first]);
+    }
+    HitOffset end(std::size_t pixel) const { return begin(pixel) + count(pixel); }
+    std::uint32_t count(std::size_t pixel) const { return c_.offsets[pixel + 1] - c_.offsets[pixel]; }
+    // Row y's first hit (rowStart(height()) = hitCount()).
+    HitOffset rowStart(int y) const { return rows_[std::size_t(y)]; }
+    // The offsets are not the hit indices: an origin other than 0, or 2^32 hits or more.
+    bool wide() const { return wide_; }
 
+    // Hit indices mod 2^32: within row y, pixel x's hits are rowStart(y) +
+    // (offsets[p] - offsets[y * width]) in 32-bit arithmetic, and its count
+    // offsets[p + 1] - offsets[p].
     std::span<const std::uint32_t> offsets() const { return c_.offsets; }
     std::span<const float> depth() const { return c_.depth; }
     std::span<const std::uint8_t> intensity() const { return c_.intensity; }
@@ -73,6 +100,8 @@ class HitBuffer {
     int height_ = 0;
     HitLayout layout_;
     HitChannels c_{{0}, {}, {}, {}, {}, {}};
+    std::vector<HitOffset> rows_{0};  // height + 1 entries
+    bool wide_ = false;
     std::uint64_t dropped_ = 0;
     int maxHitsPerRay_ = 0;
 };

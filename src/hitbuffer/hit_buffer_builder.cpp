@@ -112,7 +112,7 @@ HitBuffer HitBufferBuilder::assemble()
     }
     const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
     // counts[p + 1] = hits of pixel p, then a prefix sum makes the offsets.
-    std::vector<std::uint32_t> offsets(pixels + 1, 0);
+    std::vector<HitOffset> offsets(pixels + 1, 0);
     std::vector<bool> seen(pixels, false);
     std::uint64_t total = 0, dropped = 0;
     for (const Chunk& c : chunks) {
@@ -127,8 +127,6 @@ HitBuffer HitBufferBuilder::assemble()
         total += c.c_.depth.size();
         dropped += c.dropped_;
     }
-    if (total > std::numeric_limits<std::uint32_t>::max())
-        throw Error("hit buffer: " + std::to_string(total) + " hits exceed the 2^32 the offsets can address");
     for (std::size_t p = 0; p < pixels; ++p) offsets[p + 1] += offsets[p];
 
     HitChannels out;
@@ -148,7 +146,8 @@ HitBuffer HitBufferBuilder::assemble()
             place(out.texture, at, c.c_.texture, from, n);
         }
     });
-    out.offsets = std::move(offsets);
+    out.offsets.resize(pixels + 1);
+    for (std::size_t p = 0; p <= pixels; ++p) out.offsets[p] = std::uint32_t(offsets[p]);  // mod 2^32
     return HitBuffer(width_, height_, layout_, std::move(out), dropped, maxHitsPerRay_);
 }
 

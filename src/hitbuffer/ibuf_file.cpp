@@ -138,7 +138,7 @@ HitBuffer loadHitBuffer(const std::filesystem::path& path, std::optional<std::ui
     const auto hits = get<std::uint64_t>(h + 32);
     const auto dropped = get<std::uint64_t>(h + 40);
     const auto cap = get<std::uint32_t>(h + 48);
-    if (width > (1u << 16) || height > (1u << 16) || hits > 0xffffffffull || cap > 0x7fffffffu)
+    if (width > (1u << 16) || height > (1u << 16) || hits > (std::uint64_t(1) << 48) || cap > 0x7fffffffu)
         throw fail("implausible header (size " + std::to_string(width) + "x" + std::to_string(height) + ", " +
                    std::to_string(hits) + " hits; corrupt?)");
 

@@ -11,7 +11,7 @@
 //  48  u32      per-ray hit cap (0 = none)
 //  52  u32      reserved, 0
 //  56  u64      FNV-1a 64 over bytes [0, 56) and the whole payload
-//  64           offsets u32[w*h+1], depth f32[n], then intensity u8[n],
+//  64           offsets u32[w*h+1] (hit indices mod 2^32: hit_buffer.h), depth f32[n], then intensity u8[n],
 //               normal u32[n], surfaceKind u8[n], texture u16[n] if present
 //
 // The fingerprint is the caller's (camera/fingerprint.h and the scene): a

@@ -37,13 +37,41 @@ std::uint64_t peakRss()
     return std::uint64_t(u.ru_maxrss) * 1024u;
 }
 
-int checkedCount(std::size_t n, const char* what)
+// Buffers travel in blocks of this many bytes (an MPI contiguous type), so
+// MPI's int counts and displacements reach 2^31 blocks (8 TiB), not 2 GiB:
+// a band of a 4K image's buffer passes 2 GiB. Each part is padded to whole
+// blocks; its true length travels beside it.
+constexpr std::size_t kBlock = 4096;
+
+std::size_t blocksOf(std::size_t bytes)
 {
-    if (n > std::size_t(std::numeric_limits<int>::max()))
-        throw Error(std::string(what) + ": " + std::to_string(n) +
-                    " bytes in one message pass MPI's int counts; cast a smaller image per run");
-    return int(n);
+    return (bytes + kBlock - 1) / kBlock;
 }
+
+int checkedBlocks(std::size_t blocks, const char* what)
+{
+    if (blocks > std::size_t(std::numeric_limits<int>::max()))
+        throw Error(std::string(what) + ": " + std::to_string(blocks) + " blocks of " +
+                    std::to_string(kBlock) + " bytes pass MPI's int counts; cast a smaller image per run");
+    return int(blocks);
+}
+
+// MPI_Datatype of kBlock bytes, committed while it lives.
+class BlockType {
+  public:
+    BlockType()
+    {
+        MPI_Type_contiguous(int(kBlock), MPI_BYTE, &type_);
+        MPI_Type_commit(&type_);
+    }
+    ~BlockType() { MPI_Type_free(&type_); }
+    BlockType(const BlockType&) = delete;
+    BlockType& operator=(const BlockType&) = delete;
+    MPI_Datatype get() const { return type_; }
+
+  private:
+    MPI_Datatype type_;
+};
 
 CubeBox toCubeBox(const openvdb::CoordBBox& b)
 {
@@ -247,7 +275,10 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     const int H = prepared.camera.height;
     const auto bandStart = [&](int r) { return int(std::int64_t(H) * r / N); };
     const std::size_t ranks = std::size_t(N);
+    const BlockType block;
+    // Counts and displacements in blocks; sendBytes/recvBytes the true lengths.
     std::vector<int> sendCounts(ranks), sendDispls(ranks), recvCounts(ranks), recvDispls(ranks);
+    std::vector<std::uint64_t> sendBytes(ranks), recvBytes(ranks);
     // Every step that can fail on one rank runs through together(), so the
     // others never wait in a collective it will not reach.
     std::vector<std::uint8_t> sendBuf, recvBuf;
@@ -255,24 +286,28 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
         for (int r = 0; r < N; ++r) {
             const std::vector<std::uint8_t> bytes =
                 packBuffer(bufferRows(partial, bandStart(r), bandStart(r + 1)));
-            sendDispls[std::size_t(r)] = checkedCount(sendBuf.size(), "exchange");
-            sendCounts[std::size_t(r)] = checkedCount(bytes.size(), "exchange");
+            sendDispls[std::size_t(r)] = checkedBlocks(sendBuf.size() / kBlock, "exchange");
+            sendCounts[std::size_t(r)] = checkedBlocks(blocksOf(bytes.size()), "exchange");
+            sendBytes[std::size_t(r)] = bytes.size();
             sendBuf.insert(sendBuf.end(), bytes.begin(), bytes.end());
+            sendBuf.resize(blocksOf(sendBuf.size()) * kBlock);
             if (r != me) rep.bytesSent += bytes.size();
         }
+        checkedBlocks(sendBuf.size() / kBlock, "exchange");
     });
-    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    MPI_Alltoall(sendBytes.data(), 1, MPI_UINT64_T, recvBytes.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
     together(s, [&] {
-        std::size_t recvTotal = 0;
+        std::size_t recvTotal = 0;  // blocks
         for (int r = 0; r < N; ++r) {
-            recvDispls[std::size_t(r)] = checkedCount(recvTotal, "exchange");
+            recvDispls[std::size_t(r)] = checkedBlocks(recvTotal, "exchange");
+            recvCounts[std::size_t(r)] = checkedBlocks(blocksOf(recvBytes[std::size_t(r)]), "exchange");
             recvTotal += std::size_t(recvCounts[std::size_t(r)]);
         }
-        checkedCount(recvTotal, "exchange");
-        recvBuf.resize(recvTotal);
+        checkedBlocks(recvTotal, "exchange");
+        recvBuf.resize(recvTotal * kBlock);
     });
-    MPI_Alltoallv(sendBuf.data(), sendCounts.data(), sendDispls.data(), MPI_BYTE, recvBuf.data(),
-                  recvCounts.data(), recvDispls.data(), MPI_BYTE, MPI_COMM_WORLD);
+    MPI_Alltoallv(sendBuf.data(), sendCounts.data(), sendDispls.data(), block.get(), recvBuf.data(),
+                  recvCounts.data(), recvDispls.data(), block.get(), MPI_COMM_WORLD);
     sendBuf = {};
     rep.exchange = since(t);
 
@@ -282,7 +317,8 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
         std::vector<HitBuffer> parts;
         for (int r = 0; r < N; ++r)
             parts.push_back(unpackBuffer(std::span<const std::uint8_t>(
-                recvBuf.data() + recvDispls[std::size_t(r)], std::size_t(recvCounts[std::size_t(r)]))));
+                recvBuf.data() + std::size_t(recvDispls[std::size_t(r)]) * kBlock,
+                std::size_t(recvBytes[std::size_t(r)]))));
         const auto order =
             brickOrder(*prepared.volume, prepared.camera, axis, bandStart(me), bandStart(me + 1));
         return mergeBricks(parts, order, prepared.cast.maxHitsPerRay);
@@ -293,31 +329,37 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     // The merged bands to rank 0.
     t = Clock::now();
     std::vector<std::uint8_t> mine, gathered;
-    int myCount = 0;
+    int myCount = 0;  // blocks
+    std::uint64_t myBytes = 0;
     together(s, [&] {
         mine = packBuffer(band);
-        myCount = checkedCount(mine.size(), "gather");
+        myBytes = mine.size();
+        myCount = checkedBlocks(blocksOf(mine.size()), "gather");
+        mine.resize(std::size_t(myCount) * kBlock);
     });
     std::vector<int> counts(ranks), displs(ranks);
-    MPI_Gather(&myCount, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<std::uint64_t> bytes(ranks);
+    MPI_Gather(&myBytes, 1, MPI_UINT64_T, bytes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     together(s, [&] {
-        std::size_t total = 0;
+        std::size_t total = 0;  // blocks
         if (me == 0)
             for (int r = 0; r < N; ++r) {
-                displs[std::size_t(r)] = checkedCount(total, "gather");
+                displs[std::size_t(r)] = checkedBlocks(total, "gather");
+                counts[std::size_t(r)] = checkedBlocks(blocksOf(bytes[std::size_t(r)]), "gather");
                 total += std::size_t(counts[std::size_t(r)]);
             }
-        checkedCount(total, "gather");
-        gathered.resize(me == 0 ? total : 0);
+        checkedBlocks(total, "gather");
+        gathered.resize(me == 0 ? total * kBlock : 0);
     });
-    MPI_Gatherv(mine.data(), myCount, MPI_BYTE, gathered.data(), counts.data(), displs.data(), MPI_BYTE, 0,
-                MPI_COMM_WORLD);
+    MPI_Gatherv(mine.data(), myCount, block.get(), gathered.data(), counts.data(), displs.data(), block.get(),
+                0, MPI_COMM_WORLD);
     together(s, [&] {
         if (me != 0) return;
         std::vector<HitBuffer> bands;
         for (int r = 0; r < N; ++r)
-            bands.push_back(unpackBuffer(std::span<const std::uint8_t>(
-                gathered.data() + displs[std::size_t(r)], std::size_t(counts[std::size_t(r)]))));
+            bands.push_back(unpackBuffer(
+                std::span<const std::uint8_t>(gathered.data() + std::size_t(displs[std::size_t(r)]) * kBlock,
+                                              std::size_t(bytes[std::size_t(r)]))));
         out.buffer = stackRows(bands);
     });
     rep.gather = since(t);

@@ -47,7 +47,7 @@ Pick pickPixel(const HitBuffer& buffer, const CutShader& shader, const Camera& c
     const std::size_t pixel = std::size_t(y) * std::size_t(buffer.width()) + std::size_t(x);
     std::vector<HitSample> hits;
     hits.reserve(buffer.count(pixel));
-    for (std::uint32_t i = buffer.begin(pixel); i < buffer.end(pixel); ++i) hits.push_back(buffer.hit(i));
+    for (HitOffset i = buffer.begin(pixel); i < buffer.end(pixel); ++i) hits.push_back(buffer.hit(i));
     const CutView& view = shader.view();
     const RayCut cut = view.ray(x, y);
     const float d = shader.shade(hits, cut, x, y).depth;

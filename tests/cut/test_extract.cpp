@@ -105,6 +105,49 @@ TEST(Extract, FirstVisibleHitEqualsBruteForceForRandomCuts)
     EXPECT_GT(partlyCut, 20);
 }
 
+// The same hits with their offsets started just below 2^32, so that they wrap
+// inside the buffer: what a buffer of more than 2^32 hits looks like to the
+// row loops (hit_buffer.h). Every style must give the image the plain
+// offsets give, on the fast paths and the general one.
+HitBuffer wrapped(const HitBuffer& b, std::uint32_t origin)
+{
+    HitChannels c = b.channels();
+    for (std::uint32_t& o : c.offsets) o += origin;
+    return HitBuffer(b.width(), b.height(), b.layout(), std::move(c), b.droppedHits(), b.maxHitsPerRay());
+}
+
+TEST(Extract, OffsetsThatWrapPast32BitsGiveTheSameImages)
+{
+    std::mt19937 rng(77);
+    for (int trial = 0; trial < 24; ++trial) {
+        const int w = 13 + trial % 4, h = 9, surfaces = trial % 3 == 0 ? 1 : 3;
+        PixelHits px = randomDepthHits(w, h, rng, surfaces);
+        for (auto& hits : px)
+            for (std::size_t i = 0; i < hits.size(); ++i)
+                hits[i].crossing = i % 2 ? Crossing::Exit : Crossing::Enter;
+        const HitBuffer plain = bufferOf(w, h, HitLayout{surfaces > 1 || trial % 2 ? kI | kS : kI}, px);
+        // Wrap in the middle of the buffer, and right at its first hit.
+        const std::uint32_t origin = trial % 2 ? 0u - std::uint32_t(plain.hitCount() / 2) : 0u - 1u;
+        const HitBuffer wide = wrapped(plain, origin);
+        ASSERT_TRUE(wide.wide());
+        ASSERT_FALSE(plain.wide());
+        for (std::size_t p = 0; p < plain.pixelCount(); ++p) {
+            ASSERT_EQ(wide.begin(p), plain.begin(p));
+            ASSERT_EQ(wide.count(p), plain.count(p));
+        }
+        ExtractStyle st = lookStyle();
+        st.caps = plain.layout().has(Channel::SurfaceKind) && trial % 4 != 2;
+        st.translucency = trial % 4 == 2;
+        const BlinnPhong phong(Lighting{}, Material{});
+        st.lighting = &phong;
+        const CutSet cuts = testing::randomCutSet(rng, 4, trial % 2 == 1, trial % 3 == 2);
+        const CutView view(perspectiveCamera(w, h, testing::randomUnit(rng) * 10.0), cuts);
+        const CutImage a = extract(plain, view, st), b = extract(wide, view, st);
+        EXPECT_EQ(a.colour.rgb, b.colour.rgb) << "trial " << trial;
+        EXPECT_EQ(a.depth.data, b.depth.data) << "trial " << trial;
+    }
+}
+
 TEST(Extract, UncutShowsEveryPixelsFirstHit)
 {
     std::mt19937 rng(3);

@@ -303,5 +303,41 @@ TEST(BrickMerge, PackAndRowsRoundTrip)
     EXPECT_THROW(unpackBuffer(bytes), Error);
 }
 
+// Buffers past 2^32 hits keep 32-bit offsets that wrap (hit_buffer.h). The
+// same hits with offsets that wrap inside the buffer (started just below 2^32)
+// must split into rows, stack, pack and merge to the buffers the plain
+// offsets give.
+TEST(BrickMerge, OffsetsThatWrapPast32BitsMergeAndTravelTheSame)
+{
+    const auto grid = indexGrid("torus:res=24");
+    const RenderVolume v(grid, {float(parseGeneratorSpec("torus:res=24").threshold)});
+    CastOptions o;
+    o.caps = true;
+    const HitBuffer b = castBuffer(v, cameras(v, 17).front(), o);
+    auto wrapped = [](const HitBuffer& x, std::uint32_t origin) {
+        HitChannels c = x.channels();
+        for (std::uint32_t& off : c.offsets) off += origin;
+        return HitBuffer(x.width(), x.height(), x.layout(), std::move(c), x.droppedHits(), x.maxHitsPerRay());
+    };
+    const HitBuffer w = wrapped(b, 0u - std::uint32_t(b.hitCount() / 3));
+    ASSERT_TRUE(w.wide());
+    // Rows and packing give buffers from origin 0: the plain ones.
+    for (const auto& [y0, y1] : {std::pair{0, 6}, std::pair{6, 11}, std::pair{11, 17}})
+        expectSameBuffers(bufferRows(w, y0, y1), bufferRows(b, y0, y1), "rows");
+    const std::vector<HitBuffer> bands{wrapped(bufferRows(b, 0, 8), 0u - 5u), bufferRows(b, 8, 17)};
+    expectSameBuffers(stackRows(bands), b, "stacked");
+    const HitBuffer back = unpackBuffer(packBuffer(w));
+    EXPECT_EQ(back.channels().offsets, w.channels().offsets);
+    EXPECT_EQ(back.channels().depth, w.channels().depth);
+    // A merge of two parts (the buffer and nothing) with wrapped offsets.
+    HitBuffer empty(b.width(), b.height(), b.layout(),
+                    HitChannels{std::vector<std::uint32_t>(b.pixelCount() + 1, 7u), {}, {}, {}, {}, {}});
+    const std::vector<std::int8_t> order(b.pixelCount(), 1);
+    const std::vector<HitBuffer> parts{w, empty};
+    expectSameBuffers(mergeBricks(parts, order, 0), b, "merge");
+    expectSameBuffers(mergeBricks(parts, order, 2), mergeBricks(std::vector<HitBuffer>{b}, order, 2),
+                      "capped");
+}
+
 }  // namespace
 }  // namespace isocut

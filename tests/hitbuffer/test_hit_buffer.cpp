@@ -199,6 +199,30 @@ TEST(HitBuffer, BitwiseEqualSeesEveryBitOfEveryChannel)
     EXPECT_FALSE(bitwiseEqual(a, HitBuffer(2, 1, HitLayout{kI}, c, 0, 4)));  // the cap
 }
 
+// Offsets are hit indices mod 2^32 from an origin (hit_buffer.h): here they
+// wrap between the two pixels, as in a buffer past 2^32 hits.
+TEST(HitBuffer, OffsetsAreIndicesModTwoToThe32FromAnyOrigin)
+{
+    HitChannels c;
+    c.offsets = {0xFFFFFFFEu, 0xFFFFFFFFu, 1u, 1u};
+    c.depth = {1.0f, 2.0f, 3.0f};
+    c.intensity = {1, 2, 3};
+    const HitBuffer b(3, 1, HitLayout{kI}, c);
+    EXPECT_TRUE(b.wide());
+    EXPECT_EQ(b.begin(0), 0u);
+    EXPECT_EQ(b.count(0), 1u);
+    EXPECT_EQ(b.begin(1), 1u);
+    EXPECT_EQ(b.count(1), 2u);
+    EXPECT_EQ(b.end(1), 3u);
+    EXPECT_EQ(b.count(2), 0u);
+    EXPECT_EQ(b.rowStart(1), 3u);
+    EXPECT_EQ(b.hit(b.begin(1) + 1).intensity, 3);
+    c.offsets = {0, 1, 3, 3};
+    EXPECT_FALSE(HitBuffer(3, 1, HitLayout{kI}, c).wide());
+    c.offsets = {5, 6, 8, 9};  // four hits counted, three held
+    EXPECT_THROW(HitBuffer(3, 1, HitLayout{kI}, c), Error);
+}
+
 TEST(HitBuffer, ConstructorRefusesArraysThatAreNotABuffer)
 {
     auto channels = [] {
