@@ -98,6 +98,11 @@ int main(int argc, char** argv)
                    "Force the input format: raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk");
     std::string series;
     std::optional<long long> frame;
+    bool keepTilt = false;
+    app.add_flag(
+        "--keep-tilt", keepTilt,
+        "DICOM: keep a gantry tilt as a sheared grid, every voxel where it was scanned (no resampling; "
+        "without it a tilted series is refused)");
     app.add_option("--series", series,
                    "DICOM: the series to read, by SeriesInstanceUID or index (default: the named file's, "
                    "else the largest; the list is printed when there are several)");
@@ -174,6 +179,7 @@ int main(int argc, char** argv)
             req.gridName = gridName;
             req.series = series;
             req.frame = frame;
+            req.keepTilt = keepTilt;
             req.inside = inside;
             req.replaceNonFinite = replace;
             density = openVolume(req);

@@ -248,6 +248,10 @@ int main(int argc, char** argv)
     app.add_option("--series", overrides.series,
                    "DICOM: the series to read, by SeriesInstanceUID or index (default: the named file's, "
                    "else the largest; the list is printed when there are several)");
+    app.add_flag(
+        "--keep-tilt", overrides.keepTilt,
+        "DICOM: keep a gantry tilt as a sheared grid, every voxel where it was scanned (no resampling; "
+        "without it a tilted series is refused)");
     app.add_option("--frame", overrides.frame,
                    "NIfTI 4-D: the volume to read (0-based; required when there are several)");
     app.add_option("--grid", overrides.grid,

@@ -49,11 +49,16 @@ int main(int argc, char** argv)
     app.add_option("--grid", grid, "VDB: the float grid to read (default 'density', else the first)");
     std::string format, series;
     std::optional<long long> frame;
+    bool keepTilt = false;
     app.add_option("--format", format,
                    "Force the input format: raw, stanford, nrrd, tiff, vdb, dicom, nifti, mha, vti, vtk");
     app.add_option("--series", series,
                    "DICOM: the series to read, by SeriesInstanceUID or index (default: the named file's, "
                    "else the largest; the list is printed when there are several)");
+    app.add_flag(
+        "--keep-tilt", keepTilt,
+        "DICOM: keep a gantry tilt as a sheared grid, every voxel where it was scanned (no resampling; "
+        "without it a tilted series is refused)");
     app.add_option("--frame", frame,
                    "NIfTI 4-D: the volume to read (0-based; required when there are several)");
     app.add_option("-T,--threshold", thresholds, "Surface threshold(s); replace the scene's surfaces");
@@ -81,6 +86,7 @@ int main(int argc, char** argv)
         overrides.format = format;
         overrides.series = series;
         overrides.frame = frame;
+        overrides.keepTilt = keepTilt;
         overrides.thresholds = thresholds;
         if (!size.empty()) {
             const auto [w, h] = parseImageSize(size);

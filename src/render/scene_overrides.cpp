@@ -35,6 +35,7 @@ void applyOverrides(Scene& scene, const SceneOverrides& o)
     if (!o.format.empty()) scene.volume.format = o.format;
     if (!o.series.empty()) scene.volume.series = o.series;
     if (o.frame) scene.volume.frame = o.frame;
+    if (o.keepTilt) scene.volume.keepTilt = true;
     if (!o.thresholds.empty()) {
         checkSurfaceCount(o.thresholds.size(), "-T");
         std::vector<SurfaceSpec> surfaces;

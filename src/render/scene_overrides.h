@@ -19,6 +19,7 @@ struct SceneOverrides {
     std::string format;              // force the volume format ("" = the scene's, else inferred)
     std::string series;              // DICOM series (UID or index; "" = the scene's)
     std::optional<long long> frame;  // NIfTI 4-D frame (nothing = the scene's)
+    bool keepTilt = false;           // DICOM: keep a gantry tilt (false = the scene's)
     std::vector<double> thresholds;  // replace the surfaces' thresholds (keeping their looks)
     std::string finder;              // linear | exact | sampled:N
     std::string traversal;           // flat | hdda | auto

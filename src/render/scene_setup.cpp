@@ -48,6 +48,7 @@ VolumeRequest requestFor(const VolumeSpec& v)
     if (v.replaceNonfinite) req.replaceNonFinite = float(*v.replaceNonfinite);
     req.series = v.series;
     req.frame = v.frame;
+    req.keepTilt = v.keepTilt;
     const std::string format = v.format.empty() ? volumeFormatFor(v.path) : v.format;
     if (format == "raw") {
         // What the scene states; the rest from the file name (openVolume's rule,

@@ -65,6 +65,7 @@ struct VolumeSpec {
     std::string generate;                    // generator spec, e.g. "torus:res=128"
     std::string series;              // DICOM: SeriesInstanceUID or index; "" = the file's, else the largest
     std::optional<long long> frame;  // NIfTI 4-D: the volume to read (0-based)
+    bool keepTilt = false;           // DICOM: keep a gantry tilt as a sheared grid (else refused)
 
     bool operator==(const VolumeSpec&) const = default;
 };

@@ -140,7 +140,7 @@ StanfordSpec readStanford(const JsonReader& r)
 VolumeSpec readVolume(const JsonReader& r, const fs::path& baseDir)
 {
     r.expectObject({"path", "format", "grid", "inside", "raw", "stanford", "replace_nonfinite", "generate",
-                    "series", "frame"});
+                    "series", "frame", "keep_tilt"});
     VolumeSpec v;
     field(r, "path", v.path, [](const JsonReader& x) { return fs::path(x.string()); });
     field(r, "format", v.format, [](const JsonReader& x) { return oneOfString(x, kFormats); });
@@ -153,6 +153,7 @@ VolumeSpec readVolume(const JsonReader& r, const fs::path& baseDir)
     field(r, "series", v.series, [](const JsonReader& x) { return x.string(); });
     optionalField(r, "frame", v.frame,
                   [](const JsonReader& x) { return (long long)x.integer(0, 1LL << 40); });
+    field(r, "keep_tilt", v.keepTilt, [](const JsonReader& x) { return x.boolean(); });
     if (!v.path.empty() && !v.generate.empty()) r.fail("'path' and 'generate' are mutually exclusive");
     // Raw dims are all given or all 0 (taken from the file name).
     const auto zeros = std::count(v.raw.dims.begin(), v.raw.dims.end(), 0);
@@ -514,6 +515,7 @@ std::string sceneToJson(const Scene& s)
     vol["generate"] = v.generate;
     vol["series"] = v.series;
     vol["frame"] = orNull(v.frame, [](long long x) { return ordered_json(x); });
+    vol["keep_tilt"] = v.keepTilt;
     j["volume"] = std::move(vol);
 
     j["surfaces"] = ordered_json::array();

@@ -198,7 +198,8 @@ std::vector<DicomSeriesInfo> listDicomSeries(const fs::path& path)
     return seriesOf(s, members);
 }
 
-DenseVolume readDicom(const fs::path& path, const std::string& series, std::optional<float> replaceNonFinite)
+DenseVolume readDicom(const fs::path& path, const std::string& series, std::optional<float> replaceNonFinite,
+                      bool keepTilt)
 {
     // GDCM prints its warnings to stderr; isocut says what is wrong itself.
     gdcm::Trace::WarningOff();
@@ -307,19 +308,35 @@ DenseVolume readDicom(const fs::path& path, const std::string& series, std::opti
         throw Error(what + ": unequal slice spacing (" + std::string(buf) + ", between " + slices[k].file +
                     " and " + slices[k + 1].file + "); isocut does not resample");
     }
-    // Gantry tilt: successive positions must move along the normal only.
-    for (std::size_t k = 0; k + 1 < slices.size(); ++k) {
-        std::array<double, 3> d{};
+    // Gantry tilt: successive positions must move along the normal only,
+    // unless the tilt is kept as a shear of the grid (the header).
+    std::array<double, 3> step{};  // the mean step from one slice to the next
+    const std::size_t n = slices.size();
+    if (n > 1)
         for (int c = 0; c < 3; ++c)
+            step[c] = (slices[n - 1].position[c] - slices[0].position[c]) / double(n - 1);
+    bool tilted = false;
+    for (std::size_t k = 0; k + 1 < slices.size(); ++k) {
+        std::array<double, 3> d{}, off{};
+        for (int c = 0; c < 3; ++c) {
             d[c] = slices[k + 1].position[c] - slices[k].position[c] - gaps[k] * normal[c];
-        const double inPlane = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (inPlane > tolerance) {
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "positions move %g mm within the slice plane per %g mm slice",
-                          inPlane, gaps[k]);
-            throw Error(what + ": gantry tilt (a sheared volume): " + buf + " (between " + slices[k].file +
-                        " and " + slices[k + 1].file + "); isocut does not resample");
+            off[c] = slices[k + 1].position[c] - slices[k].position[c] - step[c];
         }
+        const double inPlane = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (inPlane <= tolerance) continue;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "positions move %g mm within the slice plane per %g mm slice", inPlane,
+                      gaps[k]);
+        if (!keepTilt)
+            throw Error(what + ": gantry tilt (a sheared volume): " + buf + " (between " + slices[k].file +
+                        " and " + slices[k + 1].file +
+                        "); isocut does not resample: --keep-tilt (scene: \"keep_tilt\": true) keeps "
+                        "the tilt as a sheared grid, every voxel where it was scanned");
+        if (std::sqrt(off[0] * off[0] + off[1] * off[1] + off[2] * off[2]) > tolerance)
+            throw Error(what + ": the gantry tilt changes from slice to slice (" + buf + " between " +
+                        slices[k].file + " and " + slices[k + 1].file +
+                        ", unlike the others); only one tilt can be kept as a shear");
+        tilted = true;
     }
 
     // In-plane spacing: PixelSpacing is (between rows, between columns) = (y, x).
@@ -327,6 +344,12 @@ DenseVolume readDicom(const fs::path& path, const std::string& series, std::opti
     if (!ps) throw Error(first + ": no usable PixelSpacing (0028,0030)");
     DenseVolume v;
     v.spacing = {(*ps)[1], (*ps)[0], gap};
+    if (tilted) {
+        const double len = std::sqrt(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
+        for (int c = 0; c < 3; ++c) axes[2][c] = step[c] / len;
+        v.spacing[2] = len;
+        checkAxes(axes, what + " (the tilted slice step)");
+    }
     v.axes = axes;
     v.origin = slices.front().position;
     checkGeometry(v.spacing, v.origin, what);

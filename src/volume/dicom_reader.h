@@ -7,9 +7,16 @@
 // from those positions (not SliceThickness or SpacingBetweenSlices, which can
 // disagree with them). Refused, with the reason: unequal gaps beyond a
 // tolerance, a missing slice (a gap a whole multiple of the others), gantry
-// tilt (positions that move within the slice plane: a sheared volume), two
-// slices at one position, mixed sizes or orientations, multi-frame or colour
-// images. RescaleSlope / RescaleIntercept apply per file (HU for CT), stored
+// tilt (positions that move within the slice plane: a sheared volume) unless
+// keepTilt, two slices at one position, mixed sizes or orientations,
+// multi-frame or colour images.
+//
+// keepTilt: a tilted series is kept as it was scanned, without resampling:
+// axis k becomes the direction from one slice's position to the next (no
+// longer the normal), so the voxel grid is sheared and every voxel sits at
+// its scanner position. The renderer takes any affine transform. The tilt
+// must be the same between every two slices (one gantry angle), else the
+// series is refused. RescaleSlope / RescaleIntercept apply per file (HU for CT), stored
 // bits are masked and sign-extended as BitsStored / PixelRepresentation say;
 // compressed transfer syntaxes as far as GDCM decodes them.
 //
@@ -17,7 +24,8 @@
 // patient coordinate system of the scanner, LPS (x to the patient's left, y
 // to posterior, z to head), in millimetres: axis i is ImageOrientationPatient's
 // row direction, axis j its column direction, axis k the normal (row × column,
-// the slices ordered along it), the origin the first slice's position.
+// the slices ordered along it; with keepTilt the slice step's direction), the
+// origin the first slice's position.
 #pragma once
 
 #include "volume/dense_volume.h"
@@ -47,6 +55,6 @@ std::vector<DicomSeriesInfo> listDicomSeries(const std::filesystem::path& path);
 // isocut::Error naming the series and the problem (see above); an unknown
 // series lists those there are.
 DenseVolume readDicom(const std::filesystem::path& path, const std::string& series = "",
-                      std::optional<float> replaceNonFinite = std::nullopt);
+                      std::optional<float> replaceNonFinite = std::nullopt, bool keepTilt = false);
 
 }  // namespace isocut

@@ -136,6 +136,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
 
     if (!req.series.empty() && format != "dicom" && format != "dcm")
         throw Error(req.path.string() + ": --series picks a DICOM series; this is " + format);
+    if (req.keepTilt && format != "dicom" && format != "dcm")
+        throw Error(req.path.string() + ": --keep-tilt keeps a DICOM series' gantry tilt; this is " + format);
     if (req.frame && format != "nifti" && format != "nii")
         throw Error(req.path.string() + ": --frame picks a volume of a 4-D NIfTI file; this is " + format);
     if (format == "vdb") {
@@ -182,7 +184,7 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
             v = readNrrd(req.path, req.replaceNonFinite);
         }
     } else if (format == "dicom" || format == "dcm") {
-        v = readDicom(req.path, req.series, req.replaceNonFinite);
+        v = readDicom(req.path, req.series, req.replaceNonFinite, req.keepTilt);
     } else if (format == "nifti" || format == "nii") {
         v = readNifti(req.path, req.frame, req.replaceNonFinite);
     } else if (format == "mha" || format == "mhd" || format == "metaimage") {
@@ -288,7 +290,8 @@ std::string volumeFormatsHelp()
            "            (pages in name order); single channel 8/16/32-bit or float\n"
            "  dicom     a directory of DICOM files, or one file of the series (through GDCM): slices\n"
            "            sorted by position, --series UID|INDEX (default: the file's, else the largest),\n"
-           "            rescale applied (HU), world = the patient's LPS coordinates in mm\n"
+           "            rescale applied (HU), world = the patient's LPS coordinates in mm; a gantry\n"
+           "            tilt is refused unless --keep-tilt (kept as a sheared grid, not resampled)\n"
            "  nifti     .nii .nii.gz .hdr/.img: NIfTI-1/2 through niftilib; sform, else qform, as the\n"
            "            grid transform (RAS+ mm); scl_slope/inter applied; --frame N of a 4-D file\n"
            "  mha       .mha .mhd: MetaImage, attached or detached (.raw, .zraw) data, zlib; origin,\n"

@@ -40,6 +40,8 @@ struct VolumeRequest {
     std::optional<float> replaceNonFinite;
     // DICOM: the series (SeriesInstanceUID or index; "" = the file's, else the largest).
     std::string series;
+    // DICOM: keep a gantry tilt as a sheared grid instead of refusing the series.
+    bool keepTilt = false;
     // NIfTI 4-D files: the volume to read (0-based); required when there are several.
     std::optional<long long> frame;
     // Replaces the spacing the file states or the layout gives (not for VDB).

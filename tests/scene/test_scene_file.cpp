@@ -411,8 +411,12 @@ TEST(SceneFile, RawTypeDefaultsToTheFileNameAndInsideIsChecked)
 TEST(SceneFile, VolumeFormatSeriesAndFrame)
 {
     const Scene s = parseScene(
-        R"({"volume": {"path": "/data/ct", "format": "dicom", "series": "1.2.840.1", "frame": 3}})",
+        R"({"volume": {"path": "/data/ct", "format": "dicom", "series": "1.2.840.1", "frame": 3,
+                       "keep_tilt": true}})",
         "s.json");
+    EXPECT_TRUE(s.volume.keepTilt);
+    EXPECT_FALSE(Scene{}.volume.keepTilt);
+    EXPECT_NE(errorOf(R"({"volume": {"keep_tilt": 1}})").find("/volume/keep_tilt"), std::string::npos);
     EXPECT_EQ(s.volume.format, "dicom");
     EXPECT_EQ(s.volume.series, "1.2.840.1");
     EXPECT_EQ(s.volume.frame, 3);

@@ -1,5 +1,6 @@
 #include "support/test_support.h"
 #include "test_reader_files.h"
+#include "volume/density_grid.h"
 #include "volume/dicom_reader.h"
 
 #include <gdcmAnonymizer.h>
@@ -243,6 +244,48 @@ TEST_F(DicomReader, AnObliqueSeriesBecomesItsTransform)
         for (int k = 0; k < 3; ++k) EXPECT_NEAR(v.axes[a][k], want[a][k], 1e-9) << a << " " << k;
 }
 
+// A series scanned with the gantry tilted 11.3 degrees: each slice's position
+// moves 1 mm in y (within the axial slice plane) for every 5 mm in z. Kept
+// as a shear, every voxel of the grid must sit where its file's
+// ImagePositionPatient and PixelSpacing put it; the positions are the ones
+// the test wrote, the spacing read from the sample's bytes.
+TEST_F(DicomReader, AGantryTiltIsKeptAsAShearOnRequest)
+{
+    const fs::path dir = series(5, [&](std::size_t k) {
+        return std::vector<std::pair<gdcm::Tag, std::string>>{
+            {kPosition, position(-20, -10.0 + k, 30 + 5.0 * k)}};
+    });
+    const DenseVolume v = readDicom(dir, "", std::nullopt, true);
+    ASSERT_EQ(v.dims[2], 5);
+    const auto ps = backslashNumbers(elementText(fileBytes(slices_[0].file), 0x0028, 0x0030));
+    ASSERT_EQ(ps.size(), 2u);
+    // Through the grid's transform, as the renderer sees the volume.
+    const openvdb::FloatGrid::Ptr grid = makeDensityGrid(v);
+    const auto world = [&](int i, int j, int k) {
+        const openvdb::Vec3d w = grid->transform().indexToWorld(openvdb::Coord(i, j, k));
+        return std::array<double, 3>{w.x(), w.y(), w.z()};
+    };
+    for (int k = 0; k < 5; ++k)
+        for (const auto& [i, j] :
+             {std::pair{0, 0}, std::pair{511, 0}, std::pair{37, 300}, std::pair{511, 511}}) {
+            // Axial slices (IOP 1\0\0\0\1\0): column i along x, row j along y.
+            const std::array<double, 3> want{-20 + i * ps[1], -10.0 + k + j * ps[0], 30 + 5.0 * k};
+            const auto got = world(i, j, k);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(got[c], want[c], 1e-6) << "voxel " << i << " " << j << " " << k;
+        }
+    // The slice step is sqrt(1 + 25) mm along (0, 1, 5) / sqrt(26); the pixels are the files'.
+    EXPECT_NEAR(v.spacing[2], std::sqrt(26.0), 1e-9);
+    const DenseVolume straight = readDicom(series(
+        5,
+        [](std::size_t k) {
+            return std::vector<std::pair<gdcm::Tag, std::string>>{
+                {kPosition, position(-20, -10, 30 + 5.0 * k)}};
+        },
+        "straight"));
+    EXPECT_EQ(v.values, straight.values);
+}
+
 TEST_F(DicomReader, CompressedTransferSyntaxesDecodeThroughGdcm)
 {
     // The first 3 slices rewritten RLE Lossless and JPEG Lossless by GDCM read as the originals do.
@@ -321,7 +364,17 @@ TEST_F(DicomReader, BadSeriesAreRefusedWithTheReason)
                 {kPosition, position(0, double(k), 5.0 * k)}};
         },
         "tilt");
-    expectError([&] { readDicom(tilt); }, {"gantry tilt", "1 mm within the slice plane"});
+    expectError([&] { readDicom(tilt); }, {"gantry tilt", "1 mm within the slice plane", "--keep-tilt"});
+    // A tilt that changes from slice to slice cannot be one shear.
+    const double drift[4] = {0, 1, 2, 4};
+    const fs::path varying = series(
+        4,
+        [&](std::size_t k) {
+            return std::vector<std::pair<gdcm::Tag, std::string>>{
+                {kPosition, position(0, drift[k], 5.0 * k)}};
+        },
+        "varying");
+    expectError([&] { readDicom(varying, "", std::nullopt, true); }, {"tilt changes from slice to slice"});
     // Mixed sizes.
     const fs::path mixed = series(
         3,
