@@ -137,6 +137,7 @@ class Viewer {
     std::shared_ptr<const PreparedScene> prepared_;
     Camera camera_, home_;
     Camera submitted_;                                    // the view of the newest cast asked for
+    Scene submittedScene_;                                // and the scene it casts (cuts, looks, effects)
     CastWorker<Cast> worker_{std::vector<int>{4, 1, 1}};  // Pass: preview, image, buffer
     std::optional<Cast> cast_;                            // the newest buffer: what cuts are extracted from
     Camera castCamera_;                                   // its camera (a preview's is smaller)
@@ -260,6 +261,7 @@ void Viewer::recast(bool reprepare)
     auto prepared = std::make_shared<std::shared_ptr<const PreparedScene>>(reprepare ? nullptr : prepared_);
     const Scene scene = sceneShown();
     submitted_ = camera_;
+    submittedScene_ = scene;
     worker_.submit(camera_, [prepared, scene, hold = holdBuffer_](const Camera& camera, int pass,
                                                                   const CastControl& control) {
         Cast c;
@@ -1074,6 +1076,13 @@ void Viewer::frame()
     takeBigShot();
     if (recording_ && (path_.empty() || !(pathCamera(camera_) == path_.back())))
         path_.push_back(pathCamera(camera_));
+    // A cut, look or effect changed while the view's image is shown and its
+    // buffer is still far off: the image is cast again with the change (the
+    // buffer starts over after it). Near its end the buffer is waited for.
+    if (dirty_ && showingImage() && !(sceneShown() == submittedScene_)) {
+        const auto st = worker_.status();
+        if (!(st.busy && st.pass == kBufferPass && st.progress >= 0.5)) recast();
+    }
     if (dirty_) extractNow();
     if (pickDirty_) updatePick();
     updateSlice();

@@ -461,14 +461,17 @@ TEST(ViewSession, BenchOrbitTurnsTheViewAndTimesEachFullFrame)
 
 // A moving view shows images cast directly with the cut, and the hit buffer
 // follows once it rests: the default scene (shells, a carved corner, caps)
-// turned with the buffer held back shows the image pass, and it is the same
-// picture, pixel for pixel, as the buffer's extraction after the release.
+// turned with the buffer held back shows the image pass; a cut added then is
+// cast into a new image, and that is the same picture, pixel for pixel, as
+// the buffer's extraction after the release.
 TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
 {
     const fs::path dir = scratchDir();
     const fs::path script = dir / "moving.txt";
+    // A cut added while the image is shown is cast into a new image at once.
     std::ofstream(script) << "wait-cast\nscreenshot before\nhold-buffer on\n"
                              "drag left 80 80 110 60 3\nwait-cast\nscreenshot moving\npick 100 100\n"
+                             "move 100 70\nkey c\nwait 1\nwait-cast\nscreenshot cut\n"
                              "hold-buffer off\nwait-cast\nscreenshot rest\nquit\n";
     const Session s =
         runViewer({"--size", "200x160", "--script", script.string(), "--out", dir.string()}, dir);
@@ -477,8 +480,11 @@ TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
     EXPECT_EQ(s.out.find("rest.png (image pass)"), std::string::npos) << s.out;
     // Picks read the buffer, which the moving view does not have yet.
     EXPECT_NE(s.out.find("pick 100 100: nothing"), std::string::npos) << s.out;
-    const Rgb8Image moving = readRgb8(dir / "moving.png"), rest = readRgb8(dir / "rest.png");
-    EXPECT_NE(readRgb8(dir / "before.png"), rest);
-    const ImageDifference d = compareImages(moving, rest);
+    EXPECT_NE(s.out.find("cut.png (image pass)"), std::string::npos) << s.out;
+    const Rgb8Image moving = readRgb8(dir / "moving.png"), cut = readRgb8(dir / "cut.png"),
+                    rest = readRgb8(dir / "rest.png");
+    EXPECT_NE(readRgb8(dir / "before.png"), moving);
+    EXPECT_NE(moving, cut);  // the new cut shows before the buffer comes
+    const ImageDifference d = compareImages(cut, rest);
     EXPECT_TRUE(d.identical()) << d.pixelsOverTolerance << " pixels differ";
 }
