@@ -73,7 +73,8 @@ declare -A filters=(
     [test_render]='*:-TreeSamples.*'
     [test_robustness]='RayProperties.ProbeRays*:ViewProperties.CastImage*'
     [test_cut]='*'
-    [test_viewer]='CastWorker.*'
+    # The cast worker's thread and passes; the linked slice samples its rows in parallel (TBB).
+    [test_viewer]='CastWorker.*:Slice.*'
     # The bricks' merge and ray orders run in parallel (TBB) over pixels.
     [test_distrib]='BrickMerge.*'
 )
