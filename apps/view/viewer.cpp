@@ -1228,7 +1228,28 @@ void Viewer::updatePick()
 {
     pickDirty_ = false;
     pick_ = Pick{};
-    if (!cast_ || showingImage()) return;  // the buffer of this view is still being cast
+    if (showingImage()) {
+        // The view's buffer is not cast yet: the pixel's hits from one ray
+        // (castPixel), the very hits the buffer will hold, and the same pick.
+        const Camera& c = viewImageCamera_;
+        const auto px = bufferPixel(mouse_, camera_.width, camera_.height, c.width, c.height);
+        if (!px || !prepared_) return;
+        const auto t0 = Clock::now();
+        try {
+            const CastOptions o = optionsFor(submittedScene_, *prepared_, c);
+            const ExtractSettings settings(*prepared_->volume, o);
+            const CutView view(c, o.cuts);
+            const CutShader shader(view, settings.style(), settings.layout());
+            const std::vector<HitSample> hits = castPixel(*prepared_->volume, c, o, px->x, px->y);
+            pick_ = pickHits(hits, settings.layout().has(Channel::SurfaceKind), shader, c, *prepared_->volume,
+                             px->x, px->y);
+        } catch (const Error& e) {
+            status_ = std::string("pick: ") + e.what();
+        }
+        pickMs_ = msSince(t0);
+        return;
+    }
+    if (!cast_) return;
     const HitBuffer& b = cast_->buffer;
     const auto px = bufferPixel(mouse_, camera_.width, camera_.height, b.width(), b.height());
     if (!px) return;

@@ -48,6 +48,33 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
     return buffer;
 }
 
+std::vector<HitSample> castPixel(const RenderVolume& volume, const Camera& camera, const CastOptions& o,
+                                 int x, int y)
+{
+    if (x < 0 || y < 0 || x >= camera.width || y >= camera.height) return {};
+    const TraversalKind kind = resolveTraversal(volume, o.traversal);
+    const ShadingSetup setup(volume, o);
+    // A one-pixel buffer, so the cap, the order and the channels are the builder's.
+    HitBufferBuilder builder(1, 1, setup.layout, o.maxHitsPerRay);
+    HitBufferBuilder::Chunk chunk = builder.chunk();
+    chunk.beginPixel(0, 0);
+    // No ray bounds: they change no hit, and would be set up for the whole camera.
+    const LoopRay r = PixelRays(volume, camera, false).at(x, y);
+    withFinder(o.finder, [&](const auto& f) {
+        RayTracer<std::decay_t<decltype(f)>> tracer(volume, kind, f);
+        SampleMaker maker(volume, o, setup, tracer.samples());
+        tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
+            if (h.kind != HitKind::Touch) chunk.add(maker.make(h, r.world.dir));
+            return true;
+        });
+    });
+    builder.submit(std::move(chunk));
+    const HitBuffer one = builder.assemble();
+    std::vector<HitSample> hits;
+    for (HitOffset i = 0; i < one.hitCount(); ++i) hits.push_back(one.hit(i));
+    return hits;
+}
+
 CutImage extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Camera& camera,
                       const CutSet& cuts, const CastOptions& o)
 {
@@ -70,6 +97,11 @@ ExtractSettings::ExtractSettings(const RenderVolume& volume, const CastOptions& 
 const ExtractStyle& ExtractSettings::style() const
 {
     return setup_->style;
+}
+
+HitLayout ExtractSettings::layout() const
+{
+    return setup_->layout;
 }
 
 void extractImage(const HitBuffer& buffer, const Camera& camera, const CutSet& cuts,

@@ -27,6 +27,13 @@ struct BufferStats {
 HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const CastOptions& options,
                      BufferStats* stats = nullptr, const CastControl& control = {});
 
+// Pixel (x, y)'s hits exactly as castBuffer's buffer holds them (read back
+// through HitBuffer::hit: the layout's channels, the per-ray cap, depth
+// order), from one ray: what the viewer picks from while its buffer is not
+// cast yet. Microseconds.
+std::vector<HitSample> castPixel(const RenderVolume& volume, const Camera& camera, const CastOptions& options,
+                                 int x, int y);
+
 struct ShadingSetup;
 
 // Everything an extraction needs besides the buffer, the camera and the cuts:
@@ -38,6 +45,7 @@ class ExtractSettings {
   public:
     ExtractSettings(const RenderVolume& volume, const CastOptions& options);
     const ExtractStyle& style() const;
+    HitLayout layout() const;  // the channels a buffer cast with these options has
 
   private:
     std::shared_ptr<const ShadingSetup> setup_;

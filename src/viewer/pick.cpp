@@ -40,20 +40,26 @@ double densityAt(const RenderVolume& volume, const glm::dvec3& index)
 Pick pickPixel(const HitBuffer& buffer, const CutShader& shader, const Camera& camera,
                const RenderVolume& volume, int x, int y)
 {
-    Pick p;
-    if (x < 0 || y < 0 || x >= buffer.width() || y >= buffer.height()) return p;
-    p.x = x;
-    p.y = y;
+    if (x < 0 || y < 0 || x >= buffer.width() || y >= buffer.height()) return Pick{};
     const std::size_t pixel = std::size_t(y) * std::size_t(buffer.width()) + std::size_t(x);
     std::vector<HitSample> hits;
     hits.reserve(buffer.count(pixel));
     for (HitOffset i = buffer.begin(pixel); i < buffer.end(pixel); ++i) hits.push_back(buffer.hit(i));
+    return pickHits(hits, buffer.layout().has(Channel::SurfaceKind), shader, camera, volume, x, y);
+}
+
+Pick pickHits(std::span<const HitSample> hits, bool crossings, const CutShader& shader, const Camera& camera,
+              const RenderVolume& volume, int x, int y)
+{
+    Pick p;
+    if (x < 0 || y < 0 || x >= camera.width || y >= camera.height) return p;
+    p.x = x;
+    p.y = y;
     const CutView& view = shader.view();
     const RayCut cut = view.ray(x, y);
     const float d = shader.shade(hits, cut, x, y).depth;
     if (!std::isfinite(d)) return p;
     p.depth = d;
-    const bool crossings = buffer.layout().has(Channel::SurfaceKind);
     p.crossingKnown = crossings;
 
     // The solids around the eye, then each hit strictly before d: the state the

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,12 @@ struct Pick {
 // buffer picks Nothing.
 Pick pickPixel(const HitBuffer& buffer, const CutShader& shader, const Camera& camera,
                const RenderVolume& volume, int x, int y);
+
+// The same from pixel (x, y)'s hits given directly, as the buffer would hold
+// them (render/cast_buffer.h castPixel: while the viewer shows an image pass,
+// whose buffer is not cast yet); crossings: the hits carry surface and crossing.
+Pick pickHits(std::span<const HitSample> hits, bool crossings, const CutShader& shader, const Camera& camera,
+              const RenderVolume& volume, int x, int y);
 
 // The buffer pixel under continuous image position p (pixels of the view's
 // image, (0, 0) its top-left corner) when the buffer covers that image at its

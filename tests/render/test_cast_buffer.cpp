@@ -117,6 +117,34 @@ TEST(CastBuffer, ExtractionEqualsDirectCastForRandomCuts)
             }
 }
 
+// castPixel, the viewer's pick before the buffer exists: one ray's hits,
+// bit for bit the buffer's for that pixel, with every channel and the cap.
+TEST(CastBuffer, OnePixelsCastHoldsThatPixelsHitsOfTheBuffer)
+{
+    const auto vol = generated("noise:res=40,seed=2", {0.45f, 0.6f});
+    const Camera cam = view(24, 20, {2.2, -1.4, 1.6});
+    for (int effects = 0; effects < 3; ++effects) {
+        CastOptions o;
+        o.finder = HitFinder::parse(effects == 1 ? "exact" : "linear");
+        o.caps = effects != 0;
+        o.relight = effects == 2;
+        o.maxHitsPerRay = effects == 1 ? 3 : 0;
+        const HitBuffer b = castBuffer(*vol, cam, o);
+        std::size_t hits = 0;
+        for (int y = 0; y < cam.height; ++y)
+            for (int x = 0; x < cam.width; ++x) {
+                const std::size_t p = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
+                std::vector<HitSample> want;
+                for (HitOffset i = b.begin(p); i < b.end(p); ++i) want.push_back(b.hit(i));
+                ASSERT_EQ(castPixel(*vol, cam, o, x, y), want)
+                    << "effects " << effects << " pixel " << x << "," << y;
+                hits += want.size();
+            }
+        EXPECT_GT(hits, 200u);
+    }
+    EXPECT_TRUE(castPixel(*vol, cam, {}, cam.width, 0).empty());  // outside the image
+}
+
 TEST(CastBuffer, HoldsEveryHitAndTheChannelsTheEffectsNeed)
 {
     const auto vol = generated("nested:res=48", {0.0f});

@@ -469,17 +469,27 @@ TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
     const fs::path dir = scratchDir();
     const fs::path script = dir / "moving.txt";
     // A cut added while the image is shown is cast into a new image at once.
-    std::ofstream(script) << "wait-cast\nscreenshot before\nhold-buffer on\n"
-                             "drag left 80 80 110 60 3\nwait-cast\nscreenshot moving\npick 100 100\n"
-                             "move 100 70\nkey c\nwait 1\nwait-cast\nscreenshot cut\n"
-                             "hold-buffer off\nwait-cast\nscreenshot rest\nquit\n";
+    // Picks while the image is shown come from one ray's hits, the same as the buffer's.
+    std::ofstream(script)
+        << "wait-cast\nscreenshot before\nhold-buffer on\n"
+           "drag left 80 80 110 60 3\nwait-cast\nscreenshot moving\n"
+           "move 100 70\nkey c\nwait 1\nwait-cast\nscreenshot cut\npick 100 70\npick 60 50\n"
+           "hold-buffer off\nwait-cast\nscreenshot rest\npick 100 70\npick 60 50\nquit\n";
     const Session s =
         runViewer({"--size", "200x160", "--script", script.string(), "--out", dir.string()}, dir);
     ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
     EXPECT_NE(s.out.find("moving.png (image pass)"), std::string::npos) << s.out;
     EXPECT_EQ(s.out.find("rest.png (image pass)"), std::string::npos) << s.out;
-    // Picks read the buffer, which the moving view does not have yet.
-    EXPECT_NE(s.out.find("pick 100 100: nothing"), std::string::npos) << s.out;
+    // Each pick is printed twice, during the image pass and from the buffer: the same lines.
+    for (const std::string at : {"pick 100 70:", "pick 60 50:"}) {
+        const std::size_t first = s.out.find(at), second = s.out.find(at, first + 1);
+        ASSERT_NE(second, std::string::npos) << s.out;
+        const std::string a = s.out.substr(first, s.out.find('\n', first) - first),
+                          b = s.out.substr(second, s.out.find('\n', second) - second);
+        EXPECT_EQ(a, b);
+        EXPECT_EQ(a.find("nothing"), std::string::npos) << a;
+    }
+    EXPECT_NE(s.out.find("pick 100 70: cap"), std::string::npos) << s.out;  // on the new cut's face
     EXPECT_NE(s.out.find("cut.png (image pass)"), std::string::npos) << s.out;
     const Rgb8Image moving = readRgb8(dir / "moving.png"), cut = readRgb8(dir / "cut.png"),
                     rest = readRgb8(dir / "rest.png");
