@@ -52,8 +52,13 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
                         // Past the last depth any cut keeps, nothing more can show.
                         return o.hitCount || (!found && !(t > cut.end()));
                     }
-                    samples.push_back(visible ? maker.make(h, r.world.dir) : SampleMaker::bare(h));
-                    if (trace == CutShader::Trace::All) return true;
+                    if (trace == CutShader::Trace::All) {
+                        samples.push_back(visible ? maker.make(h, r.world.dir) : SampleMaker::bare(h));
+                        return true;
+                    }
+                    // Opaque: only the first kept hit can show (a cap before it
+                    // is drawn from crossings); later ones are crossings too.
+                    samples.push_back(visible && !found ? maker.make(h, r.world.dir) : SampleMaker::bare(h));
                     found = found || visible;
                     crossed |= std::uint64_t(1) << h.surface;
                     return o.hitCount || !((found || t > cut.end()) && crossed == everySurface);
