@@ -142,8 +142,9 @@ class Viewer {
     std::optional<Cast> cast_;                            // the newest buffer: what cuts are extracted from
     Camera castCamera_;                                   // its camera (a preview's is smaller)
     bool preview_ = false;
-    // An image pass's image, shown while the view moves (until its buffer comes);
-    // cuts, picks and the slice's crosshair wait for the buffer.
+    // An image pass's image, shown while the view moves (until its buffer comes).
+    // A changed cut is cast into a new image (frame()), a pick traces its one
+    // ray (updatePick); the slice's 3D pick waits for the buffer.
     std::optional<CastImage> viewImage_;
     Camera viewImageCamera_;
     bool showingImage() const { return viewImage_.has_value(); }
@@ -348,8 +349,8 @@ const ExtractSettings& Viewer::settingsFor(const CastOptions& o)
 void Viewer::extractNow()
 {
     if (showingImage()) {
-        // Cast with the cut as it was at the view's submit; a cut changed since
-        // shows with the buffer.
+        // Cast with the scene as it was at the view's submit (frame() casts
+        // a new one when the cut or a look has changed since).
         dirty_ = false;
         const auto t0 = Clock::now();
         image_.colour = viewImage_->colour;
