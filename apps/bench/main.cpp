@@ -7,6 +7,7 @@
 #include "bench/table.h"
 #include "mpi/distributed_cast.h"
 #include "util/error.h"
+#include "util/failure.h"
 
 #include <CLI/CLI.hpp>
 
@@ -127,7 +128,9 @@ int main(int argc, char** argv)
         if (speaks) std::fprintf(stderr, "isocut-bench: %s\n", e.what());
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "isocut-bench: internal error: %s\n", e.what());
+        std::fprintf(stderr, "isocut-bench: %s: %s\n",
+                     dynamic_cast<const std::bad_alloc*>(&e) ? "error" : "internal error",
+                     failureMessage(e).c_str());
         return 2;
     }
     return 0;

@@ -3,6 +3,7 @@
 #include "transverse/classify.h"
 #include "transverse/converted_file.h"
 #include "util/error.h"
+#include "util/failure.h"
 #include "util/format.h"
 #include "util/limits.h"
 #include "util/progress.h"
@@ -277,7 +278,7 @@ int main(int argc, char** argv)
     } catch (const openvdb::Exception& e) {
         std::fprintf(stderr, "isocut-convert: error: %s\n", e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "isocut-convert: error: %s\n", e.what());
+        std::fprintf(stderr, "isocut-convert: error: %s\n", failureMessage(e).c_str());
     }
     return 1;
 }

@@ -15,6 +15,7 @@
 #include "render/scene_setup.h"
 #include "scene/scene_file.h"
 #include "util/error.h"
+#include "util/failure.h"
 #include "util/format.h"
 
 #include <CLI/CLI.hpp>
@@ -422,7 +423,8 @@ int main(int argc, char** argv)
         return 0;
     } catch (const std::exception& e) {
         // Under mpirun rank 0 speaks for all (agree gathers every rank's message).
-        if (!mpi || mpi->rank() == 0) std::fprintf(stderr, "isocut-render: error: %s\n", e.what());
+        if (!mpi || mpi->rank() == 0)
+            std::fprintf(stderr, "isocut-render: error: %s\n", failureMessage(e).c_str());
     }
     return 1;
 }

@@ -8,6 +8,7 @@
 #include "render/scene_overrides.h"
 #include "scene/scene_file.h"
 #include "util/error.h"
+#include "util/failure.h"
 #include "viewer/default_scene.h"
 #include "viewer/script.h"
 
@@ -104,7 +105,7 @@ int main(int argc, char** argv)
         }
         return view::runViewer(std::move(o));
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "isocut-view: error: %s\n", e.what());
+        std::fprintf(stderr, "isocut-view: error: %s\n", failureMessage(e).c_str());
     }
     return 1;
 }

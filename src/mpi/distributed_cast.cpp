@@ -5,6 +5,7 @@
 #include "render/render_volume.h"
 #include "scene/scene.h"
 #include "util/error.h"
+#include "util/failure.h"
 #include "volume/density_grid.h"
 #include "volume/open_volume.h"
 
@@ -90,7 +91,7 @@ template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
             f();
         } catch (const std::exception& e) {
             ok = false;
-            message = e.what();
+            message = failureMessage(e);
         }
         agree(s, ok, message);
     } else {
@@ -99,7 +100,7 @@ template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
             r.emplace(f());
         } catch (const std::exception& e) {
             ok = false;
-            message = e.what();
+            message = failureMessage(e);
         }
         agree(s, ok, message);
         return std::move(*r);
@@ -225,7 +226,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
                 const CubeBox own = plan.owned(me, cubes);
                 throw Error("cannot read its brick (cubes " + std::to_string(own.lo[std::size_t(axis)]) +
                             ".." + std::to_string(own.hi[std::size_t(axis)]) + " along " + "xyz"[axis] +
-                            "): " + e.what());
+                            "): " + failureMessage(e));
             }
         });
     };

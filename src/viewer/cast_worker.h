@@ -16,6 +16,7 @@
 
 #include "camera/camera.h"
 #include "render/cast_image.h"
+#include "util/failure.h"
 
 #include <algorithm>
 #include <atomic>
@@ -204,7 +205,7 @@ template <class Result> class CastWorker {
                 control.progress = [this](double p) { progress_ = p; };
                 f.result.emplace(cast(camera, pass, control));
             } catch (const std::exception& e) {
-                f.error = e.what();
+                f.error = failureMessage(e);
             }
             f.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 

@@ -98,6 +98,33 @@ TEST(RenderApp, MissingSceneFile)
     expectRefused({(dir / "no-such-scene.json").string(), "-o", out.string()}, dir, "no-such-scene.json");
 }
 
+// Running out of memory is bad input too (a volume too big for the machine):
+// a message that says so and what needs less, not "std::bad_alloc", and no
+// output file. Under a 1 GB address-space cap a 700^3 generated volume
+// (1.4 GB of dense floats) cannot be made.
+TEST(RenderApp, OutOfMemorySaysSoAndWhatNeedsLess)
+{
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "a sanitizer reserves terabytes of address space, so ulimit -v cannot cap this build";
+#endif
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+    GTEST_SKIP() << "a sanitizer reserves terabytes of address space, so ulimit -v cannot cap this build";
+#endif
+#endif
+    const fs::path dir = scratchDir();
+    const fs::path out = dir / "big.png";
+    const auto r =
+        isocut::testing::runProgram("bash", {"-c", "ulimit -v 1000000 && exec \"$0\" \"$@\"",
+                                             (isocut::testing::binDir() / "isocut-render").string(), "-g",
+                                             "sphere:res=700", "--size", "32x32", "-o", out.string()});
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("out of memory"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("mpirun -np N"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    fs::remove_all(dir);
+}
+
 TEST(RenderApp, BrokenJson)
 {
     const fs::path dir = scratchDir();
