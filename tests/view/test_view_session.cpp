@@ -498,3 +498,24 @@ TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
     const ImageDifference d = compareImages(cut, rest);
     EXPECT_TRUE(d.identical()) << d.pixelsOverTolerance << " pixels differ";
 }
+
+// The reader flags on isocut-view as on the other apps: a DICOM series
+// opened with --format, --series and --keep-tilt. The scenes the session
+// saves carry them, so isocut-render of each gives the shot.
+TEST(ViewSession, OpensADicomSeriesWithTheReaderFlags)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "dicom.txt";
+    std::ofstream(script) << "wait-cast\nscreenshot first\ndrag left 80 60 110 50 3\nwait-cast\n"
+                             "screenshot turned\nquit\n";
+    const Session s =
+        runViewer({(vols / "dicom_ct").string(), "--format", "dicom", "--series", "0", "--keep-tilt", "-T",
+                   "300", "--size", "160x120", "--script", script.string(), "--out", dir.string()},
+                  dir);
+    checkSession(dir, script, s);
+    const std::string saved = readAll(dir / "first.json");
+    EXPECT_NE(saved.find("\"keep_tilt\": true"), std::string::npos) << saved;
+    EXPECT_NE(saved.find("\"series\": \"0\""), std::string::npos) << saved;
+    EXPECT_NE(saved.find("\"format\": \"dicom\""), std::string::npos) << saved;
+}
