@@ -315,28 +315,35 @@ DenseVolume readDicom(const fs::path& path, const std::string& series, std::opti
     if (n > 1)
         for (int c = 0; c < 3; ++c)
             step[c] = (slices[n - 1].position[c] - slices[0].position[c]) / double(n - 1);
+    // tilted: some step moves within the slice plane. Kept, every step must
+    // then be the mean one (one gantry angle), the untilted ones too.
+    std::vector<double> inPlane(gaps.size()), offMean(gaps.size());
     bool tilted = false;
     for (std::size_t k = 0; k + 1 < slices.size(); ++k) {
-        std::array<double, 3> d{}, off{};
+        double d2 = 0, o2 = 0;
         for (int c = 0; c < 3; ++c) {
-            d[c] = slices[k + 1].position[c] - slices[k].position[c] - gaps[k] * normal[c];
-            off[c] = slices[k + 1].position[c] - slices[k].position[c] - step[c];
+            const double move = slices[k + 1].position[c] - slices[k].position[c];
+            d2 += (move - gaps[k] * normal[c]) * (move - gaps[k] * normal[c]);
+            o2 += (move - step[c]) * (move - step[c]);
         }
-        const double inPlane = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (inPlane <= tolerance) continue;
+        inPlane[k] = std::sqrt(d2);
+        offMean[k] = std::sqrt(o2);
+        tilted = tilted || inPlane[k] > tolerance;
+    }
+    const auto moves = [&](std::size_t k) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "positions move %g mm within the slice plane per %g mm slice", inPlane,
-                      gaps[k]);
-        if (!keepTilt)
-            throw Error(what + ": gantry tilt (a sheared volume): " + buf + " (between " + slices[k].file +
-                        " and " + slices[k + 1].file +
+        std::snprintf(buf, sizeof buf, "positions move %g mm within the slice plane per %g mm slice",
+                      inPlane[k], gaps[k]);
+        return std::string(buf) + " (between " + slices[k].file + " and " + slices[k + 1].file;
+    };
+    for (std::size_t k = 0; tilted && k < gaps.size(); ++k) {
+        if (!keepTilt && inPlane[k] > tolerance)
+            throw Error(what + ": gantry tilt (a sheared volume): " + moves(k) +
                         "); isocut does not resample: --keep-tilt (scene: \"keep_tilt\": true) keeps "
                         "the tilt as a sheared grid, every voxel where it was scanned");
-        if (std::sqrt(off[0] * off[0] + off[1] * off[1] + off[2] * off[2]) > tolerance)
-            throw Error(what + ": the gantry tilt changes from slice to slice (" + buf + " between " +
-                        slices[k].file + " and " + slices[k + 1].file +
+        if (keepTilt && offMean[k] > tolerance)
+            throw Error(what + ": the gantry tilt changes from slice to slice: " + moves(k) +
                         ", unlike the others); only one tilt can be kept as a shear");
-        tilted = true;
     }
 
     // In-plane spacing: PixelSpacing is (between rows, between columns) = (y, x).

@@ -375,6 +375,17 @@ TEST_F(DicomReader, BadSeriesAreRefusedWithTheReason)
         },
         "varying");
     expectError([&] { readDicom(varying, "", std::nullopt, true); }, {"tilt changes from slice to slice"});
+    // 0.2 mm a slice over 27 slices but one step straight: every tilted step is
+    // within the tolerance of the mean step, the straight one is not.
+    const fs::path oneStraight = series(
+        27,
+        [&](std::size_t k) {
+            return std::vector<std::pair<gdcm::Tag, std::string>>{
+                {kPosition, position(0, 0.2 * double(k <= 10 ? k : k - 1), 5.0 * k)}};
+        },
+        "onestraight");
+    expectError([&] { readDicom(oneStraight, "", std::nullopt, true); },
+                {"tilt changes from slice to slice"});
     // Mixed sizes.
     const fs::path mixed = series(
         3,
