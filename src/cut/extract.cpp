@@ -397,7 +397,9 @@ void firstKeptRow(const std::uint32_t* off, std::uint32_t o0, const float* depth
     }
 }
 
-// shown[x]: pixel x's hit from base, or kNone.
+// shown[x]: pixel x's hit from base, or kNone. Inlined into plainRowT: as a
+// call of its own (GCC's choice once plainRow became a template) the uncut
+// 1024² extraction measured 11% slower.
 [[gnu::always_inline]] inline void shadeRow(const HitBuffer& buf, HitOffset base, const std::uint32_t* shown,
                                             int width, std::uint8_t* rgb, float* z, Rgb8 background,
                                             const ShadeTable& shade)
