@@ -31,8 +31,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <future>
 #include <limits>
+#include <map>
 #include <thread>
 #include <unistd.h>
 
@@ -203,6 +205,25 @@ class Viewer {
     int pathCount_ = 0;
     void toggleRecording();
     std::future<std::string> bigShot_;  // the message when done
+    // Where the panel drew the widgets a script's ui-click names (ImGui
+    // units, the last frame's), and the mouse states a ui-click gives ImGui,
+    // one a frame (a press and its release must be frames apart).
+    struct UiRect {
+        ImVec2 min, max;
+    };
+    std::map<std::string, UiRect> widgets_;
+    struct UiEvent {
+        ImVec2 pos;
+        int button = -1;  // 1 the left button down, else up
+    };
+    std::deque<UiEvent> uiEvents_;
+    bool uiLaidOut_ = false;  // a ui-click's frame of layout has been drawn
+    void noteWidget(const char* id)
+    {
+        if (ImGui::IsItemVisible()) widgets_[id] = UiRect{ImGui::GetItemRectMin(), ImGui::GetItemRectMax()};
+    }
+    void uiClick(const ScriptEvent& e);
+    void printSlicePick(double x, double y) const;
     int glErrors_ = 0;
     int scriptFailures_ = 0;
 
@@ -808,8 +829,39 @@ void Viewer::benchSlice(int count, int size)
     sliceDirty_ = true;
 }
 
+void Viewer::printSlicePick(double x, double y) const
+{
+    if (slicePick_)
+        std::printf("slice-pick %g %g: world %.6g %.6g %.6g  density %.6g  | in 3D: %s\n", x, y,
+                    slicePick_->world.x, slicePick_->world.y, slicePick_->world.z,
+                    double(slicePick_->density), describe(slicePick_->seen, surfaceNames()).c_str());
+    else
+        std::printf("slice-pick %g %g: nothing (no slice shown)\n", x, y);
+}
+
+// The click goes to ImGui as a person's would: the mouse onto the widget in
+// one frame, the button down the next, up the one after, then away (so the
+// widget does not stay hovered). What it does is then the widget's own code.
+void Viewer::uiClick(const ScriptEvent& e)
+{
+    const auto w = widgets_.find(e.name);
+    if (w == widgets_.end()) {
+        std::fprintf(stderr,
+                     "isocut-view: script line %d: ui-click %s: that widget is not on the panel now%s\n",
+                     e.line, e.name.c_str(),
+                     panel_ ? " (not shown, or scrolled out of the window)" : " (the panel is hidden)");
+        ++scriptFailures_;
+        return;
+    }
+    const UiRect r = w->second;
+    const ImVec2 at = e.count ? ImVec2(r.min.x + float(e.x), r.min.y + float(e.y))
+                              : ImVec2(0.5f * (r.min.x + r.max.x), 0.5f * (r.min.y + r.max.y));
+    uiEvents_ = {{at, -1}, {at, 1}, {at, 0}, {ImVec2(-1e5f, -1e5f), -1}};
+}
+
 bool Viewer::stepScript()
 {
+    if (!uiEvents_.empty()) return true;  // a ui-click still on its way in
     if (scriptWait_ > 0) {
         --scriptWait_;
         return true;
@@ -869,12 +921,22 @@ bool Viewer::stepScript()
         case K::SlicePick:
             updateSlice();
             slicePick(e.x, e.y);
-            if (slicePick_)
-                std::printf("slice-pick %g %g: world %.6g %.6g %.6g  density %.6g  | in 3D: %s\n", e.x, e.y,
-                            slicePick_->world.x, slicePick_->world.y, slicePick_->world.z,
-                            double(slicePick_->density), describe(slicePick_->seen, surfaceNames()).c_str());
-            else
-                std::printf("slice-pick %g %g: nothing (no slice shown)\n", e.x, e.y);
+            printSlicePick(e.x, e.y);
+            break;
+        case K::UiClick:
+            // One frame first, so the panel is laid out as the events before
+            // left it (its widgets are where that frame drew them).
+            if (!uiLaidOut_) {
+                uiLaidOut_ = true;
+                --scriptPos_;
+                return true;
+            }
+            uiLaidOut_ = false;
+            uiClick(e);
+            return true;
+        case K::WaitJobs:
+            if (bigShot_.valid()) bigShot_.wait();
+            takeBigShot();
             break;
         case K::SliceShot:
             updateSlice();
@@ -953,13 +1015,17 @@ void Viewer::drawPanel()
             if (cast_)
                 ImGui::Text("traversal used: %s", traversalName(cast_->stats.cast.traversalUsed).c_str());
         }
-        if (ImGui::Button("big screenshot (shift+s)"))
+        const bool bigShotClicked = ImGui::Button("big screenshot (shift+s)");
+        noteWidget("big-shot");
+        if (bigShotClicked)
             bigShot("isocut-view-" + std::to_string(++shotCount_) + "-x" + std::to_string(bigScale_),
                     bigScale_, false);
         ImGui::SameLine();
         ImGui::SetNextItemWidth(90);
         ImGui::SliderInt("x window", &bigScale_, 1, 16);
-        if (ImGui::Button("turntable"))
+        const bool turntableClicked = ImGui::Button("turntable");
+        noteWidget("turntable");
+        if (turntableClicked)
             turntable("isocut-view-turntable-" + std::to_string(++shotCount_), turntableFrames_, false);
         ImGui::SameLine();
         ImGui::SetNextItemWidth(90);
@@ -1000,6 +1066,7 @@ void Viewer::drawPanel()
         if (ImGui::CollapsingHeader("Cuts", ImGuiTreeNodeFlags_DefaultOpen)) {
             bool caps = scene_.effects.caps;
             if (ImGui::Checkbox("caps", &caps)) key(GLFW_KEY_K, 0);
+            noteWidget("caps");
             for (int i = 0; i < int(scene_.cuts.size()); ++i) {
                 const CutPlaneSpec& c = scene_.cuts[std::size_t(i)];
                 char label[160];
@@ -1009,16 +1076,22 @@ void Viewer::drawPanel()
                 if (ImGui::Selectable(label, i == selected_)) selected_ = i;
             }
             if (ImGui::Button("facing")) key(GLFW_KEY_C, 0);
+            noteWidget("facing");
             ImGui::SameLine();
             if (ImGui::Button("x")) key(GLFW_KEY_X, 0);
+            noteWidget("x");
             ImGui::SameLine();
             if (ImGui::Button("y")) key(GLFW_KEY_Y, 0);
+            noteWidget("y");
             ImGui::SameLine();
             if (ImGui::Button("z")) key(GLFW_KEY_Z, 0);
+            noteWidget("z");
             ImGui::SameLine();
             if (ImGui::Button("box")) key(GLFW_KEY_B, 0);
+            noteWidget("box");
             ImGui::SameLine();
             if (ImGui::Button("wedge")) key(GLFW_KEY_W, 0);
+            noteWidget("wedge");
             if (selected_ >= 0) {
                 const CutPlaneSpec& c = scene_.cuts[std::size_t(selected_)];
                 ImGui::Text("applies to:");
@@ -1032,8 +1105,10 @@ void Viewer::drawPanel()
                     if (ImGui::Checkbox(label.c_str(), &on)) key(GLFW_KEY_1 + sf, 0);
                 }
                 if (ImGui::Button("keep/carve")) key(GLFW_KEY_M, 0);
+                noteWidget("keep-carve");
                 ImGui::SameLine();
                 if (ImGui::Button("delete")) key(GLFW_KEY_DELETE, 0);
+                noteWidget("delete");
             }
         }
         if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -1106,7 +1181,16 @@ void Viewer::frame()
     if (!pendingShot_.empty() && !windowShot_) shoot();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    if (!uiEvents_.empty()) {
+        // After the backend's own mouse update, so that this one counts.
+        const UiEvent ev = uiEvents_.front();
+        uiEvents_.pop_front();
+        ImGuiIO& io = ImGui::GetIO();  // ImGui 1.86 (Debian 12): state, not an event queue
+        io.MousePos = ev.pos;
+        io.MouseDown[ImGuiMouseButton_Left] = ev.button == 1;
+    }
     ImGui::NewFrame();
+    widgets_.clear();
     drawPanel();
     drawHint();
     drawPickOverlay();
@@ -1356,7 +1440,10 @@ void Viewer::drawMeasurePanel()
                     m.a.y, m.a.z, m.b.x, m.b.y, m.b.z);
         ImGui::PopID();
     }
-    if (!scene_.measurements.empty() && ImGui::Button("clear measurements")) {
+    if (scene_.measurements.empty()) return;
+    const bool clear = ImGui::Button("clear measurements");
+    noteWidget("clear-measurements");
+    if (clear) {
         scene_.measurements.clear();
         dirty_ = true;
     }
@@ -1498,6 +1585,7 @@ void Viewer::drawSlicePanel()
     if (!ImGui::CollapsingHeader("Slice (l: on the selected cut)", ImGuiTreeNodeFlags_DefaultOpen)) return;
     bool on = sliceShown_;
     if (ImGui::Checkbox("show the selected cut's slice", &on)) key(GLFW_KEY_L, 0);
+    noteWidget("slice-on");
     if (!sliceShown_) return;
     if (selected_ < 0 || !sliceQuad_ || !sliceCut_) {
         ImGui::TextUnformatted("select a cut (tab, or add one: c x y z)");
@@ -1517,12 +1605,15 @@ void Viewer::drawSlicePanel()
         sliceAutoWindow_ = true;
         sliceDirty_ = true;
     }
+    noteWidget("slice-auto");
     const float s = float(sliceSize_);
     ImGui::Image(ImTextureID(std::intptr_t(sliceQuad_->texture())), ImVec2(s, s));
+    noteWidget("slice");
     const ImVec2 o = ImGui::GetItemRectMin();
     if (ImGui::IsItemHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
         const ImVec2 mp = ImGui::GetMousePos();
         slicePick(mp.x - o.x, mp.y - o.y);
+        if (opt_.scripted) printSlicePick(mp.x - o.x, mp.y - o.y);
     }
     ImDrawList* d = ImGui::GetWindowDrawList();
     // The crosshair follows the 3D pick: its point projected onto the plane.

@@ -93,6 +93,15 @@ class Line {
 
 }  // namespace
 
+const std::vector<std::string>& uiWidgets()
+{
+    static const std::vector<std::string> ids = {
+        "big-shot", "turntable", "caps",  "facing",     "x",
+        "y",        "z",         "box",   "wedge",      "keep-carve",
+        "delete",   "slice-on",  "slice", "slice-auto", "clear-measurements"};
+    return ids;
+}
+
 int keyCode(std::string_view name)
 {
     const std::string n = lower(name);
@@ -186,6 +195,25 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             if (words[1] != "on" && words[1] != "off") line.fail("hold-buffer takes on or off");
             e.count = words[1] == "on" ? 1 : 0;
             push(ScriptEvent::Kind::HoldBuffer);
+        } else if (cmd == "ui-click") {
+            line.expectCount(2, 4, "ui-click WIDGET [X Y]");
+            e.name = lower(words[1]);
+            const auto& ids = uiWidgets();
+            if (std::find(ids.begin(), ids.end(), e.name) == ids.end()) {
+                std::string known;
+                for (const std::string& id : ids) known += (known.empty() ? "" : ", ") + id;
+                line.fail("unknown widget '" + words[1] + "' (known: " + known + ")");
+            }
+            if (words.size() == 3) line.fail("ui-click " + words[1] + " takes both X and Y or neither");
+            if (words.size() == 4) {
+                e.x = line.number(2);
+                e.y = line.number(3);
+                e.count = 1;  // at (X, Y) from the widget's top-left corner, else its centre
+            }
+            push(ScriptEvent::Kind::UiClick);
+        } else if (cmd == "wait-jobs") {
+            line.expectCount(1, 1, "wait-jobs");
+            push(ScriptEvent::Kind::WaitJobs);
         } else if (cmd == "slice-pick") {
             line.expectCount(3, 3, "slice-pick X Y");
             e.x = line.number(1);

@@ -29,6 +29,10 @@
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point
 //   slice-shot NAME               NAME.png of the linked slice image
+//   ui-click WIDGET [X Y]         a left click given to the panel (ImGui) on one of its
+//                                 widgets (uiWidgets()), at its centre or at (X, Y) from its
+//                                 top-left corner in panel units: the path a person's click takes
+//   wait-jobs                     until the background big screenshot or turntable is written
 //   big-shot NAME K               NAME.png: isocut-render of the scene shown at K x the image
 //                                 size (1..16), NAME.json its scene; waits for it
 //   turntable NAME N              NAME-0000.png ...: isocut-render --turntable N of the scene shown
@@ -76,6 +80,8 @@ struct ScriptEvent {
         BigShot,
         Turntable,
         BenchSlice,
+        UiClick,
+        WaitJobs,
         Quit
     };
     Kind kind = Kind::Wait;
@@ -86,7 +92,8 @@ struct ScriptEvent {
     int mods = 0;
     int key = 0;       // GLFW key code; BenchSlice: the slice size
     int count = 0;     // Wait: frames; BenchDrag/BenchOrbit: steps; BigShot: scale; Turntable: frames
-    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem
+    std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem;
+                       // UiClick: the widget (count 1: at x, y in it)
     int line = 0;      // 1-based line in the script, for messages
 };
 
@@ -96,6 +103,12 @@ struct ScriptEvent {
 // directory in it. drag expands into press, moves and release.
 std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& name);
 std::vector<ScriptEvent> loadScript(const std::filesystem::path& file);
+
+// The panel widgets ui-click names: the buttons and checkboxes whose only way
+// in is a click (big-shot, turntable, caps, facing, x, y, z, box, wedge,
+// keep-carve, delete, slice-on, slice-auto, clear-measurements) and the
+// linked slice's image ("slice").
+const std::vector<std::string>& uiWidgets();
 
 // The GLFW key code of a script key name (case-insensitive), or -1.
 int keyCode(std::string_view name);

@@ -184,8 +184,9 @@ TEST(ViewSession, NoArgumentsOpenTheNestedSpheresCutOpenInTwoColours)
     const Session s =
         runViewer({"--size", "240x240", "--script", script.string(), "--out", dir.string()}, dir);
     checkSession(dir, script, s);
-    // The first image shows both surfaces: ivory (palette 0) and red (palette 1)
-    // pixels, the red ones on the caps of the carved corner.
+    // The first image shows both surfaces: the shell ivory (palette 0), with
+    // its caps, and the inner ball red (palette 1) at the image's centre, in
+    // the corner carved out of the shell.
     const Rgb8Image first = readRgb8(dir / "first.png");
     std::size_t ivory = 0, red = 0;
     for (int y = 0; y < first.height; ++y)
@@ -195,8 +196,11 @@ TEST(ViewSession, NoArgumentsOpenTheNestedSpheresCutOpenInTwoColours)
             if (r > 60 && r > 2 * g && r > 2 * b) ++red;
             if (r > 60 && g > r * 8 / 10 && b > r * 6 / 10 && b < g) ++ivory;
         }
-    EXPECT_GT(red, 400u);
+    EXPECT_GT(red, 1000u);
     EXPECT_GT(ivory, 4000u);
+    const std::uint8_t* centre = first.pixel(120, 120);
+    EXPECT_TRUE(centre[0] > 60 && centre[0] > 2 * centre[1] && centre[0] > 2 * centre[2])
+        << int(centre[0]) << " " << int(centre[1]) << " " << int(centre[2]);
     // The hint is over the first window shot and gone after the first key.
     const Rgb8Image hint = readRgb8(dir / "hint.png"), nohint = readRgb8(dir / "nohint.png");
     ASSERT_EQ(hint.width, 240 + 340);
@@ -405,6 +409,60 @@ TEST(ViewSession, ABigScreenshotIsIsocutRenderAtKTimesTheImage)
         runApp("isocut-render", {(dir / "big.json").string(), "-o", (dir / "one.png").string(), "-q"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(readRgb8(dir / "one.png"), readRgb8(dir / "small.png"));
+}
+
+// The inputs only the panel has (buttons, checkboxes, a click in the slice),
+// clicked through ImGui as a person's click goes: each does what its key or
+// script command does.
+TEST(ViewSession, PanelClicksDoWhatTheirWidgetsSay)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "panel.txt";
+    std::ofstream(script)
+        << "wait-cast\nsave-scene before\nmove 60 350\nui-click facing\nwait-cast\nsave-scene cut\n"
+           "ui-click caps\nwait-cast\nsave-scene caps\nkey l\nwait 2\nslice-pick 150 140\n"
+           "ui-click slice 150 140\nui-click big-shot\nwait-jobs\nui-click turntable\n"
+           "wait-jobs\nquit\n";
+    // Tall enough for the whole panel.
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "120x700", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("script done: 0 GL error(s), 0 failure(s)"), std::string::npos) << s.out << s.err;
+    const auto cuts = [&](const std::string& stem) { return readAll(dir / (stem + ".json")); };
+    // "facing" adds a cut facing the viewer, as 'c' does.
+    EXPECT_EQ(cuts("before").find("\"normal\""), std::string::npos);
+    EXPECT_NE(cuts("cut").find("\"normal\""), std::string::npos);
+    // The caps checkbox flips the caps.
+    const bool capsBefore = cuts("cut").find("\"caps\": true") != std::string::npos;
+    const bool capsAfter = cuts("caps").find("\"caps\": true") != std::string::npos;
+    EXPECT_NE(capsBefore, capsAfter) << cuts("cut") << cuts("caps");
+    // A click in the slice image picks what slice-pick picks at that pixel.
+    std::vector<std::string> lines;
+    std::istringstream out(s.out);
+    for (std::string l; std::getline(out, l);)
+        if (l.rfind("slice-pick 150 140:", 0) == 0) lines.push_back(l);
+    ASSERT_EQ(lines.size(), 2u) << s.out;
+    EXPECT_EQ(lines[0], lines[1]);
+    EXPECT_EQ(lines[0].find("nan"), std::string::npos) << lines[0];  // a point inside the volume
+    // The buttons write isocut-render's big screenshot (x4, the default) and turntable (72 frames).
+    const Rgb8Image big = readRgb8(dir / "isocut-view-1-x4.png");
+    EXPECT_EQ(big.width, 480);
+    EXPECT_EQ(big.height, 2800);
+    EXPECT_TRUE(fs::exists(dir / "isocut-view-turntable-2-0071.png"));
+    EXPECT_FALSE(fs::exists(dir / "isocut-view-turntable-2-0072.png"));
+}
+
+TEST(ViewSession, APanelClickOnAHiddenPanelIsAScriptFailure)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "hidden.txt";
+    std::ofstream(script) << "wait-cast\nkey f2\nwait 1\nui-click caps\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "120x90", "--script", script.string(), "--out", dir.string()}, dir);
+    EXPECT_NE(s.exitCode, 0);
+    EXPECT_NE(s.err.find("ui-click caps: that widget is not on the panel now (the panel is hidden)"),
+              std::string::npos)
+        << s.err;
 }
 
 TEST(ViewSession, ATurntableOfTheSceneShownStartsOnTheView)

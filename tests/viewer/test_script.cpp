@@ -133,6 +133,28 @@ TEST(Script, KeyCodesAreGlfws)
     EXPECT_EQ(keyCode("shift"), -1);
 }
 
+TEST(Script, PanelClicksNameAKnownWidget)
+{
+    const auto ev = parseScript("ui-click big-shot\nui-click Slice 12 30.5\nwait-jobs\n", "s.txt");
+    ASSERT_EQ(ev.size(), 3u);
+    EXPECT_EQ(ev[0].kind, Kind::UiClick);
+    EXPECT_EQ(ev[0].name, "big-shot");
+    EXPECT_EQ(ev[0].count, 0);  // its centre
+    EXPECT_EQ(ev[1].name, "slice");
+    EXPECT_EQ(ev[1].count, 1);
+    EXPECT_EQ(ev[1].x, 12);
+    EXPECT_EQ(ev[1].y, 30.5);
+    EXPECT_EQ(ev[2].kind, Kind::WaitJobs);
+    for (const std::string& id : uiWidgets()) EXPECT_NO_THROW(parseScript("ui-click " + id + "\n", "s.txt"));
+    EXPECT_EQ(errorOf("ui-click"), "s.txt:1: expected 'ui-click WIDGET [X Y]'");
+    EXPECT_EQ(errorOf("ui-click slice 3"), "s.txt:1: ui-click slice takes both X and Y or neither");
+    EXPECT_EQ(errorOf("ui-click slice 3 y"), "s.txt:1: 'y' is not a number");
+    const std::string unknown = errorOf("ui-click launch");
+    EXPECT_EQ(unknown.rfind("s.txt:1: unknown widget 'launch' (known: big-shot, turntable, caps,", 0), 0u)
+        << unknown;
+    EXPECT_EQ(errorOf("wait-jobs 2"), "s.txt:1: expected 'wait-jobs'");
+}
+
 TEST(Script, ErrorsNameTheLineAndTheProblem)
 {
     EXPECT_EQ(errorOf("wait 1\njump 3"), "s.txt:2: unknown command 'jump'");
