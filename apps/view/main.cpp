@@ -67,6 +67,10 @@ int main(int argc, char** argv)
     app.add_option("--script", scriptFile, "Replay input events from FILE, write its screenshots, exit");
     app.add_option("--out", outDir, "Directory for screenshots and script scenes (default .)");
     app.add_option("--save", saveFile, "Scene file ctrl+s writes");
+    double uiScale = 0.0;
+    app.add_option("--ui-scale", uiScale,
+                   "Text and panel size, 1 to 4 (default: the monitor's content scale; the image stays 1:1)")
+        ->check(CLI::Range(1.0, 4.0));
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -98,6 +102,7 @@ int main(int argc, char** argv)
         applyOverrides(scene, overrides);
         o.outDir = outDir;
         o.saveFile = saveFile;
+        o.uiScale = uiScale;
         if (!scriptFile.empty()) {
             o.script = loadScript(scriptFile);
             o.scripted = true;

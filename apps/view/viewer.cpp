@@ -212,6 +212,13 @@ class Viewer {
         ImVec2 min, max;
     };
     std::map<std::string, UiRect> widgets_;
+    // HiDPI (viewer/layout.h): pixels per window unit, the content scale, and
+    // a point in framebuffer pixels as ImGui's window units.
+    PixelScale px_;
+    double uiScale_ = 1.0;
+    int panelPx() const { return panelPixels(opt_.panelWidth, uiScale_); }
+    ImVec2 ui(double x, double y) const { return ImVec2(float(x / px_.x), float(y / px_.y)); }
+    void updatePixelScale();
     struct UiEvent {
         ImVec2 pos;
         int button = -1;  // 1 the left button down, else up
@@ -971,8 +978,8 @@ bool Viewer::stepScript()
 void Viewer::drawPanel()
 {
     if (panel_) {
-        ImGui::SetNextWindowPos(ImVec2(float(layout_.panelX), 0));
-        ImGui::SetNextWindowSize(ImVec2(float(layout_.panelWidth), float(winH_)));
+        ImGui::SetNextWindowPos(ui(layout_.panelX, 0));
+        ImGui::SetNextWindowSize(ui(layout_.panelWidth, winH_));
         ImGui::Begin("isocut", nullptr,
                      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
         const auto st = worker_.status();
@@ -1146,6 +1153,7 @@ void Viewer::frame()
     if (fw > 0 && fh > 0 && (fw != winW_ || fh != winH_)) {
         winW_ = fw;
         winH_ = fh;
+        updatePixelScale();
         relayout();
     }
     takeCast();
@@ -1233,7 +1241,15 @@ void Viewer::openWindow()
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);  // the render area follows (relayout)
-    const WindowSize size = windowFor(camera_.width, camera_.height, panel_, opt_.panelWidth);
+    uiScale_ = opt_.uiScale;
+    if (!(uiScale_ > 0))
+        if (GLFWmonitor* m = glfwGetPrimaryMonitor()) {
+            float sx = 1, sy = 1;
+            glfwGetMonitorContentScale(m, &sx, &sy);
+            uiScale_ = std::max(sx, sy);
+        }
+    uiScale_ = std::isfinite(uiScale_) && uiScale_ >= 1.0 ? uiScale_ : 1.0;
+    const WindowSize size = windowFor(camera_.width, camera_.height, panel_, panelPx());
     winW_ = size.width;
     winH_ = size.height;
     window_ = glfwCreateWindow(winW_, winH_, "isocut-view", nullptr, nullptr);
@@ -1245,15 +1261,32 @@ void Viewer::openWindow()
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(opt_.scripted ? 0 : 1);
     glfwGetFramebufferSize(window_, &winW_, &winH_);
-    layout_ = layoutFor(winW_, winH_, panel_, opt_.panelWidth);
+    updatePixelScale();
+    if (px_.x != 1.0 || px_.y != 1.0) {
+        // Window units of several pixels: ask again in units, so that the
+        // image keeps the size asked for in pixels.
+        glfwSetWindowSize(window_, int(std::lround(size.width / px_.x)),
+                          int(std::lround(size.height / px_.y)));
+        glfwGetFramebufferSize(window_, &winW_, &winH_);
+        updatePixelScale();
+    }
+    layout_ = layoutFor(winW_, winH_, panel_, panelPx());
     quad_ = std::make_unique<ImageQuad>();
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left behind
+    // ImGui draws in window units: text and controls at the content scale
+    // come out uiScale_ / px_ times larger in those units.
+    const float fontScale = float(uiScale_ / px_.x);
+    ImGui::GetIO().FontGlobalScale = fontScale;
+    if (fontScale != 1.0f) ImGui::GetStyle().ScaleAllSizes(fontScale);
     g_viewer = this;
     if (!opt_.scripted) {
         // Ours first: ImGui's backend chains to them after its own handling.
-        glfwSetCursorPosCallback(window_, [](GLFWwindow*, double x, double y) { g_viewer->mouseMove(x, y); });
+        // GLFW gives the cursor in window units; the viewer works in pixels.
+        glfwSetCursorPosCallback(window_, [](GLFWwindow*, double x, double y) {
+            g_viewer->mouseMove(x * g_viewer->px_.x, y * g_viewer->px_.y);
+        });
         glfwSetMouseButtonCallback(window_, [](GLFWwindow*, int b, int action, int mods) {
             if (ImGui::GetIO().WantCaptureMouse && action == GLFW_PRESS) return;
             g_viewer->mouseButton(toButton(b), action == GLFW_PRESS, mods);
@@ -1269,9 +1302,17 @@ void Viewer::openWindow()
     ImGui_ImplOpenGL3_Init("#version 330");
 }
 
+void Viewer::updatePixelScale()
+{
+    int ww = 0, wh = 0, fw = 0, fh = 0;
+    glfwGetWindowSize(window_, &ww, &wh);
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    if (ww > 0 && fw > 0) px_ = pixelScale(ww, wh, fw, fh);
+}
+
 void Viewer::relayout()
 {
-    layout_ = layoutFor(winW_, winH_, panel_, opt_.panelWidth);
+    layout_ = layoutFor(winW_, winH_, panel_, panelPx());
     if (layout_.imageWidth == camera_.width && layout_.imageHeight == camera_.height) return;
     for (Camera* c : {&camera_, &home_, &dragCamera_}) {
         c->width = layout_.imageWidth;
@@ -1363,14 +1404,15 @@ void Viewer::drawPickOverlay()
                   pick_.world.x, pick_.world.y, pick_.world.z, pick_.density, double(pick_.depth));
     const ImVec2 size = ImGui::CalcTextSize(line);
     const float pad = 4.0f;
-    // Beside the cursor, kept inside the image.
-    float x = float(mouse_.x) + 14.0f, y = float(mouse_.y) + 14.0f;
-    if (x + size.x + 2 * pad > float(camera_.width)) x = float(mouse_.x) - 14.0f - size.x - 2 * pad;
-    if (y + size.y + 2 * pad > float(camera_.height)) y = float(mouse_.y) - 14.0f - size.y - 2 * pad;
+    // Beside the cursor, kept inside the image (in ImGui's units).
+    const ImVec2 m = ui(mouse_.x, mouse_.y), image = ui(camera_.width, camera_.height);
+    float x = m.x + 14.0f, y = m.y + 14.0f;
+    if (x + size.x + 2 * pad > image.x) x = m.x - 14.0f - size.x - 2 * pad;
+    if (y + size.y + 2 * pad > image.y) y = m.y - 14.0f - size.y - 2 * pad;
     x = std::max(0.0f, x);
     y = std::max(0.0f, y);
     ImDrawList* d = ImGui::GetForegroundDrawList();
-    const ImVec2 m(float(mouse_.x), float(mouse_.y));  // the picked point (screenshots show no cursor)
+    // m is the picked point (screenshots show no cursor).
     d->AddCircle(m, 4.0f, IM_COL32(0, 0, 0, 220), 12, 3.0f);
     d->AddCircle(m, 4.0f, IM_COL32(255, 230, 80, 255), 12, 1.5f);
     d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 190),
@@ -1462,33 +1504,34 @@ void Viewer::drawMeasureOverlay()
         char text[64];
         std::snprintf(text, sizeof text, "%zu: %.4g", i + 1, measuredLength(m));
         const ImVec2 size = ImGui::CalcTextSize(text);
-        const ImVec2 p(float(mid.x) + 6.0f, float(mid.y) - size.y - 6.0f);
+        const ImVec2 at = ui(mid.x, mid.y);
+        const ImVec2 p(at.x + 6.0f, at.y - size.y - 6.0f);
         d->AddRectFilled(ImVec2(p.x - 3, p.y - 2), ImVec2(p.x + size.x + 3, p.y + size.y + 2),
                          IM_COL32(0, 0, 0, 180), 3.0f);
         d->AddText(p, IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
     }
     if (measureFirst_)
         if (const auto a = rays.project(*measureFirst_)) {
-            const ImVec2 p(float(a->x), float(a->y));
+            const ImVec2 p = ui(a->x, a->y);
             d->AddCircleFilled(p, 4.0f,
                                IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255));
             d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 1.5f);
         }
     if (slicePick_)
         if (const auto a = rays.project(slicePick_->world)) {  // the slice's click, seen in 3D
-            const ImVec2 p(float(a->x), float(a->y));
+            const ImVec2 p = ui(a->x, a->y);
             d->AddCircle(p, 5.0f, IM_COL32(0, 0, 0, 255), 12, 3.0f);
             d->AddCircle(p, 5.0f, IM_COL32(80, 230, 255, 255), 12, 1.5f);
         }
     if (recording_) {
         char rec[64];
         std::snprintf(rec, sizeof rec, "REC  %zu views", path_.size());
-        d->AddText(ImVec2(float(camera_.width) - 110.0f, 8.0f), IM_COL32(255, 70, 60, 255), rec);
+        d->AddText(ImVec2(ui(camera_.width, 0).x - 110.0f, 8.0f), IM_COL32(255, 70, 60, 255), rec);
     }
     if (measuring_) {
         const char* text =
             measureFirst_ ? "measuring: click the second point" : "measuring: click the first point";
-        d->AddText(ImVec2(8.0f, float(camera_.height) - 22.0f),
+        d->AddText(ImVec2(8.0f, ui(0, camera_.height).y - 22.0f),
                    IM_COL32(kMeasureColour[0], kMeasureColour[1], kMeasureColour[2], 255), text);
     }
 }
@@ -1504,7 +1547,7 @@ void Viewer::updateSlice()
         sliceDirty_ = true;
     }
     const CutPlaneSpec& cut = scene_.cuts[std::size_t(selected_)];
-    const int size = std::max(64, layout_.panelWidth - 40);
+    const int size = std::max(64, layout_.panelWidth - int(std::lround(40 * uiScale_)));
     // Oriented as the view sees the plane; a turn of the view re-orients it
     // once the drag is over (not every frame of an orbit).
     const bool viewTurned = drag_ == Drag::None && !(camera_ == sliceCamera_);
@@ -1606,19 +1649,23 @@ void Viewer::drawSlicePanel()
         sliceDirty_ = true;
     }
     noteWidget("slice-auto");
-    const float s = float(sliceSize_);
-    ImGui::Image(ImTextureID(std::intptr_t(sliceQuad_->texture())), ImVec2(s, s));
+    // Shown 1:1 in pixels; o, s and the mouse below are ImGui's units.
+    const ImVec2 units = ui(sliceSize_, sliceSize_);
+    const float s = units.x;
+    ImGui::Image(ImTextureID(std::intptr_t(sliceQuad_->texture())), units);
     noteWidget("slice");
     const ImVec2 o = ImGui::GetItemRectMin();
     if (ImGui::IsItemHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
         const ImVec2 mp = ImGui::GetMousePos();
-        slicePick(mp.x - o.x, mp.y - o.y);
-        if (opt_.scripted) printSlicePick(mp.x - o.x, mp.y - o.y);
+        const double sx = (mp.x - o.x) * px_.x, sy = (mp.y - o.y) * px_.y;  // slice pixels
+        slicePick(sx, sy);
+        if (opt_.scripted) printSlicePick(sx, sy);
     }
     ImDrawList* d = ImGui::GetWindowDrawList();
     // The crosshair follows the 3D pick: its point projected onto the plane.
     if (pick_.what != Pick::What::Nothing) {
-        const glm::dvec2 q = sliceFrame_.pixel(pick_.world);
+        const glm::dvec2 qp = sliceFrame_.pixel(pick_.world);
+        const ImVec2 q = ui(qp.x, qp.y);
         if (q.x >= 0 && q.y >= 0 && q.x < s && q.y < s) {
             const ImU32 c = IM_COL32(255, 230, 80, 230);
             d->AddLine(ImVec2(o.x + float(q.x), o.y), ImVec2(o.x + float(q.x), o.y + s), c);
@@ -1627,8 +1674,9 @@ void Viewer::drawSlicePanel()
         ImGui::Text("3D pick %.3g from the plane", sliceFrame_.distance(pick_.world));
     }
     if (slicePick_) {
-        const glm::dvec2 q = sliceFrame_.pixel(slicePick_->world);
-        d->AddCircle(ImVec2(o.x + float(q.x), o.y + float(q.y)), 4.0f, IM_COL32(80, 230, 255, 255), 12, 2.0f);
+        const glm::dvec2 qp = sliceFrame_.pixel(slicePick_->world);
+        const ImVec2 q = ui(qp.x, qp.y);
+        d->AddCircle(ImVec2(o.x + q.x, o.y + q.y), 4.0f, IM_COL32(80, 230, 255, 255), 12, 2.0f);
         ImGui::Text("slice pick (%.4g, %.4g, %.4g)\ndensity %.5g", slicePick_->world.x, slicePick_->world.y,
                     slicePick_->world.z, double(slicePick_->density));
         const Pick& seen = slicePick_->seen;
@@ -1763,9 +1811,9 @@ void Viewer::drawHint()
                           "c  cut\nb  box\nh  help"}) {
         text = t;
         size = ImGui::CalcTextSize(t);
-        if (size.x + 2 * pad <= float(camera_.width)) break;
+        if (size.x + 2 * pad <= ui(camera_.width, 0).x) break;
     }
-    const float x = std::max(0.0f, 0.5f * (float(camera_.width) - size.x) - pad), y = 8.0f;
+    const float x = std::max(0.0f, 0.5f * (ui(camera_.width, 0).x - size.x) - pad), y = 8.0f;
     ImDrawList* d = ImGui::GetForegroundDrawList();
     d->AddRectFilled(ImVec2(x, y), ImVec2(x + size.x + 2 * pad, y + size.y + 2 * pad), IM_COL32(0, 0, 0, 170),
                      4.0f);

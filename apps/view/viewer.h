@@ -20,7 +20,10 @@ struct ViewerOptions {
     std::filesystem::path saveFile = "isocut-view-scene.json";  // ctrl+s
     std::vector<ScriptEvent> script;                            // replayed when scripted
     bool scripted = false;
-    int panelWidth = 340;
+    int panelWidth = 340;  // at content scale 1
+    // Text and panel size (viewer/layout.h, HiDPI): 0 = the monitor's content
+    // scale as GLFW reports it (X11: Xft.dpi / 96).
+    double uiScale = 0.0;
 };
 
 // Opens the window, runs until closed (or the script ends) and returns the

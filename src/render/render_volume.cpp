@@ -222,14 +222,20 @@ ValueRange RenderVolume::densityCapRange() const
         const std::uint64_t leafVoxels = tree.leafCount() * openvdb::FloatTree::LeafNodeType::SIZE;
         const std::uint64_t stride = std::max<std::uint64_t>(1, leafVoxels / 1000000);
         std::vector<std::pair<float, std::uint64_t>> above;  // value, voxels it stands for
+        // Every stride-th leaf voxel in leaf order (i counts them all), stepped
+        // to directly rather than tested one by one.
+        constexpr std::uint64_t kLeafSize = openvdb::FloatTree::LeafNodeType::SIZE;
         std::uint64_t i = 0;
-        for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
+        for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf, i += kLeafSize) {
             const float* v = leaf->buffer().data();
-            for (openvdb::Index n = 0; n < openvdb::FloatTree::LeafNodeType::SIZE; ++n, ++i)
-                if (i % stride == 0 && v[n] > lo) above.emplace_back(v[n], stride);
+            for (std::uint64_t n = (stride - i % stride) % stride; n < kLeafSize; n += stride)
+                if (v[n] > lo) above.emplace_back(v[n], stride);
         }
-        for (auto it = tree.cbeginValueAll(); it; ++it)
-            if (!it.isVoxelValue() && *it > lo) above.emplace_back(*it, it.getVoxelCount());
+        // The tiles alone: the iterator stops above the leaf level.
+        auto it = tree.cbeginValueAll();
+        it.setMaxDepth(openvdb::FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
+        for (; it; ++it)
+            if (*it > lo) above.emplace_back(*it, it.getVoxelCount());
         float hi = lo + 1;
         if (!above.empty()) {
             std::sort(above.begin(), above.end());

@@ -1,6 +1,7 @@
 #include "viewer/layout.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace isocut {
 
@@ -19,6 +20,22 @@ WindowSize windowFor(int imageWidth, int imageHeight, bool panel, int panelWidth
 {
     const int pw = panel ? std::max(0, panelWidth) : 0;
     return {std::max(kMinImageSide, imageWidth) + pw, std::max(kMinImageSide, imageHeight)};
+}
+
+PixelScale pixelScale(int windowWidth, int windowHeight, int framebufferWidth, int framebufferHeight)
+{
+    PixelScale s;
+    if (windowWidth > 0 && windowHeight > 0 && framebufferWidth > 0 && framebufferHeight > 0) {
+        s.x = double(framebufferWidth) / double(windowWidth);
+        s.y = double(framebufferHeight) / double(windowHeight);
+    }
+    return s;
+}
+
+int panelPixels(int panelWidth, double contentScale)
+{
+    const double scale = std::isfinite(contentScale) && contentScale > 1.0 ? contentScale : 1.0;
+    return int(std::lround(double(std::max(0, panelWidth)) * scale));
 }
 
 }  // namespace isocut

@@ -5,6 +5,15 @@
 // a panel toggle changes the camera's width and height and recasts at the new
 // size. GL-free: the viewer asks for a layout whenever the framebuffer size or
 // the panel changes.
+//
+// HiDPI. Everything here is in framebuffer pixels. Two things differ on a
+// high-density screen: the window system may count the window and the mouse
+// in units of several pixels (macOS, scaled Wayland: PixelScale, found from
+// the window's and the framebuffer's sizes), and the desktop asks for larger
+// text and controls (X11's Xft.dpi, Windows' scaling: GLFW's content scale).
+// The image stays 1:1 in pixels; the panel grows with the content scale
+// (panelPixels), and ImGui, which works in window units, gets its fonts
+// scaled by content scale / PixelScale.
 #pragma once
 
 namespace isocut {
@@ -29,5 +38,16 @@ struct WindowSize {
     int width = 0, height = 0;
 };
 WindowSize windowFor(int imageWidth, int imageHeight, bool panel, int panelWidth);
+
+// Framebuffer pixels per window unit, along each axis (1 where the two
+// agree, or while either size is zero: a minimised window).
+struct PixelScale {
+    double x = 1.0, y = 1.0;
+};
+PixelScale pixelScale(int windowWidth, int windowHeight, int framebufferWidth, int framebufferHeight);
+
+// The panel's width in pixels for a width in unscaled units and a content
+// scale (values below 1 or not finite count as 1).
+int panelPixels(int panelWidth, double contentScale);
 
 }  // namespace isocut

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 
 using namespace isocut;
@@ -141,6 +143,36 @@ TEST(RenderVolume, DensityCapRangeIsTheThresholdToThe99thPercentileAbove)
     // 3600 values above, sorted in fours: element 3564 is value 100 + 3564 / 4 = 991.
     EXPECT_EQ(r.hi, 991.0f);
     EXPECT_EQ(vol.densityCapRange().hi, r.hi);  // kept, not recomputed differently
+}
+
+// Tiles stand for all their voxels: the range of a grid whose constant blocks
+// are tiles is the range of the same values held voxel by voxel (both under
+// a million leaf voxels, so every voxel counts), and the 99th percentile
+// computed here by brute force over the dense values.
+TEST(RenderVolume, DensityCapRangeCountsATileAsItsVoxels)
+{
+    // 64^3: a constant half above T (tiles once pruned) beside a varied half.
+    DenseVolume v;
+    v.dims = {64, 64, 64};
+    v.values.resize(64 * 64 * 64);
+    for (int z = 0; z < 64; ++z)
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x)
+                v.values[std::size_t(x + 64 * (y + 64 * z))] =
+                    x < 32 ? 700.f : float(400 + (x - 32) * 13 + y * 3) + 0.5f * float(z);
+    const float T = 500.f;
+    const RenderVolume pruned(makeDensityGrid(v), {T});
+    const RenderVolume leaves(makeDensityGrid(v, ConstantBlocks::Leaves), {T});
+    ASSERT_LT(pruned.density().tree().leafCount(), leaves.density().tree().leafCount());
+    ASSERT_LE(leaves.density().tree().leafCount() * 512, 1000000u);
+    std::vector<float> above;
+    for (float x : v.values)
+        if (x > T) above.push_back(x);
+    ASSERT_FALSE(above.empty());
+    std::sort(above.begin(), above.end());
+    const float want = std::max(T + 1, above[above.size() * 99 / 100]);
+    EXPECT_EQ(leaves.densityCapRange().hi, want);
+    EXPECT_EQ(pruned.densityCapRange().hi, want);
 }
 
 // Constant blocks held as tiles: the renderer reads the same samples and draws

@@ -231,6 +231,35 @@ std::vector<double> numbersAfter(const std::string& line, const std::string& wor
 
 }  // namespace
 
+// HiDPI as X11 has it (a content scale, the framebuffer in window units):
+// the panel and its text grow, the image stays 1:1 and is isocut-render's.
+TEST(ViewSession, AUiScaleGrowsThePanelAndKeepsTheImage)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "scale.txt";
+    std::ofstream(script) << "wait-cast\nscreenshot img\nwindow-shot win\nquit\n";
+    const Session s = runViewer({"-g", "torus:res=48", "--size", "160x120", "--ui-scale", "2", "--script",
+                                 script.string(), "--out", dir.string()},
+                                dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    const Rgb8Image win = readRgb8(dir / "win.png"), img = readRgb8(dir / "img.png");
+    EXPECT_EQ(win.width, 160 + 2 * 340);
+    EXPECT_EQ(img.width, 160);
+    EXPECT_EQ(img.height, 120);
+    const auto r =
+        runApp("isocut-render", {(dir / "img.json").string(), "-o", (dir / "ref.png").string(), "-q"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readRgb8(dir / "ref.png"), img);
+    // The panel's title bar is twice as tall: its colour reaches row 30 at
+    // scale 2 (ImGui's default title bar is 19 rows at scale 1).
+    const std::uint8_t* title = win.pixel(160 + 100, 30);
+    const std::uint8_t* body = win.pixel(160 + 100, 60);
+    EXPECT_NE(std::vector<std::uint8_t>(title, title + 3), std::vector<std::uint8_t>(body, body + 3));
+    EXPECT_EQ(s.err.find("--ui-scale"), std::string::npos);
+    const Session bad = runViewer({"--ui-scale", "9", "--script", script.string()}, dir);
+    EXPECT_NE(bad.exitCode, 0);
+}
+
 TEST(ViewSession, PicksReportTheSurfaceOrCapUnderTheMouse)
 {
     // The generated sphere (radius 0.75, value = 0.75 - |p|) with a keep cut
@@ -519,7 +548,8 @@ TEST(ViewSession, BenchOrbitTurnsTheViewAndTimesEachFullFrame)
 
 // A moving view shows images cast directly with the cut, and the hit buffer
 // follows once it rests: the default scene (shells, a carved corner, caps)
-// turned with the buffer held back shows the image pass; a cut added then is
+// turned with the buffer held back shows the image pass; a cut added then (at
+// the ball under the mouse, capping the shell around it) is
 // cast into a new image, and that is the same picture, pixel for pixel, as
 // the buffer's extraction after the release.
 TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
@@ -547,7 +577,8 @@ TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
         EXPECT_EQ(a, b);
         EXPECT_EQ(a.find("nothing"), std::string::npos) << a;
     }
-    EXPECT_NE(s.out.find("pick 100 70: cap"), std::string::npos) << s.out;  // on the new cut's face
+    EXPECT_NE(s.out.find("pick 60 50: cap of shell on cut 3"), std::string::npos)
+        << s.out;  // the new cut's face
     EXPECT_NE(s.out.find("cut.png (image pass)"), std::string::npos) << s.out;
     const Rgb8Image moving = readRgb8(dir / "moving.png"), cut = readRgb8(dir / "cut.png"),
                     rest = readRgb8(dir / "rest.png");
