@@ -72,7 +72,8 @@ TEST(DefaultScene, CarvesACornerOfTheShellThatHoldsTheWholeBall)
     // The T = 0 sphere around the ball lies wholly in the region: for each
     // plane, the farthest point of the sphere towards its kept side is still
     // on the carved side.
-    const auto& f = std::get<NestedSpheresField>(parseGeneratorSpec(s.volume.generate).field);
+    const GeneratorSpec g = parseGeneratorSpec(s.volume.generate);
+    const auto& f = std::get<NestedSpheresField>(g.field);
     const double r = f.surfaceRadii(0.0)[0];
     const glm::dvec3 centre(f.centre.x(), f.centre.y(), f.centre.z());
     for (const CutPlaneSpec& c : s.cuts)
