@@ -302,7 +302,11 @@ int main(int argc, char** argv)
         setFlatBitsBudget(std::size_t(flatBudgetMb * double(1 << 20)));
         auto t0 = Clock::now();
         Scene scene;
-        if (!sceneFile.empty()) scene = loadScene(sceneFile, fs::current_path());
+        // The scene's relative outputs (depth, hits, buffer) go beside the
+        // image -o names, not into whatever directory the command ran in.
+        if (!sceneFile.empty())
+            scene = loadScene(sceneFile, output.empty() ? fs::current_path()
+                                                        : fs::absolute(fs::path(output)).parent_path());
         applyOverrides(scene, overrides);
         if (scale < 1 || scale > 16) throw Error("--scale " + std::to_string(scale) + ": expected 1..16");
         if (long(scene.camera.width) * scale > 65536 || long(scene.camera.height) * scale > 65536)

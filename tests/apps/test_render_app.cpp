@@ -89,6 +89,24 @@ TEST(RenderApp, SmallSceneRenders)
     EXPECT_EQ(readText(dir / "hits.csv").rfind("ray,t,x,y,z,nx,ny,nz,surface\n", 0), 0u);
 }
 
+// The scene's own relative outputs land beside the image -o names, not in
+// the directory the command runs in.
+TEST(RenderApp, TheScenesOtherOutputsGoBesideTheImageGiven)
+{
+    const fs::path dir = scratchDir();
+    const fs::path out = dir / "elsewhere";
+    fs::create_directories(out);
+    writeText(dir / "scene.json", smallScene(",\n  \"output\": { \"image\": \"scene-image.png\", "
+                                             "\"depth\": \"beside-depth-9f3.exr\" }"));
+    const auto r = runApp("isocut-render", {(dir / "scene.json").string(), "-o", (out / "x.png").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_GT(fs::file_size(out / "x.png"), 0u);
+    EXPECT_GT(fs::file_size(out / "beside-depth-9f3.exr"), 0u);
+    EXPECT_FALSE(fs::exists(fs::current_path() / "beside-depth-9f3.exr"));
+    EXPECT_FALSE(fs::exists(dir / "beside-depth-9f3.exr"));
+    EXPECT_FALSE(fs::exists(out / "scene-image.png"));  // -o replaces the scene's image
+}
+
 TEST(RenderApp, MissingSceneFile)
 {
     const fs::path dir = scratchDir();
