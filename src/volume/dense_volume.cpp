@@ -58,17 +58,20 @@ NonFiniteReport findNonFinite(const DenseVolume& v)
     return r;
 }
 
+std::string nonFiniteMessage(const std::string& source, const NonFiniteReport& r)
+{
+    std::ostringstream os;
+    os << source << ": " << r.count << " NaN/Inf voxel" << (r.count > 1 ? "s" : "") << ", the first at ("
+       << r.first[0] << "," << r.first[1] << "," << r.first[2]
+       << "); pass --replace-nonfinite VALUE to replace them";
+    return os.str();
+}
+
 void handleNonFinite(DenseVolume& v, const float* replacement)
 {
     const NonFiniteReport r = findNonFinite(v);
     if (r.count == 0) return;
-    if (!replacement) {
-        std::ostringstream os;
-        os << v.source << ": " << r.count << " NaN/Inf voxel" << (r.count > 1 ? "s" : "")
-           << ", the first at (" << r.first[0] << "," << r.first[1] << "," << r.first[2]
-           << "); pass --replace-nonfinite VALUE to replace them";
-        throw Error(os.str());
-    }
+    if (!replacement) throw Error(nonFiniteMessage(v.source, r));
     for (float& x : v.values)
         if (!std::isfinite(x)) x = *replacement;
 }

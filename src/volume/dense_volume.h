@@ -58,6 +58,9 @@ struct NonFiniteReport {
 };
 NonFiniteReport findNonFinite(const DenseVolume& v);
 
+// The refusal of a volume holding NaN or Inf: source, the count, the first.
+std::string nonFiniteMessage(const std::string& source, const NonFiniteReport& r);
+
 // Throws isocut::Error naming the count and first coordinate when v holds NaN or
 // Inf, unless replacement is given, in which case those voxels take that value.
 void handleNonFinite(DenseVolume& v, const float* replacement);

@@ -28,6 +28,8 @@ bool sameBits(float a, float b)
     return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
 }
 
+}  // namespace
+
 // A level-1 internal node (16^3 tiles of 8^3) whose tiles are all active and
 // bitwise one value becomes one 128^3 tile. openvdb::tools::prune would
 // compare with a tolerance, under which +0 equals -0; a read must return the
@@ -50,8 +52,6 @@ void mergeConstantNodes(openvdb::FloatTree& tree)
     // After the scan: addTile deletes the node it replaces.
     for (const auto& [origin, value] : merged) tree.addTile(2, origin, value, true);
 }
-
-}  // namespace
 
 openvdb::math::Transform::Ptr transformOf(const DenseVolume& v)
 {

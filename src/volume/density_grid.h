@@ -40,6 +40,11 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v,
 openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, const openvdb::Coord& offset,
                                         ConstantBlocks constant = ConstantBlocks::Tiles);
 
+// makeDensityGrid's last step, for a grid built in parts (volume/open_volume's
+// slabs): every 128^3 node whose 8^3 entries are all active tiles of one
+// value (bitwise) becomes one active 128^3 tile.
+void mergeConstantNodes(openvdb::FloatTree& tree);
+
 // Index box of the cubes a grid defines: every cube whose eight corners lie in
 // the grid's active voxel bounding box. Empty (CoordBBox()) when there are none.
 openvdb::CoordBBox cubeDomain(const openvdb::FloatGrid& density);

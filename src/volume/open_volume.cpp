@@ -14,9 +14,11 @@
 
 #include <openvdb/tree/LeafManager.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <regex>
 
 namespace isocut {
@@ -60,6 +62,51 @@ std::string extensionOf(const fs::path& path)
     std::string ext = lower(path.extension().string());
     if (ext == ".gz") ext = lower(path.stem().extension().string()) + ext;
     return ext;
+}
+
+// An uncompressed raw file is read a slab of whole leaf layers (8 slices)
+// at a time, each slab built into its part of the grid and merged in, so the
+// dense floats never sit in memory whole beside the grid they become: a
+// 512x512x2000 CT's 2 GB of floats is read through 64 MB (slabBytes). The
+// grid is the one makeDensityGrid builds from the whole volume, node for node
+// and value for value: its background is the volume's minimum, so every
+// inactive value (the outside of partial leaves, the untouched tiles of
+// internal nodes) is set to it once all slabs are in, and 128^3 nodes of one
+// constant are merged then, when they are whole. NaN/Inf are counted over
+// the whole file and refused (or replaced) as a whole read would.
+openvdb::FloatGrid::Ptr readRawInSlabs(const fs::path& path, const RawLayout& layout,
+                                       std::optional<float> replaceNonFinite, std::size_t slabBytes)
+{
+    const int nx = int(layout.dims[0]), ny = int(layout.dims[1]), nz = int(layout.dims[2]);
+    const std::size_t layer = std::size_t(nx) * std::size_t(ny) * sizeof(float) * 8;
+    const int slab =
+        int(std::min<std::size_t>(std::size_t(nz) + 7, 8 * std::max<std::size_t>(1, slabBytes / layer)));
+    // Without a replacement, non-finite voxels are read as NaN and counted.
+    const float keep = replaceNonFinite.value_or(std::numeric_limits<float>::quiet_NaN());
+    NonFiniteReport bad;
+    float lo = std::numeric_limits<float>::infinity();
+    openvdb::FloatGrid::Ptr grid;
+    for (int z0 = 0; z0 < nz; z0 += slab) {
+        const int n = std::min(slab, nz - z0);
+        DenseVolume v = readRawBox(path, layout, {0, 0, z0}, {nx, ny, n}, keep);
+        if (!replaceNonFinite) {
+            const NonFiniteReport r = findNonFinite(v);
+            if (r.count && !bad.count) bad.first = {r.first[0], r.first[1], r.first[2] + z0};
+            bad.count += r.count;
+            if (bad.count) continue;  // refused below; the count goes on
+        }
+        lo = std::min(lo, valueRange(v).min);
+        openvdb::FloatGrid::Ptr part = makeDensityGrid(v, openvdb::Coord(0, 0, z0));
+        if (!grid)
+            grid = part;
+        else
+            grid->tree().merge(part->tree(), openvdb::MERGE_ACTIVE_STATES);
+    }
+    if (bad.count) throw Error(nonFiniteMessage(path.string(), bad));
+    grid->tree().root().setBackground(lo, false);
+    for (auto it = grid->tree().beginValueOff(); it; ++it) it.setValue(lo);
+    mergeConstantNodes(grid->tree());
+    return grid;
 }
 
 // The raw layout one rule gives (VolumeRequest::raw): what the caller
@@ -170,6 +217,13 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         if (req.clip) {
             clipIn(layout.dims);
             v = readRawBox(req.path, layout, box.lo, box.dims, req.replaceNonFinite);
+        } else if (isPlainRaw(req.path, layout)) {
+            RawLayout stated = layout;
+            if (req.spacing) stated.spacing = *req.spacing;
+            openvdb::FloatGrid::Ptr grid =
+                readRawInSlabs(req.path, stated, req.replaceNonFinite, req.slabBytes);
+            applyInside(*grid, req.inside);
+            return grid;
         } else {
             v = readRaw(req.path, layout, req.replaceNonFinite);
         }

@@ -44,6 +44,10 @@ struct VolumeRequest {
     bool keepTilt = false;
     // NIfTI 4-D files: the volume to read (0-based); required when there are several.
     std::optional<long long> frame;
+    // An uncompressed raw file is read through at most this many bytes of
+    // floats at a time (whole 8-slice layers, at least one), never whole:
+    // memory follows the grid, not the file (issue 14).
+    std::size_t slabBytes = std::size_t(64) << 20;
     // Replaces the spacing the file states or the layout gives (not for VDB).
     std::optional<std::array<double, 3>> spacing;
     // Only these voxels (index space; a brick of the volume, distrib/), each at

@@ -86,6 +86,19 @@ DenseVolume readRaw(const fs::path& path, const RawLayout& layout, std::optional
     return v;
 }
 
+bool isPlainRaw(const fs::path& path, const RawLayout& layout)
+{
+    const std::size_t bpv = bytesPerVoxel(layout.type);
+    const std::size_t count = checkedVoxelCount(layout.dims, bpv, path.string());
+    const std::uint64_t expected = layout.headerBytes + std::uint64_t(count) * bpv;
+    if (endsWithGz(path) || fileSize(path) != expected) return false;
+    std::ifstream in(path, std::ios::binary);
+    unsigned char magic[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(magic), 2);
+    // Gzip under a plain name that happens to be the raw size: readRaw decides.
+    return !hasGzipMagic(magic, std::size_t(in.gcount()));
+}
+
 DenseVolume readRawBox(const fs::path& path, const RawLayout& layout, const std::array<int, 3>& lo,
                        const std::array<int, 3>& dims, std::optional<float> replaceNonFinite)
 {
@@ -96,16 +109,8 @@ DenseVolume readRawBox(const fs::path& path, const RawLayout& layout, const std:
     for (int a = 0; a < 3; ++a)
         if (lo[a] < 0 || dims[a] < 1 || lo[a] + dims[a] > layout.dims[std::size_t(a)])
             throw Error(what + ": the box of voxels to read passes the volume's " + dimsText(layout.dims));
-    const std::uint64_t expected = layout.headerBytes + std::uint64_t(count) * bpv;
-    const std::uint64_t size = fileSize(path);
-    bool plain = !endsWithGz(path) && size == expected;
+    const bool plain = isPlainRaw(path, layout);
     std::ifstream in(path, std::ios::binary);
-    if (plain) {
-        unsigned char magic[2] = {0, 0};
-        in.read(reinterpret_cast<char*>(magic), 2);
-        // Gzip under a plain name that happens to be the raw size: let readRaw decide.
-        plain = !hasGzipMagic(magic, std::size_t(in.gcount()));
-    }
     if (!plain) {
         DenseVolume whole = readRaw(path, layout, replaceNonFinite);
         return cropVolume(whole, lo, dims);

@@ -39,6 +39,10 @@ DenseVolume readRaw(const std::filesystem::path& path, const RawLayout& layout,
 // the whole volume's geometry (cropVolume). An uncompressed file of the
 // expected size is read row by row, just those bytes; a compressed one is
 // inflated whole and cropped. The same errors as readRaw, for the box.
+// Whether readRawBox reads just a box's bytes from path: an uncompressed file
+// of exactly the layout's size (no .gz name, no gzip magic).
+bool isPlainRaw(const std::filesystem::path& path, const RawLayout& layout);
+
 DenseVolume readRawBox(const std::filesystem::path& path, const RawLayout& layout,
                        const std::array<int, 3>& lo, const std::array<int, 3>& dims,
                        std::optional<float> replaceNonFinite = std::nullopt);

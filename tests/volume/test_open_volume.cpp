@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <utility>
@@ -73,6 +75,107 @@ TEST(OpenVolume, RawBecomesDensityGridWithSpacing)
 
     req.spacing = std::array<double, 3>{0.5, 0.5, 0.5};  // the request's spacing wins
     EXPECT_EQ(spacingOf(*openVolume(req)), (std::array<double, 3>{0.5, 0.5, 0.5}));
+}
+
+// Every value and node of two grids, in the trees' own order: coordinates,
+// levels, active states and value bits (the background too).
+void expectSameTree(const openvdb::FloatGrid& a, const openvdb::FloatGrid& b)
+{
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(a.background()), std::bit_cast<std::uint32_t>(b.background()));
+    EXPECT_EQ(a.tree().leafCount(), b.tree().leafCount());
+    EXPECT_EQ(a.tree().activeTileCount(), b.tree().activeTileCount());
+    EXPECT_EQ(a.memUsage(), b.memUsage());
+    EXPECT_EQ(a.transform(), b.transform());
+    auto i = a.cbeginValueAll();
+    auto j = b.cbeginValueAll();
+    std::size_t n = 0, differ = 0;
+    for (; i && j; ++i, ++j, ++n)
+        differ += i.getCoord() != j.getCoord() || i.getDepth() != j.getDepth() ||
+                  i.isValueOn() != j.isValueOn() ||
+                  std::bit_cast<std::uint32_t>(*i) != std::bit_cast<std::uint32_t>(*j);
+    EXPECT_FALSE(i) << "the first tree has more values";
+    EXPECT_FALSE(j) << "the second tree has more values";
+    EXPECT_EQ(differ, 0u) << "of " << n;
+}
+
+// 136 x 130 x 264 floats (partial leaves along every axis): a constant
+// 128^3 corner (one tile once merged), constant 8^3 blocks, +0 and -0 apart,
+// and a ramp, so every kind of node meets slab boundaries.
+std::vector<double> slabTestValues(const std::array<long long, 3>& d)
+{
+    std::vector<double> v(std::size_t(d[0] * d[1] * d[2]));
+    for (long long z = 0; z < d[2]; ++z)
+        for (long long y = 0; y < d[1]; ++y)
+            for (long long x = 0; x < d[0]; ++x) {
+                double f = 0.5 * double(x) + 0.25 * double(y) - 0.125 * double(z);
+                if (x < 128 && y < 128 && z < 128)
+                    f = 3.0;
+                else if (z >= 200 && z < 216 && x < 64)
+                    f = (x / 8) % 2 ? 0.0 : -0.0;
+                else if (z >= 240)
+                    f = 7.0 + double((x / 8 + y / 8 + z / 8) % 3);
+                v[std::size_t((z * d[1] + y) * d[0] + x)] = f;
+            }
+    return v;
+}
+
+// An uncompressed raw file is read a slab at a time (VolumeRequest::slabBytes)
+// and merged: the grid is the whole read's, node for node, bit for bit.
+TEST(OpenVolume, ARawFileReadInSlabsIsTheGridOfTheWholeRead)
+{
+    const fs::path file = scratchDir() / "slabs.raw";
+    const std::array<long long, 3> dims{136, 130, 264};
+    writeBytes(file, encode<float>(slabTestValues(dims), ByteOrder::Little));
+    VolumeRequest req;
+    req.path = file;
+    req.raw.dims = dims;
+    req.raw.type = VoxelType::F32;
+    req.raw.spacing = {0.5, 0.5, 1.25};
+    RawLayout layout = req.raw;
+    ASSERT_TRUE(isPlainRaw(file, layout));
+    const openvdb::FloatGrid::Ptr whole = makeDensityGrid(readRaw(file, layout));
+    ASSERT_GT(whole->tree().activeTileCount(), 0u);
+    for (std::size_t bytes :
+         {std::size_t(1), std::size_t(1200000), std::size_t(3000000), std::size_t(64) << 20}) {
+        SCOPED_TRACE(bytes);
+        req.slabBytes = bytes;  // 8, 16, 40 and all 264 slices a slab
+        expectSameTree(*openVolume(req), *whole);
+    }
+}
+
+TEST(OpenVolume, NonFiniteVoxelsOfARawFileReadInSlabsAreCountedOverTheWholeFile)
+{
+    const fs::path file = scratchDir() / "nan.raw";
+    const std::array<long long, 3> dims{20, 12, 40};
+    std::vector<double> v(std::size_t(dims[0] * dims[1] * dims[2]), 1.0);
+    v[std::size_t((17 * 12 + 3) * 20 + 5)] = std::nan("");
+    v[std::size_t((33 * 12 + 0) * 20 + 0)] = std::numeric_limits<double>::infinity();
+    v[std::size_t((39 * 12 + 11) * 20 + 19)] = std::nan("");
+    writeBytes(file, encode<float>(v, ByteOrder::Little));
+    VolumeRequest req;
+    req.path = file;
+    req.raw.dims = dims;
+    req.raw.type = VoxelType::F32;
+    req.slabBytes = 1;  // 8 slices a slab
+    std::string wholeMessage;
+    try {
+        readRaw(file, req.raw);
+    } catch (const Error& e) {
+        wholeMessage = e.what();
+    }
+    ASSERT_NE(wholeMessage.find("3 NaN/Inf voxels, the first at (5,3,17)"), std::string::npos)
+        << wholeMessage;
+    try {
+        openVolume(req);
+        ADD_FAILURE() << "NaN voxels were not refused";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), wholeMessage);
+    }
+    req.replaceNonFinite = -2.0f;
+    const auto replaced = openVolume(req);
+    EXPECT_EQ(replaced->tree().getValue(openvdb::Coord(5, 3, 17)), -2.0f);
+    EXPECT_EQ(replaced->background(), -2.0f);  // the minimum, a replaced voxel's
+    expectSameTree(*replaced, *makeDensityGrid(readRaw(file, req.raw, -2.0f)));
 }
 
 TEST(OpenVolume, RawNeedsDimsUnlessTheNameSaysThem)
