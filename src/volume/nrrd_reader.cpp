@@ -386,12 +386,10 @@ NrrdHeader readNrrdHeader(const fs::path& path)
     return parseHeader(path, headerBytes(path));
 }
 
-DenseVolume readNrrdBox(const fs::path& path, const std::array<int, 3>& lo, const std::array<int, 3>& dims,
-                        std::optional<float> replaceNonFinite)
+std::optional<NrrdRawData> nrrdRawData(const fs::path& path)
 {
     const NrrdHeader h = readNrrdHeader(path);
-    if (h.encoding != NrrdHeader::Encoding::Raw || h.lineSkip != 0)
-        return cropVolume(readNrrd(path, replaceNonFinite), lo, dims);
+    if (h.encoding != NrrdHeader::Encoding::Raw || h.lineSkip != 0) return std::nullopt;
     const fs::path data = h.dataFile.empty() ? path : h.dataFile;
     const std::uint64_t base = h.dataFile.empty() ? h.dataOffset : 0;
     const std::uint64_t voxelBytes =
@@ -402,14 +400,23 @@ DenseVolume readNrrdBox(const fs::path& path, const std::array<int, 3>& lo, cons
         const std::uint64_t size = fileSize(data);
         skip = size >= base + voxelBytes ? size - base - voxelBytes : 0;
     }
-    RawLayout layout;
-    layout.dims = h.sizes;
-    layout.type = h.type;
-    layout.order = h.order;
-    layout.headerBytes = base + skip;
-    layout.spacing = h.spacing;
-    layout.origin = h.origin;
-    DenseVolume v = readRawBox(data, layout, lo, dims, replaceNonFinite);
+    NrrdRawData r;
+    r.file = data;
+    r.layout.dims = h.sizes;
+    r.layout.type = h.type;
+    r.layout.order = h.order;
+    r.layout.headerBytes = base + skip;
+    r.layout.spacing = h.spacing;
+    r.layout.origin = h.origin;
+    return r;
+}
+
+DenseVolume readNrrdBox(const fs::path& path, const std::array<int, 3>& lo, const std::array<int, 3>& dims,
+                        std::optional<float> replaceNonFinite)
+{
+    const std::optional<NrrdRawData> raw = nrrdRawData(path);
+    if (!raw) return cropVolume(readNrrd(path, replaceNonFinite), lo, dims);
+    DenseVolume v = readRawBox(raw->file, raw->layout, lo, dims, replaceNonFinite);
     v.source = path.string();
     return v;
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "volume/dense_volume.h"
+#include "volume/raw_reader.h"
 #include "volume/voxel_type.h"
 
 #include <array>
@@ -44,6 +45,16 @@ NrrdHeader readNrrdHeader(const std::filesystem::path& path);
 // that is missing or of the wrong size (both byte counts), corrupt gzip, and
 // NaN/Inf samples unless replaceNonFinite is given.
 DenseVolume readNrrd(const std::filesystem::path& path, std::optional<float> replaceNonFinite = std::nullopt);
+
+// Where the samples of raw-encoded data without a line skip lie: the file
+// holding them and their layout within it (header bytes, type, order, the
+// geometry). nullopt for gzip, ascii or line-skipped data, which are read
+// whole.
+struct NrrdRawData {
+    std::filesystem::path file;
+    RawLayout layout;
+};
+std::optional<NrrdRawData> nrrdRawData(const std::filesystem::path& path);
 
 // Only the voxels lo .. lo + dims - 1 (a brick, distrib/), with the volume's
 // geometry (cropVolume). Raw-encoded data without a line skip is read row by

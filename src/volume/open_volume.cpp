@@ -64,21 +64,25 @@ std::string extensionOf(const fs::path& path)
     return ext;
 }
 
-// An uncompressed raw file is read a slab of whole leaf layers (8 slices)
-// at a time, each slab built into its part of the grid and merged in, so the
-// dense floats never sit in memory whole beside the grid they become: a
-// 512x512x2000 CT's 2 GB of floats is read through 64 MB (slabBytes). The
-// grid is the one makeDensityGrid builds from the whole volume, node for node
-// and value for value: its background is the volume's minimum, so every
-// inactive value (the outside of partial leaves, the untouched tiles of
-// internal nodes) is set to it once all slabs are in, and 128^3 nodes of one
-// constant are merged then, when they are whole. NaN/Inf are counted over
-// the whole file and refused (or replaced) as a whole read would.
-openvdb::FloatGrid::Ptr readRawInSlabs(const fs::path& path, const RawLayout& layout,
-                                       std::optional<float> replaceNonFinite, std::size_t slabBytes)
+// An uncompressed raw file (or raw-encoded NRRD) is read a slab of whole
+// leaf layers (8 slices) at a time, each slab built into its part of the grid
+// and merged in, so the dense floats never sit in memory whole beside the
+// grid they become: a 512x512x2000 CT's 2 GB of floats is read through 64 MB
+// (slabBytes). The grid is the one makeDensityGrid builds from the whole
+// volume, node for node and value for value: its background is the volume's
+// minimum, so every inactive value (the outside of partial leaves, the
+// untouched tiles of internal nodes) is set to it once all slabs are in, and
+// 128^3 nodes of one constant are merged then, when they are whole. NaN/Inf
+// are counted over the whole file and refused (or replaced) as a whole read
+// would. readSlab(z0, n, keep) reads slices z0 .. z0 + n - 1 with non-finite
+// voxels replaced by keep.
+template <class ReadSlab>
+openvdb::FloatGrid::Ptr readInSlabs(const std::string& source, const std::array<long long, 3>& dims,
+                                    std::optional<float> replaceNonFinite, std::size_t slabBytes,
+                                    ReadSlab&& readSlab)
 {
-    const int nx = int(layout.dims[0]), ny = int(layout.dims[1]), nz = int(layout.dims[2]);
-    const std::size_t layer = std::size_t(nx) * std::size_t(ny) * sizeof(float) * 8;
+    const int nz = int(dims[2]);
+    const std::size_t layer = std::size_t(dims[0]) * std::size_t(dims[1]) * sizeof(float) * 8;
     const int slab =
         int(std::min<std::size_t>(std::size_t(nz) + 7, 8 * std::max<std::size_t>(1, slabBytes / layer)));
     // Without a replacement, non-finite voxels are read as NaN and counted.
@@ -87,8 +91,7 @@ openvdb::FloatGrid::Ptr readRawInSlabs(const fs::path& path, const RawLayout& la
     float lo = std::numeric_limits<float>::infinity();
     openvdb::FloatGrid::Ptr grid;
     for (int z0 = 0; z0 < nz; z0 += slab) {
-        const int n = std::min(slab, nz - z0);
-        DenseVolume v = readRawBox(path, layout, {0, 0, z0}, {nx, ny, n}, keep);
+        DenseVolume v = readSlab(z0, std::min(slab, nz - z0), keep);
         if (!replaceNonFinite) {
             const NonFiniteReport r = findNonFinite(v);
             if (r.count && !bad.count) bad.first = {r.first[0], r.first[1], r.first[2] + z0};
@@ -102,7 +105,7 @@ openvdb::FloatGrid::Ptr readRawInSlabs(const fs::path& path, const RawLayout& la
         else
             grid->tree().merge(part->tree(), openvdb::MERGE_ACTIVE_STATES);
     }
-    if (bad.count) throw Error(nonFiniteMessage(path.string(), bad));
+    if (bad.count) throw Error(nonFiniteMessage(source, bad));
     grid->tree().root().setBackground(lo, false);
     for (auto it = grid->tree().beginValueOff(); it; ++it) it.setValue(lo);
     mergeConstantNodes(grid->tree());
@@ -221,7 +224,11 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
             RawLayout stated = layout;
             if (req.spacing) stated.spacing = *req.spacing;
             openvdb::FloatGrid::Ptr grid =
-                readRawInSlabs(req.path, stated, req.replaceNonFinite, req.slabBytes);
+                readInSlabs(req.path.string(), layout.dims, req.replaceNonFinite, req.slabBytes,
+                            [&](int z0, int n, float keep) {
+                                return readRawBox(req.path, stated, {0, 0, z0},
+                                                  {int(layout.dims[0]), int(layout.dims[1]), n}, keep);
+                            });
             applyInside(*grid, req.inside);
             return grid;
         } else {
@@ -234,6 +241,16 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         if (req.clip) {
             clipIn(readNrrdHeader(req.path).sizes);
             v = readNrrdBox(req.path, box.lo, box.dims, req.replaceNonFinite);
+        } else if (const auto raw = nrrdRawData(req.path); raw && isPlainRaw(raw->file, raw->layout)) {
+            const auto& d = raw->layout.dims;
+            openvdb::FloatGrid::Ptr grid = readInSlabs(
+                req.path.string(), d, req.replaceNonFinite, req.slabBytes, [&](int z0, int n, float keep) {
+                    DenseVolume v = readNrrdBox(req.path, {0, 0, z0}, {int(d[0]), int(d[1]), n}, keep);
+                    if (req.spacing) v.spacing = *req.spacing;
+                    return v;
+                });
+            applyInside(*grid, req.inside);
+            return grid;
         } else {
             v = readNrrd(req.path, req.replaceNonFinite);
         }

@@ -1,6 +1,7 @@
 #include "support/test_support.h"
 #include "test_reader_files.h"
 #include "volume/density_grid.h"
+#include "volume/nrrd_reader.h"
 #include "volume/open_volume.h"
 
 #include <gtest/gtest.h>
@@ -176,6 +177,52 @@ TEST(OpenVolume, NonFiniteVoxelsOfARawFileReadInSlabsAreCountedOverTheWholeFile)
     EXPECT_EQ(replaced->tree().getValue(openvdb::Coord(5, 3, 17)), -2.0f);
     EXPECT_EQ(replaced->background(), -2.0f);  // the minimum, a replaced voxel's
     expectSameTree(*replaced, *makeDensityGrid(readRaw(file, req.raw, -2.0f)));
+}
+
+// The same for raw-encoded NRRD, attached (the header in front) and
+// detached (a data file beside it), with its spacings; a NaN is
+// refused with the whole read's message.
+TEST(OpenVolume, ARawEncodedNrrdReadInSlabsIsTheGridOfTheWholeRead)
+{
+    const fs::path dir = scratchDir();
+    const std::array<long long, 3> dims{136, 130, 264};
+    std::vector<double> values = slabTestValues(dims);
+    const ByteVec data = encode<float>(values, ByteOrder::Little);
+    const std::string head = "NRRD0004\ntype: float\ndimension: 3\nsizes: 136 130 264\nendian: little\n"
+                             "encoding: raw\nspacings: 0.5 0.75 2\n";
+    ByteVec attached(head.begin(), head.end());
+    attached.push_back('\n');
+    attached.insert(attached.end(), data.begin(), data.end());
+    writeBytes(dir / "a.nrrd", attached);
+    writeText(dir / "d.nhdr", head + "data file: d.raw\n");
+    writeBytes(dir / "d.raw", data);
+    for (const char* name : {"a.nrrd", "d.nhdr"}) {
+        SCOPED_TRACE(name);
+        VolumeRequest req;
+        req.path = dir / name;
+        req.slabBytes = 1;  // 8 slices a slab
+        ASSERT_TRUE(nrrdRawData(req.path));
+        expectSameTree(*openVolume(req), *makeDensityGrid(readNrrd(req.path)));
+    }
+    values[std::size_t((100 * 130 + 7) * 136 + 9)] = std::nan("");
+    writeBytes(dir / "d.raw", encode<float>(values, ByteOrder::Little));
+    std::string wholeMessage;
+    try {
+        readNrrd(dir / "d.nhdr");
+    } catch (const Error& e) {
+        wholeMessage = e.what();
+    }
+    ASSERT_NE(wholeMessage.find("1 NaN/Inf voxel, the first at (9,7,100)"), std::string::npos)
+        << wholeMessage;
+    VolumeRequest req;
+    req.path = dir / "d.nhdr";
+    req.slabBytes = 1;
+    try {
+        openVolume(req);
+        ADD_FAILURE() << "a NaN voxel was not refused";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), wholeMessage);
+    }
 }
 
 TEST(OpenVolume, RawNeedsDimsUnlessTheNameSaysThem)
