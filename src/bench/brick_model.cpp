@@ -31,11 +31,6 @@ namespace {
 // A link of 100 Gb/s (InfiniBand EDR, 100 GbE): the model's transfer rate.
 constexpr double kLinkBytesPerSecond = 12.5e9;
 
-CubeBox toBox(const openvdb::CoordBBox& b)
-{
-    return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
-}
-
 }  // namespace
 
 std::vector<Table> runBricks(const BenchOptions& opt)

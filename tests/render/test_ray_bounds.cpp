@@ -101,7 +101,9 @@ void expectBoundsHoldEveryCube(const RenderVolume& v, const Camera& cam, const c
     EXPECT_GT(traced, 0) << name;
     // The bounds are not trivially the whole ray: from afar, the rays around
     // the small volume are culled outright.
-    if (std::strcmp(name, "far and small") == 0) EXPECT_GT(culled, cam.width * cam.height / 2) << name;
+    if (std::strcmp(name, "far and small") == 0) {
+        EXPECT_GT(culled, cam.width * cam.height / 2) << name;
+    }
 }
 
 template <class T> bool sameBits(std::span<const T> a, std::span<const T> b)
