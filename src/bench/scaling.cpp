@@ -9,6 +9,7 @@
 #include "render/render_volume.h"
 #include "transverse/classify.h"
 
+#include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
 
 namespace isocut {
@@ -16,7 +17,9 @@ namespace isocut {
 namespace {
 
 // The volume's density resampled trilinearly to factor times as many
-// voxels per axis (spacing divided by factor, the same world box).
+// voxels per axis (spacing divided by factor, the same world box), with the
+// volume's full index -> world map: column a of it is index axis a's world
+// step, so an oblique volume keeps its axes.
 DenseVolume upsample(const RenderVolume& v, int factor)
 {
     const TreeSamples& s = v.samples();
@@ -24,10 +27,14 @@ DenseVolume upsample(const RenderVolume& v, int factor)
     DenseVolume out;
     for (int a = 0; a < 3; ++a) out.dims[a] = (s.dims()[a] - 1) * factor + 1;
     const glm::dmat4& m = v.indexToWorld();
+    glm::dvec3 o(m[3]);
     for (int a = 0; a < 3; ++a) {
-        out.spacing[a] = m[a][a] / factor;
-        out.origin[a] = m[3][a] + m[a][a] * origin[a];
+        const glm::dvec3 step(m[a]);
+        out.spacing[a] = glm::length(step) / factor;
+        for (int c = 0; c < 3; ++c) out.axes[std::size_t(a)][std::size_t(c)] = step[c] / glm::length(step);
+        o += step * double(origin[a]);
     }
+    for (int c = 0; c < 3; ++c) out.origin[std::size_t(c)] = o[c];
     out.values.resize(out.voxelCount());
     tbb::parallel_for(0, out.dims[2], [&](int k) {
         SampleReader r(s);
