@@ -36,9 +36,9 @@ CubeCorners CubeNeighbourhood::corners() const
     return c;
 }
 
-openvdb::math::Vec3d paperGradient(const CubeNeighbourhood& n, openvdb::math::Vec3d p)
+CornerGradients cornerGradients(const CubeNeighbourhood& n)
 {
-    openvdb::math::Vec3d g(0, 0, 0);
+    CornerGradients c;
     for (int b = 0; b < 8; ++b) {
         const int i = b & 1, j = (b >> 1) & 1, k = (b >> 2) & 1;
         const float here = n.at(i, j, k);
@@ -48,10 +48,25 @@ openvdb::math::Vec3d paperGradient(const CubeNeighbourhood& n, openvdb::math::Ve
                                      n.border & BorderLowY, n.border & BorderHighY);
         const double gz = difference(n.at(i, j, -1), here, n.at(i, j, 1 - k), n.at(i, j, 2), k,
                                      n.border & BorderLowZ, n.border & BorderHighZ);
+        c.g[b] = openvdb::math::Vec3d(gx, gy, gz);
+    }
+    return c;
+}
+
+openvdb::math::Vec3d blendCornerGradients(const CornerGradients& c, openvdb::math::Vec3d p)
+{
+    openvdb::math::Vec3d g(0, 0, 0);
+    for (int b = 0; b < 8; ++b) {
+        const int i = b & 1, j = (b >> 1) & 1, k = (b >> 2) & 1;
         const double w = (i ? p.x() : 1 - p.x()) * (j ? p.y() : 1 - p.y()) * (k ? p.z() : 1 - p.z());
-        g += w * openvdb::math::Vec3d(gx, gy, gz);
+        g += w * c.g[b];
     }
     return g;
+}
+
+openvdb::math::Vec3d paperGradient(const CubeNeighbourhood& n, openvdb::math::Vec3d p)
+{
+    return blendCornerGradients(cornerGradients(n), p);
 }
 
 openvdb::math::Vec3d surfaceNormal(openvdb::math::Vec3d gradient, openvdb::math::Vec3d rayDir)

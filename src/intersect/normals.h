@@ -54,6 +54,16 @@ struct CubeNeighbourhood {
 // The paper's gradient at cube-local point p.
 openvdb::math::Vec3d paperGradient(const CubeNeighbourhood& n, openvdb::math::Vec3d p);
 
+// The same in two steps: the central differences at the cube's eight corners
+// (a property of the cube alone, so hits in one cube can share them), then
+// their trilinear blend at p. blendCornerGradients(cornerGradients(n), p) is
+// paperGradient(n, p), bit for bit.
+struct CornerGradients {
+    openvdb::math::Vec3d g[8];  // corner b = (b&1, (b>>1)&1, (b>>2)&1)
+};
+CornerGradients cornerGradients(const CubeNeighbourhood& n);
+openvdb::math::Vec3d blendCornerGradients(const CornerGradients& c, openvdb::math::Vec3d p);
+
 // The outward unit normal for an index-space gradient: −gradient / |gradient|.
 // Where the gradient vanishes (flat cube, saddle point) or is not finite, the
 // normal faces back along the ray, −rayDir / |rayDir|, so the point shades as

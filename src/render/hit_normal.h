@@ -13,7 +13,8 @@ namespace isocut {
 
 inline openvdb::math::Vec3d indexGradient(SampleReader& samples, NormalMethod method, const SurfaceHit& hit)
 {
-    if (method == NormalMethod::Paper) return paperGradient(samples.neighbourhood(hit.cube), hit.local);
+    if (method == NormalMethod::Paper)
+        return blendCornerGradients(samples.cornerGradients(hit.cube), hit.local);
     return trilinearGradient(samples.corners(hit.cube), hit.local);
 }
 

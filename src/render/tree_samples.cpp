@@ -165,6 +165,21 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
     return n;
 }
 
+const CornerGradients& SampleReader::cornerGradients(const std::array<int, 3>& c)
+{
+    if (!gradients_) gradients_ = std::make_unique<std::array<GradientEntry, kGradientEntries>>();
+    const unsigned h =
+        (unsigned(c[0]) * 73856093u ^ unsigned(c[1]) * 19349663u ^ unsigned(c[2]) * 83492791u) &
+        unsigned(kGradientEntries - 1);
+    GradientEntry& e = (*gradients_)[h];
+    if (!e.valid || e.cube != c) {
+        e.g = isocut::cornerGradients(neighbourhood(c));
+        e.cube = c;
+        e.valid = true;
+    }
+    return e.g;
+}
+
 float SampleReader::trilinear(double x, double y, double z)
 {
     const TreeSamples& s = *samples_;

@@ -90,6 +90,12 @@ class SampleReader {
     // Trilinear value at an index-space point, clamped to the domain.
     float trilinear(double x, double y, double z);
 
+    // The paper's corner gradients of cube c (intersect/normals.h), from its
+    // neighbourhood. Kept for the last cubes asked about (a small
+    // direct-mapped cache): at 1024² a cube holds the hits of a dozen
+    // neighbouring pixels, which share them.
+    const CornerGradients& cornerGradients(const std::array<int, 3>& c);
+
   private:
     // A leaf's values: p[offset & mask], mask 511 for a leaf buffer, 0 for a
     // tile or the background (p then points at its one value).
@@ -175,7 +181,15 @@ class SampleReader {
     void fetch(Block& b, int i);
     void fill(Entry& e, int ox, int oy, int oz);
 
+    struct GradientEntry {
+        std::array<int, 3> cube{1, 0, 0};  // x = 1 with valid false: empty
+        bool valid = false;
+        CornerGradients g;
+    };
+    static constexpr int kGradientEntries = 64;
+
     const TreeSamples* samples_;
+    std::unique_ptr<std::array<GradientEntry, kGradientEntries>> gradients_;  // made on first use
     // Not registered with the tree (IsSafe = false): readers live in threads
     // and caches the tree does not know of; the tree is const while read.
     openvdb::tree::ValueAccessor<const openvdb::FloatTree, false> acc_;

@@ -136,6 +136,39 @@ TEST(TreeSamples, EveryCubeOfAnAwkwardGridReadsTheDenseCopysFloats)
     expectSameTrilinear(grid, 20000);
 }
 
+// The paper's corner gradients a reader keeps for recent cubes are those of
+// the dense copy's neighbourhood, in any order of asking (repeats, cubes that
+// share a cache slot, evictions), and their blend is paperGradient's.
+TEST(TreeSamples, CachedCornerGradientsAreTheDenseNeighbourhoodsBitForBit)
+{
+    const auto grid = awkwardGrid();
+    const DenseCopy d(*grid);
+    const TreeSamples s(grid);
+    std::vector<std::array<int, 3>> cubes = cubesIn(d);
+    std::mt19937 rng(11);
+    std::vector<std::array<int, 3>> asked;
+    for (int i = 0; i < 20000; ++i) {
+        // Runs of the same cube (neighbouring pixels' hits) between random jumps.
+        const auto& c = cubes[rng() % cubes.size()];
+        for (int k = int(rng() % 4); k >= 0; --k) asked.push_back(c);
+    }
+    SampleReader r(s);
+    std::size_t bad = 0;
+    for (const auto& c : asked) {
+        const CornerGradients& got = r.cornerGradients(c);
+        const CornerGradients want = cornerGradients(d.neighbourhood(c));
+        for (int b = 0; b < 8; ++b)
+            for (int a = 0; a < 3; ++a)
+                bad +=
+                    std::bit_cast<std::uint64_t>(got.g[b][a]) != std::bit_cast<std::uint64_t>(want.g[b][a]);
+        const openvdb::math::Vec3d p(0.25, 0.5, 0.875);
+        const openvdb::math::Vec3d x = blendCornerGradients(got, p), y = paperGradient(d.neighbourhood(c), p);
+        for (int a = 0; a < 3; ++a)
+            bad += std::bit_cast<std::uint64_t>(x[a]) != std::bit_cast<std::uint64_t>(y[a]);
+    }
+    EXPECT_EQ(bad, 0u);
+}
+
 TEST(TreeSamples, PrunedConstantBlocksReadAsTheirVoxels)
 {
     const auto grid = makeDensityGrid(testing::constantRegionsVolume());
