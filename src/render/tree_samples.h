@@ -182,8 +182,8 @@ class SampleReader {
     void fill(Entry& e, int ox, int oy, int oz);
 
     struct GradientEntry {
-        std::array<int, 3> cube{1, 0, 0};  // x = 1 with valid false: empty
-        bool valid = false;
+        std::array<int, 3> cube{};
+        bool valid = false;  // false: empty
         CornerGradients g;
     };
     static constexpr int kGradientEntries = 64;

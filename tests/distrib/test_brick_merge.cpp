@@ -111,7 +111,9 @@ void expectMergedEqualsWhole(const openvdb::FloatGrid::Ptr& grid, const std::vec
     const auto order = brickOrder(whole, cam, plan.axis, 0, cam.height);
     const HitBuffer merged = mergeBricks(parts, order, o.maxHitsPerRay);
     expectSameBuffers(merged, reference, what);
-    if (o.maxHitsPerRay == 0) EXPECT_EQ(partHits, reference.hitCount()) << what << ": a hit reported twice";
+    if (o.maxHitsPerRay == 0) {
+        EXPECT_EQ(partHits, reference.hitCount()) << what << ": a hit reported twice";
+    }
 }
 
 std::vector<Camera> cameras(const RenderVolume& v, int size)

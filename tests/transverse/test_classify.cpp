@@ -148,7 +148,9 @@ TEST(Classify, WholeNodeTilesOnOppositeSidesMeetInTransverseCubes)
         const auto mask = classifyTransverse(*grid, T);
         const auto expected = bruteForce(*grid, T);
         EXPECT_EQ(activeSet(*mask), expected) << "T=" << T;
-        if (T == 0.5f) EXPECT_TRUE(expected.count(Coord(127, 5, 5)));  // the tile-tile face
+        if (T == 0.5f) {
+            EXPECT_TRUE(expected.count(Coord(127, 5, 5)));  // the tile-tile face
+        }
     }
 }
 

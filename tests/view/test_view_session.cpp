@@ -379,8 +379,11 @@ TEST(ViewSession, TheLinkedSliceFollowsTheSelectedCutAndPicksOnItsPlane)
         const auto d = numbersAfter(picks[std::size_t(i)], "density", 1);
         ASSERT_EQ(w.size(), 3u);
         ASSERT_EQ(d.size(), 1u);
-        if (i < 2) EXPECT_NEAR(w[0], 0.0, 1e-6);      // on the plane x = 0
-        if (i == 2) EXPECT_GT(std::abs(w[0]), 0.05);  // the plane moved
+        if (i < 2) {
+            EXPECT_NEAR(w[0], 0.0, 1e-6);  // on the plane x = 0
+        } else {
+            EXPECT_GT(std::abs(w[0]), 0.05);  // the plane moved
+        }
         // Trilinear rounds the distance's cusp at the centre off by a few hundredths.
         EXPECT_NEAR(d[0], 0.75 - std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), 0.05);
     }
