@@ -7,23 +7,12 @@ find_package(TBB CONFIG REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED COMPONENTS openvdb)
 
-# Debian's OpenImageIO target names /usr/include/opencv4, which does not exist
-# unless OpenCV is installed; drop paths that are not there.
-find_package(OpenImageIO CONFIG REQUIRED)
-foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
-  if(TARGET ${_oiio_target})
-    get_target_property(_dirs ${_oiio_target} INTERFACE_INCLUDE_DIRECTORIES)
-    if(_dirs)
-      set(_kept "")
-      foreach(_d IN LISTS _dirs)
-        if(EXISTS "${_d}" OR _d MATCHES "^\\$<")
-          list(APPEND _kept "${_d}")
-        endif()
-      endforeach()
-      set_target_properties(${_oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_kept}")
-    endif()
-  endif()
-endforeach()
+# Image files through the format libraries themselves (image/, volume/): not
+# OpenImageIO, whose Debian build pulls in 261 shared libraries and costs every
+# process 0.4-0.5 s of relocation at start-up (BENCHMARKS.md).
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
 
 find_package(ZLIB REQUIRED)
 

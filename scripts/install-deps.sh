@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config ccache
   libopenvdb-dev libnanovdb-dev libboost-iostreams-dev libtbb-dev zlib1g-dev
-  libopenimageio-dev openimageio-tools
+  libpng-dev libopenexr-dev libtiff-dev  # image files (image/) and TIFF volumes (volume/)
+  openimageio-tools  # idiff, for scripts/compare-renders.sh only: nothing links OpenImageIO
   libglfw3-dev libglm-dev libgl-dev libopengl-dev libimgui-dev
   libcli11-dev nlohmann-json3-dev
   libnifti2-dev libgdcm-dev  # NIfTI through niftilib, DICOM through GDCM (volume/)

@@ -1,6 +1,6 @@
 # Modules and what each may use (docs/ARCHITECTURE.md says what each owns).
 isocut_module(util DEPS Threads::Threads)
-isocut_module(volume DEPS isocut_util OpenVDB::openvdb OpenImageIO::OpenImageIO ZLIB::ZLIB TBB::tbb isocut_nifti isocut_gdcm)
+isocut_module(volume DEPS isocut_util OpenVDB::openvdb TIFF::TIFF ZLIB::ZLIB TBB::tbb isocut_nifti isocut_gdcm)
 isocut_module(transverse PCH DEPS isocut_volume)
 isocut_module(camera DEPS isocut_util glm::glm)
 isocut_module(intersect DEPS isocut_util OpenVDB::openvdb)
@@ -8,7 +8,7 @@ isocut_module(traverse PCH DEPS isocut_transverse)
 isocut_module(scene DEPS isocut_util nlohmann_json::nlohmann_json glm::glm)
 isocut_module(render PCH DEPS isocut_traverse isocut_intersect isocut_camera isocut_shade isocut_image isocut_scene isocut_cut isocut_hitbuffer)
 isocut_module(shade DEPS isocut_util glm::glm)
-isocut_module(image DEPS isocut_util OpenImageIO::OpenImageIO)
+isocut_module(image DEPS isocut_util PNG::PNG OpenEXR::OpenEXR)
 isocut_module(hitbuffer DEPS isocut_util TBB::tbb)
 isocut_module(cut DEPS isocut_hitbuffer isocut_camera isocut_shade glm::glm TBB::tbb hwy::hwy)
 # A row's cuts equal a single pixel's to the bit only if no a*b + c is fused

@@ -3,8 +3,19 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 
-#include <OpenImageIO/imageio.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfTestFile.h>
+#include <png.h>
 
+#include <cstring>
+#include <fstream>
+
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -31,46 +42,91 @@ void checkSize(const fs::path& path, int width, int height, int channels, std::s
                     std::to_string(channels) + " needs " + std::to_string(need));
 }
 
-// Writes one image to tmp with the named OIIO format; path is the name users see in errors.
-void writeWithOiio(const char* format, const fs::path& path, const fs::path& tmp, const OIIO::ImageSpec& spec,
-                   const void* pixels)
+// libpng's simplified API: one struct, no longjmp; its message is kept in the struct.
+std::string pngMessage(const png_image& img)
 {
-    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format);
-    if (!out)
-        throw Error("cannot write " + quoted(path) + ": OpenImageIO has no " + format +
-                    " writer: " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) throw Error("cannot write " + quoted(path) + ": " + out->geterror());
-    const bool wrote = out->write_image(spec.format, pixels);
-    const std::string writeError = wrote ? std::string() : out->geterror();
-    if (!out->close() || !wrote)
-        throw Error("cannot write " + quoted(path) + ": " + (wrote ? out->geterror() : writeError));
+    return img.message[0] ? std::string(img.message) : std::string("libpng failed");
 }
 
-struct OpenedImage {
-    std::unique_ptr<OIIO::ImageInput> in;
-    OIIO::ImageSpec spec;
-};
-
-OpenedImage openForReading(const fs::path& path)
+// The image's format at 8 bits per channel (a 16-bit file is refused: isocut
+// writes 8-bit PNGs, and libpng would convert a 16-bit one through its gamma).
+png_uint_32 pngBeginRead(png_image& img, const fs::path& path)
 {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw Error("cannot read image " + quoted(path) + ": no such file");
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
-    if (!in) throw Error("cannot read image " + quoted(path) + ": " + OIIO::geterror());
-    OIIO::ImageSpec spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    img.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&img, path.c_str()))
+        throw Error("cannot read image " + quoted(path) + ": " + pngMessage(img));
+    if (img.format & PNG_FORMAT_FLAG_LINEAR) {
+        png_image_free(&img);
+        throw Error("cannot read image " + quoted(path) + ": a 16-bit PNG (8-bit PNG and OpenEXR are read)");
+    }
+    if (img.width == 0 || img.height == 0) {
+        png_image_free(&img);
         throw Error("cannot read image " + quoted(path) + ": it is empty");
-    return {std::move(in), spec};
+    }
+    return img.format & (PNG_FORMAT_FLAG_COLOR | PNG_FORMAT_FLAG_ALPHA);
 }
 
-template <typename T>
-std::vector<T> readPixels(const OpenedImage& img, const fs::path& path, OIIO::TypeDesc type)
+std::vector<std::uint8_t> pngFinishRead(png_image& img, const fs::path& path, png_uint_32 format)
 {
-    const auto& s = img.spec;
-    std::vector<T> pixels(std::size_t(s.width) * std::size_t(s.height) * std::size_t(s.nchannels));
-    if (!img.in->read_image(0, 0, 0, s.nchannels, type, pixels.data()))
-        throw Error("cannot read image " + quoted(path) + ": " + img.in->geterror());
+    img.format = format;
+    std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(img));
+    if (!png_image_finish_read(&img, nullptr, pixels.data(), 0, nullptr))
+        throw Error("cannot read image " + quoted(path) + ": " + pngMessage(img));
     return pixels;
+}
+
+// Channel names as OpenEXR viewers and OpenImageIO call them.
+std::vector<std::string> pngChannelNames(png_uint_32 format)
+{
+    const bool colour = format & PNG_FORMAT_FLAG_COLOR, alpha = format & PNG_FORMAT_FLAG_ALPHA;
+    std::vector<std::string> names =
+        colour ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"};
+    if (alpha) names.push_back("A");
+    return names;
+}
+
+bool isPngFile(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    char magic[8] = {};
+    in.read(magic, 8);
+    return in && std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
+}
+
+FloatImage readExr(const fs::path& path)
+{
+    try {
+        Imf::InputFile in(path.c_str());
+        const Imath::Box2i window = in.header().dataWindow();
+        const long long w = (long long)window.max.x - window.min.x + 1;
+        const long long h = (long long)window.max.y - window.min.y + 1;
+        if (w <= 0 || h <= 0 || w > INT32_MAX || h > INT32_MAX)
+            throw Error("cannot read image " + quoted(path) + ": it is empty");
+        std::vector<std::string> names;
+        for (auto c = in.header().channels().begin(); c != in.header().channels().end(); ++c)
+            names.push_back(c.name());
+        if (names.empty()) throw Error("cannot read image " + quoted(path) + ": it has no channels");
+        FloatImage out(int(w), int(h), names);
+        const std::size_t px = sizeof(float) * std::size_t(out.channels);
+        const std::size_t row = px * std::size_t(w);
+        // The frame buffer is addressed by data-window coordinates: shift the
+        // base so that (min.x, min.y) lands on the first pixel.
+        char* base = reinterpret_cast<char*>(out.data.data()) -
+                     std::ptrdiff_t(window.min.x) * std::ptrdiff_t(px) -
+                     std::ptrdiff_t(window.min.y) * std::ptrdiff_t(row);
+        Imf::FrameBuffer frame;
+        for (std::size_t c = 0; c < names.size(); ++c)
+            frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
+        in.setFrameBuffer(frame);
+        in.readPixels(window.min.y, window.max.y);
+        return out;
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error("cannot read image " + quoted(path) + ": " + e.what());
+    }
 }
 
 }  // namespace
@@ -78,9 +134,15 @@ std::vector<T> readPixels(const OpenedImage& img, const fs::path& path, OIIO::Ty
 void writePng(const fs::path& path, const Rgb8Image& image)
 {
     checkSize(path, image.width, image.height, 3, image.rgb.size(), "image");
-    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-    writeAtomically(path,
-                    [&](const fs::path& tmp) { writeWithOiio("png", path, tmp, spec, image.rgb.data()); });
+    writeAtomically(path, [&](const fs::path& tmp) {
+        png_image img{};
+        img.version = PNG_IMAGE_VERSION;
+        img.width = png_uint_32(image.width);
+        img.height = png_uint_32(image.height);
+        img.format = PNG_FORMAT_RGB;
+        if (!png_image_write_to_file(&img, tmp.c_str(), 0, image.rgb.data(), 0, nullptr))
+            throw Error("cannot write " + quoted(path) + ": " + pngMessage(img));
+    });
 }
 
 void writeExr(const fs::path& path, const FloatImage& image)
@@ -89,33 +151,87 @@ void writeExr(const fs::path& path, const FloatImage& image)
     if (image.channelNames.size() != std::size_t(image.channels))
         throw Error("cannot write " + quoted(path) + ": " + std::to_string(image.channels) +
                     " channels but " + std::to_string(image.channelNames.size()) + " channel names");
-    OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = image.channelNames;
-    spec.attribute("compression", "zip");
-    writeAtomically(
-        path, [&](const fs::path& tmp) { writeWithOiio("openexr", path, tmp, spec, image.data.data()); });
+    for (std::size_t c = 0; c < image.channelNames.size(); ++c) {
+        const std::string& name = image.channelNames[c];
+        if (name.empty())
+            throw Error("cannot write " + quoted(path) + ": channel " + std::to_string(c) + " has no name");
+        if (std::count(image.channelNames.begin(), image.channelNames.end(), name) > 1)
+            throw Error("cannot write " + quoted(path) + ": two channels are named '" + name + "'");
+    }
+    writeAtomically(path, [&](const fs::path& tmp) {
+        try {
+            Imf::Header header(image.width, image.height);
+            header.compression() = Imf::ZIP_COMPRESSION;
+            const std::size_t px = sizeof(float) * std::size_t(image.channels);
+            const std::size_t row = px * std::size_t(image.width);
+            // OpenEXR reads through the slices and never writes to them.
+            char* base = const_cast<char*>(reinterpret_cast<const char*>(image.data.data()));
+            Imf::FrameBuffer frame;
+            for (std::size_t c = 0; c < image.channelNames.size(); ++c) {
+                header.channels().insert(image.channelNames[c], Imf::Channel(Imf::FLOAT));
+                frame.insert(image.channelNames[c],
+                             Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
+            }
+            Imf::OutputFile out(tmp.c_str(), header);
+            out.setFrameBuffer(frame);
+            out.writePixels(image.height);
+        } catch (const std::exception& e) {
+            throw Error("cannot write " + quoted(path) + ": " + e.what());
+        }
+    });
 }
 
 FloatImage readImage(const fs::path& path)
 {
-    const OpenedImage img = openForReading(path);
-    FloatImage out;
-    out.width = img.spec.width;
-    out.height = img.spec.height;
-    out.channels = img.spec.nchannels;
-    out.channelNames = img.spec.channelnames;
-    out.channelNames.resize(std::size_t(out.channels));
-    out.data = readPixels<float>(img, path, OIIO::TypeDesc::FLOAT);
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw Error("cannot read image " + quoted(path) + ": no such file");
+    if (!isPngFile(path)) {
+        if (!Imf::isOpenExrFile(path.c_str()))
+            throw Error("cannot read image " + quoted(path) + ": neither a PNG nor an OpenEXR file");
+        return readExr(path);
+    }
+    png_image img{};
+    const png_uint_32 format = pngBeginRead(img, path);
+    const std::vector<std::uint8_t> pixels = pngFinishRead(img, path, format);
+    FloatImage out(int(img.width), int(img.height), pngChannelNames(format));
+    for (std::size_t i = 0; i < pixels.size(); ++i) out.data[i] = float(pixels[i]) / 255.0f;
     return out;
 }
 
 Rgb8Image readRgb8(const fs::path& path)
 {
-    const OpenedImage img = openForReading(path);
-    const int n = img.spec.nchannels;
-    if (n == 2) throw Error("cannot read " + quoted(path) + " as RGB: it has 2 channels (grey + alpha?)");
-    const std::vector<std::uint8_t> pixels = readPixels<std::uint8_t>(img, path, OIIO::TypeDesc::UINT8);
-    Rgb8Image out(img.spec.width, img.spec.height);
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec) && !isPngFile(path)) {
+        // OpenEXR (or a refusal): its floats in [0, 1] rounded to bytes.
+        const FloatImage f = readImage(path);
+        if (f.channels == 2)
+            throw Error("cannot read " + quoted(path) + " as RGB: it has 2 channels (grey + alpha?)");
+        Rgb8Image out(f.width, f.height);
+        const int r = f.channels >= 3 ? f.channelIndex("R") : -1,
+                  g = f.channels >= 3 ? f.channelIndex("G") : -1,
+                  b = f.channels >= 3 ? f.channelIndex("B") : -1;
+        const int from[3] = {r >= 0 ? r : 0, g >= 0 ? g : std::min(1, f.channels - 1),
+                             b >= 0 ? b : std::min(2, f.channels - 1)};
+        for (int y = 0; y < f.height; ++y)
+            for (int x = 0; x < f.width; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    const float v = f.at(x, y, f.channels == 1 ? 0 : from[c]);
+                    out.rgb[(std::size_t(y) * std::size_t(f.width) + std::size_t(x)) * 3 + std::size_t(c)] =
+                        std::uint8_t(std::lround(std::clamp(std::isnan(v) ? 0.0f : v, 0.0f, 1.0f) * 255.0f));
+                }
+        return out;
+    }
+    png_image img{};
+    const png_uint_32 format = pngBeginRead(img, path);
+    if (format == PNG_FORMAT_GA) {
+        png_image_free(&img);
+        throw Error("cannot read " + quoted(path) + " as RGB: it has 2 channels (grey + alpha?)");
+    }
+    // libpng replicates grey and drops alpha when asked for RGB (no background: alpha is ignored).
+    const std::vector<std::uint8_t> pixels =
+        pngFinishRead(img, path, format & PNG_FORMAT_FLAG_COLOR ? format : PNG_FORMAT_GRAY);
+    const int n = int(PNG_IMAGE_PIXEL_CHANNELS(format & PNG_FORMAT_FLAG_COLOR ? format : PNG_FORMAT_GRAY));
+    Rgb8Image out(int(img.width), int(img.height));
     const std::size_t count = std::size_t(out.width) * std::size_t(out.height);
     for (std::size_t i = 0; i < count; ++i)
         for (int c = 0; c < 3; ++c)

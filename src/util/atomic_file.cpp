@@ -16,7 +16,7 @@ void writeAtomically(const fs::path& path, const std::function<void(const fs::pa
     if (!fs::is_directory(dir, ec))
         throw Error("cannot write '" + path.string() + "': directory '" + dir.string() + "' does not exist");
 
-    // Keep the extension last: writers such as OpenImageIO pick the format from it.
+    // Keep the extension last: tools that pick a format by name see the real one.
     std::random_device rd;
     std::string name = path.stem().string();
     name.insert(0, 1, '.');

@@ -104,7 +104,7 @@ DenseVolume readRawBox(const fs::path& path, const RawLayout& layout, const std:
 {
     const std::string what = path.string();
     const std::size_t bpv = bytesPerVoxel(layout.type);
-    const std::size_t count = checkedVoxelCount(layout.dims, bpv, what);
+    (void)checkedVoxelCount(layout.dims, bpv, what);  // refuses an impossible layout before any read
     checkGeometry(layout.spacing, layout.origin, what);
     for (int a = 0; a < 3; ++a)
         if (lo[a] < 0 || dims[a] < 1 || lo[a] + dims[a] > layout.dims[std::size_t(a)])

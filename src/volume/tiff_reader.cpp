@@ -4,12 +4,17 @@
 #include "volume/geometry_check.h"
 #include "volume/voxel_type.h"
 
-#include <OpenImageIO/imageio.h>
+#include <tiffio.h>
 
 #include <fnmatch.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdarg>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
 
 namespace isocut {
 
@@ -29,32 +34,143 @@ bool isTiffName(const fs::path& p)
     return ext == ".tif" || ext == ".tiff";
 }
 
-// The voxel type OIIO hands back for pixels of base type t, when we decode them
-// ourselves; floating types are converted to float by OIIO without scaling.
-std::optional<VoxelType> integerVoxelType(OIIO::TypeDesc t)
+// IEEE half to float, exactly (every half is a float).
+float halfToFloat(std::uint16_t h)
 {
-    switch (t.basetype) {
-    case OIIO::TypeDesc::UINT8:
-        return VoxelType::U8;
-    case OIIO::TypeDesc::INT8:
-        return VoxelType::I8;
-    case OIIO::TypeDesc::UINT16:
-        return VoxelType::U16;
-    case OIIO::TypeDesc::INT16:
-        return VoxelType::I16;
-    case OIIO::TypeDesc::UINT32:
-        return VoxelType::U32;
-    case OIIO::TypeDesc::INT32:
-        return VoxelType::I32;
-    default:
-        return std::nullopt;
+    const std::uint32_t sign = std::uint32_t(h & 0x8000u) << 16;
+    std::uint32_t exp = (h >> 10) & 0x1fu, man = h & 0x3ffu, bits;
+    if (exp == 0x1f) {
+        bits = sign | 0x7f800000u | (man << 13);  // Inf, NaN
+    } else if (exp != 0) {
+        bits = sign | ((exp + 112u) << 23) | (man << 13);
+    } else if (man == 0) {
+        bits = sign;  // +-0
+    } else {          // subnormal: normalise
+        exp = 113;
+        while (!(man & 0x400u)) {
+            man <<= 1;
+            --exp;
+        }
+        bits = sign | (exp << 23) | ((man & 0x3ffu) << 13);
+    }
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+}
+
+// A page's samples as libtiff decodes them (native byte order): integers keep
+// their values, floating samples are converted to float.
+enum class Sample { U8, I8, U16, I16, U32, I32, F16, F32, F64 };
+
+std::optional<Sample> sampleOf(std::uint16_t format, std::uint16_t bits)
+{
+    if (format == SAMPLEFORMAT_UINT || format == SAMPLEFORMAT_VOID) {
+        if (bits == 8) return Sample::U8;
+        if (bits == 16) return Sample::U16;
+        if (bits == 32) return Sample::U32;
+    } else if (format == SAMPLEFORMAT_INT) {
+        if (bits == 8) return Sample::I8;
+        if (bits == 16) return Sample::I16;
+        if (bits == 32) return Sample::I32;
+    } else if (format == SAMPLEFORMAT_IEEEFP) {
+        if (bits == 16) return Sample::F16;
+        if (bits == 32) return Sample::F32;
+        if (bits == 64) return Sample::F64;
+    }
+    return std::nullopt;
+}
+
+void toFloat(const unsigned char* src, std::size_t n, Sample s, float* dst)
+{
+    switch (s) {
+    case Sample::U8:
+        return decodeVoxels(src, n, VoxelType::U8, nativeByteOrder(), dst);
+    case Sample::I8:
+        return decodeVoxels(src, n, VoxelType::I8, nativeByteOrder(), dst);
+    case Sample::U16:
+        return decodeVoxels(src, n, VoxelType::U16, nativeByteOrder(), dst);
+    case Sample::I16:
+        return decodeVoxels(src, n, VoxelType::I16, nativeByteOrder(), dst);
+    case Sample::U32:
+        return decodeVoxels(src, n, VoxelType::U32, nativeByteOrder(), dst);
+    case Sample::I32:
+        return decodeVoxels(src, n, VoxelType::I32, nativeByteOrder(), dst);
+    case Sample::F32:
+        return decodeVoxels(src, n, VoxelType::F32, nativeByteOrder(), dst);
+    case Sample::F64:
+        return decodeVoxels(src, n, VoxelType::F64, nativeByteOrder(), dst);
+    case Sample::F16:
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint16_t h;
+            std::memcpy(&h, src + 2 * i, 2);
+            dst[i] = halfToFloat(h);
+        }
+        return;
     }
 }
 
-bool isFloating(OIIO::TypeDesc t)
+std::string describeSample(std::uint16_t format, std::uint16_t bits)
 {
-    return t.basetype == OIIO::TypeDesc::HALF || t.basetype == OIIO::TypeDesc::FLOAT ||
-           t.basetype == OIIO::TypeDesc::DOUBLE;
+    const char* kind = format == SAMPLEFORMAT_INT                                   ? "signed integer"
+                       : format == SAMPLEFORMAT_IEEEFP                              ? "floating-point"
+                       : format == SAMPLEFORMAT_UINT || format == SAMPLEFORMAT_VOID ? "unsigned integer"
+                                                                                    : "complex or unknown";
+    return std::to_string(bits) + "-bit " + kind;
+}
+
+// libtiff's messages for one open file, kept for the error that names it
+// (per file, not libtiff's process-wide handlers; warnings are dropped).
+struct TiffMessages {
+    std::string last;
+    static int error(TIFF*, void* self, const char* module, const char* fmt, va_list ap)
+    {
+        char buf[512];
+        std::vsnprintf(buf, sizeof buf, fmt, ap);
+        static_cast<TiffMessages*>(self)->last = (module ? std::string(module) + ": " : std::string()) + buf;
+        return 1;
+    }
+    static int warning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
+};
+
+struct TiffCloser {
+    void operator()(TIFF* t) const { TIFFClose(t); }
+};
+
+// Reads the current page's samples (one channel, width x height) into dst, in
+// rows top first, whether the file stores strips or tiles.
+bool readPage(TIFF* tif, std::uint32_t width, std::uint32_t height, std::size_t bytes,
+              std::vector<unsigned char>& dst)
+{
+    const std::size_t rowBytes = std::size_t(width) * bytes;
+    dst.assign(rowBytes * height, 0);
+    if (TIFFIsTiled(tif)) {
+        std::uint32_t tw = 0, th = 0;
+        TIFFGetField(tif, TIFFTAG_TILEWIDTH, &tw);
+        TIFFGetField(tif, TIFFTAG_TILELENGTH, &th);
+        if (tw == 0 || th == 0) return false;
+        std::vector<unsigned char> tile(std::size_t(TIFFTileSize(tif)));
+        if (tile.size() < std::size_t(tw) * th * bytes) return false;
+        for (std::uint32_t y = 0; y < height; y += th)
+            for (std::uint32_t x = 0; x < width; x += tw) {
+                if (TIFFReadTile(tif, tile.data(), x, y, 0, 0) < 0) return false;
+                const std::uint32_t cols = std::min(tw, width - x), rows = std::min(th, height - y);
+                for (std::uint32_t r = 0; r < rows; ++r)
+                    std::memcpy(dst.data() + (y + r) * rowBytes + x * bytes,
+                                tile.data() + std::size_t(r) * tw * bytes, cols * bytes);
+            }
+        return true;
+    }
+    std::uint32_t rowsPerStrip = 0;
+    TIFFGetFieldDefaulted(tif, TIFFTAG_ROWSPERSTRIP, &rowsPerStrip);
+    rowsPerStrip = std::min(std::max<std::uint32_t>(rowsPerStrip, 1), height);
+    for (std::uint32_t y = 0; y < height; y += rowsPerStrip) {
+        const std::uint32_t rows = std::min(rowsPerStrip, height - y);
+        const tmsize_t want = tmsize_t(rows * rowBytes);
+        const tmsize_t got =
+            TIFFReadEncodedStrip(tif, TIFFComputeStrip(tif, y, 0), dst.data() + y * rowBytes, want);
+        if (got < want) return false;
+    }
+    return true;
 }
 
 }  // namespace
@@ -120,50 +236,65 @@ DenseVolume readTiffStack(const std::vector<fs::path>& files, const std::array<d
     DenseVolume v;
     v.spacing = spacing;
     v.source = what;
-    int width = 0, height = 0, slices = 0;
+    std::uint32_t width = 0, height = 0;
+    long long slices = 0;
     std::vector<unsigned char> buffer;
     for (const fs::path& file : files) {
         std::error_code ec;
         if (!fs::is_regular_file(file, ec)) throw Error(file.string() + ": no such file");
-        auto in = OIIO::ImageInput::open(file.string());
-        if (!in) throw Error(file.string() + ": cannot read as an image: " + OIIO::geterror());
-        for (int sub = 0; in->seek_subimage(sub, 0); ++sub) {
-            const OIIO::ImageSpec& spec = in->spec();
+        TiffMessages messages;
+        std::unique_ptr<TIFFOpenOptions, void (*)(TIFFOpenOptions*)> options(TIFFOpenOptionsAlloc(),
+                                                                             TIFFOpenOptionsFree);
+        TIFFOpenOptionsSetErrorHandlerExtR(options.get(), &TiffMessages::error, &messages);
+        TIFFOpenOptionsSetWarningHandlerExtR(options.get(), &TiffMessages::warning, &messages);
+        std::unique_ptr<TIFF, TiffCloser> tif(TIFFOpenExt(file.c_str(), "r", options.get()));
+        if (!tif) throw Error(file.string() + ": cannot read as a TIFF: " + messages.last);
+        int sub = 0;
+        do {
             const std::string page = file.string() + " page " + std::to_string(sub + 1);
-            if (spec.nchannels != 1)
-                throw Error(page + ": has " + std::to_string(spec.nchannels) +
+            std::uint32_t w = 0, h = 0, depth = 1;
+            std::uint16_t channels = 1, bits = 1, format = SAMPLEFORMAT_UINT,
+                          photometric = PHOTOMETRIC_MINISBLACK;
+            if (!TIFFGetField(tif.get(), TIFFTAG_IMAGEWIDTH, &w) ||
+                !TIFFGetField(tif.get(), TIFFTAG_IMAGELENGTH, &h))
+                throw Error(page + ": has no width or height: " + messages.last);
+            TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SAMPLESPERPIXEL, &channels);
+            TIFFGetFieldDefaulted(tif.get(), TIFFTAG_BITSPERSAMPLE, &bits);
+            TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SAMPLEFORMAT, &format);
+            TIFFGetFieldDefaulted(tif.get(), TIFFTAG_IMAGEDEPTH, &depth);
+            TIFFGetField(tif.get(), TIFFTAG_PHOTOMETRIC, &photometric);
+            if (channels != 1)
+                throw Error(page + ": has " + std::to_string(channels) +
                             " channels; a volume slice must have one");
+            if (photometric == PHOTOMETRIC_PALETTE)
+                throw Error(page + ": is a palette image; a volume slice must be one grey channel");
+            if (depth != 1)
+                throw Error(page + ": is a " + std::to_string(depth) +
+                            "-deep TIFF volume; each page must be one slice");
+            const std::optional<Sample> sample = sampleOf(format, bits);
+            if (!sample)
+                throw Error(page + ": pixel type " + describeSample(format, bits) +
+                            " is not supported (8/16/32-bit integers, half, float, double are)");
             if (slices == 0) {
-                width = spec.width;
-                height = spec.height;
-            } else if (spec.width != width || spec.height != height) {
-                throw Error(page + ": is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                width = w;
+                height = h;
+            } else if (w != width || h != height) {
+                throw Error(page + ": is " + std::to_string(w) + "x" + std::to_string(h) +
                             " but the first page is " + std::to_string(width) + "x" + std::to_string(height));
             }
-            const int depth = std::max(1, spec.depth);
-            const std::size_t n = std::size_t(width) * height * depth;
-            const std::size_t offset = std::size_t(width) * height * slices;
-            checkedVoxelCount({width, height, (long long)slices + depth}, 4, what);
-            v.values.resize(offset + n);
-            float* dst = v.values.data() + offset;
-            const std::optional<VoxelType> it = integerVoxelType(spec.format);
-            bool ok = false;
-            if (it) {
-                buffer.resize(n * bytesPerVoxel(*it));
-                ok = in->read_image(sub, 0, 0, 1, spec.format, buffer.data());
-                if (ok) decodeVoxels(buffer.data(), n, *it, nativeByteOrder(), dst);
-            } else if (isFloating(spec.format)) {
-                ok = in->read_image(sub, 0, 0, 1, OIIO::TypeDesc::FLOAT, dst);
-            } else {
-                throw Error(page + ": pixel type " + std::string(spec.format.c_str()) +
-                            " is not supported (8/16/32-bit integers, half, float, double are)");
-            }
-            if (!ok) throw Error(page + ": read failed: " + in->geterror());
-            slices += depth;
-        }
+            checkedVoxelCount({(long long)width, (long long)height, slices + 1}, 4, what);
+            const std::size_t n = std::size_t(width) * height;
+            if (!readPage(tif.get(), width, height, bits / 8, buffer))
+                throw Error(page +
+                            ": read failed: " + (messages.last.empty() ? "truncated data" : messages.last));
+            v.values.resize(std::size_t(slices + 1) * n);
+            toFloat(buffer.data(), n, *sample, v.values.data() + std::size_t(slices) * n);
+            ++slices;
+            ++sub;
+        } while (TIFFReadDirectory(tif.get()));
     }
     if (slices == 0) throw Error(what + ": holds no image");
-    v.dims = {width, height, slices};
+    v.dims = {int(width), int(height), int(slices)};
     handleNonFinite(v, replaceNonFinite ? &*replaceNonFinite : nullptr);
     return v;
 }

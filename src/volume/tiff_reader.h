@@ -1,7 +1,8 @@
-// TIFF volumes through OpenImageIO: a multi-page TIFF (page k is z = k), a
+// TIFF volumes through libtiff: a multi-page TIFF (page k is z = k), a
 // stack of single-page TIFFs (one per slice, in name order), or both mixed: the
 // pages of every file, file after file. Single-channel 8/16/32-bit integer and
-// half/float/double pixels; integer samples keep their values (no [0,1]
+// half/float/double pixels, stored in strips or tiles, with any compression
+// libtiff decodes; integer samples keep their values (no [0,1]
 // normalisation). Row r of a page is y = r.
 #pragma once
 

@@ -14,7 +14,7 @@ enum class VoxelType { U8, I8, U16, I16, U32, I32, F32, F64 };
 
 enum class ByteOrder { Little, Big };
 
-// The byte order of this machine (what OpenImageIO hands back, for instance).
+// The byte order of this machine (what libtiff hands back, for instance).
 ByteOrder nativeByteOrder();
 
 std::size_t bytesPerVoxel(VoxelType t);

@@ -49,8 +49,8 @@ isocut::testing::RunResult runMpi(int n, const std::vector<std::string>& args)
     return isocut::testing::runProgram("mpirun", all);
 }
 
-// The same file content: EXRs by their pixels and channels (OpenImageIO stamps
-// each with the time it was written), everything else byte for byte.
+// The same file content: EXRs by their pixels and channels (their headers may
+// carry what a writer chooses to stamp), everything else byte for byte.
 bool sameOutput(const fs::path& a, const fs::path& b)
 {
     if (a.extension() != ".exr") return readBytes(a) == readBytes(b);

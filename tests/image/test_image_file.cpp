@@ -180,6 +180,37 @@ TEST(ImageFile, ReadingBadFilesThrowsNamingThem)
     EXPECT_NE(m.find("junk.png"), std::string::npos) << m;
     m = errorOf([&] { readImage(dir / "junk.png"); });
     EXPECT_NE(m.find("junk.png"), std::string::npos) << m;
+    EXPECT_NE(m.find("neither a PNG nor an OpenEXR"), std::string::npos) << m;
+
+    // A PNG cut short after its header: libpng's complaint, with the name.
+    Rgb8Image img(16, 16);
+    for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = std::uint8_t(i * 37);
+    writePng(dir / "whole.png", img);
+    const std::string bytes = contents(dir / "whole.png");
+    {
+        std::ofstream(dir / "cut.png", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    }
+    m = errorOf([&] { readRgb8(dir / "cut.png"); });
+    EXPECT_NE(m.find("cut.png"), std::string::npos) << m;
+
+    // Two channels of one name cannot both be in an OpenEXR file.
+    FloatImage twice(2, 2, {"Z", "Z"});
+    m = errorOf([&] { writeExr(dir / "twice.exr", twice); });
+    EXPECT_NE(m.find("two channels are named 'Z'"), std::string::npos) << m;
+    EXPECT_FALSE(fs::exists(dir / "twice.exr"));
+}
+
+TEST(ImageFile, PngChannelsKeepTheirCountAndNames)
+{
+    // An RGB PNG reads back as float channels "R", "G", "B", each byte / 255.
+    const fs::path dir = testing::scratchDir();
+    Rgb8Image img(3, 2);
+    for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = std::uint8_t(255 - 13 * i);
+    writePng(dir / "c.png", img);
+    const FloatImage f = readImage(dir / "c.png");
+    ASSERT_EQ(f.channels, 3);
+    EXPECT_EQ(f.channelNames, (std::vector<std::string>{"R", "G", "B"}));
+    for (std::size_t i = 0; i < img.rgb.size(); ++i) EXPECT_EQ(f.data[i], float(img.rgb[i]) / 255.0f) << i;
 }
 
 TEST(ImageFile, GreyFilesReadAsRgb)
