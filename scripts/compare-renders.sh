@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Renders every scene of volumes/scenes with two builds of isocut-render and
-# compares every output byte for byte: images (PNG), depths (EXR), hit
-# buffers (.ibuf) and probe hits (CSV), for both traversals and the three
+# compares every output: images (PNG) and depths (EXR) pixel for pixel, hit
+# buffers (.ibuf) and probe hits (CSV) byte for byte, for both traversals and the three
 # finders, direct casts and buffer extractions. For refactors that must not
 # change a pixel (issue 14's tree sampler, issue 15's faster cast).
 #
 #   scripts/compare-renders.sh OLD/isocut-render NEW/isocut-render [WORKDIR]
 #
-# Exit 0 when everything is identical (EXRs: every pixel, by OpenImageIO's
-# idiff with zero tolerance); lists each difference otherwise.
+# Exit 0 when everything is identical (PNGs and EXRs: every pixel, by
+# OpenImageIO's idiff with zero tolerance); lists each difference otherwise.
 set -euo pipefail
 old=$(realpath "$1")
 new=$(realpath "$2")
@@ -37,8 +37,9 @@ run() {  # name, then isocut-render arguments (run in $work/{old,new}/name)
   local a b
   for a in "$work/old/$name"/*; do
     b="$work/new/$name/$(basename "$a")"
-    # EXR headers hold the time they were written (capDate): compare pixels.
-    if [[ $a == *.exr ]]; then
+    # Images by their pixels: headers may hold a write time (OpenImageIO's
+    # capDate) and two PNG writers may compress the same pixels differently.
+    if [[ $a == *.exr || $a == *.png ]]; then
       idiff -q -fail 0 -failpercent 0 "$a" "$b" >/dev/null 2>&1 && continue
     elif cmp -s "$a" "$b"; then
       continue
