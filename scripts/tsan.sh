@@ -80,7 +80,7 @@ declare -A filters=(
 )
 
 # The instrumented libtbb is found through the executables' RUNPATH (CMake's
-# build RPATH) and LD_LIBRARY_PATH; libopenvdb's and libOpenImageIO's own
+# build RPATH) and LD_LIBRARY_PATH; libopenvdb's own
 # dependency on libtbb.so.12 then resolves to the same, already loaded, copy.
 export LD_LIBRARY_PATH="$tbb/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 # Exported before building: gtest test discovery runs the executables at build
