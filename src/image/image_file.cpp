@@ -11,6 +11,8 @@
 #include <ImfTestFile.h>
 #include <png.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -40,6 +42,58 @@ void checkSize(const fs::path& path, int width, int height, int channels, std::s
         throw Error("cannot write " + quoted(path) + ": " + what + " holds " + std::to_string(have) +
                     " values, " + std::to_string(width) + "x" + std::to_string(height) + "x" +
                     std::to_string(channels) + " needs " + std::to_string(need));
+}
+
+// libpng's error callback: keeps the message and returns to the setjmp in
+// writeFastPng (libpng's own error model; no C++ object lives across it).
+void onPngError(png_structp png, png_const_charp text)
+{
+    char* message = static_cast<char*>(png_get_error_ptr(png));
+    std::snprintf(message, 200, "%s", text);
+    png_longjmp(png, 1);
+}
+
+void onPngWarning(png_structp, png_const_charp) {}
+
+// An 8-bit RGB PNG at zlib level 1 with the Sub and Up filters: a 1024²
+// render writes in a fifth of the time of libpng's defaults (level 6, every
+// filter tried per row) for 12% more bytes (BENCHMARKS.md, "Start-up").
+// Plain C state only between setjmp and longjmp. False with message set on failure.
+bool writeFastPng(const char* file, const std::uint8_t* rgb, png_uint_32 width, png_uint_32 height,
+                  char* message)
+{
+    FILE* f = std::fopen(file, "wb");
+    if (!f) {
+        std::snprintf(message, 200, "%s", std::strerror(errno));
+        return false;
+    }
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, message, onPngError, onPngWarning);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
+        std::snprintf(message, 200, "libpng could not allocate its state");
+        png_destroy_write_struct(&png, &info);
+        std::fclose(f);
+        return false;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        std::fclose(f);
+        return false;
+    }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB | PNG_FILTER_UP);
+    png_write_info(png, info);
+    for (png_uint_32 y = 0; y < height; ++y) png_write_row(png, rgb + std::size_t(y) * width * 3);
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    if (std::fclose(f) != 0) {
+        std::snprintf(message, 200, "%s", std::strerror(errno));
+        return false;
+    }
+    return true;
 }
 
 // libpng's simplified API: one struct, no longjmp; its message is kept in the struct.
@@ -135,13 +189,10 @@ void writePng(const fs::path& path, const Rgb8Image& image)
 {
     checkSize(path, image.width, image.height, 3, image.rgb.size(), "image");
     writeAtomically(path, [&](const fs::path& tmp) {
-        png_image img{};
-        img.version = PNG_IMAGE_VERSION;
-        img.width = png_uint_32(image.width);
-        img.height = png_uint_32(image.height);
-        img.format = PNG_FORMAT_RGB;
-        if (!png_image_write_to_file(&img, tmp.c_str(), 0, image.rgb.data(), 0, nullptr))
-            throw Error("cannot write " + quoted(path) + ": " + pngMessage(img));
+        char message[200] = "";
+        if (!writeFastPng(tmp.c_str(), image.rgb.data(), png_uint_32(image.width), png_uint_32(image.height),
+                          message))
+            throw Error("cannot write " + quoted(path) + ": " + message);
     });
 }
 
