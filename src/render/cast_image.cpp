@@ -27,12 +27,24 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     if (o.depth) img.depth = FloatImage::depth(camera.width, camera.height);
     if (o.hitCount) img.hitCount = FloatImage::hitCounts(camera.width, camera.height);
 
+    // What a pixel shows without a hit: the background, whatever its cut (a
+    // cap needs a solid around the ray, known only from its crossings).
+    const CutShader::Pixel none = shader.shade({}, view.ray(0, 0), 0, 0);
     const PixelRays source(volume, camera, o.rayBounds);
     const bool done = runRayLoop(
         volume, kind, o.finder, source, control, img.stats, [&](auto& tracer, CastTally& tally, auto&& rays) {
             SampleMaker maker(volume, o, setup, tracer.samples());
             std::vector<HitSample> samples;
             rays([&](const LoopRay& r) {
+                if (r.culled()) {  // no hit: no cut, trace or shading to compute
+                    std::uint8_t* p = img.colour.pixel(r.x, r.y);
+                    p[0] = none.colour.r;
+                    p[1] = none.colour.g;
+                    p[2] = none.colour.b;
+                    if (o.depth) img.depth.at(r.x, r.y) = none.depth;
+                    if (o.hitCount) img.hitCount.at(r.x, r.y) = 0.0f;
+                    return;
+                }
                 const RayCut cut = view.ray(r.x, r.y);
                 const CutShader::Trace trace = shader.traceFor(cut);
                 samples.clear();

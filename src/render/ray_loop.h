@@ -48,6 +48,11 @@ struct LoopRay {
     Ray world;
     IndexRay index;
     DepthRange depths;
+    // No transverse cube lies on the ray: trace() gives no hit (its own test,
+    // !(near < far)). Half or more of a view's pixels: their world and index
+    // rays are not computed (left default), and a caster may write its
+    // no-hit result without tracing.
+    bool culled() const { return !(depths.near < depths.far); }
 };
 
 // The camera's rays, one through each pixel centre, with their depth bounds.
@@ -69,9 +74,10 @@ class PixelRays {
         LoopRay r;
         r.x = x;
         r.y = y;
+        r.depths = bounds_.at(x, y);
+        if (r.culled()) return r;
         r.world = gen_.pixelRay(x, y);
         r.index = indexRay(r.world, worldToIndex_);
-        r.depths = bounds_.at(x, y);
         return r;
     }
 

@@ -156,6 +156,18 @@ TEST(RayBounds, CastsWithAndWithoutThemAreBitIdentical)
     CastOptions o;
     o.caps = true;
     for (const Case& c : cameras(two, 48)) expectSameCasts(two, c.camera, c.name, o);
+    // Culled pixels are written without tracing: they must show what a traced
+    // ray without hits shows, under a cut with caps, opaque or translucent,
+    // with a background no image starts with.
+    o.background = Rgb8{40, 90, 200};
+    o.cuts =
+        CutSet({CutPlane{{20, 20, 20}, {0.3, 1, 0.2}}, CutPlane{{20, 20, 24}, {0, 0, 1}, CutMode::Carve}});
+    o.looks = {SurfaceLook{{0.9f, 0.8f, 0.7f}, 0.5f}, SurfaceLook{{0.8f, 0.2f, 0.2f}, 0.6f}};
+    for (bool translucent : {false, true}) {
+        o.translucency = translucent;
+        for (const Case& c : cameras(two, 48)) expectSameCasts(two, c.camera, c.name, o);
+    }
+    o = CastOptions{};
 
     auto grid = generated("noise:seed=5,res=32");
     makeOblique(*grid);
