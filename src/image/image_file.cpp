@@ -257,16 +257,17 @@ Rgb8Image readRgb8(const fs::path& path)
         const FloatImage f = readImage(path);
         if (f.channels == 2)
             throw Error("cannot read " + quoted(path) + " as RGB: it has 2 channels (grey + alpha?)");
+        // R, G, B by name where the file has all three, else its first channels
+        // (one channel: grey, replicated).
+        const int r = f.channelIndex("R"), g = f.channelIndex("G"), b = f.channelIndex("B");
+        const bool named = r >= 0 && g >= 0 && b >= 0;
+        const int from[3] = {named ? r : 0, named ? g : std::min(1, f.channels - 1),
+                             named ? b : std::min(2, f.channels - 1)};
         Rgb8Image out(f.width, f.height);
-        const int r = f.channels >= 3 ? f.channelIndex("R") : -1,
-                  g = f.channels >= 3 ? f.channelIndex("G") : -1,
-                  b = f.channels >= 3 ? f.channelIndex("B") : -1;
-        const int from[3] = {r >= 0 ? r : 0, g >= 0 ? g : std::min(1, f.channels - 1),
-                             b >= 0 ? b : std::min(2, f.channels - 1)};
         for (int y = 0; y < f.height; ++y)
             for (int x = 0; x < f.width; ++x)
                 for (int c = 0; c < 3; ++c) {
-                    const float v = f.at(x, y, f.channels == 1 ? 0 : from[c]);
+                    const float v = f.at(x, y, from[c]);
                     out.rgb[(std::size_t(y) * std::size_t(f.width) + std::size_t(x)) * 3 + std::size_t(c)] =
                         std::uint8_t(std::lround(std::clamp(std::isnan(v) ? 0.0f : v, 0.0f, 1.0f) * 255.0f));
                 }
@@ -278,10 +279,10 @@ Rgb8Image readRgb8(const fs::path& path)
         png_image_free(&img);
         throw Error("cannot read " + quoted(path) + " as RGB: it has 2 channels (grey + alpha?)");
     }
-    // libpng replicates grey and drops alpha when asked for RGB (no background: alpha is ignored).
-    const std::vector<std::uint8_t> pixels =
-        pngFinishRead(img, path, format & PNG_FORMAT_FLAG_COLOR ? format : PNG_FORMAT_GRAY);
-    const int n = int(PNG_IMAGE_PIXEL_CHANNELS(format & PNG_FORMAT_FLAG_COLOR ? format : PNG_FORMAT_GRAY));
+    // Read as the file holds it (grey, RGB or RGBA); grey is replicated and
+    // alpha dropped here, not composited by libpng.
+    const std::vector<std::uint8_t> pixels = pngFinishRead(img, path, format);
+    const int n = int(PNG_IMAGE_PIXEL_CHANNELS(format));
     Rgb8Image out(int(img.width), int(img.height));
     const std::size_t count = std::size_t(out.width) * std::size_t(out.height);
     for (std::size_t i = 0; i < count; ++i)

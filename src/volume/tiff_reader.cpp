@@ -58,54 +58,38 @@ float halfToFloat(std::uint16_t h)
     return f;
 }
 
-// A page's samples as libtiff decodes them (native byte order): integers keep
-// their values, floating samples are converted to float.
-enum class Sample { U8, I8, U16, I16, U32, I32, F16, F32, F64 };
+// A page's samples as libtiff decodes them (native byte order): a voxel type
+// decodeVoxels reads (integers keep their values), or IEEE half.
+struct SampleType {
+    VoxelType type = VoxelType::F32;
+    bool half = false;
+};
 
-std::optional<Sample> sampleOf(std::uint16_t format, std::uint16_t bits)
+std::optional<SampleType> sampleOf(std::uint16_t format, std::uint16_t bits)
 {
     if (format == SAMPLEFORMAT_UINT || format == SAMPLEFORMAT_VOID) {
-        if (bits == 8) return Sample::U8;
-        if (bits == 16) return Sample::U16;
-        if (bits == 32) return Sample::U32;
+        if (bits == 8) return SampleType{VoxelType::U8};
+        if (bits == 16) return SampleType{VoxelType::U16};
+        if (bits == 32) return SampleType{VoxelType::U32};
     } else if (format == SAMPLEFORMAT_INT) {
-        if (bits == 8) return Sample::I8;
-        if (bits == 16) return Sample::I16;
-        if (bits == 32) return Sample::I32;
+        if (bits == 8) return SampleType{VoxelType::I8};
+        if (bits == 16) return SampleType{VoxelType::I16};
+        if (bits == 32) return SampleType{VoxelType::I32};
     } else if (format == SAMPLEFORMAT_IEEEFP) {
-        if (bits == 16) return Sample::F16;
-        if (bits == 32) return Sample::F32;
-        if (bits == 64) return Sample::F64;
+        if (bits == 16) return SampleType{VoxelType::F32, true};
+        if (bits == 32) return SampleType{VoxelType::F32};
+        if (bits == 64) return SampleType{VoxelType::F64};
     }
     return std::nullopt;
 }
 
-void toFloat(const unsigned char* src, std::size_t n, Sample s, float* dst)
+void toFloat(const unsigned char* src, std::size_t n, SampleType s, float* dst)
 {
-    switch (s) {
-    case Sample::U8:
-        return decodeVoxels(src, n, VoxelType::U8, nativeByteOrder(), dst);
-    case Sample::I8:
-        return decodeVoxels(src, n, VoxelType::I8, nativeByteOrder(), dst);
-    case Sample::U16:
-        return decodeVoxels(src, n, VoxelType::U16, nativeByteOrder(), dst);
-    case Sample::I16:
-        return decodeVoxels(src, n, VoxelType::I16, nativeByteOrder(), dst);
-    case Sample::U32:
-        return decodeVoxels(src, n, VoxelType::U32, nativeByteOrder(), dst);
-    case Sample::I32:
-        return decodeVoxels(src, n, VoxelType::I32, nativeByteOrder(), dst);
-    case Sample::F32:
-        return decodeVoxels(src, n, VoxelType::F32, nativeByteOrder(), dst);
-    case Sample::F64:
-        return decodeVoxels(src, n, VoxelType::F64, nativeByteOrder(), dst);
-    case Sample::F16:
-        for (std::size_t i = 0; i < n; ++i) {
-            std::uint16_t h;
-            std::memcpy(&h, src + 2 * i, 2);
-            dst[i] = halfToFloat(h);
-        }
-        return;
+    if (!s.half) return decodeVoxels(src, n, s.type, nativeByteOrder(), dst);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint16_t h;
+        std::memcpy(&h, src + 2 * i, 2);
+        dst[i] = halfToFloat(h);
     }
 }
 
@@ -142,7 +126,7 @@ bool readPage(TIFF* tif, std::uint32_t width, std::uint32_t height, std::size_t 
               std::vector<unsigned char>& dst)
 {
     const std::size_t rowBytes = std::size_t(width) * bytes;
-    dst.assign(rowBytes * height, 0);
+    dst.resize(rowBytes * height);  // every byte is read into below, or the page fails
     if (TIFFIsTiled(tif)) {
         std::uint32_t tw = 0, th = 0;
         TIFFGetField(tif, TIFFTAG_TILEWIDTH, &tw);
@@ -271,7 +255,7 @@ DenseVolume readTiffStack(const std::vector<fs::path>& files, const std::array<d
             if (depth != 1)
                 throw Error(page + ": is a " + std::to_string(depth) +
                             "-deep TIFF volume; each page must be one slice");
-            const std::optional<Sample> sample = sampleOf(format, bits);
+            const std::optional<SampleType> sample = sampleOf(format, bits);
             if (!sample)
                 throw Error(page + ": pixel type " + describeSample(format, bits) +
                             " is not supported (8/16/32-bit integers, half, float, double are)");
