@@ -44,9 +44,19 @@ double secondsSince(Clock::time_point t)
 void printMemory(const RenderVolume& vol)
 {
     const RenderMemory m = vol.memory();
-    std::printf("memory     %s: grid %s, masks %s, flat bits %s\n", megabytes(m.total()).c_str(),
+    std::printf("memory     %s: grid %s, masks %s, flat bits %s%s\n", megabytes(m.total()).c_str(),
                 megabytes(m.grid).c_str(), megabytes(m.masks).c_str(),
-                m.flatBits ? megabytes(m.flatBits).c_str() : "none (not used)");
+                m.flatBits ? megabytes(m.flatBits).c_str() : "none (not used)",
+                m.denseSamples ? (", dense copy " + megabytes(m.denseSamples)).c_str() : "");
+}
+
+// --samples dense: the same scene read through a dense copy (measurements).
+PreparedScene withSamples(PreparedScene prepared, const std::string& samples)
+{
+    if (samples == "dense")
+        prepared.volume = std::make_shared<const RenderVolume>(
+            prepared.volume->withSampleStorage(SampleStorage::DenseCopy));
+    return prepared;
 }
 
 // With cut sets (or a buffer to save or reopen): one cast into the
@@ -292,6 +302,11 @@ int main(int argc, char** argv)
     app.add_option("--camera-path", cameraPath,
                    "A recorded camera path (isocut-view 'v'): one frame per camera, <image>-0000.png ...");
     app.add_flag("-q,--quiet", quiet, "Print only errors");
+    std::string samples = "tree";
+    app.add_option("--samples", samples,
+                   "For measurement: 'dense' reads the density from a dense copy of its box, as before the "
+                   "renderer read the tree (the same images; the box's memory)")
+        ->check(CLI::IsMember({"tree", "dense"}));
     // Under mpirun every rank parses the same arguments; MPI starts first so
     // that a rank's failure can reach the others.
     std::unique_ptr<MpiSession> mpi;
@@ -327,14 +342,17 @@ int main(int argc, char** argv)
 
         if (mpi) {
             const bool plain = raysFile.empty() && loadBuffer.empty() && turntable == 0 &&
-                               cameraPath.empty() && hits.empty() && scene.output.hits.empty() && !direct;
+                               cameraPath.empty() && hits.empty() && scene.output.hits.empty() && !direct &&
+                               samples == "tree";
             agree(*mpi, plain,
                   "under mpirun isocut-render casts the intersection buffer and extracts its images: "
-                  "--rays, --load-buffer, --turntable, --camera-path, --hits and --direct need one process");
+                  "--rays, --load-buffer, --turntable, --camera-path, --hits, --direct and --samples dense "
+                  "need "
+                  "one process");
             if (saveBuffer.empty()) saveBuffer = scene.output.buffer;
             return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet);
         }
-        const PreparedScene prepared = prepareScene(scene);
+        const PreparedScene prepared = withSamples(prepareScene(scene), samples);
         const RenderVolume& vol = *prepared.volume;
         const double tLoad = secondsSince(t0);
 

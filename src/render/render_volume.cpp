@@ -132,6 +132,20 @@ std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask)
 
 }  // namespace
 
+RenderVolume RenderVolume::withSampleStorage(SampleStorage storage) const
+{
+    RenderVolume v(*this);
+    const auto& o = samples_->origin();
+    const auto& d = samples_->dims();
+    const openvdb::CoordBBox domain =
+        samples_->empty()
+            ? openvdb::CoordBBox()
+            : openvdb::CoordBBox(openvdb::Coord(o[0], o[1], o[2]),
+                                 openvdb::Coord(o[0] + d[0] - 1, o[1] + d[1] - 1, o[2] + d[2] - 1));
+    v.samples_ = std::make_shared<const TreeSamples>(density_, domain, storage);
+    return v;
+}
+
 void RenderVolume::finish(const openvdb::CoordBBox& domain)
 {
     initOpenVDB();
@@ -263,6 +277,7 @@ RenderMemory RenderVolume::memory() const
     if (unionMask_ != surfaces_.front().mask) m.masks += std::size_t(unionMask_->memUsage());
     m.masks += occupied_.capacity() * sizeof(CubeBox);
     m.flatBits = flat_->builtBytes;
+    m.denseSamples = samples_->denseBytes();
     return m;
 }
 

@@ -35,10 +35,11 @@ class HierarchicalDda;
 
 // What a RenderVolume holds, in bytes, by part.
 struct RenderMemory {
-    std::size_t grid = 0;      // the density grid (its memUsage)
-    std::size_t masks = 0;     // transverse MaskGrids, per surface and their union, and its leaf boxes
-    std::size_t flatBits = 0;  // the flat traversal's CubeBits, once built (0 before)
-    std::size_t total() const { return grid + masks + flatBits; }
+    std::size_t grid = 0;          // the density grid (its memUsage)
+    std::size_t masks = 0;         // transverse MaskGrids, per surface and their union, and its leaf boxes
+    std::size_t flatBits = 0;      // the flat traversal's CubeBits, once built (0 before)
+    std::size_t denseSamples = 0;  // SampleStorage::DenseCopy's array (measurements only)
+    std::size_t total() const { return grid + masks + flatBits + denseSamples; }
 };
 
 // A brick of a larger volume (distrib/brick_plan.h): a RenderVolume built
@@ -85,6 +86,12 @@ class RenderVolume {
     const openvdb::FloatGrid& density() const { return *density_; }
     // The density as the hit finders and normals read it (one SampleReader per thread).
     const TreeSamples& samples() const { return *samples_; }
+    // The same volume (its masks, bits and transforms shared) with the density
+    // read through the given storage. SampleStorage::DenseCopy is the
+    // yardstick measurements hold the tree reads to (tree_samples.h): the
+    // same hits and images, the bounding box's memory. Throws isocut::Error
+    // for a domain too large to copy.
+    RenderVolume withSampleStorage(SampleStorage storage) const;
     const std::vector<RenderSurface>& surfaces() const { return surfaces_; }
     std::size_t surfaceCount() const { return surfaces_.size(); }
 

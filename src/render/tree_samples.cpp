@@ -1,12 +1,69 @@
 #include "render/tree_samples.h"
 
+#include "util/error.h"
+
+#include <openvdb/tools/Dense.h>
+
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 
 namespace isocut {
 
 namespace {
+
+// Along one axis, the four voxels c-1 .. c+2 of a neighbourhood, for the
+// cube's local coordinate l = c & 7: voxel i lies in the leaf at offset
+// leaf[i] (-1, 0, 1) from the cube's, at local coordinate local[i] there.
+struct NearVoxels {
+    std::int8_t leaf[4], local[4];
+};
+constexpr NearVoxels nearVoxels(int l)
+{
+    NearVoxels n{};
+    for (int i = 0; i < 4; ++i) {
+        const int v = l - 1 + i;
+        n.leaf[i] = std::int8_t(v < 0 ? -1 : v > 7 ? 1 : 0);
+        n.local[i] = std::int8_t(v & 7);
+    }
+    return n;
+}
+constexpr NearVoxels kNear[8] = {nearVoxels(0), nearVoxels(1), nearVoxels(2), nearVoxels(3),
+                                 nearVoxels(4), nearVoxels(5), nearVoxels(6), nearVoxels(7)};
+
+// Which leaves an axis reaches, by l: 0 = its own, 1 = below too, 2 = above too.
+constexpr int kSpan[8] = {1, 0, 0, 0, 0, 0, 2, 2};
+// The block's views (bit 13 + x + 3y + 9z) a neighbourhood reads, by the
+// three axes' spans (index sx + 3 sy + 9 sz).
+constexpr std::array<std::uint32_t, 27> needViews()
+{
+    std::array<std::uint32_t, 27> m{};
+    for (int s = 0; s < 27; ++s) {
+        const int span[3] = {s % 3, (s / 3) % 3, s / 9};
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = span[a] == 1 ? -1 : 0;
+            hi[a] = span[a] == 2 ? 1 : 0;
+        }
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) m[std::size_t(s)] |= 1u << (13 + x + 3 * y + 9 * z);
+    }
+    return m;
+}
+constexpr std::array<std::uint32_t, 27> kNeedViews = needViews();
+
+// View i of a block: the leaf at (dx, dy, dz) * 8 from its centre, i = 13 + dx + 3 dy + 9 dz.
+constexpr std::array<std::array<std::int8_t, 3>, 27> viewOffsets()
+{
+    std::array<std::array<std::int8_t, 3>, 27> o{};
+    for (int i = 0; i < 27; ++i)
+        o[std::size_t(i)] = {std::int8_t(8 * (i % 3 - 1)), std::int8_t(8 * ((i / 3) % 3 - 1)),
+                             std::int8_t(8 * (i / 9 - 1))};
+    return o;
+}
+constexpr std::array<std::array<std::int8_t, 3>, 27> kViewOffset = viewOffsets();
 
 std::uint64_t nextId()
 {
@@ -16,22 +73,42 @@ std::uint64_t nextId()
 
 }  // namespace
 
-TreeSamples::TreeSamples(openvdb::FloatGrid::ConstPtr grid) : grid_(std::move(grid)), id_(nextId())
+TreeSamples::TreeSamples(openvdb::FloatGrid::ConstPtr grid, SampleStorage storage)
+    : grid_(std::move(grid)), id_(nextId())
 {
     if (!grid_) grid_ = openvdb::FloatGrid::create();
     const openvdb::CoordBBox box = grid_->evalActiveVoxelBoundingBox();
     if (box.empty()) return;
     origin_ = {box.min().x(), box.min().y(), box.min().z()};
     dims_ = {box.dim().x(), box.dim().y(), box.dim().z()};
+    if (storage == SampleStorage::DenseCopy) copyDense();
 }
 
-TreeSamples::TreeSamples(openvdb::FloatGrid::ConstPtr grid, const openvdb::CoordBBox& box)
+TreeSamples::TreeSamples(openvdb::FloatGrid::ConstPtr grid, const openvdb::CoordBBox& box,
+                         SampleStorage storage)
     : grid_(std::move(grid)), id_(nextId())
 {
     if (!grid_) grid_ = openvdb::FloatGrid::create();
     if (box.empty()) return;
     origin_ = {box.min().x(), box.min().y(), box.min().z()};
     dims_ = {box.dim().x(), box.dim().y(), box.dim().z()};
+    if (storage == SampleStorage::DenseCopy) copyDense();
+}
+
+void TreeSamples::copyDense()
+{
+    const openvdb::CoordBBox box(
+        openvdb::Coord(origin_[0], origin_[1], origin_[2]),
+        openvdb::Coord(origin_[0] + dims_[0] - 1, origin_[1] + dims_[1] - 1, origin_[2] + dims_[2] - 1));
+    // The yardstick is for volumes whose box fits in memory; past 2^31 voxels
+    // (8 GiB of floats) only the tree path renders.
+    constexpr std::uint64_t kLimit = std::uint64_t(1) << 31;
+    if (box.volume() > kLimit)
+        throw Error("a dense copy of the samples needs " + std::to_string(box.volume()) +
+                    " voxels, more than 2^31: only the tree path reads a volume this large");
+    dense_.resize(std::size_t(box.volume()));
+    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, dense_.data());
+    openvdb::tools::copyToDense(*grid_, dense);
 }
 
 SampleReader& TreeSamples::threadReader() const
@@ -61,6 +138,12 @@ SampleReader::SampleReader(const TreeSamples& samples)
     : samples_(&samples), acc_(samples.grid().tree()),
       entries_(std::make_unique<std::array<Entry, kEntries>>()), cache_(*entries_), last_(&cache_[0])
 {
+    if (!samples.dense_.empty()) {
+        dense_ = samples.dense_.data();
+        dimY_ = std::size_t(samples.dims()[1]);
+        strideY_ = std::size_t(samples.dims()[0]);
+        strideZ_ = strideY_ * dimY_;
+    }
 }
 
 void SampleReader::fill(Entry& e, int ox, int oy, int oz)
@@ -81,13 +164,13 @@ void SampleReader::fill(Entry& e, int ox, int oy, int oz)
 
 void SampleReader::fetch(Block& b, int i)
 {
-    const int dx = i % 3 - 1, dy = (i / 3) % 3 - 1, dz = i / 9 - 1;
-    const LeafView& v = leaf(b.x + 8 * dx, b.y + 8 * dy, b.z + 8 * dz);
+    const std::array<std::int8_t, 3>& d = kViewOffset[i];
+    const LeafView& v = leaf(b.x + d[0], b.y + d[1], b.z + d[2]);
     if (v.mask) {
         b.v[i] = v;
     } else {
-        b.tile[i] = *v.p;
-        b.v[i] = LeafView{&b.tile[i], 0u};
+        std::fill_n(b.tile[i], 4, *v.p);
+        b.v[i] = LeafView{b.tile[i], 0u};
     }
     b.have |= 1u << i;
 }
@@ -104,6 +187,7 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
     if (c[1] + 2 > o[1] + d[1] - 1) n.border |= BorderHighY;
     if (c[2] - 1 < o[2]) n.border |= BorderLowZ;
     if (c[2] + 2 > o[2] + d[2] - 1) n.border |= BorderHighZ;
+    if (dense_ && n.border == 0) return denseNeighbourhood(c, n);
     if (n.border != 0) {
         for (int k = -1; k <= 2; ++k)
             for (int j = -1; j <= 2; ++j)
@@ -113,55 +197,60 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
                 }
         return n;
     }
-    // Per axis, the four voxels c-1 .. c+2 lie in the cube's leaf or reach
-    // into the one below or above it: which (-1..1), and the offset part.
-    const int centre[3] = {c[0] & ~7, c[1] & ~7, c[2] & ~7};
-    std::uint32_t part[3][4];
-    int rel[3][4];
-    for (int a = 0; a < 3; ++a) {
-        const int shift = a == 0 ? 6 : a == 1 ? 3 : 0;
-        for (int i = 0; i < 4; ++i) {
-            const int v = c[a] - 1 + i;
-            rel[a][i] = (v - centre[a]) >> 3;  // arithmetic: -1, 0 or 1
-            part[a][i] = std::uint32_t(v & 7) << shift;
-        }
-    }
-    Block& blk = block(near_, centre[0], centre[1], centre[2]);
-    if (rel[0][0] == 0 && rel[0][3] == 0 && rel[1][0] == 0 && rel[1][3] == 0 && rel[2][0] == 0 &&
-        rel[2][3] == 0) {
-        // 125 of 512 cubes: sixteen runs of four along z in the cube's own leaf
-        const LeafView& v = view(blk, 13);
-        if (!v.mask) {
-            std::fill_n(&n.v[0][0][0], 64, *v.p);
-            return n;
-        }
+    // Per axis the four voxels c-1 .. c+2 lie in the cube's leaf or reach
+    // into the one below or above it (kNear: which, -1..1, and where there).
+    const int lx = c[0] & 7, ly = c[1] & 7, lz = c[2] & 7;
+    const NearVoxels& nx = kNear[lx];
+    const NearVoxels& ny = kNear[ly];
+    const NearVoxels& nz = kNear[lz];
+    Block& blk = block(near_, c[0] - lx, c[1] - ly, c[2] - lz);
+    // The two to eight leaves reached, fetched where the block lacks them.
+    const std::uint32_t need = kNeedViews[kSpan[lx] + 3 * kSpan[ly] + 9 * kSpan[lz]];
+    for (std::uint32_t missing = need & ~blk.have; missing; missing &= missing - 1)
+        fetch(blk, std::countr_zero(missing));
+    const LeafView* views = blk.v + 13;
+    // Column (i, j) runs along z: in one leaf (lz = 1..5), or split where the
+    // next leaf begins, the first `lower` voxels below it. A tile's view has
+    // mask 0 and four copies of its value, so a run reads it as it reads a leaf.
+    const auto columns = [&]<int lower>() {
         for (int j = 0; j < 4; ++j)
             for (int i = 0; i < 4; ++i) {
-                const float* q = v.p + (part[0][i] | part[1][j] | part[2][0]);
-                for (int k = 0; k < 4; ++k) n.v[k][j][i] = q[k];
+                const int xy = nx.leaf[i] + 3 * ny.leaf[j];
+                const std::uint32_t o = std::uint32_t(nx.local[i]) << 6 | std::uint32_t(ny.local[j]) << 3;
+                const LeafView& a = views[xy + 9 * nz.leaf[0]];
+                const float* p = a.p + ((o | std::uint32_t(nz.local[0])) & a.mask);
+                for (int k = 0; k < lower; ++k) n.v[k][j][i] = p[k];
+                if constexpr (lower < 4) {
+                    const LeafView& b = views[xy + 9 * nz.leaf[3]];
+                    const float* q = b.p + (o & b.mask);
+                    for (int k = lower; k < 4; ++k) n.v[k][j][i] = q[k - lower];
+                }
             }
-        return n;
+    };
+    switch (lz) {
+    case 0:
+        columns.template operator()<1>();
+        break;
+    case 6:
+        columns.template operator()<3>();
+        break;
+    case 7:
+        columns.template operator()<2>();
+        break;
+    default:
+        columns.template operator()<4>();
+        break;
     }
-    // The leaves the 4x4x4 voxels reach (two to eight), then plain reads.
-    for (int z = rel[2][0]; z <= rel[2][3]; ++z)
-        for (int y = rel[1][0]; y <= rel[1][3]; ++y)
-            for (int x = rel[0][0]; x <= rel[0][3]; ++x) view(blk, 13 + x + 3 * y + 9 * z);
-    const LeafView* views = blk.v;
-    const bool zInOne = rel[2][0] == rel[2][3];  // the common case: runs of four along z in one leaf
-    for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 4; ++i) {
-            const int xy = 13 + rel[0][i] + 3 * rel[1][j];
-            const std::uint32_t o = part[0][i] | part[1][j];
-            if (zInOne && views[xy + 9 * rel[2][0]].mask) {
-                const float* q = views[xy + 9 * rel[2][0]].p + (o | part[2][0]);
-                for (int k = 0; k < 4; ++k) n.v[k][j][i] = q[k];
-                continue;
-            }
-            for (int k = 0; k < 4; ++k) {
-                const LeafView& v = views[xy + 9 * rel[2][k]];
-                n.v[k][j][i] = v.p[(o | part[2][k]) & v.mask];
-            }
-        }
+    return n;
+}
+
+CubeNeighbourhood SampleReader::denseNeighbourhood(const std::array<int, 3>& c, CubeNeighbourhood n) const
+{
+    // Inside the domain: sixteen rows of four, no bounds tests.
+    const float* p = dense_ + denseOffset(c[0] - 1, c[1] - 1, c[2] - 1);
+    for (int k = 0; k < 4; ++k)
+        for (int j = 0; j < 4; ++j)
+            std::copy_n(p + std::size_t(k) * strideZ_ + std::size_t(j) * strideY_, 4, n.v[k][j]);
     return n;
 }
 
@@ -202,7 +291,7 @@ float SampleReader::trilinear(double x, double y, double z)
     // i0, read through a block of leaf views.
     CubeCorners k;
     if (dims[0] > 1 && dims[1] > 1 && dims[2] > 1) {
-        k = cornersVia(trilinear_, {i0[0], i0[1], i0[2]});
+        k = dense_ ? denseCorners({i0[0], i0[1], i0[2]}) : cornersVia(trilinear_, {i0[0], i0[1], i0[2]});
     } else {
         for (int b = 0; b < 8; ++b)
             k.v[b] = value(std::min(i0[0] + (b & 1), origin[0] + dims[0] - 1),

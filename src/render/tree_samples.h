@@ -23,22 +23,37 @@
 #include <openvdb/tree/ValueAccessor.h>
 
 #include <array>
+#include <bit>
+#include <cassert>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace isocut {
 
 class SampleReader;
 
+// Where readers take the floats from (the same floats either way).
+enum class SampleStorage {
+    Tree,       // the grid's leaf buffers and tiles: the renderer's
+    DenseCopy,  // a dense copy of the domain, x fastest: the yardstick
+};
+
 class TreeSamples {
   public:
     // The grid must not change while any reader reads it (it is held); none
     // is an empty grid (an empty domain).
-    explicit TreeSamples(openvdb::FloatGrid::ConstPtr grid = nullptr);
+    explicit TreeSamples(openvdb::FloatGrid::ConstPtr grid = nullptr,
+                         SampleStorage storage = SampleStorage::Tree);
     // The same with the domain given: a brick of a larger volume (distrib/)
     // holds only part of it, yet its normals must close the faces where the
     // whole volume ends, not where the brick does.
-    TreeSamples(openvdb::FloatGrid::ConstPtr grid, const openvdb::CoordBBox& domain);
+    TreeSamples(openvdb::FloatGrid::ConstPtr grid, const openvdb::CoordBBox& domain,
+                SampleStorage storage = SampleStorage::Tree);
+
+    SampleStorage storage() const { return dense_.empty() ? SampleStorage::Tree : SampleStorage::DenseCopy; }
+    // Bytes of the dense copy (0 for the tree).
+    std::size_t denseBytes() const { return dense_.size() * sizeof(float); }
 
     // The domain: the active voxels' bounding box (empty: dims 0).
     const std::array<int, 3>& origin() const { return origin_; }
@@ -59,10 +74,12 @@ class TreeSamples {
   private:
     friend class SampleReader;
     SampleReader& threadReader() const;
+    void copyDense();
 
     openvdb::FloatGrid::ConstPtr grid_;
     std::array<int, 3> origin_{0, 0, 0}, dims_{0, 0, 0};
-    std::uint64_t id_ = 0;  // unique per instance: keys the thread-local readers
+    std::uint64_t id_ = 0;      // unique per instance: keys the thread-local readers
+    std::vector<float> dense_;  // SampleStorage::DenseCopy: the domain, x fastest
 };
 
 class SampleReader {
@@ -76,12 +93,19 @@ class SampleReader {
 
     float value(int x, int y, int z)
     {
+        if (dense_ && samples_->contains(x, y, z)) return dense_[denseOffset(x, y, z)];
         const LeafView& v = leaf(x & ~7, y & ~7, z & ~7);
         return v.p[offset(x, y, z) & v.mask];
     }
 
-    // Corner b of cube c is voxel c + (b&1, (b>>1)&1, (b>>2)&1).
-    CubeCorners corners(const std::array<int, 3>& c) { return cornersVia(near_, c); }
+    // Corner b of cube c is voxel c + (b&1, (b>>1)&1, (b>>2)&1). With a dense
+    // copy the cube must lie in the domain with its far corner (every cube a
+    // traversal reports does).
+    CubeCorners corners(const std::array<int, 3>& c)
+    {
+        if (dense_) return denseCorners(c);
+        return cornersVia(near_, c);
+    }
 
     // The cube's 4x4x4 neighbourhood, with the sides where the domain ends
     // marked (values there are left 0).
@@ -114,13 +138,27 @@ class SampleReader {
     // neighbourhood both read from the block of the cube's own leaf, so
     // consecutive cubes of a ray, and the normal at a hit just found, cost no
     // cache lookups. A tile's value is copied in (the entry it came from may
-    // be refilled).
+    // be refilled), four times over.
     struct Block {
         int x = 1, y = 0, z = 0;  // origin of the centre leaf; x = 1 marks it empty
         std::uint32_t have = 0;
         LeafView v[27];
-        float tile[27] = {};
+        float tile[27][4] = {};  // four copies: a run of four along z reads a tile as it reads a leaf
     };
+
+    std::size_t denseOffset(int x, int y, int z) const
+    {
+        const auto& o = samples_->origin();
+        return (std::size_t(z - o[2]) * dimY_ + std::size_t(y - o[1])) * strideY_ + std::size_t(x - o[0]);
+    }
+    CubeCorners denseCorners(const std::array<int, 3>& c) const
+    {
+        assert(samples_->contains(c[0], c[1], c[2]) && samples_->contains(c[0] + 1, c[1] + 1, c[2] + 1));
+        const float* p = dense_ + denseOffset(c[0], c[1], c[2]);
+        const std::size_t sy = strideY_, sz = strideZ_;
+        return CubeCorners{{p[0], p[1], p[sy], p[sy + 1], p[sz], p[sz + 1], p[sz + sy], p[sz + sy + 1]}};
+    }
+    CubeNeighbourhood denseNeighbourhood(const std::array<int, 3>& c, CubeNeighbourhood n) const;
 
     CubeCorners cornersVia(Block& blk, const std::array<int, 3>& c)
     {
@@ -137,11 +175,18 @@ class SampleReader {
         }
         // Where a local coordinate is 7 the corners reach into the next leaf
         // along that axis: two, four or eight leaves.
+        const int sx = lx == 7, sy = ly == 7, sz = lz == 7;
+        std::uint32_t need = 1u << 13;  // the views read: bit 13 + x + 3y + 9z
+        if (sx) need |= need << 1;
+        if (sy) need |= need << 3;
+        if (sz) need |= need << 9;
+        for (std::uint32_t missing = need & ~k.have; missing; missing &= missing - 1)
+            fetch(k, std::countr_zero(missing));
         CubeCorners out;
         for (int b = 0; b < 8; ++b) {
-            const int x = lx + (b & 1), y = ly + ((b >> 1) & 1), z = lz + ((b >> 2) & 1);
-            const LeafView& v = view(k, 13 + (x >> 3) + 3 * (y >> 3) + 9 * (z >> 3));
-            out.v[b] = v.p[offset(x, y, z) & v.mask];
+            const int bx = b & 1, by = (b >> 1) & 1, bz = (b >> 2) & 1;
+            const LeafView& v = k.v[13 + (bx & sx) + 3 * (by & sy) + 9 * (bz & sz)];
+            out.v[b] = v.p[offset(lx + bx, ly + by, lz + bz) & v.mask];
         }
         return out;
     }
@@ -189,6 +234,8 @@ class SampleReader {
     static constexpr int kGradientEntries = 64;
 
     const TreeSamples* samples_;
+    const float* dense_ = nullptr;  // the dense copy, if the samples hold one
+    std::size_t dimY_ = 0, strideY_ = 0, strideZ_ = 0;
     std::unique_ptr<std::array<GradientEntry, kGradientEntries>> gradients_;  // made on first use
     // Not registered with the tree (IsSafe = false): readers live in threads
     // and caches the tree does not know of; the tree is const while read.

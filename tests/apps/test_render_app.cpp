@@ -107,6 +107,25 @@ TEST(RenderApp, TheScenesOtherOutputsGoBesideTheImageGiven)
     EXPECT_FALSE(fs::exists(out / "scene-image.png"));  // -o replaces the scene's image
 }
 
+// --samples dense (the yardstick of measurements) renders the same PNG, says
+// what its copy holds, and refuses a name it does not know.
+TEST(RenderApp, DenseSamplesRenderTheSameImageAndSaySo)
+{
+    const fs::path dir = scratchDir();
+    writeText(dir / "scene.json", smallScene());
+    const auto a =
+        runApp("isocut-render", {(dir / "scene.json").string(), "-o", (dir / "tree.png").string()});
+    const auto b = runApp("isocut-render", {(dir / "scene.json").string(), "-o", (dir / "dense.png").string(),
+                                            "--samples", "dense"});
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    EXPECT_EQ(readText(dir / "tree.png"), readText(dir / "dense.png"));
+    EXPECT_EQ(a.out.find("dense copy"), std::string::npos) << a.out;
+    EXPECT_NE(b.out.find("dense copy"), std::string::npos) << b.out;
+    expectRefused({(dir / "scene.json").string(), "-o", (dir / "x.png").string(), "--samples", "sparse"}, dir,
+                  "--samples");
+}
+
 TEST(RenderApp, MissingSceneFile)
 {
     const fs::path dir = scratchDir();

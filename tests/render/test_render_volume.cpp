@@ -1,4 +1,5 @@
 #include "camera/framing.h"
+#include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/render_volume.h"
 #include "util/error.h"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <span>
 
 #include <cstring>
 
@@ -217,4 +219,45 @@ TEST(RenderVolume, PrunedGridRendersTheImagesOfTheUnprunedOne)
     EXPECT_EQ(m.flatBits, n.flatBits);
     // Nothing dense but the flat bits: everything else is the tree's.
     EXPECT_LT(m.total(), m.grid + m.masks + std::size_t(v.voxelCount()) / 8 + 64);
+}
+
+template <class T> bool sameBits(std::span<const T> a, std::span<const T> b)
+{
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// The dense copy is the yardstick the tree reads are timed against
+// (isocut-bench cast): it must cast the very same buffers and images, on a
+// grid with tiles (pruned constant blocks), two surfaces, shaded and with
+// normals in the buffer, both traversals. It holds the box's floats on top.
+TEST(RenderVolume, TheDenseCopyYardstickCastsTheTreesBuffersAndImages)
+{
+    const DenseVolume v = isocut::testing::constantRegionsVolume();
+    const RenderVolume tree(makeDensityGrid(v), {500.f, 1000.f});
+    ASSERT_GT(tree.density().tree().activeTileCount(), 0u);
+    const RenderVolume dense = tree.withSampleStorage(SampleStorage::DenseCopy);
+    EXPECT_EQ(tree.samples().storage(), SampleStorage::Tree);
+    EXPECT_EQ(dense.samples().storage(), SampleStorage::DenseCopy);
+    EXPECT_EQ(dense.memory().denseSamples, std::size_t(v.voxelCount()) * sizeof(float));
+    EXPECT_EQ(tree.memory().denseSamples, 0u);
+
+    Camera cam;
+    cam.width = cam.height = 96;
+    cam = frameBox(cam, tree.worldBox(), {0.6, -0.5, 0.7});
+    for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+        CastOptions o;
+        o.traversal = t;
+        o.relight = true;  // normals in the buffer
+        const HitBuffer a = castBuffer(tree, cam, o), b = castBuffer(dense, cam, o);
+        ASSERT_GT(a.hitCount(), 1000u);
+        EXPECT_TRUE(sameBits(a.offsets(), b.offsets())) << traversalName(t);
+        EXPECT_TRUE(sameBits(a.depth(), b.depth())) << traversalName(t);
+        EXPECT_TRUE(sameBits(a.intensity(), b.intensity())) << traversalName(t);
+        EXPECT_TRUE(sameBits(a.normal(), b.normal())) << traversalName(t);
+        o.depth = true;
+        const CastImage ia = castImage(tree, cam, o), ib = castImage(dense, cam, o);
+        EXPECT_EQ(ia.colour, ib.colour) << traversalName(t);
+        EXPECT_TRUE(sameBits(std::span<const float>(ia.depth.data), std::span<const float>(ib.depth.data)))
+            << traversalName(t);
+    }
 }

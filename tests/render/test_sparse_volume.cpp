@@ -48,6 +48,13 @@ TEST(SparseVolume, ABoxOfMoreThan2To31VoxelsRendersWithTheTreesMemory)
     EXPECT_EQ(m.flatBits, 0u);
     EXPECT_LE(m.total(), 2 * std::size_t(pair->memUsage()));
     EXPECT_LT(m.total(), std::size_t(16) << 20);
+    // The dense yardstick of measurements is refused for such a box, by name.
+    try {
+        (void)both.withSampleStorage(SampleStorage::DenseCopy);
+        ADD_FAILURE() << "a dense copy of more than 2^31 voxels was made";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("only the tree path"), std::string::npos) << e.what();
+    }
 
     // The near sphere seen from the side away from the far one.
     Camera cam;

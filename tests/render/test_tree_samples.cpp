@@ -74,10 +74,11 @@ std::vector<std::array<int, 3>> cubesIn(const DenseCopy& d)
 // Corners and neighbourhoods of the given cubes, in the given order, through
 // one reader: each value the dense copy's, bit for bit.
 void expectSameSamples(const openvdb::FloatGrid::Ptr& grid, std::vector<std::array<int, 3>> cubes,
-                       bool neighbourhoods = true)
+                       bool neighbourhoods = true, SampleStorage storage = SampleStorage::Tree)
 {
     const DenseCopy d(*grid);
-    const TreeSamples s(grid);
+    const TreeSamples s(grid, storage);
+    ASSERT_EQ(s.storage(), storage);
     ASSERT_EQ(s.origin(), d.origin);
     ASSERT_EQ(s.dims(), d.dims);
     std::mt19937 rng(7);
@@ -104,10 +105,11 @@ void expectSameSamples(const openvdb::FloatGrid::Ptr& grid, std::vector<std::arr
     }
 }
 
-void expectSameTrilinear(const openvdb::FloatGrid::Ptr& grid, int n)
+void expectSameTrilinear(const openvdb::FloatGrid::Ptr& grid, int n,
+                         SampleStorage storage = SampleStorage::Tree)
 {
     const DenseCopy d(*grid);
-    const TreeSamples s(grid);
+    const TreeSamples s(grid, storage);
     SampleReader r(s);
     std::mt19937 rng(3);
     std::size_t bad = 0;
@@ -134,6 +136,9 @@ TEST(TreeSamples, EveryCubeOfAnAwkwardGridReadsTheDenseCopysFloats)
     ASSERT_GT(grid->tree().activeTileCount(), 0u);
     expectSameSamples(grid, cubesIn(d));
     expectSameTrilinear(grid, 20000);
+    // The dense yardstick (SampleStorage::DenseCopy) reads the same floats.
+    expectSameSamples(grid, cubesIn(d), true, SampleStorage::DenseCopy);
+    expectSameTrilinear(grid, 20000, SampleStorage::DenseCopy);
 }
 
 // The paper's corner gradients a reader keeps for recent cubes are those of
