@@ -346,9 +346,8 @@ int main(int argc, char** argv)
                                samples == "tree";
             agree(*mpi, plain,
                   "under mpirun isocut-render casts the intersection buffer and extracts its images: "
-                  "--rays, --load-buffer, --turntable, --camera-path, --hits, --direct and --samples dense "
-                  "need "
-                  "one process");
+                  "--rays, --load-buffer, --turntable, --camera-path, --hits, --direct and "
+                  "--samples dense need one process");
             if (saveBuffer.empty()) saveBuffer = scene.output.buffer;
             return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet);
         }

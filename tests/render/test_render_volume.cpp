@@ -35,6 +35,14 @@ openvdb::FloatGrid::Ptr rampGrid(std::array<int, 3> dims, std::array<double, 3> 
     return makeDensityGrid(v);
 }
 
+// A size x size camera framing the volume from one side and above.
+Camera framed(const RenderVolume& v, int size)
+{
+    Camera cam;
+    cam.width = cam.height = size;
+    return frameBox(cam, v.worldBox(), {0.6, -0.5, 0.7});
+}
+
 }  // namespace
 
 TEST(RenderVolume, SamplesAreTheGridValues)
@@ -194,9 +202,7 @@ TEST(RenderVolume, PrunedGridRendersTheImagesOfTheUnprunedOne)
     EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(float)), 0);
     EXPECT_EQ(pruned.flatBits().words(), leaves.flatBits().words());
 
-    Camera cam;
-    cam.width = cam.height = 80;
-    cam = frameBox(cam, pruned.worldBox(), {0.6, -0.5, 0.7});
+    const Camera cam = framed(pruned, 80);
     for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
         CastOptions o;
         o.traversal = t;
@@ -241,9 +247,7 @@ TEST(RenderVolume, TheDenseCopyYardstickCastsTheTreesBuffersAndImages)
     EXPECT_EQ(dense.memory().denseSamples, std::size_t(v.voxelCount()) * sizeof(float));
     EXPECT_EQ(tree.memory().denseSamples, 0u);
 
-    Camera cam;
-    cam.width = cam.height = 96;
-    cam = frameBox(cam, tree.worldBox(), {0.6, -0.5, 0.7});
+    const Camera cam = framed(tree, 96);
     for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
         CastOptions o;
         o.traversal = t;
