@@ -15,9 +15,12 @@ namespace {
 
 // Along one axis, the four voxels c-1 .. c+2 of a neighbourhood, for the
 // cube's local coordinate l = c & 7: voxel i lies in the leaf at offset
-// leaf[i] (-1, 0, 1) from the cube's, at local coordinate local[i] there.
+// leaf[i] (-1, 0, 1) from the cube's, at local coordinate local[i] there;
+// the first `lower` of them in the leaf of voxel 0; span says which leaves
+// they reach (0: the cube's own, 1: the one below too, 2: the one above too).
 struct NearVoxels {
     std::int8_t leaf[4], local[4];
+    int lower, span;
 };
 constexpr NearVoxels nearVoxels(int l)
 {
@@ -26,14 +29,14 @@ constexpr NearVoxels nearVoxels(int l)
         const int v = l - 1 + i;
         n.leaf[i] = std::int8_t(v < 0 ? -1 : v > 7 ? 1 : 0);
         n.local[i] = std::int8_t(v & 7);
+        n.lower += n.leaf[i] == n.leaf[0];
     }
+    n.span = n.leaf[0] < 0 ? 1 : n.leaf[3] > 0 ? 2 : 0;
     return n;
 }
 constexpr NearVoxels kNear[8] = {nearVoxels(0), nearVoxels(1), nearVoxels(2), nearVoxels(3),
                                  nearVoxels(4), nearVoxels(5), nearVoxels(6), nearVoxels(7)};
 
-// Which leaves an axis reaches, by l: 0 = its own, 1 = below too, 2 = above too.
-constexpr int kSpan[8] = {1, 0, 0, 0, 0, 0, 2, 2};
 // The block's views (bit 13 + x + 3y + 9z) a neighbourhood reads, by the
 // three axes' spans (index sx + 3 sy + 9 sz).
 constexpr std::array<std::uint32_t, 27> needViews()
@@ -205,12 +208,12 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
     const NearVoxels& nz = kNear[lz];
     Block& blk = block(near_, c[0] - lx, c[1] - ly, c[2] - lz);
     // The two to eight leaves reached, fetched where the block lacks them.
-    const std::uint32_t need = kNeedViews[kSpan[lx] + 3 * kSpan[ly] + 9 * kSpan[lz]];
+    const std::uint32_t need = kNeedViews[std::size_t(nx.span + 3 * ny.span + 9 * nz.span)];
     for (std::uint32_t missing = need & ~blk.have; missing; missing &= missing - 1)
         fetch(blk, std::countr_zero(missing));
     const LeafView* views = blk.v + 13;
     // Column (i, j) runs along z: in one leaf (lz = 1..5), or split where the
-    // next leaf begins, the first `lower` voxels below it. A tile's view has
+    // next leaf begins, the first nz.lower voxels below it. A tile's view has
     // mask 0 and four copies of its value, so a run reads it as it reads a leaf.
     const auto columns = [&]<int lower>() {
         for (int j = 0; j < 4; ++j)
@@ -227,15 +230,15 @@ CubeNeighbourhood SampleReader::neighbourhood(const std::array<int, 3>& c)
                 }
             }
     };
-    switch (lz) {
-    case 0:
+    switch (nz.lower) {
+    case 1:
         columns.template operator()<1>();
         break;
-    case 6:
-        columns.template operator()<3>();
-        break;
-    case 7:
+    case 2:
         columns.template operator()<2>();
+        break;
+    case 3:
+        columns.template operator()<3>();
         break;
     default:
         columns.template operator()<4>();
