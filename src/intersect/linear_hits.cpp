@@ -22,6 +22,32 @@ double faceExactTrilinear(const CubeCorners& c, const openvdb::math::Vec3d& p)
     return lerp(lerp(e00, e10, y), lerp(e01, e11, y), z);
 }
 
+// The crossing between two ends whose sides are known.
+CubeHits crossing(Side in, Side outSide, double fIn, double fOut, const openvdb::math::Vec3d& pIn,
+                  const openvdb::math::Vec3d& pOut, const CubeRay& r, double T)
+{
+    CubeHits out;
+    if ((in == Side::Inside) == (outSide == Side::Inside)) return out;
+    // The sides differ, so fOut != fIn, and |T − fIn| <= |fOut − fIn| holds for
+    // the rounded differences too (rounding is monotone): the ratio is in [0, 1].
+    const double w = in == Side::AtT        ? 0.0
+                     : outSide == Side::AtT ? 1.0
+                                            : std::clamp((T - fIn) / (fOut - fIn), 0.0, 1.0);
+    const double t = std::clamp(r.tIn + w * (r.tOut - r.tIn), r.tIn, r.tOut);
+    out.push({t, pIn + w * (pOut - pIn), outSide == Side::Inside ? HitKind::Enter : HitKind::Exit});
+    return out;
+}
+
+// All eight corners' range: a superset of any end's (endRange).
+EndRange cubeRange(const CubeCorners& c)
+{
+    const float lo = std::min(std::min(std::min(c.v[0], c.v[1]), std::min(c.v[2], c.v[3])),
+                              std::min(std::min(c.v[4], c.v[5]), std::min(c.v[6], c.v[7])));
+    const float hi = std::max(std::max(std::max(c.v[0], c.v[1]), std::max(c.v[2], c.v[3])),
+                              std::max(std::max(c.v[4], c.v[5]), std::max(c.v[6], c.v[7])));
+    return {double(lo), double(hi)};
+}
+
 }  // namespace
 
 LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r)
@@ -38,45 +64,59 @@ LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r)
 
 CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T)
 {
-    CubeHits out;
-    if (!s.valid) return out;
+    if (!s.valid) return {};
     // Sides as the exact finder reads the ends (hit.h): an end at T within
     // rounding is outside, and a crossing next to it lies exactly on it.
     const Side in = sideOf(s.fIn - T, s.rangeIn.tolerance(T));
     const Side outSide = sideOf(s.fOut - T, s.rangeOut.tolerance(T));
-    if ((in == Side::Inside) == (outSide == Side::Inside)) return out;
-    // The sides differ, so fOut != fIn, and |T − fIn| <= |fOut − fIn| holds for
-    // the rounded differences too (rounding is monotone): the ratio is in [0, 1].
-    const double w = in == Side::AtT        ? 0.0
-                     : outSide == Side::AtT ? 1.0
-                                            : std::clamp((T - s.fIn) / (s.fOut - s.fIn), 0.0, 1.0);
-    const double t = std::clamp(r.tIn + w * (r.tOut - r.tIn), r.tIn, r.tOut);
-    out.push({t, s.in + w * (s.out - s.in), outSide == Side::Inside ? HitKind::Enter : HitKind::Exit});
-    return out;
+    return crossing(in, outSide, s.fIn, s.fOut, s.in, s.out, r, T);
+}
+
+Side LinearFinder::side(End& e, double T)
+{
+    // The tolerance grows with the range (it is 64 ulps of its larger
+    // distance from T, and rounding is monotone), so a value beyond the
+    // whole cube's tolerance is beyond the end's own.
+    const double g = e.f - T;
+    const Side s = sideOf(g, e.range.tolerance(T));
+    if (s != Side::AtT || e.exact) return s;
+    e.range = endRange(e.corners, e.point);
+    e.exact = true;
+    return sideOf(g, e.range.tolerance(T));
 }
 
 CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
 {
     if (have_ && r.tIn == tIn_ && r.tOut == tOut_) {
         carried_ += 2;  // same span again, another threshold
-    } else if (have_ && r.tIn == tOut_ && last_.valid) {
-        LinearSpan s;
-        if (spanSegment(r, s.in, s.out)) {
-            s.fIn = last_.fOut;
-            s.rangeIn = last_.rangeOut;
-            s.fOut = faceExactTrilinear(c, s.out);
-            s.rangeOut = endRange(c, s.out);
-            s.valid = true;
-            ++carried_;
-        }
-        last_ = s;
     } else {
-        last_ = linearSpan(c, r);
+        const bool carry = have_ && r.tIn == tOut_ && valid_;
+        valid_ = spanSegment(r, in_, out_);
+        if (valid_) {
+            if (carry) {
+                entry_ = exit_;
+                ++carried_;
+            } else {
+                entry_.f = faceExactTrilinear(c, in_);
+                entry_.corners = c;
+                entry_.point = in_;
+                entry_.range = cubeRange(c);
+                entry_.exact = false;
+            }
+            exit_.f = faceExactTrilinear(c, out_);
+            exit_.corners = c;
+            exit_.point = out_;
+            exit_.range = carry ? cubeRange(c) : entry_.range;
+            exit_.exact = false;
+        }
     }
     have_ = true;
     tIn_ = r.tIn;
     tOut_ = r.tOut;
-    return linearHits(last_, r, T);
+    if (!valid_) return {};
+    const Side in = side(entry_, T);
+    const Side out = side(exit_, T);
+    return crossing(in, out, entry_.f, exit_.f, in_, out_, r, T);
 }
 
 }  // namespace isocut

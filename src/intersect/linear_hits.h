@@ -42,7 +42,14 @@ LinearSpan linearSpan(const CubeCorners& c, const CubeRay& r);
 CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T);
 
 // One per ray (and per thread): beginRay() before the ray's first cube, then
-// find() for its cubes in ray order.
+// find() for its cubes in ray order. Its hits are linearHits(linearSpan(...))'s
+// bit for bit, with F(α) and its corner range carried from the previous cube
+// when the spans meet (as described above).
+//
+// The corner range of an end only matters for a value within 64 ulps of T
+// (EndRange::tolerance), so find() first tries the whole cube's range, a
+// superset whose tolerance is at least as large: a value outside that decides
+// the side the same way, and only a value inside it reads the end's own range.
 class LinearFinder {
   public:
     void beginRay() { have_ = false; }
@@ -53,9 +60,23 @@ class LinearFinder {
     long long carried() const { return carried_; }
 
   private:
-    bool have_ = false;
+    // One end of the span: its value, and what its corner range comes from
+    // (the cube and point it was interpolated in, which for a carried entry
+    // are the previous cube's), the range known so far and whether it is
+    // the end's own or the whole cube's.
+    struct End {
+        double f = 0;
+        CubeCorners corners{};
+        openvdb::math::Vec3d point{0.0};
+        EndRange range;
+        bool exact = false;
+    };
+    Side side(End& e, double T);
+
+    bool have_ = false, valid_ = false;
     double tIn_ = 0, tOut_ = 0;
-    LinearSpan last_;
+    openvdb::math::Vec3d in_{0.0}, out_{0.0};
+    End entry_, exit_;
     long long carried_ = 0;
 };
 

@@ -87,8 +87,6 @@ RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::m
 bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d& Q)
 {
     if (!(r.tOut >= r.tIn) || !std::isfinite(r.tIn) || !std::isfinite(r.tOut)) return false;
-    P = r.clampedAt(r.tIn);
-    Q = r.clampedAt(r.tOut);
     // The traversal's tIn and tOut are where the ray meets a face, but o + t d
     // rounds to a few ulps (times the distance travelled) off it. Put such
     // points on the face: a face whose values all equal T must read exactly T
@@ -102,16 +100,26 @@ bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d
     for (int a = 0; a < 3; ++a)
         reach = std::max(reach, std::abs(r.origin[a]) +
                                     std::max(std::abs(r.tIn * r.dir[a]), std::abs(r.tOut * r.dir[a])));
-    const double kSnap = std::max(1e-12, 16 * DBL_EPSILON * reach);
-    for (openvdb::math::Vec3d* p : {&P, &Q})
-        for (int a = 0; a < 3; ++a) {
-            if ((*p)[a] < kSnap) (*p)[a] = 0;
-            if ((*p)[a] > 1 - kSnap) (*p)[a] = 1;
-        }
-    // A non-finite origin or direction makes the clamped points NaN-free only
-    // by accident of std::clamp; reject them explicitly.
-    for (int a = 0; a < 3; ++a)
-        if (!std::isfinite(P[a]) || !std::isfinite(Q[a])) return false;
+    const double kSnap = std::max(1e-12, 16 * DBL_EPSILON * reach), kHigh = 1 - kSnap;
+    // Clamped into the cube (rounding can put o + t d a few ulps outside,
+    // where the interpolant would extrapolate), then snapped; selects, not
+    // branches: this runs twice per cube on every finder's hot path.
+    const auto snap = [&](double v) {
+        v = std::clamp(v, 0.0, 1.0);
+        v = v < kSnap ? 0.0 : v;
+        return v > kHigh ? 1.0 : v;
+    };
+    double p[6];
+    for (int a = 0; a < 3; ++a) {
+        p[a] = snap(r.origin[a] + r.tIn * r.dir[a]);
+        p[3 + a] = snap(r.origin[a] + r.tOut * r.dir[a]);
+    }
+    // A non-finite origin or direction leaves a NaN (the clamp and the snap
+    // keep every other value in [0, 1]): reject it, as the sum shows.
+    const double sum = ((p[0] + p[1]) + (p[2] + p[3])) + (p[4] + p[5]);
+    if (!(sum == sum)) return false;
+    P = {p[0], p[1], p[2]};
+    Q = {p[3], p[4], p[5]};
     return true;
 }
 

@@ -2,7 +2,9 @@
 
 #include "render/render_volume.h"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
@@ -26,8 +28,46 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
     const bool perspective = camera.projection == Projection::Perspective;
     const glm::dmat4& toWorld = volume.indexToWorld();
 
-    // One box onto a grid of cells (cells_ or a thread's copy of it).
-    const auto splat = [&](const CubeBox& b, DepthRange* cells) {
+    // The depths a box's points lie at along the rays, from its eight world
+    // corners. A ray's t is the distance from the eye (perspective: unit
+    // directions from it) or along the view axis (orthographic: origins on the
+    // image plane). Orthographic depth is linear, so a box's extremes lie at
+    // its corners. Perspective distance is convex: its greatest is at a
+    // corner too, its least is the distance to the box, exact when the index
+    // axes map onto world axes (the box stays axis-aligned) and otherwise that
+    // of the box's bounding sphere. Exact, not the sphere, wherever it can be:
+    // a ray that starts at its leaf's face rather than at the sphere around it
+    // steps through fewer empty cubes.
+    struct BoxDepths {
+        double near, far;
+    };
+    const glm::dmat3 linear(toWorld);
+    const bool axisAligned = linear[0][1] == 0 && linear[0][2] == 0 && linear[1][0] == 0 &&
+                             linear[1][2] == 0 && linear[2][0] == 0 && linear[2][1] == 0;
+    const auto depthsOf = [&](const std::array<glm::dvec3, 8>& corners) {
+        BoxDepths d{inf, -inf};
+        for (const glm::dvec3& c : corners) {
+            const double t = perspective ? glm::length(c - eye) : glm::dot(c - eye, forward);
+            d.near = std::min(d.near, t);
+            d.far = std::max(d.far, t);
+        }
+        if (!perspective) return d;
+        if (axisAligned) {
+            const glm::dvec3 lo = glm::min(corners[0], corners[7]), hi = glm::max(corners[0], corners[7]);
+            d.near = glm::length(glm::clamp(eye, lo, hi) - eye);
+            return d;
+        }
+        const glm::dvec3 centre = 0.5 * (corners[0] + corners[7]);
+        double radius = 0.0;
+        for (const glm::dvec3& c : corners) radius = std::max(radius, glm::length(c - centre));
+        d.near = glm::length(centre - eye) - radius;
+        return d;
+    };
+
+    // One box onto a grid of cells (cells_ or a thread's copy of it); a
+    // leaf's box, when it covers more than a few cells, as its octants' boxes.
+    const auto splat = [&](const auto& self, const CubeBox& b, const LeafOctants* octants,
+                           DepthRange* cells) -> void {
         // Cube c spans [c, c + 1] in index space.
         std::array<glm::dvec3, 8> corners;
         for (int k = 0; k < 8; ++k) {
@@ -36,15 +76,12 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
                                (k & 4) ? b.hi[2] + 1.0 : double(b.lo[2]), 1.0);
             corners[std::size_t(k)] = glm::dvec3(toWorld * p);
         }
-        const glm::dvec3 centre = 0.5 * (corners[0] + corners[7]);
-        double radius = 0.0;
-        for (const glm::dvec3& c : corners) radius = std::max(radius, glm::length(c - centre));
-        const double reach = perspective ? glm::length(centre - eye) : glm::dot(centre - eye, forward);
+        const BoxDepths d = depthsOf(corners);
         // Rounding in the traversal's plane times is ~1e-16 relative; the
         // margin is far above it and far below a cube.
-        const double margin = 1e-9 * (std::fabs(reach) + radius) + 1e-12;
-        const double near = std::max(0.0, reach - radius - margin);
-        const double far = reach + radius + margin;
+        const double margin = 1e-9 * (std::fabs(d.near) + std::fabs(d.far)) + 1e-12;
+        const double near = std::max(0.0, d.near - margin);
+        const double far = d.far + margin;
         if (!(far >= 0.0)) return;  // wholly behind the eye
 
         int x0 = 0, x1 = W - 1, y0 = 0, y1 = H - 1;
@@ -73,6 +110,12 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
             y0 = int(std::max(0.0, first(lo[1])));
             y1 = int(std::min(double(H - 1), last(hi[1])));
         }
+        if (octants && (x1 / kCell - x0 / kCell >= kSplitCells || y1 / kCell - y0 / kCell >= kSplitCells)) {
+            const std::array<int, 3> origin{b.lo[0] & ~7, b.lo[1] & ~7, b.lo[2] & ~7};
+            for (int o = 0; o < LeafOctants::kCount; ++o)
+                if (!octants->empty(o)) self(self, octants->box(o, origin), nullptr, cells);
+            return;
+        }
         for (int cy = y0 / kCell; cy <= y1 / kCell; ++cy) {
             DepthRange* row = cells + std::size_t(cy) * std::size_t(cellsX_);
             for (int cx = x0 / kCell; cx <= x1 / kCell; ++cx) {
@@ -82,15 +125,19 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
         }
     };
     const std::vector<CubeBox>& boxes = volume.occupiedBoxes();
+    const std::vector<LeafOctants>& octants = volume.occupiedOctants();
+    const auto splatEntry = [&](std::size_t i, DepthRange* cells) {
+        splat(splat, boxes[i], i < octants.size() ? &octants[i] : nullptr, cells);
+    };
     if (boxes.size() < kParallelBoxes) {
-        for (const CubeBox& b : boxes) splat(b, cells_.data());
+        for (std::size_t i = 0; i < boxes.size(); ++i) splatEntry(i, cells_.data());
         return;
     }
     // Many leaves (a large level set): per-thread grids, merged by min / max.
     tbb::combinable<std::vector<DepthRange>> local([&] { return cells_; });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, boxes.size(), 2048), [&](const auto& r) {
         DepthRange* cells = local.local().data();
-        for (std::size_t i = r.begin(); i != r.end(); ++i) splat(boxes[i], cells);
+        for (std::size_t i = r.begin(); i != r.end(); ++i) splatEntry(i, cells);
     });
     local.combine_each([&](const std::vector<DepthRange>& part) {
         for (std::size_t i = 0; i < cells_.size(); ++i) {

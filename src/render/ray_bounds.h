@@ -43,6 +43,9 @@ class RayBounds {
     // From this many occupied boxes on, threads splat into their own grids,
     // merged by min / max (the same cells as one thread's, in any order).
     static constexpr std::size_t kParallelBoxes = 8192;
+    // A leaf whose box spans more than this many cells, across or down, is
+    // splatted as its occupied octants (leaf_octants.h).
+    static constexpr int kSplitCells = 2;
 
     // No bounds: every ray walks the whole box (listed rays, the baseline).
     RayBounds() = default;

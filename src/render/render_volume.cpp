@@ -96,7 +96,8 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
 
 namespace {
 
-std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask)
+// The leaves' active boxes with their octants, then the active tiles' boxes.
+std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask, std::vector<LeafOctants>& octants)
 {
     const auto box = [](const openvdb::CoordBBox& b) {
         return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
@@ -105,20 +106,30 @@ std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask)
     const openvdb::tree::LeafManager<const openvdb::MaskTree> leaves(mask.tree());
     const std::size_t count = leaves.leafCount();
     std::vector<CubeBox> out(count);
+    octants.assign(count, LeafOctants{});
     std::vector<char> occupied(count, 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1024), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const auto& leaf = leaves.leaf(i);
             openvdb::CoordBBox b;
-            leaves.leaf(i).evalActiveBoundingBox(b, true);
+            leaf.evalActiveBoundingBox(b, true);
             if (b.empty()) continue;
             out[i] = box(b);
+            std::uint64_t words[8];
+            for (int w = 0; w < 8; ++w)
+                words[w] = leaf.getValueMask().getWord<std::uint64_t>(openvdb::Index(w));
+            octants[i] = LeafOctants::fromMask(words);
             occupied[i] = 1;
         }
     });
     std::size_t n = 0;
     for (std::size_t i = 0; i < count; ++i)
-        if (occupied[i]) out[n++] = out[i];
+        if (occupied[i]) {
+            out[n] = out[i];
+            octants[n++] = octants[i];
+        }
     out.resize(n);
+    octants.resize(n);
     // Active tiles: every cube of their region is transverse.
     auto tile = mask.tree().cbeginValueOn();
     tile.setMaxDepth(openvdb::MaskTree::ValueOnCIter::LEAF_DEPTH - 1);
@@ -165,7 +176,7 @@ void RenderVolume::finish(const openvdb::CoordBBox& domain)
                            {cubes.max().x(), cubes.max().y(), cubes.max().z()}};
     if (!brick_) owned_ = cubeBox_;
     hierarchical_ = std::make_shared<const HierarchicalDda>(*unionMask_, cubeBox_);
-    occupied_ = occupiedBoxesOf(*unionMask_);
+    occupied_ = occupiedBoxesOf(*unionMask_, octants_);
 
     indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);
@@ -275,7 +286,7 @@ RenderMemory RenderVolume::memory() const
     m.grid = std::size_t(density_->memUsage());
     for (const auto& s : surfaces_) m.masks += std::size_t(s.mask->memUsage());
     if (unionMask_ != surfaces_.front().mask) m.masks += std::size_t(unionMask_->memUsage());
-    m.masks += occupied_.capacity() * sizeof(CubeBox);
+    m.masks += occupied_.capacity() * sizeof(CubeBox) + octants_.capacity() * sizeof(LeafOctants);
     m.flatBits = flat_->builtBytes;
     m.denseSamples = samples_->denseBytes();
     return m;

@@ -11,6 +11,7 @@
 // first flat cast and only within a budget (flatBitsBudget).
 #pragma once
 
+#include "render/leaf_octants.h"
 #include "render/render_settings.h"
 #include "render/tree_samples.h"
 #include "shade/colour_map.h"
@@ -116,6 +117,9 @@ class RenderVolume {
     // (each leaf's active box): where any transverse cube can be, for
     // culling before a ray is traced (render/ray_bounds.h).
     const std::vector<CubeBox>& occupiedBoxes() const { return occupied_; }
+    // The occupied octants of the leaves among those boxes: entry i belongs
+    // to occupiedBoxes()[i], for the first size() of them (the rest are tiles).
+    const std::vector<LeafOctants>& occupiedOctants() const { return octants_; }
     // A hierarchical traversal over the union mask, to copy once per thread.
     const HierarchicalDda& hierarchical() const { return *hierarchical_; }
 
@@ -157,6 +161,7 @@ class RenderVolume {
     CubeBox owned_;
     bool brick_ = false;
     std::vector<CubeBox> occupied_;
+    std::vector<LeafOctants> octants_;
     struct LazyBits {
         std::once_flag once;
         CubeBits bits;

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <random>
+#include <vector>
 
 namespace isocut {
 namespace {
@@ -166,6 +169,118 @@ TEST(LinearFinder, CarryAgreesWithRecomputingOnConsistentData)
         EXPECT_EQ(carry.carried(), 4);
     }
     EXPECT_GT(hits, 100);
+}
+
+// The carry as it was written before LinearFinder read corner ranges lazily:
+// every end's own range read at once (linearSpan), the previous exit's value
+// and range taken over when the spans meet.
+class EagerFinder {
+  public:
+    void beginRay() { have_ = false; }
+    CubeHits find(const CubeCorners& c, const CubeRay& r, double T)
+    {
+        if (!(have_ && r.tIn == tIn_ && r.tOut == tOut_)) {
+            LinearSpan s = linearSpan(c, r);
+            if (have_ && r.tIn == tOut_ && last_.valid && s.valid) {
+                s.fIn = last_.fOut;
+                s.rangeIn = last_.rangeOut;
+            }
+            last_ = s;
+        }
+        have_ = true;
+        tIn_ = r.tIn;
+        tOut_ = r.tOut;
+        return linearHits(last_, r, T);
+    }
+    const LinearSpan& last() const { return last_; }
+
+  private:
+    bool have_ = false;
+    double tIn_ = 0, tOut_ = 0;
+    LinearSpan last_;
+};
+
+TEST(LinearFinder, LazyCornerRangesGiveTheEagerFindersHitsBitForBit)
+{
+    // Integer CT-like values with T on them (faces, edges and corners at T,
+    // where an end's own range decides its side), and values an ulp or two
+    // either side of T. Rays cross a 5^3 block of cubes; the spans are the
+    // slab intervals, from one plane-time formula so adjacent cubes share
+    // their t exactly (the carry), some cubes dropped (a gap) and some asked
+    // again for a second threshold (the same span twice).
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(0, 1);
+    constexpr int N = 5;
+    long hits = 0, endsAtT = 0, carried = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const double T = trial % 2 ? 2.0 : 1.0;
+        const float nearT[4] = {float(T), std::nextafter(float(T), 0.0f), std::nextafter(float(T), 9.0f),
+                                float(T) + 1};
+        std::vector<float> field((N + 1) * (N + 1) * (N + 1));
+        for (float& v : field) v = trial % 3 == 0 ? nearT[rng() % 4] : float(rng() % 4);
+        const auto at = [&](int x, int y, int z) {
+            return field[std::size_t((z * (N + 1) + y) * (N + 1) + x)];
+        };
+        // Axis-aligned and lattice-diagonal directions as well as random ones.
+        V3 o(-1, u(rng) * N, u(rng) * N), d(1, 0, 0);
+        if (trial % 4 == 1) d = V3(1, 1, 0), o = V3(-1, double(rng() % N) - 0.5, 2.0);
+        if (trial % 4 == 2) d = V3(1, u(rng) - 0.5, u(rng) - 0.5);
+        if (trial % 4 == 3) o = V3(-1, double(rng() % N), double(rng() % N));
+        struct Span {
+            int x, y, z;
+            double tIn, tOut;
+        };
+        std::vector<Span> spans;
+        const auto plane = [&](int a, int p) { return (double(p) - o[a]) / d[a]; };
+        for (int z = 0; z < N; ++z)
+            for (int y = 0; y < N; ++y)
+                for (int x = 0; x < N; ++x) {
+                    const int c[3] = {x, y, z};
+                    double t0 = -INFINITY, t1 = INFINITY;
+                    for (int a = 0; a < 3; ++a) {
+                        if (d[a] == 0) {
+                            if (!(o[a] >= c[a] && o[a] < c[a] + 1)) t1 = -INFINITY;
+                            continue;
+                        }
+                        const double e = plane(a, d[a] > 0 ? c[a] : c[a] + 1);
+                        const double l = plane(a, d[a] > 0 ? c[a] + 1 : c[a]);
+                        t0 = std::max(t0, e);
+                        t1 = std::min(t1, l);
+                    }
+                    if (t0 < t1) spans.push_back({x, y, z, t0, t1});
+                }
+        std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.tIn < b.tIn; });
+        LinearFinder lazy;
+        EagerFinder eager;
+        lazy.beginRay();
+        eager.beginRay();
+        for (const Span& s : spans) {
+            if (rng() % 6 == 0) continue;  // a gap: the traversal skipped this cube
+            CubeCorners c;
+            for (int b = 0; b < 8; ++b)
+                c.v[b] = at(s.x + (b & 1), s.y + ((b >> 1) & 1), s.z + ((b >> 2) & 1));
+            const CubeRay r{o - V3(s.x, s.y, s.z), d, s.tIn, s.tOut};
+            for (const double t : {T, rng() % 3 == 0 ? T + 1 : T}) {
+                const CubeHits a = lazy.find(c, r, t), b = eager.find(c, r, t);
+                const LinearSpan& e = eager.last();
+                if (e.valid) {
+                    endsAtT += sideOf(e.fIn - t, e.rangeIn.tolerance(t)) == Side::AtT;
+                    endsAtT += sideOf(e.fOut - t, e.rangeOut.tolerance(t)) == Side::AtT;
+                }
+                ASSERT_EQ(a.size(), b.size()) << "trial " << trial << " " << testing::describe(c, t, r);
+                for (int i = 0; i < a.size(); ++i) {
+                    ASSERT_EQ(a[i].t, b[i].t) << "trial " << trial;
+                    ASSERT_EQ(a[i].kind, b[i].kind) << "trial " << trial;
+                    for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].point[k], b[i].point[k]) << "trial " << trial;
+                    ++hits;
+                }
+            }
+        }
+        carried += lazy.carried();
+    }
+    EXPECT_GT(hits, 1000);
+    EXPECT_GT(endsAtT, 1000);  // the lazy path's own-range reads were exercised
+    EXPECT_GT(carried, 1000);
 }
 
 }  // namespace

@@ -233,5 +233,72 @@ TEST(RayBounds, AnEmptyVolumeCullsEveryRay)
     EXPECT_EQ(s.emptyCells(), s.cellCount());
 }
 
+// The bounds are tight where it pays: a leaf that covers several cells is
+// splatted as its occupied octants (leaf_octants.h), so on a surface sheet
+// running diagonally through the leaves a ray starts nearer its first cube
+// than any leaf box could let it, even one fitted to that ray alone.
+TEST(RayBounds, StartRaysNearerTheSurfaceThanTheirLeafBoxes)
+{
+    initOpenVDB();
+    // F = x + z (index = world), T = 16.5: the transverse cubes are the
+    // sheet x + z in {15, 16}, which crosses each leaf it meets corner to
+    // corner (z = 15 - x spans a leaf's 8 columns in one leaf row).
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    auto acc = grid->getAccessor();
+    for (int z = 0; z < 32; ++z)
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 32; ++x) acc.setValue({x, y, z}, float(x + z));
+    const RenderVolume v(grid, {16.5f});
+    Camera cam;  // orthographic along +z, 8 pixels a voxel
+    cam.projection = Projection::Orthographic;
+    cam.width = 256;
+    cam.height = 64;
+    cam.viewWidth = 32;
+    cam.target = {16, 16, 16};
+    cam.eye = {16, 16, -40};
+    cam.up = {0, 1, 0};
+    const RayBounds bounds(v, cam);
+    const RayGenerator gen(cam);
+    HierarchicalDda dda = v.hierarchical();
+    double slack = 0, leafSlack = 0;
+    int traced = 0;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            const IndexRay ray = indexRay(gen.pixelRay(x, y), v.worldToIndex());
+            double first = std::numeric_limits<double>::infinity();
+            dda.traverse(ray, [&](const CubeSpan& s) {
+                first = s.tIn;
+                return false;
+            });
+            if (!(first < std::numeric_limits<double>::infinity())) continue;
+            // The nearest entry into a leaf box this very ray passes through.
+            double leafNear = std::numeric_limits<double>::infinity();
+            for (const CubeBox& b : v.occupiedBoxes()) {
+                double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+                for (int a = 0; a < 3; ++a) {
+                    const double lo = b.lo[a], hi = b.hi[a] + 1.0, o = ray.origin[a], d = ray.dir[a];
+                    if (d == 0) {
+                        if (o < lo || o > hi) t1 = -1;
+                        continue;
+                    }
+                    const double ta = (lo - o) / d, tb = (hi - o) / d;
+                    t0 = std::max(t0, std::min(ta, tb));
+                    t1 = std::min(t1, std::max(ta, tb));
+                }
+                if (t0 <= t1) leafNear = std::min(leafNear, t0);
+            }
+            ASSERT_LE(leafNear, first);
+            ASSERT_LE(bounds.at(x, y).near, first);
+            slack += first - bounds.at(x, y).near;
+            leafSlack += first - leafNear;
+            ++traced;
+        }
+    ASSERT_GT(traced, cam.width * cam.height / 2);
+    // Leaf boxes leave 3.5 cubes on average in front of the sheet (0 to 7
+    // across a leaf), octants 1.5, plus under a cube for the 4-pixel cells.
+    EXPECT_LT(slack / traced, 0.75 * (leafSlack / traced))
+        << "mean slack " << slack / traced << " cubes, leaf boxes' " << leafSlack / traced;
+}
+
 }  // namespace
 }  // namespace isocut
