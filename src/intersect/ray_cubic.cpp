@@ -39,12 +39,6 @@ EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p)
     return r;
 }
 
-double EndRange::tolerance(double T) const
-{
-    // The same magnitude RayCubic::tolerance() uses, over the corners read.
-    return 64 * DBL_EPSILON * std::max(std::abs(lo - T), std::abs(hi - T));
-}
-
 double endTolerance(const CubeCorners& c, openvdb::math::Vec3d p, double T)
 {
     return endRange(c, p).tolerance(T);

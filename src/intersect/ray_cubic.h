@@ -16,6 +16,9 @@
 
 #include <openvdb/math/Vec3.h>
 
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
 #include <cstdint>
 
 namespace isocut {
@@ -66,7 +69,12 @@ double endTolerance(const CubeCorners& c, openvdb::math::Vec3d p, double T);
 // span about several thresholds: tolerance(T) is endTolerance's.
 struct EndRange {
     double lo = 0, hi = 0;
-    double tolerance(double T) const;
+    // The same magnitude RayCubic::tolerance() uses, over the corners read
+    // (inline: the linear finder asks it twice per cube).
+    double tolerance(double T) const
+    {
+        return 64 * DBL_EPSILON * std::max(std::abs(lo - T), std::abs(hi - T));
+    }
 };
 EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p);
 

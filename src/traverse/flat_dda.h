@@ -55,7 +55,7 @@ TraversalCounters FlatDda::traverse(const IndexRay& ray, V&& visit, double tMin,
     if (!seg.hit()) return n;
     const RayCells rc(ray, box_);
     DdaCursor cur = rc.start(seg.tEnter, box_);
-    const std::uint64_t bound = rc.stepBound(seg, box_);
+    StepLimit limit(rc, seg, box_);
 
     // The bit index follows the cell incrementally (unsigned wrap-around makes
     // the negative strides work).
@@ -80,7 +80,7 @@ TraversalCounters FlatDda::traverse(const IndexRay& ray, V&& visit, double tMin,
             if (!visit(CubeSpan{cur.cell, cur.t, tEnd})) return n;
         }
         if (tOut >= seg.tExit) return n;
-        if (steps >= bound) {
+        if (limit.exceeded(steps + 1)) {
             ++n.overruns;
             return n;
         }

@@ -118,7 +118,7 @@ TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, doub
     if (!seg.hit()) return n;
     const RayCells rc(ray, domain_);
     DdaCursor cur = rc.start(seg.tEnter, box_);
-    const std::uint64_t bound = rc.stepBound(seg, box_);
+    StepLimit limit(rc, seg, box_);
     std::uint64_t moves = 0;  // steps and skips: each moves an axis >= 1 cell
 
     for (;;) {
@@ -141,7 +141,7 @@ TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, doub
         if (!active) {
             // Empty region: leave it at the earliest of its far faces.
             ++n.nodesSkipped;
-            if (++moves > bound) {
+            if (limit.exceeded(++moves)) {
                 ++n.overruns;
                 return n;
             }
@@ -162,7 +162,7 @@ TraversalCounters HierarchicalDda::traverse(const IndexRay& ray, V&& visit, doub
                 if (!visit(CubeSpan{cur.cell, cur.t, tEnd})) return n;
             }
             if (tOut >= seg.tExit) return n;
-            if (++moves > bound) {
+            if (limit.exceeded(++moves)) {
                 ++n.overruns;
                 return n;
             }

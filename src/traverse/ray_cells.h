@@ -50,6 +50,23 @@
 
 namespace isocut {
 
+// The step bound of one traversal, computed only if the ray gets that far:
+// most rays, started at their ray bounds, end within a few steps, below the
+// least the bound can be, and never pay its floors and clamps.
+class StepLimit {
+  public:
+    StepLimit(const class RayCells& rc, const RaySegment& seg, const CubeBox& box);
+    // Whether moves steps or skips are more than the bound allows (moves > bound).
+    bool exceeded(std::uint64_t moves);
+
+  private:
+    const RayCells* rc_;
+    const RaySegment* seg_;
+    const CubeBox* box_;
+    std::uint64_t bound_;
+    bool exact_ = false;
+};
+
 // The DDA's state: the current cell, the time each axis leaves it, and the
 // time the ray entered this state.
 struct DdaCursor {
@@ -208,10 +225,34 @@ class RayCells {
         return bound;
     }
 
+    // A lower bound of stepBound(seg, box) for any seg, from the axes alone:
+    // each moving axis adds at least min(2, its cells) (the slack).
+    std::uint64_t leastStepBound(const CubeBox& box) const
+    {
+        std::uint64_t bound = 3;
+        for (int a = 0; a < 3; ++a)
+            if (step_[a] != 0) bound += std::uint64_t(std::min(2, box.hi[a] + 1 - box.lo[a]));
+        return bound;
+    }
+
   private:
     std::array<double, 3> o_{}, d_{};
     std::array<int, 3> step_{}, up_{}, rest_{};
     std::array<AxisTimes, 3> times_{};
 };
+
+inline StepLimit::StepLimit(const RayCells& rc, const RaySegment& seg, const CubeBox& box)
+    : rc_(&rc), seg_(&seg), box_(&box), bound_(rc.leastStepBound(box))
+{
+}
+
+inline bool StepLimit::exceeded(std::uint64_t moves)
+{
+    if (moves <= bound_) return false;
+    if (exact_) return true;
+    bound_ = rc_->stepBound(*seg_, *box_);
+    exact_ = true;
+    return moves > bound_;
+}
 
 }  // namespace isocut

@@ -184,5 +184,30 @@ TEST(RayCells, StartIsTheCellAtTime)
     EXPECT_GT(checked, 10000);
 }
 
+// The lazy step limit says exceeded exactly when the moves pass stepBound:
+// its cheap lower bound never cuts a ray short, in boxes thin and thick.
+TEST(StepLimit, IsExceededExactlyPastTheStepBound)
+{
+    std::mt19937_64 rng(29);
+    int checked = 0, lazy = 0;
+    for (const CubeBox box : {kBox, CubeBox{{0, 0, 0}, {0, 5, 0}}, CubeBox{{-3, 2, 7}, {-2, 2, 40}}}) {
+        for (int i = 0; i < 5000; ++i) {
+            const RayCase rc = randomRay(rng, box);
+            const RaySegment s = clipRay(rc.ray, box, rc.tMin, rc.tMax);
+            if (!s.hit()) continue;
+            const RayCells cells(rc.ray, box);
+            const std::uint64_t bound = cells.stepBound(s, box);
+            ASSERT_LE(cells.leastStepBound(box), bound) << describe(rc);
+            lazy += cells.leastStepBound(box) < bound;
+            StepLimit limit(cells, s, box);
+            for (std::uint64_t moves = 0; moves <= bound + 2; ++moves)
+                ASSERT_EQ(limit.exceeded(moves), moves > bound) << describe(rc) << " moves " << moves;
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 5000);
+    EXPECT_GT(lazy, checked / 2);
+}
+
 }  // namespace
 }  // namespace isocut
