@@ -5,6 +5,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
@@ -12,9 +13,22 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
 
 namespace isocut {
+
+namespace {
+
+// A leaf whose footprint's first and last cells lie this many cells apart,
+// or more, across or down, is splatted as its occupied octants. Splitting costs about eight
+// splats and saves steps on the rays the leaf covers, so it pays only where a
+// leaf covers many pixels: measured by instructions on CThead (castImage,
+// one core), splitting every leaf spanning two cells cost 6% at 300² (where
+// a leaf covers about 11 pixels across), and broke even at 512²; from five
+// on, 300² is as fast as never splitting, 512² and 1024² as fast as
+// splitting from two.
+constexpr int kSplitCells = 5;
+
+}  // namespace
 
 RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
 {
@@ -28,87 +42,111 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
     const bool perspective = camera.projection == Projection::Perspective;
     const glm::dmat4& toWorld = volume.indexToWorld();
 
-    // The depths a box's points lie at along the rays, from its eight world
-    // corners. A ray's t is the distance from the eye (perspective: unit
-    // directions from it) or along the view axis (orthographic: origins on the
-    // image plane). Orthographic depth is linear, so a box's extremes lie at
-    // its corners. Perspective distance is convex: its greatest is at a
-    // corner too, its least is the distance to the box, exact when the index
-    // axes map onto world axes (the box stays axis-aligned) and otherwise that
-    // of the box's bounding sphere. Exact, not the sphere, wherever it can be:
-    // a ray that starts at its leaf's face rather than at the sphere around it
-    // steps through fewer empty cubes.
-    struct BoxDepths {
-        double near, far;
-    };
+    // Boxes go to camera space (right, up, forward about the eye) through one
+    // affine map, so a box's eight corners are its low corner plus sums of
+    // its three edges, and each corner's pixel is two divisions away: a
+    // splat per leaf octant costs about what one matrix product per corner
+    // cost before. The pixel scale is read off the generator's own projection
+    // (where the unit right and up vectors one unit ahead land), so the two
+    // agree to rounding, far inside the pixel the footprint is grown by.
+    const CameraBasis& basis = gen.basis();
     const glm::dmat3 linear(toWorld);
+    const glm::dmat3 toCamera = glm::transpose(glm::dmat3(basis.right, basis.up, basis.forward));
+    const glm::dmat3 A = toCamera * linear;
+    const glm::dvec3 q0 = toCamera * (glm::dvec3(toWorld[3]) - eye);
+    const glm::dvec2 centre = *gen.project(eye + forward);
+    const double sx = gen.project(eye + forward + basis.right)->x - centre.x;
+    const double sy = centre.y - gen.project(eye + forward + basis.up)->y;
+
+    // The depths a box's points lie at along the rays. A ray's t is the
+    // distance from the eye (perspective: unit directions from it) or along
+    // the view axis (orthographic: origins on the image plane). Orthographic
+    // depth is linear, so a box's extremes lie at its corners. Perspective
+    // distance is convex: its greatest is at a corner too, its least is the
+    // distance to the box, exact when the index axes map onto world axes
+    // (the nearest point is then the eye clamped to the box per axis, in
+    // index space) and otherwise that of the box's bounding sphere. Exact,
+    // not the sphere, wherever it can be: a ray that starts at its leaf's
+    // face rather than at the sphere around it steps through fewer empty
+    // cubes.
     const bool axisAligned = linear[0][1] == 0 && linear[0][2] == 0 && linear[1][0] == 0 &&
                              linear[1][2] == 0 && linear[2][0] == 0 && linear[2][1] == 0;
-    const auto depthsOf = [&](const std::array<glm::dvec3, 8>& corners) {
-        BoxDepths d{inf, -inf};
-        for (const glm::dvec3& c : corners) {
-            const double t = perspective ? glm::length(c - eye) : glm::dot(c - eye, forward);
-            d.near = std::min(d.near, t);
-            d.far = std::max(d.far, t);
-        }
-        if (!perspective) return d;
-        if (axisAligned) {
-            const glm::dvec3 lo = glm::min(corners[0], corners[7]), hi = glm::max(corners[0], corners[7]);
-            d.near = glm::length(glm::clamp(eye, lo, hi) - eye);
-            return d;
-        }
-        const glm::dvec3 centre = 0.5 * (corners[0] + corners[7]);
-        double radius = 0.0;
-        for (const glm::dvec3& c : corners) radius = std::max(radius, glm::length(c - centre));
-        d.near = glm::length(centre - eye) - radius;
-        return d;
-    };
+    const glm::dvec3 scale(linear[0][0], linear[1][1], linear[2][2]);
+    const glm::dvec3 eyeIndex = axisAligned ? (eye - glm::dvec3(toWorld[3])) / scale : glm::dvec3(0.0);
 
     // One box onto a grid of cells (cells_ or a thread's copy of it); a
     // leaf's box, when it covers more than a few cells, as its octants' boxes.
     const auto splat = [&](const auto& self, const CubeBox& b, const LeafOctants* octants,
                            DepthRange* cells) -> void {
         // Cube c spans [c, c + 1] in index space.
+        const glm::dvec3 lo(b.lo[0], b.lo[1], b.lo[2]);
+        const glm::dvec3 hi(b.hi[0] + 1.0, b.hi[1] + 1.0, b.hi[2] + 1.0);
+        const glm::dvec3 base = A * lo + q0;
+        const glm::dvec3 edge[3] = {A[0] * (hi.x - lo.x), A[1] * (hi.y - lo.y), A[2] * (hi.z - lo.z)};
         std::array<glm::dvec3, 8> corners;
         for (int k = 0; k < 8; ++k) {
-            const glm::dvec4 p((k & 1) ? b.hi[0] + 1.0 : double(b.lo[0]),
-                               (k & 2) ? b.hi[1] + 1.0 : double(b.lo[1]),
-                               (k & 4) ? b.hi[2] + 1.0 : double(b.lo[2]), 1.0);
-            corners[std::size_t(k)] = glm::dvec3(toWorld * p);
+            glm::dvec3 q = base;
+            if (k & 1) q += edge[0];
+            if (k & 2) q += edge[1];
+            if (k & 4) q += edge[2];
+            corners[std::size_t(k)] = q;
         }
-        const BoxDepths d = depthsOf(corners);
+        double dNear = std::numeric_limits<double>::infinity(), dFar = -dNear;
+        if (perspective) {
+            double far2 = 0.0;
+            for (const glm::dvec3& q : corners) far2 = std::max(far2, glm::dot(q, q));
+            dFar = std::sqrt(far2);
+            if (axisAligned) {
+                const glm::dvec3 d = (glm::clamp(eyeIndex, lo, hi) - eyeIndex) * scale;
+                dNear = std::sqrt(glm::dot(d, d));
+            } else {
+                const glm::dvec3 mid = base + 0.5 * (edge[0] + edge[1] + edge[2]);
+                double radius2 = 0.0;
+                for (const glm::dvec3& q : corners) radius2 = std::max(radius2, glm::dot(q - mid, q - mid));
+                dNear = std::sqrt(glm::dot(mid, mid)) - std::sqrt(radius2);
+            }
+        } else {
+            for (const glm::dvec3& q : corners) {
+                dNear = std::min(dNear, q.z);
+                dFar = std::max(dFar, q.z);
+            }
+        }
         // Rounding in the traversal's plane times is ~1e-16 relative; the
         // margin is far above it and far below a cube.
-        const double margin = 1e-9 * (std::fabs(d.near) + std::fabs(d.far)) + 1e-12;
-        const double near = std::max(0.0, d.near - margin);
-        const double far = d.far + margin;
+        const double margin = 1e-9 * (std::fabs(dNear) + std::fabs(dFar)) + 1e-12;
+        const double near = std::max(0.0, dNear - margin);
+        const double far = dFar + margin;
         if (!(far >= 0.0)) return;  // wholly behind the eye
 
         int x0 = 0, x1 = W - 1, y0 = 0, y1 = H - 1;
         bool inFront = true;
-        double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-        double hi[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-        for (const glm::dvec3& c : corners) {
-            const std::optional<glm::dvec2> p = gen.project(c);
-            if (!p) {
+        double pxLo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        double pxHi[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+        for (const glm::dvec3& q : corners) {
+            // As RayGenerator::project: perspective needs the corner ahead of
+            // the eye, orthographic not behind the image plane.
+            if (perspective ? !(q.z > 0.0) : q.z < 0.0) {
                 inFront = false;  // the box reaches behind the eye: it may cover any pixel
                 break;
             }
-            lo[0] = std::min(lo[0], p->x);
-            lo[1] = std::min(lo[1], p->y);
-            hi[0] = std::max(hi[0], p->x);
-            hi[1] = std::max(hi[1], p->y);
+            const double w = perspective ? 1.0 / q.z : 1.0;
+            const double px = centre.x + sx * (q.x * w), py = centre.y - sy * (q.y * w);
+            pxLo[0] = std::min(pxLo[0], px);
+            pxLo[1] = std::min(pxLo[1], py);
+            pxHi[0] = std::max(pxHi[0], px);
+            pxHi[1] = std::max(pxHi[1], py);
         }
         if (inFront) {
             // Pixel centres x + 0.5 inside the rectangle grown by a pixel.
             const auto first = [](double v) { return std::ceil(v - 1.5); };
             const auto last = [](double v) { return std::floor(v + 0.5); };
-            if (!(last(hi[0]) >= 0 && first(lo[0]) <= W - 1 && last(hi[1]) >= 0 && first(lo[1]) <= H - 1))
+            if (!(last(pxHi[0]) >= 0 && first(pxLo[0]) <= W - 1 && last(pxHi[1]) >= 0 &&
+                  first(pxLo[1]) <= H - 1))
                 return;
-            x0 = int(std::max(0.0, first(lo[0])));
-            x1 = int(std::min(double(W - 1), last(hi[0])));
-            y0 = int(std::max(0.0, first(lo[1])));
-            y1 = int(std::min(double(H - 1), last(hi[1])));
+            x0 = int(std::max(0.0, first(pxLo[0])));
+            x1 = int(std::min(double(W - 1), last(pxHi[0])));
+            y0 = int(std::max(0.0, first(pxLo[1])));
+            y1 = int(std::min(double(H - 1), last(pxHi[1])));
         }
         if (octants && (x1 / kCell - x0 / kCell >= kSplitCells || y1 / kCell - y0 / kCell >= kSplitCells)) {
             const std::array<int, 3> origin{b.lo[0] & ~7, b.lo[1] & ~7, b.lo[2] & ~7};

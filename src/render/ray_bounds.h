@@ -14,9 +14,13 @@
 // (ray_cells.h: the DDA state at t is c(t), wherever the walk began; a span's
 // times are min/max with the segment's ends only when the end cuts it), so
 // every hit, image and buffer is unchanged. The bounds are made conservative
-// for that: a box's depths are those of its bounding sphere from the eye (the
-// image plane, orthographic), widened by a relative margin far above rounding,
-// and its footprint the rectangle of its projected corners grown by a pixel.
+// for that: a box's depths are its own (orthographic: its corners' along the
+// view axis; perspective: its farthest corner's distance and its distance from
+// the eye, or its bounding sphere's where the grid is rotated), widened by a
+// relative margin far above rounding, and its footprint the rectangle of its
+// projected corners grown by a pixel. A leaf that covers many cells is
+// splatted as its occupied octants (leaf_octants.h), so the rays over its
+// empty parts start nearer the surface or are culled.
 #pragma once
 
 #include "camera/camera.h"
@@ -43,9 +47,6 @@ class RayBounds {
     // From this many occupied boxes on, threads splat into their own grids,
     // merged by min / max (the same cells as one thread's, in any order).
     static constexpr std::size_t kParallelBoxes = 8192;
-    // A leaf whose box spans more than this many cells, across or down, is
-    // splatted as its occupied octants (leaf_octants.h).
-    static constexpr int kSplitCells = 2;
 
     // No bounds: every ray walks the whole box (listed rays, the baseline).
     RayBounds() = default;

@@ -150,6 +150,23 @@ TEST(RayBounds, HoldOnAnObliqueShearedGrid)
     for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name);
 }
 
+// Axis-aligned but scaled unequally and mirrored in y: the exact nearest
+// distance (the eye clamped to the box in index space, measured in world
+// units) must hold where index and world lengths differ by 25-50x.
+TEST(RayBounds, HoldOnAScaledMirroredGrid)
+{
+    auto grid = generated("torus:res=40");
+    openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+    m(0, 0) = 0.02;
+    m(1, 1) = -0.03;
+    m(2, 2) = 0.04;
+    m.setTranslation(openvdb::math::Vec3d(0.3, 0.5, -0.1));
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
+    const RenderVolume v(grid, {0.0f});
+    for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name);
+    expectSameCasts(v, cameras(v, 48)[2].camera, "eye inside, mirrored", CastOptions{});
+}
+
 TEST(RayBounds, CastsWithAndWithoutThemAreBitIdentical)
 {
     const RenderVolume two(generated("nested:res=40"), {0.0f, 0.05f});
