@@ -231,7 +231,11 @@ class SampleReader {
         bool valid = false;  // false: empty
         CornerGradients g;
     };
-    static constexpr int kGradientEntries = 64;
+    // 1024 entries (208 KiB a reader): a tile's rows revisit the cubes of the
+    // rows above, and at 64 entries most misses were conflicts (CThead 1024²:
+    // 113 K misses at 64, 71 K at 256, 54 K at 1024; castImage 5% fewer
+    // instructions at 1024, 1% at 300²).
+    static constexpr int kGradientEntries = 1024;
 
     const TreeSamples* samples_;
     const float* dense_ = nullptr;  // the dense copy, if the samples hold one
