@@ -19,13 +19,13 @@ namespace isocut {
 namespace {
 
 // A leaf whose footprint's first and last cells lie this many cells apart,
-// or more, across or down, is splatted as its occupied octants. Splitting costs about eight
-// splats and saves steps on the rays the leaf covers, so it pays only where a
-// leaf covers many pixels: measured by instructions on CThead (castImage,
-// one core), splitting every leaf spanning two cells cost 6% at 300² (where
-// a leaf covers about 11 pixels across), and broke even at 512²; from five
-// on, 300² is as fast as never splitting, 512² and 1024² as fast as
-// splitting from two.
+// or more, across or down, is splatted as its occupied octants. A split costs
+// about eight splats and saves steps only on the rays the leaf covers, so it
+// pays only where a leaf covers many pixels. Measured by instructions on
+// CThead (castImage, one core): splitting every leaf whose cells lie two
+// apart cost 6% at 300² (a leaf there is about 11 pixels across) and broke
+// even at 512²; from five on, 300² is as fast as never splitting, and 512²
+// and 1024² as fast as splitting from two.
 constexpr int kSplitCells = 5;
 
 }  // namespace
@@ -44,11 +44,12 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
 
     // Boxes go to camera space (right, up, forward about the eye) through one
     // affine map, so a box's eight corners are its low corner plus sums of
-    // its three edges, and each corner's pixel is two divisions away: a
-    // splat per leaf octant costs about what one matrix product per corner
-    // cost before. The pixel scale is read off the generator's own projection
-    // (where the unit right and up vectors one unit ahead land), so the two
-    // agree to rounding, far inside the pixel the footprint is grown by.
+    // its three edges, and each corner's pixel is two divisions away (about
+    // half the instructions of a matrix product and a projection per
+    // corner, which the octants made worth saving). The pixel scale is read
+    // off the generator's own projection (where the unit right and up vectors
+    // one unit ahead land), so the two agree to rounding, far inside the
+    // pixel the footprint is grown by.
     const CameraBasis& basis = gen.basis();
     const glm::dmat3 linear(toWorld);
     const glm::dmat3 toCamera = glm::transpose(glm::dmat3(basis.right, basis.up, basis.forward));
