@@ -115,9 +115,9 @@ class SampleReader {
     float trilinear(double x, double y, double z);
 
     // The paper's corner gradients of cube c (intersect/normals.h), from its
-    // neighbourhood. Kept for the last cubes asked about (a small
-    // direct-mapped cache): at 1024² a cube holds the hits of a dozen
-    // neighbouring pixels, which share them.
+    // neighbourhood. Kept for the cubes last asked about (a direct-mapped
+    // cache of 1024, made on the first call): at 1024² a cube holds the hits
+    // of a dozen neighbouring pixels, which share them.
     const CornerGradients& cornerGradients(const std::array<int, 3>& c);
 
   private:
