@@ -19,8 +19,18 @@ struct CubeCorners {
     float v[8];
 
     float operator[](int b) const { return v[b]; }
-    float min() const { return *std::min_element(v, v + 8); }
-    float max() const { return *std::max_element(v, v + 8); }
+    // As a tree, not a scan: independent comparisons (the tracer asks per
+    // cube); the same value min_element and max_element give.
+    float min() const
+    {
+        return std::min(std::min(std::min(v[0], v[1]), std::min(v[2], v[3])),
+                        std::min(std::min(v[4], v[5]), std::min(v[6], v[7])));
+    }
+    float max() const
+    {
+        return std::max(std::max(std::max(v[0], v[1]), std::max(v[2], v[3])),
+                        std::max(std::max(v[4], v[5]), std::max(v[6], v[7])));
+    }
 };
 
 // The trilinear interpolant at p. Points outside [0,1]^3 extrapolate; callers

@@ -13,7 +13,7 @@ namespace {
 // computes the same bilinear formula from the same four corners and reads the
 // face bitwise the same: the sides F > T that the next cube starts from agree
 // with the ones this cube ended on, even for values at T (robustness suite).
-double faceExactTrilinear(const CubeCorners& c, const openvdb::math::Vec3d& p)
+[[gnu::always_inline]] inline double faceExactTrilinear(const CubeCorners& c, const openvdb::math::Vec3d& p)
 {
     const auto lerp = [](double a, double b, double x) { return x == 1.0 ? b : a + x * (b - a); };
     const double x = p.x(), y = p.y(), z = p.z();
@@ -39,13 +39,9 @@ CubeHits crossing(Side in, Side outSide, double fIn, double fOut, const openvdb:
 }
 
 // All eight corners' range: a superset of any end's (endRange).
-EndRange cubeRange(const CubeCorners& c)
+[[gnu::always_inline]] inline EndRange cubeRange(const CubeCorners& c)
 {
-    const float lo = std::min(std::min(std::min(c.v[0], c.v[1]), std::min(c.v[2], c.v[3])),
-                              std::min(std::min(c.v[4], c.v[5]), std::min(c.v[6], c.v[7])));
-    const float hi = std::max(std::max(std::max(c.v[0], c.v[1]), std::max(c.v[2], c.v[3])),
-                              std::max(std::max(c.v[4], c.v[5]), std::max(c.v[6], c.v[7])));
-    return {double(lo), double(hi)};
+    return {double(c.min()), double(c.max())};
 }
 
 }  // namespace

@@ -78,43 +78,4 @@ RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::m
     return g;
 }
 
-bool spanSegment(const CubeRay& r, openvdb::math::Vec3d& P, openvdb::math::Vec3d& Q)
-{
-    if (!(r.tOut >= r.tIn) || !std::isfinite(r.tIn) || !std::isfinite(r.tOut)) return false;
-    // The traversal's tIn and tOut are where the ray meets a face, but o + t d
-    // rounds to a few ulps (times the distance travelled) off it. Put such
-    // points on the face: a face whose values all equal T must read exactly T
-    // (outside), in this cube and in its neighbour, or integer CT data would
-    // gain or lose crossings at faces by rounding. 1e-12 of a cube is far
-    // below anything visible and above the rounding of rays that travel
-    // thousands of cubes. Rays from far away (origins 1e6 cubes off) round by
-    // more, a few ulps of |o| + |t d|: the snap grows with that, or the two
-    // cubes sharing a face read it on different sides (robustness suite).
-    double reach = 0;
-    for (int a = 0; a < 3; ++a)
-        reach = std::max(reach, std::abs(r.origin[a]) +
-                                    std::max(std::abs(r.tIn * r.dir[a]), std::abs(r.tOut * r.dir[a])));
-    const double kSnap = std::max(1e-12, 16 * DBL_EPSILON * reach), kHigh = 1 - kSnap;
-    // Clamped into the cube (rounding can put o + t d a few ulps outside,
-    // where the interpolant would extrapolate), then snapped; selects, not
-    // branches: this runs twice per cube on every finder's hot path.
-    const auto snap = [&](double v) {
-        v = std::clamp(v, 0.0, 1.0);
-        v = v < kSnap ? 0.0 : v;
-        return v > kHigh ? 1.0 : v;
-    };
-    double p[6];
-    for (int a = 0; a < 3; ++a) {
-        p[a] = snap(r.origin[a] + r.tIn * r.dir[a]);
-        p[3 + a] = snap(r.origin[a] + r.tOut * r.dir[a]);
-    }
-    // A non-finite origin or direction leaves a NaN (the clamp and the snap
-    // keep every other value in [0, 1]): reject it, as the sum shows.
-    const double sum = ((p[0] + p[1]) + (p[2] + p[3])) + (p[4] + p[5]);
-    if (!(sum == sum)) return false;
-    P = {p[0], p[1], p[2]};
-    Q = {p[3], p[4], p[5]};
-    return true;
-}
-
 }  // namespace isocut

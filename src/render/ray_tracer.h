@@ -40,7 +40,7 @@ template <class Finder> class RayTracer {
             hierarchical_.emplace(volume.hierarchical());
         else
             flat_.emplace(volume.flatBits());
-        if (volume.surfaceCount() > 1)
+        if (volume.surfaceCount() > 1 && !volume.masksFollowCorners())
             for (const auto& s : volume.surfaces()) masks_.emplace_back(s.mask->tree());
     }
 
@@ -73,11 +73,24 @@ template <class Finder> class RayTracer {
         const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
                          span.tIn, span.tOut};
         const int n = int(surfaces.size());
+        // Whether the cube is one of surface s's (several surfaces only): its
+        // corners straddle T where the masks follow that rule, else its mask.
+        float lo = 0, hi = 0;
+        if (n > 1 && masks_.empty()) {
+            lo = corners.min();
+            hi = corners.max();
+        }
+        const auto onSurface = [&](int s) {
+            if (masks_.empty()) {
+                const float T = surfaces[std::size_t(s)].threshold;
+                return hi > T && !(lo > T);
+            }
+            return masks_[std::size_t(s)].isValueOn(openvdb::Coord(span.cube[0], span.cube[1], span.cube[2]));
+        };
         if (brick_ && !volume_->ownedCubes().contains(span.cube)) {
             // A ghost cube: the finders see it (their per-ray state), the sink does not.
             for (int s = 0; s < n; ++s)
-                if (n == 1 || masks_[std::size_t(s)].isValueOn(
-                                  openvdb::Coord(span.cube[0], span.cube[1], span.cube[2])))
+                if (n == 1 || onSurface(s))
                     (void)finders_[std::size_t(s)].find(corners, cr,
                                                         double(surfaces[std::size_t(s)].threshold));
             return true;
@@ -90,8 +103,7 @@ template <class Finder> class RayTracer {
         // Several surfaces: gather this cube's hits of each, then emit by t.
         hits_.clear();
         for (int s = 0; s < n; ++s) {
-            if (!masks_[std::size_t(s)].isValueOn(openvdb::Coord(span.cube[0], span.cube[1], span.cube[2])))
-                continue;
+            if (!onSurface(s)) continue;
             for (const Hit& h :
                  finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold)))
                 hits_.push_back(SurfaceHit{h.t, s, h.kind, span.cube, h.point});
@@ -107,8 +119,8 @@ template <class Finder> class RayTracer {
     const RenderVolume* volume_;
     bool brick_ = false;
     SampleReader samples_;
-    // Per surface, its transverse cubes (several surfaces only): the mask's
-    // leaves, one bit per cube, no dense copy.
+    // Per surface, its transverse cubes (several surfaces whose masks need
+    // not follow their corners only): the mask's leaves, one bit per cube.
     std::vector<openvdb::tree::ValueAccessor<const openvdb::MaskTree, false>> masks_;
     std::optional<FlatDda> flat_;
     std::optional<HierarchicalDda> hierarchical_;

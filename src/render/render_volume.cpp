@@ -75,6 +75,7 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
             mask = computed[std::size_t(std::find(missing.begin(), missing.end(), T) - missing.begin())];
         surfaces_.push_back({T, mask});
     }
+    masksFollowCorners_ = missing.size() == want.size();  // none from the file
     finish(density_->evalActiveVoxelBoundingBox());
 }
 

@@ -105,6 +105,13 @@ class RenderVolume {
     // cube box for a volume that is not a brick.
     const CubeBox& ownedCubes() const { return owned_; }
     bool isBrick() const { return brick_; }
+    // True when every surface's mask is the classification of this density
+    // (classify.h), so that a cube the traversal reports is in surface s's
+    // mask exactly when its corners straddle s's threshold (cube_flag.h):
+    // the tracer then tests the corners it has already read instead of
+    // looking the cube up in each mask. False for masks read from a
+    // converted file, which need not follow the rule.
+    bool masksFollowCorners() const { return masksFollowCorners_; }
 
     // The union as the flat traversal's dense bit volume, built on first use
     // (thread-safe). Throws isocut::Error, saying why and what to do instead,
@@ -160,6 +167,7 @@ class RenderVolume {
     CubeBox cubeBox_;
     CubeBox owned_;
     bool brick_ = false;
+    bool masksFollowCorners_ = true;
     std::vector<CubeBox> occupied_;
     std::vector<LeafOctants> octants_;
     struct LazyBits {

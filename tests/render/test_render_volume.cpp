@@ -2,6 +2,8 @@
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/render_volume.h"
+#include "transverse/classify.h"
+#include "transverse/converted_file.h"
 #include "util/error.h"
 #include "util/limits.h"
 #include "volume/density_grid.h"
@@ -263,5 +265,79 @@ TEST(RenderVolume, TheDenseCopyYardstickCastsTheTreesBuffersAndImages)
         EXPECT_EQ(ia.colour, ib.colour) << traversalName(t);
         EXPECT_TRUE(sameBits(std::span<const float>(ia.depth.data), std::span<const float>(ib.depth.data)))
             << traversalName(t);
+    }
+}
+
+// The tracer tests a cube's corners instead of each surface's mask when the
+// masks follow the corner rule; they must then agree on every cube it can
+// report (the union's), read here straight from the grid, a brick's included.
+TEST(RenderVolume, ClassifiedMasksHoldExactlyTheCubesWhoseCornersStraddle)
+{
+    const auto grid = makeDensityGrid(generate(parseGeneratorSpec("noise:res=40,seed=7,octaves=3")));
+    const std::vector<float> Ts = {0.3f, 0.5f, 0.62f};
+    const RenderVolume whole(grid, Ts);
+    BrickRegion region;
+    region.domain = grid->evalActiveVoxelBoundingBox();
+    region.owned = CubeBox{{3, 5, 11}, {30, 38, 22}};
+    const RenderVolume brick(grid, Ts, region);
+    for (const RenderVolume* vol : {&whole, &brick}) {
+        ASSERT_TRUE(vol->masksFollowCorners());
+        auto acc = grid->getConstAccessor();
+        std::size_t checked = 0, onSome = 0;
+        for (auto it = vol->unionMask().tree().cbeginValueOn(); it; ++it) {
+            ASSERT_TRUE(it.isVoxelValue());
+            const openvdb::Coord c = it.getCoord();
+            float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+            for (int b = 0; b < 8; ++b) {
+                const float v = acc.getValue(c + openvdb::Coord(b & 1, (b >> 1) & 1, (b >> 2) & 1));
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+            for (std::size_t s = 0; s < Ts.size(); ++s) {
+                const bool straddles = hi > Ts[s] && lo <= Ts[s];
+                ASSERT_EQ(vol->surfaces()[s].mask->tree().isValueOn(c), straddles) << c << " surface " << s;
+                onSome += straddles;
+            }
+            ++checked;
+        }
+        EXPECT_GT(checked, 1000u);
+        EXPECT_GE(onSome, checked);
+    }
+}
+
+// Masks read from a converted file are the file's: a surface whose mask was
+// emptied gets no hits, though its threshold crosses the cubes the other
+// surface's mask holds (the corner rule would find them there).
+TEST(RenderVolume, MasksFromAConvertedFileDecideWhichSurfacesACubeHolds)
+{
+    ConvertedVolume cv;
+    cv.density = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=32")));
+    const std::vector<float> Ts = {0.5f, 0.52f};
+    cv.masks = classifyTransverse(*cv.density, Ts);
+    const RenderVolume classified(cv.density, Ts);
+    EXPECT_TRUE(classified.masksFollowCorners());
+    const RenderVolume fromFile(cv, Ts);
+    EXPECT_FALSE(fromFile.masksFollowCorners());
+    cv.masks[1] = openvdb::MaskGrid::create();
+    cv.masks[1]->insertMeta("threshold", openvdb::FloatMetadata(Ts[1]));
+    const RenderVolume edited(cv, Ts);
+    EXPECT_FALSE(edited.masksFollowCorners());
+
+    const Camera cam = framed(classified, 96);
+    for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+        CastOptions o;
+        o.traversal = t;
+        const auto perSurface = [&](const RenderVolume& v) {
+            const HitBuffer b = castBuffer(v, cam, o);
+            std::array<std::size_t, 2> n{0, 0};
+            for (std::uint8_t k : b.surfaceKind()) ++n[std::size_t(surfaceOf(k))];
+            return n;
+        };
+        const auto a = perSurface(classified), f = perSurface(fromFile), e = perSurface(edited);
+        EXPECT_EQ(f, a) << traversalName(t);
+        EXPECT_GT(a[0], 100u) << traversalName(t);
+        EXPECT_GT(a[1], 100u) << traversalName(t);
+        EXPECT_EQ(e[0], a[0]) << traversalName(t);
+        EXPECT_EQ(e[1], 0u) << traversalName(t);
     }
 }
