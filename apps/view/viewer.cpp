@@ -150,8 +150,14 @@ class Viewer {
     std::optional<CastImage> viewImage_;
     Camera viewImageCamera_;
     bool showingImage() const { return viewImage_.has_value(); }
-    // Script "hold-buffer on": the buffer pass waits (cancellable) instead of casting.
-    std::shared_ptr<std::atomic<bool>> holdBuffer_ = std::make_shared<std::atomic<bool>>(false);
+    // While any of these holds, the buffer pass waits (cancellable) instead of
+    // casting: script "hold-buffer on", and a drag of the view. Each move of a
+    // drag supersedes the view before it, so a buffer started between moves
+    // is cancelled by the next; casting it meanwhile only takes the cores the
+    // next preview and image pass and the frame's draw need.
+    enum Hold : int { kScriptHold = 1, kDragHold = 2 };
+    std::shared_ptr<std::atomic<int>> holdBuffer_ = std::make_shared<std::atomic<int>>(0);
+    void setHold(Hold h, bool on) { on ? holdBuffer_->fetch_or(h) : holdBuffer_->fetch_and(~h); }
     void waitShown();   // until the current view's frame is done (the script's waits)
     void waitBuffer();  // until the current view's buffer is done, holding it no longer
     CutImage image_;
@@ -298,7 +304,7 @@ void Viewer::recast(bool reprepare)
         c.prepared = *prepared;
         CastOptions o = optionsFor(scene, *c.prepared, camera);
         if (pass == kBufferPass) {
-            while (hold->load() && !control.cancel->load())
+            while (hold->load() != 0 && !control.cancel->load())
                 std::this_thread::sleep_for(std::chrono::milliseconds(2));
             if (control.cancel->load()) return c;  // an empty buffer: cancelled
             c.buffer = castBuffer(*c.prepared->volume, camera, o, &c.stats, control);
@@ -313,7 +319,7 @@ void Viewer::recast(bool reprepare)
 
 void Viewer::waitShown()
 {
-    if (*holdBuffer_)
+    if (holdBuffer_->load() != 0)
         worker_.waitPass(kImagePass);
     else
         worker_.waitIdle();
@@ -322,7 +328,7 @@ void Viewer::waitShown()
 
 void Viewer::waitBuffer()
 {
-    *holdBuffer_ = false;
+    holdBuffer_->store(0);
     worker_.waitIdle();
     takeCast();
 }
@@ -494,6 +500,7 @@ void Viewer::mouseButton(MouseButton b, bool press, int mods)
     if (!press) {
         const Drag was = drag_;
         drag_ = Drag::None;
+        setHold(kDragHold, false);  // the view rests: its buffer may be cast
         // A click (no drag) while measuring places a point; the view stays.
         if (measuring_ && was == Drag::Orbit && glm::length(mouse_ - dragStart_) < 3.0) {
             camera_ = dragCamera_;
@@ -512,6 +519,7 @@ void Viewer::mouseButton(MouseButton b, bool press, int mods)
     else
         drag_ = ctrl ? Drag::TurnCut : Drag::Zoom;
     if ((drag_ == Drag::MoveCut || drag_ == Drag::TurnCut) && selected_ < 0) drag_ = Drag::None;
+    setHold(kDragHold, drag_ == Drag::Orbit || drag_ == Drag::Pan || drag_ == Drag::Zoom);
     if (drag_ == Drag::Light && !scene_.effects.relight) {
         // Relighting needs normals in the buffer: one recast, then lights are free.
         scene_.effects.relight = true;
@@ -740,17 +748,17 @@ void Viewer::benchDrag(int count)
 
 // Issue 15's orbit target: the view turned 2 degrees a step, each step timed
 // from the event to its full-resolution frame on screen (the viewer's own
-// path: the background worker's preview, then the full image cast with the
-// cut, its upload, draw and swap), so the median is the orbit's frame time at
-// full resolution. Each step's event cancels the hit buffer the last one
-// started, as a moving view does. Interleaved with these, as the baseline of
-// the same run, steps that wait for the full hit buffer and extract the frame
-// from it (what every view change cost before the image pass).
+// path during a drag of the view: the background worker's preview, then the
+// full image cast with the cut, its upload, draw and swap, the buffer pass
+// held as a drag holds it), so the median is the orbit's frame time at full
+// resolution. Interleaved with these, as the baseline of the same run,
+// steps that wait for the full hit buffer and extract the frame from it
+// (what every view change cost before the image pass).
 void Viewer::benchOrbit(int count)
 {
     waitBuffer();
     if (!cast_) return;
-    std::vector<double> total, cast, viaBuffer, bufferCast;
+    std::vector<double> total, preview, image, cast, shown, viaBuffer, bufferCast;
     auto show = [&] {
         extractNow();
         quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
@@ -759,13 +767,19 @@ void Viewer::benchOrbit(int count)
     };
     for (int i = 0; i < count; ++i) {
         auto t0 = Clock::now();
+        setHold(kDragHold, true);
         camera_ = orbit(camera_, 2.0, 0.0);
         recast(false);
+        worker_.waitPass(kPreviewPass);
+        preview.push_back(msSince(t0));
         worker_.waitPass(kImagePass);
+        image.push_back(msSince(t0));
         takeCast();
         show();
         total.push_back(msSince(t0));
+        shown.push_back(total.back() - image.back());
         cast.push_back(castSeconds_ * 1e3);
+        setHold(kDragHold, false);
 
         t0 = Clock::now();
         camera_ = orbit(camera_, 2.0, 0.0);
@@ -785,13 +799,15 @@ void Viewer::benchOrbit(int count)
     const double m = median(total), mb = median(viaBuffer);
     std::printf("bench-orbit %dx%d, %d steps, %s\n"
                 "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
+                "  of it: preview done  median %7.1f ms, image pass done %7.1f, then shown in %.1f\n"
                 "  full image cast      median %7.1f ms\n"
                 "  baseline, interleaved: each step waits for the hit buffer and extracts\n"
                 "  event-to-buffer-frame median %7.1f ms  (%.2f frames/s; buffer cast %.1f ms)\n"
                 "  image pass / buffer   %.3f\n",
                 camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), m,
                 sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
-                median(cast), mb, 1e3 / mb, median(bufferCast), m / mb);
+                median(preview), median(image), median(shown), median(cast), mb, 1e3 / mb, median(bufferCast),
+                m / mb);
 }
 
 // Issue 17's budget for a linked slice: the selected cut (a facing one through
@@ -899,7 +915,7 @@ bool Viewer::stepScript()
             waitShown();
             break;
         case K::HoldBuffer:
-            *holdBuffer_ = e.count != 0;  // off: a held buffer pass goes on
+            setHold(kScriptHold, e.count != 0);  // off: a held buffer pass goes on (unless dragging)
             break;
         case K::Screenshot:
             // The image the scene gives, at full resolution: wait for it.

@@ -16,7 +16,8 @@
 //                                 minus equal comma period
 //   wait N                        render N frames
 //   wait-cast                     until the cast of the current view is done (its hit
-//                                 buffer; with hold-buffer on, its full image)
+//                                 buffer; with hold-buffer on, or while a button drags
+//                                 the view, its full image)
 //   hold-buffer on|off            on: the view's hit buffer is not cast (a moving view's
 //                                 image pass stays shown, as when the next event comes first)
 //   screenshot NAME               NAME.png (the image region) + NAME.json (the scene shown)
@@ -24,7 +25,8 @@
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
 //   bench-orbit N                 N orbit steps of 2 degrees, each timed from the event to the
-//                                 full-resolution frame on screen (preview and full image)
+//                                 full-resolution frame on screen (preview and full image,
+//                                 the buffer held as during a drag)
 //   bench-slice N S               N linked slices of S x S along a dragged cut, each timed
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point

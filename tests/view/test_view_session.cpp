@@ -591,6 +591,26 @@ TEST(ViewSession, AMovingViewShowsTheImagePassAndTheBufferGivesTheSamePicture)
     EXPECT_TRUE(d.identical()) << d.pixelsOverTolerance << " pixels differ";
 }
 
+// While the view is dragged its hit buffer is not cast (the next move would
+// supersede it; casting it would only slow the next image pass): a wait in
+// the middle of a drag gets the image pass, and the release brings the buffer.
+TEST(ViewSession, ADragOfTheViewHoldsTheBufferUntilTheRelease)
+{
+    const fs::path dir = scratchDir();
+    const fs::path script = dir / "held.txt";
+    std::ofstream(script) << "wait-cast\nmove 80 80\npress left\nmove 95 72\nmove 110 60\nwait-cast\n"
+                             "screenshot held\nrelease left\nwait-cast\nscreenshot released\nquit\n";
+    const Session s = runViewer(
+        {"-g", "torus:res=48", "--size", "200x160", "--script", script.string(), "--out", dir.string()}, dir);
+    ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
+    EXPECT_NE(s.out.find("held.png (image pass)"), std::string::npos) << s.out;
+    EXPECT_EQ(s.out.find("released.png (image pass)"), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("released.png"), std::string::npos) << s.out;
+    // The same view, from the image pass and from the buffer: the same picture.
+    const ImageDifference d = compareImages(readRgb8(dir / "held.png"), readRgb8(dir / "released.png"));
+    EXPECT_TRUE(d.identical()) << d.pixelsOverTolerance << " pixels differ";
+}
+
 // The reader flags on isocut-view as on the other apps: a DICOM series
 // opened with --format, --series and --keep-tilt. The scenes the session
 // saves carry them, so isocut-render of each gives the shot.
