@@ -8,6 +8,7 @@
 #include "mpi/distributed_cast.h"
 #include "util/error.h"
 #include "util/failure.h"
+#include "util/memory_reserve.h"
 
 #include <CLI/CLI.hpp>
 
@@ -20,6 +21,7 @@ using namespace isocut;
 
 int main(int argc, char** argv)
 {
+    holdMemoryReserve();  // so that running out of memory ends with a message, not SIGABRT
     CLI::App app{
         "isocut-bench: how fast direct surface rendering is today, what each traversal, hit finder and\n"
         "effect costs, and how cost grows. Markdown tables on stdout; CSV and JSON in the results\n"

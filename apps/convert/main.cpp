@@ -6,6 +6,7 @@
 #include "util/failure.h"
 #include "util/format.h"
 #include "util/limits.h"
+#include "util/memory_reserve.h"
 #include "util/progress.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
@@ -57,6 +58,7 @@ void printHistogram(const ValueStats& s, const std::vector<float>& Ts)
 
 int main(int argc, char** argv)
 {
+    holdMemoryReserve();  // so that running out of memory ends with a message, not SIGABRT
     CLI::App app{
         "isocut-convert: turn a volume into a .vdb of its density and transverse cubes.\n\n"
         "A cube (8 neighbouring voxels) is transverse for threshold T when some of its\n"

@@ -17,6 +17,7 @@
 #include "util/error.h"
 #include "util/failure.h"
 #include "util/format.h"
+#include "util/memory_reserve.h"
 
 #include <CLI/CLI.hpp>
 
@@ -233,6 +234,7 @@ int renderFrames(const Scene& scene, const PreparedScene& prepared, const fs::pa
 
 int main(int argc, char** argv)
 {
+    holdMemoryReserve();  // so that running out of memory ends with a message, not SIGABRT
     CLI::App app{
         "isocut-render: render the isosurfaces of a volume directly from its transverse cubes.\n\n"
         "Give a scene file (docs/SCENE.md) or flags; flags override the scene. With neither,\n"

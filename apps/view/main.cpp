@@ -9,6 +9,7 @@
 #include "scene/scene_file.h"
 #include "util/error.h"
 #include "util/failure.h"
+#include "util/memory_reserve.h"
 #include "viewer/default_scene.h"
 #include "viewer/script.h"
 
@@ -31,6 +32,7 @@ static_assert(GLFW_MOD_SHIFT == kModShift && GLFW_MOD_CONTROL == kModCtrl && GLF
 
 int main(int argc, char** argv)
 {
+    holdMemoryReserve();  // so that running out of memory ends with a message, not SIGABRT
     CLI::App app{
         std::string(
             "isocut-view: render isosurfaces and cut into them in real time.\n\n"

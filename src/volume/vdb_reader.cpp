@@ -1,6 +1,7 @@
 #include "volume/vdb_reader.h"
 
 #include "util/error.h"
+#include "util/memory_reserve.h"
 #include "volume/density_grid.h"
 
 #include <openvdb/io/GridDescriptor.h>
@@ -50,6 +51,8 @@ template <typename F> auto guarded(const fs::path& path, F&& f)
         return f();
     } catch (const Error&) {
         throw;
+    } catch (const std::bad_alloc&) {
+        throw;  // the file may be fine: the process is out of memory (util/failure.h says so)
     } catch (const openvdb::Exception& e) {
         throw Error(path.string() + ": not a readable VDB file: " + e.what());
     } catch (const std::exception& e) {
@@ -179,11 +182,22 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
         const VdbGridInfo* pick = &pickGrid(path, grids, gridName);
         checkGridExtents(path);
         openvdb::GridBase::Ptr g;
+        // Leaf buffers are decompressed by c-blosc, which crashes where an
+        // allocation fails (util/memory_reserve.h): refuse first when they
+        // cannot fit.
+        const std::size_t valueBytes = pick->type == openvdb::DoubleGrid::gridType() ? 8 : 4;
         if (clip) {
             g = file.readGrid(pick->name);
             g->clip(*clip);
+            requireAddressSpace(g->baseTree().leafCount() * (512 * valueBytes + 128),
+                                path.string() + " (its leaves in this brick)");
             g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
         } else {
+            const openvdb::GridBase::Ptr meta = file.readGridMetadata(pick->name);
+            if (const auto bytes =
+                    meta->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_MEM_BYTES))
+                requireAddressSpace(std::size_t(std::max<std::int64_t>(0, bytes->value())),
+                                    path.string() + " (grid '" + pick->name + "')");
             g = file.readGrid(pick->name);
         }
         file.close();
