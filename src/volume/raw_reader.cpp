@@ -121,17 +121,21 @@ DenseVolume readRawBox(const fs::path& path, const RawLayout& layout, const std:
     v.origin = layout.origin;
     v.source = what;
     v.values.resize(v.voxelCount());
-    std::vector<unsigned char> row(std::size_t(dims[0]) * bpv);
     const auto nx = std::uint64_t(layout.dims[0]), ny = std::uint64_t(layout.dims[1]);
+    // Whole rows of the file lie back to back, so a slice of the box is one
+    // read (a seek and a read per row cost more than the decode on small
+    // volumes); a narrower box reads row by row.
+    const int rowsPerRead = std::uint64_t(dims[0]) == nx ? dims[1] : 1;
+    std::vector<unsigned char> bytes(std::size_t(dims[0]) * std::size_t(rowsPerRead) * bpv);
     for (int k = 0; k < dims[2]; ++k)
-        for (int j = 0; j < dims[1]; ++j) {
+        for (int j = 0; j < dims[1]; j += rowsPerRead) {
             const std::uint64_t voxel =
                 (std::uint64_t(lo[2] + k) * ny + std::uint64_t(lo[1] + j)) * nx + std::uint64_t(lo[0]);
             in.seekg(std::streamoff(layout.headerBytes + voxel * bpv));
-            in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()));
+            in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
             if (!in) throw Error(what + ": could not read voxel row at byte " + std::to_string(voxel * bpv));
-            decodeVoxels(row.data(), std::size_t(dims[0]), layout.type, layout.order,
-                         v.values.data() + v.index(0, j, k));
+            decodeVoxels(bytes.data(), std::size_t(dims[0]) * std::size_t(rowsPerRead), layout.type,
+                         layout.order, v.values.data() + v.index(0, j, k));
         }
     handleNonFinite(v, replaceNonFinite ? &*replaceNonFinite : nullptr);
     return v;

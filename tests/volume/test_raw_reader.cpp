@@ -86,6 +86,43 @@ INSTANTIATE_TEST_SUITE_P(
                (info.param.order == ByteOrder::Big ? "_big" : "_little");
     });
 
+// A box of an uncompressed file is read from its own bytes: whole-width
+// boxes a slice at a time, narrower ones row by row; either way each voxel is
+// the one the file's bytes put at that index (header skipped, big-endian).
+TEST(RawReader, BoxesReadTheirVoxelsWholeRowsOrNot)
+{
+    const fs::path file = scratchDir() / "box.raw";
+    const std::array<long long, 3> dims{7, 5, 6};
+    const std::size_t n = 7 * 5 * 6;
+    std::vector<double> values(n);
+    for (std::size_t i = 0; i < n; ++i) values[i] = double(i * 37 % 1000) - 300;
+    writeBytes(file, concat(ByteVec(11, 0xAB), encode<std::int16_t>(values, ByteOrder::Big)));
+    RawLayout layout;
+    layout.dims = dims;
+    layout.type = VoxelType::I16;
+    layout.order = ByteOrder::Big;
+    layout.headerBytes = 11;
+    ASSERT_TRUE(isPlainRaw(file, layout));
+    const std::array<std::array<int, 6>, 5> boxes{{
+        {0, 0, 0, 7, 5, 6},  // the whole volume
+        {0, 0, 2, 7, 5, 3},  // whole slices
+        {0, 1, 1, 7, 3, 4},  // whole rows, part of each slice
+        {2, 1, 0, 4, 4, 6},  // part of each row
+        {6, 4, 5, 1, 1, 1},  // the last voxel
+    }};
+    for (const auto& b : boxes) {
+        const DenseVolume v = readRawBox(file, layout, {b[0], b[1], b[2]}, {b[3], b[4], b[5]});
+        ASSERT_EQ(v.dims, (std::array<int, 3>{b[3], b[4], b[5]}));
+        for (int k = 0; k < b[5]; ++k)
+            for (int j = 0; j < b[4]; ++j)
+                for (int i = 0; i < b[3]; ++i)
+                    ASSERT_EQ(v.at(i, j, k),
+                              float(values[std::size_t(((b[2] + k) * 5 + b[1] + j) * 7 + b[0] + i)]))
+                        << "box at " << b[0] << "," << b[1] << "," << b[2] << " voxel " << i << "," << j
+                        << "," << k;
+    }
+}
+
 TEST(RawReader, ByteOrderMatters)
 {
     // 0x0102 big-endian is 258, read as little-endian it is 513.
