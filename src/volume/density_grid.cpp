@@ -122,10 +122,22 @@ openvdb::FloatGrid::Ptr makeDensityGrid(const DenseVolume& v, const openvdb::Coo
                         }
                     }
                     auto* leaf = new LeafT(o + offset, range.min, false);
-                    for (int z = o.z(); z < e.z(); ++z)
-                        for (int y = o.y(); y < e.y(); ++y)
-                            for (int x = o.x(); x < e.x(); ++x)
-                                leaf->setValueOn(offset + openvdb::Coord(x, y, z), v.at(x, y, z));
+                    if (e == o + openvdb::Coord(8)) {
+                        // A whole leaf: its buffer (z fastest) written straight
+                        // from the volume's rows (x fastest), then every voxel on.
+                        float* buf = leaf->buffer().data();
+                        for (int z = 0; z < 8; ++z)
+                            for (int y = 0; y < 8; ++y) {
+                                const float* row = v.values.data() + v.index(o.x(), o.y() + y, o.z() + z);
+                                for (int x = 0; x < 8; ++x) buf[(x << 6) | (y << 3) | z] = row[x];
+                            }
+                        leaf->setValuesOn();
+                    } else {
+                        for (int z = o.z(); z < e.z(); ++z)
+                            for (int y = o.y(); y < e.y(); ++y)
+                                for (int x = o.x(); x < e.x(); ++x)
+                                    leaf->setValueOn(offset + openvdb::Coord(x, y, z), v.at(x, y, z));
+                    }
                     leaves[idx] = leaf;
                 }
     });
