@@ -1,6 +1,6 @@
 # Modules and what each may use (docs/ARCHITECTURE.md says what each owns).
 isocut_module(util DEPS Threads::Threads)
-isocut_module(volume DEPS isocut_util OpenVDB::openvdb TIFF::TIFF ZLIB::ZLIB TBB::tbb isocut_nifti isocut_gdcm)
+isocut_module(volume DEPS isocut_util OpenVDB::openvdb TIFF::TIFF ZLIB::ZLIB TBB::tbb hwy::hwy isocut_nifti isocut_gdcm)
 isocut_module(transverse PCH DEPS isocut_volume)
 isocut_module(camera DEPS isocut_util glm::glm)
 isocut_module(intersect DEPS isocut_util OpenVDB::openvdb)

@@ -1,11 +1,13 @@
 #include "volume/dense_volume.h"
 
 #include "util/error.h"
+#include "volume/value_scan.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 namespace isocut {
 
@@ -45,12 +47,9 @@ std::size_t checkedVoxelCount(const std::array<long long, 3>& dims, std::size_t 
 
 NonFiniteReport findNonFinite(const DenseVolume& v)
 {
-    // Counted without a branch per voxel (x - x is 0 exactly for finite x):
-    // the compiler vectorises it; only a volume that has some looks for the first.
     const float* p = v.values.data();
     const std::size_t n = v.values.size();
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < n; ++i) bad += !(p[i] - p[i] == 0.0f);
+    const std::size_t bad = countNonFinite(p, n);
     NonFiniteReport r;
     r.count = bad;
     if (bad) {
@@ -82,36 +81,13 @@ void handleNonFinite(DenseVolume& v, const float* replacement)
 
 MinMax valueRange(const DenseVolume& v)
 {
-    // Eight independent lanes of selects instead of a branch per voxel, so
-    // that the compiler keeps them in vector registers. The lanes' extremes
-    // are the scan's; only which zero (+0 or -0) a scan in order keeps (the
-    // first: std::min and std::max keep the earlier of equals) can differ, so
-    // an extreme at zero is read off the first zero.
-    constexpr float inf = std::numeric_limits<float>::infinity();
     const float* p = v.values.data();
     const std::size_t n = v.values.size();
-    float lo[8], hi[8];
-    std::fill(lo, lo + 8, inf);
-    std::fill(hi, hi + 8, -inf);
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-        for (int l = 0; l < 8; ++l) {
-            const float x = p[i + l];
-            const bool finite = x - x == 0.0f;
-            lo[l] = finite && x < lo[l] ? x : lo[l];
-            hi[l] = finite && x > hi[l] ? x : hi[l];
-        }
-    MinMax r{inf, -inf};
-    for (; i < n; ++i) {
-        if (!std::isfinite(p[i])) continue;
-        r.min = std::min(r.min, p[i]);
-        r.max = std::max(r.max, p[i]);
-    }
-    for (int l = 0; l < 8; ++l) {
-        r.min = std::min(r.min, lo[l]);
-        r.max = std::max(r.max, hi[l]);
-    }
+    const FiniteExtremes e = finiteExtremes(p, n);
+    MinMax r{e.lo, e.hi};
     if (r.min > r.max) return {0, 0};
+    // The scan in order keeps the first of equal extremes (std::min and
+    // std::max keep the earlier), which matters only at zero: +0 or -0.
     if (r.min == 0.0f || r.max == 0.0f) {
         const float zero = *std::find(p, p + n, 0.0f);
         if (r.min == 0.0f) r.min = zero;
