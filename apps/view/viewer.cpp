@@ -12,6 +12,7 @@
 #include "render/scene_setup.h"
 #include "scene/scene_file.h"
 #include "util/error.h"
+#include "util/memory_reserve.h"
 #include "viewer/cast_worker.h"
 #include "viewer/cut_editing.h"
 #include "viewer/layout.h"
@@ -338,6 +339,9 @@ void Viewer::takeCast()
     auto f = worker_.take();
     if (!f) return;
     if (!f->error.empty()) {
+        // A cast that ran out of memory used up the reserve (util/memory_reserve.h);
+        // what it was building is freed now, so the next failure is reported too.
+        holdMemoryReserve();
         status_ = "cast failed: " + f->error;
         std::fprintf(stderr, "isocut-view: %s\n", status_.c_str());
         if (opt_.scripted) ++scriptFailures_;
