@@ -23,15 +23,19 @@ function(isocut_fuzzer name)
 endfunction()
 
 set(_reader_sources volume/file_bytes.cpp volume/gzip.cpp volume/voxel_type.cpp volume/dense_volume.cpp
-                    volume/geometry_check.cpp volume/raw_reader.cpp)
+                    volume/value_scan.cpp volume/geometry_check.cpp volume/raw_reader.cpp)
+# value_scan.cpp's Highway kernels (libhwy's run-time target choice).
+set(_reader_libs ZLIB::ZLIB hwy::hwy)
 
-isocut_fuzzer(raw SOURCES ${_reader_sources} LIBS ZLIB::ZLIB)
-isocut_fuzzer(nrrd SOURCES ${_reader_sources} volume/nrrd_reader.cpp LIBS ZLIB::ZLIB)
-isocut_fuzzer(stanford SOURCES ${_reader_sources} volume/stanford_reader.cpp LIBS ZLIB::ZLIB)
-isocut_fuzzer(metaimage SOURCES ${_reader_sources} volume/header_text.cpp volume/metaimage_reader.cpp LIBS ZLIB::ZLIB)
+isocut_fuzzer(raw SOURCES ${_reader_sources} LIBS ${_reader_libs})
+isocut_fuzzer(nrrd SOURCES ${_reader_sources} volume/nrrd_reader.cpp LIBS ${_reader_libs})
+isocut_fuzzer(stanford SOURCES ${_reader_sources} volume/stanford_reader.cpp LIBS ${_reader_libs})
+isocut_fuzzer(metaimage SOURCES ${_reader_sources} volume/header_text.cpp volume/metaimage_reader.cpp
+              LIBS ${_reader_libs})
 isocut_fuzzer(vti SOURCES ${_reader_sources} volume/header_text.cpp volume/base64.cpp volume/vti_reader.cpp
-              LIBS ZLIB::ZLIB)
-isocut_fuzzer(vtk SOURCES ${_reader_sources} volume/header_text.cpp volume/vtk_legacy_reader.cpp LIBS ZLIB::ZLIB)
+              LIBS ${_reader_libs})
+isocut_fuzzer(vtk SOURCES ${_reader_sources} volume/header_text.cpp volume/vtk_legacy_reader.cpp
+              LIBS ${_reader_libs})
 isocut_fuzzer(scene SOURCES scene/scene_file.cpp scene/json_reader.cpp scene/hit_finder_spec.cpp util/atomic_file.cpp
               LIBS nlohmann_json::nlohmann_json glm::glm)
 isocut_fuzzer(ibuf SOURCES hitbuffer/ibuf_file.cpp hitbuffer/hit_buffer.cpp util/atomic_file.cpp)
