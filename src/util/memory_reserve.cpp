@@ -6,7 +6,6 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdio>
 #include <mutex>
 #include <new>
@@ -22,14 +21,12 @@ struct Block {
 
 std::mutex reserveMutex;
 Block reserve;
-std::atomic<bool> held{false};
 
 void release()
 {
     std::lock_guard lock(reserveMutex);
     if (reserve.p) munmap(reserve.p, reserve.bytes);
     reserve = {};
-    held = false;
 }
 
 // operator new calls this when it cannot allocate. Throwing here makes that
@@ -53,13 +50,13 @@ bool holdMemoryReserve(std::size_t bytes)
     void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) return false;
     reserve = {p, bytes};
-    held = true;
     return true;
 }
 
 bool memoryReserveHeld()
 {
-    return held;
+    std::lock_guard lock(reserveMutex);
+    return reserve.p != nullptr;
 }
 
 void requireAddressSpace(std::size_t bytes, const std::string& what)

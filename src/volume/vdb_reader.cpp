@@ -64,7 +64,10 @@ std::vector<VdbGridInfo> gridsOf(openvdb::io::File& file)
 {
     std::vector<VdbGridInfo> out;
     const openvdb::GridPtrVecPtr metas = file.readAllGridMetadata();
-    for (const openvdb::GridBase::Ptr& g : *metas) out.push_back({g->getName(), g->type()});
+    for (const openvdb::GridBase::Ptr& g : *metas) {
+        const auto bytes = g->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_MEM_BYTES);
+        out.push_back({g->getName(), g->type(), bytes ? bytes->value() : -1});
+    }
     return out;
 }
 
@@ -193,10 +196,8 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
                                 path.string() + " (its leaves in this brick)");
             g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
         } else {
-            const openvdb::GridBase::Ptr meta = file.readGridMetadata(pick->name);
-            if (const auto bytes =
-                    meta->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_MEM_BYTES))
-                requireAddressSpace(std::size_t(std::max<std::int64_t>(0, bytes->value())),
+            if (pick->memBytes >= 0)
+                requireAddressSpace(std::size_t(pick->memBytes),
                                     path.string() + " (grid '" + pick->name + "')");
             g = file.readGrid(pick->name);
         }

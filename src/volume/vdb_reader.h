@@ -7,6 +7,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -18,6 +19,8 @@ namespace isocut {
 struct VdbGridInfo {
     std::string name;
     std::string type;  // OpenVDB's type name, "Tree_float_5_4_3", ...
+    std::int64_t memBytes =
+        -1;  // its size in memory as written (file_mem_bytes), -1 if the file does not say
 };
 
 // The grids path holds. Throws isocut::Error naming path when it is missing or

@@ -141,14 +141,8 @@ TEST(RenderApp, MissingSceneFile)
 // (1.4 GB of dense floats) cannot be made.
 TEST(RenderApp, OutOfMemorySaysSoAndWhatNeedsLess)
 {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "a sanitizer reserves terabytes of address space, so ulimit -v cannot cap this build";
-#endif
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-    GTEST_SKIP() << "a sanitizer reserves terabytes of address space, so ulimit -v cannot cap this build";
-#endif
-#endif
+    if (isocut::testing::kUnderSanitizer)
+        GTEST_SKIP() << "a sanitizer reserves terabytes of address space, so ulimit -v cannot cap this build";
     const fs::path dir = scratchDir();
     const fs::path out = dir / "big.png";
     const auto r =

@@ -40,6 +40,24 @@ namespace isocut::testing {
 bool inCI();
 }
 
+// Whether this build runs under ASan or TSan. Their allocators abort on a
+// failed allocation instead of calling the new-handler, and they reserve
+// terabytes of address space, so that a test cannot cap it (ulimit -v).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ISOCUT_UNDER_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define ISOCUT_UNDER_SANITIZER 1
+#endif
+#endif
+namespace isocut::testing {
+#ifdef ISOCUT_UNDER_SANITIZER
+inline constexpr bool kUnderSanitizer = true;
+#else
+inline constexpr bool kUnderSanitizer = false;
+#endif
+}  // namespace isocut::testing
+
 namespace isocut::testing {
 
 struct RunResult {

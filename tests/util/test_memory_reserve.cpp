@@ -1,3 +1,4 @@
+#include "support/test_support.h"
 #include "util/error.h"
 #include "util/memory_reserve.h"
 
@@ -47,30 +48,12 @@ class AddressSpaceLimit {
 
 constexpr std::size_t kMB = std::size_t(1) << 20;
 
-// Under ASan and TSan neither test can run: their allocators abort on a
-// failed allocation instead of calling the new-handler, and they map shadow
-// memory as they go, which a lowered address-space limit breaks. The Release
-// test stage runs both.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define ISOCUT_UNDER_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define ISOCUT_UNDER_SANITIZER 1
-#endif
-#endif
-#ifdef ISOCUT_UNDER_SANITIZER
-#define SKIP_UNDER_SANITIZERS()                                                                              \
-    GTEST_SKIP() << "needs the plain allocator: a sanitizer's aborts on a failed allocation, and a lowered " \
-                    "address-space limit breaks its shadow memory"
-#else
-#define SKIP_UNDER_SANITIZERS() (void)0
-#endif
-
 }  // namespace
 
 TEST(MemoryReserve, RequireAddressSpaceRefusesWhatTheLimitCannotHoldAndSaysWhy)
 {
-    SKIP_UNDER_SANITIZERS();
+    if (isocut::testing::kUnderSanitizer)
+        GTEST_SKIP() << "needs the plain allocator and an address space the test can cap (test_support.h)";
     requireAddressSpace(std::size_t(1) << 40, "no limit");  // unlimited here: never refuses
     std::string message;
     {
@@ -92,7 +75,8 @@ TEST(MemoryReserve, RequireAddressSpaceRefusesWhatTheLimitCannotHoldAndSaysWhy)
 // make) has the reserve's room, which it would not have had.
 TEST(MemoryReserve, AFailedAllocationReleasesTheReserveForWhatFollows)
 {
-    SKIP_UNDER_SANITIZERS();
+    if (isocut::testing::kUnderSanitizer)
+        GTEST_SKIP() << "needs the plain allocator and an address space the test can cap (test_support.h)";
     ASSERT_TRUE(holdMemoryReserve(32 * kMB));
     ASSERT_TRUE(memoryReserveHeld());
     bool failed = false, followed = false;
