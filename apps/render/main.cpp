@@ -361,7 +361,7 @@ int main(int argc, char** argv)
             const auto rays = readRayFile(raysFile);
             ProbeOptions po;
             po.finder = prepared.cast.finder;
-            po.traversal = resolveTraversal(vol, prepared.cast.traversal);
+            po.traversal = resolveTraversal(vol, prepared.cast.traversal, RayHits::All);
             po.normals = prepared.cast.normals;
             t0 = Clock::now();
             const auto found = probeRays(vol, rays, po);

@@ -39,8 +39,9 @@ void measure(Table& table, const std::string& label, const BenchDataset& d, int 
         }
     const std::vector<Timing> t = timeSideBySide(repeats, fns);
     const MaskStats ms = maskStats(*d.volume);
-    const TraversalKind chosen = resolveTraversal(*d.volume, TraversalKind::Auto);
     for (int m = 0; m < 2; ++m) {
+        const TraversalKind chosen =
+            resolveTraversal(*d.volume, TraversalKind::Auto, m == 0 ? RayHits::First : RayHits::All);
         const Timing& tf = t[std::size_t(2 * m)];
         const Timing& th = t[std::size_t(2 * m + 1)];
         const CastStats& sf = stats[std::size_t(2 * m)];

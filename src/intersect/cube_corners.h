@@ -20,16 +20,20 @@ struct CubeCorners {
 
     float operator[](int b) const { return v[b]; }
     // As a tree, not a scan: independent comparisons (the tracer asks per
-    // cube); the same value min_element and max_element give.
+    // cube). The halves first, lane by lane, so that the compiler makes one
+    // vector min (max) of the two; the value min_element and max_element give
+    // (a zero's sign aside, which no caller reads: they compare or subtract).
     float min() const
     {
-        return std::min(std::min(std::min(v[0], v[1]), std::min(v[2], v[3])),
-                        std::min(std::min(v[4], v[5]), std::min(v[6], v[7])));
+        float m[4];
+        for (int i = 0; i < 4; ++i) m[i] = std::min(v[i], v[i + 4]);
+        return std::min(std::min(m[0], m[1]), std::min(m[2], m[3]));
     }
     float max() const
     {
-        return std::max(std::max(std::max(v[0], v[1]), std::max(v[2], v[3])),
-                        std::max(std::max(v[4], v[5]), std::max(v[6], v[7])));
+        float m[4];
+        for (int i = 0; i < 4; ++i) m[i] = std::max(v[i], v[i + 4]);
+        return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
     }
 };
 

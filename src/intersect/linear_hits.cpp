@@ -68,15 +68,13 @@ CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T)
     return crossing(in, outSide, s.fIn, s.fOut, s.in, s.out, r, T);
 }
 
-Side LinearFinder::side(End& e, double T)
+Side LinearFinder::refinedSide(End& e, double g, double T)
 {
     // The tolerance grows with the range (it is 64 ulps of its larger
     // distance from T, and rounding is monotone), so a value beyond the
-    // whole cube's tolerance is beyond the end's own.
-    const double g = e.f - T;
-    const Side s = sideOf(g, e.range.tolerance(T));
-    if (s != Side::AtT || e.exact) return s;
-    e.range = endRange(e.corners, e.point);
+    // whole cube's tolerance is beyond the end's own: only a value within
+    // it reads the end's own corners.
+    e.range = endRange(corners_[e.slot], e.point);
     e.exact = true;
     return sideOf(g, e.range.tolerance(T));
 }
@@ -89,20 +87,24 @@ CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
         const bool carry = have_ && r.tIn == tOut_ && valid_;
         valid_ = spanSegment(r, in_, out_);
         if (valid_) {
+            const EndRange range = cubeRange(c);
+            int slot = 0;
             if (carry) {
                 entry_ = exit_;
                 ++carried_;
+                slot = entry_.slot ^ 1;  // keep the entry's corners
             } else {
                 entry_.f = faceExactTrilinear(c, in_);
-                entry_.corners = c;
                 entry_.point = in_;
-                entry_.range = cubeRange(c);
+                entry_.range = range;
+                entry_.slot = slot;
                 entry_.exact = false;
             }
+            corners_[slot] = c;
             exit_.f = faceExactTrilinear(c, out_);
-            exit_.corners = c;
             exit_.point = out_;
-            exit_.range = carry ? cubeRange(c) : entry_.range;
+            exit_.range = range;
+            exit_.slot = slot;
             exit_.exact = false;
         }
     }

@@ -61,22 +61,35 @@ class LinearFinder {
 
   private:
     // One end of the span: its value, and what its corner range comes from
-    // (the cube and point it was interpolated in, which for a carried entry
-    // are the previous cube's), the range known so far and whether it is
-    // the end's own or the whole cube's.
+    // (the cube and point it was interpolated in: corners_[slot], which for a
+    // carried entry are the previous cube's), the range known so far and
+    // whether it is the end's own or the whole cube's.
     struct End {
         double f = 0;
-        CubeCorners corners{};
         openvdb::math::Vec3d point{0.0};
         EndRange range;
+        int slot = 0;
         bool exact = false;
     };
-    Side side(End& e, double T);
-
+    // Inline: every cube asks it twice, and the whole cube's range decides
+    // all but values within its tolerance of T.
+    Side side(End& e, double T)
+    {
+        const double g = e.f - T;
+        const Side s = sideOf(g, e.range.tolerance(T));
+        if (s != Side::AtT || e.exact) [[likely]]
+            return s;
+        return refinedSide(e, g, T);
+    }
+    Side refinedSide(End& e, double g, double T);
     bool have_ = false, valid_ = false;
     double tIn_ = 0, tOut_ = 0;
     openvdb::math::Vec3d in_{0.0}, out_{0.0};
     End entry_, exit_;
+    // The corners the two ends were read from: one slot when both are this
+    // cube's, two when the entry is carried (a slot index changes hands, not
+    // eight values).
+    CubeCorners corners_[2]{};
     long long carried_ = 0;
 };
 

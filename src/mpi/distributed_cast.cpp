@@ -247,7 +247,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     // The flat traversal's bits are built here, in the open, not inside the
     // first cast (and a brick over their budget is refused on every rank).
     together(s, [&] {
-        if (resolveTraversal(*prepared.volume, prepared.cast.traversal) == TraversalKind::Flat)
+        if (resolveTraversal(*prepared.volume, prepared.cast.traversal, RayHits::All) == TraversalKind::Flat)
             (void)prepared.volume->flatBits();
     });
     rep.owned = plan.owned(me, cubes);

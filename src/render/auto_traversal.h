@@ -12,7 +12,13 @@ namespace isocut {
 
 class RenderVolume;
 
-// Flat or Hierarchical (never Auto). View-independent; ~0.1-0.3 ms.
-TraversalKind chooseTraversal(const RenderVolume& volume);
+// Flat or Hierarchical (never Auto), for images and for every-hit casts.
+struct TraversalChoice {
+    TraversalKind firstHits = TraversalKind::Flat, allHits = TraversalKind::Flat;
+    TraversalKind operator()(RayHits w) const { return w == RayHits::First ? firstHits : allHits; }
+};
+
+// View-independent; ~0.1-0.3 ms.
+TraversalChoice chooseTraversal(const RenderVolume& volume);
 
 }  // namespace isocut

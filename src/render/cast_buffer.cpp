@@ -12,7 +12,7 @@ namespace isocut {
 HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const CastOptions& o,
                      BufferStats* stats, const CastControl& control)
 {
-    const TraversalKind kind = resolveTraversal(volume, o.traversal);
+    const TraversalKind kind = resolveTraversal(volume, o.traversal, RayHits::All);
     const ShadingSetup setup(volume, o);
     HitBufferBuilder builder(camera.width, camera.height, setup.layout, o.maxHitsPerRay);
     const PixelRays source(volume, camera, o.rayBounds);
@@ -52,7 +52,7 @@ std::vector<HitSample> castPixel(const RenderVolume& volume, const Camera& camer
                                  int x, int y)
 {
     if (x < 0 || y < 0 || x >= camera.width || y >= camera.height) return {};
-    const TraversalKind kind = resolveTraversal(volume, o.traversal);
+    const TraversalKind kind = resolveTraversal(volume, o.traversal, RayHits::All);
     const ShadingSetup setup(volume, o);
     // A one-pixel buffer, so the cap, the order and the channels are the builder's.
     HitBufferBuilder builder(1, 1, setup.layout, o.maxHitsPerRay);

@@ -6,15 +6,17 @@
 
 namespace isocut {
 
-TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested)
+TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested, RayHits wanted)
 {
-    return requested == TraversalKind::Auto ? volume.autoTraversal() : requested;
+    return requested == TraversalKind::Auto ? volume.autoTraversal(wanted) : requested;
 }
 
 CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& o,
                     const CastControl& control)
 {
-    const TraversalKind kind = resolveTraversal(volume, o.traversal);
+    // Hit counts and translucency walk every ray to its end.
+    const TraversalKind kind =
+        resolveTraversal(volume, o.traversal, o.hitCount || o.translucency ? RayHits::All : RayHits::First);
     const CutView view(camera, o.cuts);
     const ShadingSetup setup(volume, o);
     const CutShader shader(view, setup.style, setup.layout);

@@ -97,8 +97,10 @@ struct CastControl {
     std::function<void(double)> progress;
 };
 
-// Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h).
-TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested);
+// Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h)
+// for a cast that wants each ray's first hits (images) or all of them.
+TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested,
+                               RayHits wanted = RayHits::First);
 
 // Cancelled through control (polled per tile, as castBuffer): an empty image (0x0).
 CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& options,

@@ -46,8 +46,9 @@ class SampleMaker {
         HitSample s = bare(h);
         const bool wantNormal =
             layout_.has(Channel::Normal) || (layout_.has(Channel::Intensity) && o_.shading);
+        // The world point only where it is read: a point light, a texture.
         glm::dvec3 pos{0.0};
-        if (wantNormal || o_.texture) pos = worldPoint(h);
+        if ((wantNormal && phong_.needsPosition()) || o_.texture) pos = worldPoint(h);
         if (wantNormal) {
             const glm::vec3 n = worldNormal(h, worldDir);
             ++normals;

@@ -12,6 +12,11 @@ namespace isocut {
 
 enum class TraversalKind { Flat, Hierarchical, Auto };
 enum class NormalMethod { Paper, Analytic };
+// What a cast asks of each ray: its first hits (an image: the walk ends at
+// the first visible one) or all of them (the intersection buffer, probes).
+// `auto` may choose differently for the two: a walk to the end of the ray
+// crosses the empty space between surfaces that a first hit never reaches.
+enum class RayHits { First, All };
 
 // "flat" | "hdda" | "auto"; throws isocut::Error listing them otherwise.
 TraversalKind parseTraversal(std::string_view s);

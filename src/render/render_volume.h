@@ -11,6 +11,7 @@
 // first flat cast and only within a budget (flatBitsBudget).
 #pragma once
 
+#include "render/auto_traversal.h"
 #include "render/leaf_octants.h"
 #include "render/render_settings.h"
 #include "render/tree_samples.h"
@@ -138,9 +139,10 @@ class RenderVolume {
     // M the linear part of worldToIndex.
     const glm::dmat3& gradientToWorld() const { return gradientToWorld_; }
 
-    // What TraversalKind::Auto means for this volume (render/auto_traversal.h),
-    // decided once when the volume is built.
-    TraversalKind autoTraversal() const { return autoTraversal_; }
+    // What TraversalKind::Auto means for this volume (render/auto_traversal.h)
+    // for a cast that wants each ray's first hits or all of them, decided
+    // once when the volume is built.
+    TraversalKind autoTraversal(RayHits w = RayHits::First) const { return autoTraversal_(w); }
 
     // The world box of the voxel domain (for framing a default view).
     WorldBox worldBox() const;
@@ -180,7 +182,7 @@ class RenderVolume {
     std::shared_ptr<const HierarchicalDda> hierarchical_;
     glm::dmat4 worldToIndex_{1.0}, indexToWorld_{1.0};
     glm::dmat3 gradientToWorld_{1.0};
-    TraversalKind autoTraversal_ = TraversalKind::Flat;
+    TraversalChoice autoTraversal_;
     struct LazyRange {
         std::once_flag once;
         ValueRange range;

@@ -66,7 +66,10 @@ BlinnPhong::BlinnPhong(const Lighting& lighting, const Material& material)
             p.vector = glm::vec3(glm::normalize(glm::dvec3(*light.direction)));
         }
         // A light that cannot add anything costs nothing per hit.
-        if (p.diffuse > 0.0f || p.specular > 0.0f) lights_.push_back(p);
+        if (p.diffuse > 0.0f || p.specular > 0.0f) {
+            lights_.push_back(p);
+            needsPosition_ = needsPosition_ || p.kind == Kind::Point;
+        }
     }
 }
 

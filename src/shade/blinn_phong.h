@@ -64,6 +64,9 @@ class BlinnPhong {
     }
 
     float ambient() const { return ambient_; }
+    // Whether intensity() reads p at all (a point light): callers may pass
+    // anything for p when it does not, and skip computing it.
+    bool needsPosition() const { return needsPosition_; }
 
     // x^shininess for x in (0, 1]. Whole exponents up to 256 (what scenes
     // use) by repeated squaring: a handful of multiplies instead of powf's
@@ -95,6 +98,7 @@ class BlinnPhong {
     float shininess_;
     int wholeShininess_;  // shininess_ when a whole number <= 256, else -1
     bool twoSided_;
+    bool needsPosition_ = false;
 };
 
 }  // namespace isocut

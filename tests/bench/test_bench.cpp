@@ -161,16 +161,25 @@ TEST(MaskStats, CountsMatchTheVolume)
     EXPECT_GT(m.boxOccupancy(), m.leafOccupancy());
 }
 
-// The `auto` rule (render/cast_image.cpp) decides from counts, not timings:
-// at the two ends of the sparsity sweep its choice is the one the benchmark
-// measured as faster by a wide margin.
-TEST(AutoTraversal, SparseMaskGoesHierarchicalDenseMaskGoesFlat)
+// The `auto` rule (render/auto_traversal.cpp) decides from counts, not
+// timings. Camera rays start at their depth bounds, so for images the flat
+// DDA's cheap steps win (the traversal suite measured flat faster on every
+// dataset and sweep volume's first hits); a cast of every hit crosses a
+// hollow sphere's empty interior, which the hierarchical DDA skips by nodes
+// (sphere r = 0.9 at 256³, 512² buffer: 49–79 ms against flat's 59–95 ms).
+TEST(AutoTraversal, ImagesGoFlatEveryHitCastsSkipAHollowInterior)
 {
-    const BenchDataset sparse = generatedDataset("sphere:res=128,r=0.08");
-    EXPECT_EQ(resolveTraversal(*sparse.volume, TraversalKind::Auto), TraversalKind::Hierarchical);
+    const BenchDataset hollow = generatedDataset("sphere:res=256,r=0.9");
+    EXPECT_EQ(resolveTraversal(*hollow.volume, TraversalKind::Auto), TraversalKind::Flat);
+    EXPECT_EQ(resolveTraversal(*hollow.volume, TraversalKind::Auto, RayHits::First), TraversalKind::Flat);
+    EXPECT_EQ(resolveTraversal(*hollow.volume, TraversalKind::Auto, RayHits::All),
+              TraversalKind::Hierarchical);
     const BenchDataset dense = generatedDataset("noise:seed=3,octaves=1,freq=16,res=64");
-    EXPECT_EQ(resolveTraversal(*dense.volume, TraversalKind::Auto), TraversalKind::Flat);
-    EXPECT_EQ(resolveTraversal(*dense.volume, TraversalKind::Hierarchical), TraversalKind::Hierarchical);
+    EXPECT_EQ(resolveTraversal(*dense.volume, TraversalKind::Auto, RayHits::First), TraversalKind::Flat);
+    EXPECT_EQ(resolveTraversal(*dense.volume, TraversalKind::Auto, RayHits::All), TraversalKind::Flat);
+    EXPECT_EQ(resolveTraversal(*dense.volume, TraversalKind::Hierarchical, RayHits::All),
+              TraversalKind::Hierarchical);
+    EXPECT_EQ(resolveTraversal(*hollow.volume, TraversalKind::Flat, RayHits::All), TraversalKind::Flat);
 }
 
 }  // namespace

@@ -111,6 +111,7 @@ TEST(RenderVolume, FlatBitsOverTheirBudgetAreRefusedAndAutoAvoidsThem)
     EXPECT_EQ(small.flatBitsBudget(), 1000u);
     EXPECT_GT(small.flatBitsBytes(), 1000u);
     EXPECT_EQ(small.autoTraversal(), TraversalKind::Hierarchical);
+    EXPECT_EQ(small.autoTraversal(RayHits::All), TraversalKind::Hierarchical);
     try {
         small.flatBits();
         ADD_FAILURE() << "flat bits over budget were built";
