@@ -74,13 +74,15 @@ std::string extensionOf(const fs::path& path)
 // untouched tiles of internal nodes) is set to it once all slabs are in, and
 // 128^3 nodes of one constant are merged then, when they are whole. NaN/Inf
 // are counted over the whole file and refused (or replaced) as a whole read
-// would. readSlab(z0, n, keep) reads slices z0 .. z0 + n - 1 with non-finite
-// voxels replaced by keep.
+// would; integer voxels cannot be either, and are not scanned for them.
+// readSlab(z0, n, keep) reads slices z0 .. z0 + n - 1 with non-finite voxels
+// replaced by keep.
 template <class ReadSlab>
 openvdb::FloatGrid::Ptr readInSlabs(const std::string& source, const std::array<long long, 3>& dims,
-                                    std::optional<float> replaceNonFinite, std::size_t slabBytes,
-                                    ReadSlab&& readSlab)
+                                    VoxelType type, std::optional<float> replaceNonFinite,
+                                    std::size_t slabBytes, ReadSlab&& readSlab)
 {
+    const bool mayBeNonFinite = type == VoxelType::F32 || type == VoxelType::F64;
     const int nz = int(dims[2]);
     const std::size_t layer = std::size_t(dims[0]) * std::size_t(dims[1]) * sizeof(float) * 8;
     const int slab =
@@ -92,14 +94,14 @@ openvdb::FloatGrid::Ptr readInSlabs(const std::string& source, const std::array<
     openvdb::FloatGrid::Ptr grid;
     for (int z0 = 0; z0 < nz; z0 += slab) {
         DenseVolume v = readSlab(z0, std::min(slab, nz - z0), keep);
-        if (!replaceNonFinite) {
+        if (!replaceNonFinite && mayBeNonFinite) {
             const NonFiniteReport r = findNonFinite(v);
             if (r.count && !bad.count) bad.first = {r.first[0], r.first[1], r.first[2] + z0};
             bad.count += r.count;
             if (bad.count) continue;  // refused below; the count goes on
         }
-        lo = std::min(lo, valueRange(v).min);
         openvdb::FloatGrid::Ptr part = makeDensityGrid(v, openvdb::Coord(0, 0, z0));
+        lo = std::min(lo, part->background());  // the slab's minimum (makeDensityGrid's background)
         if (!grid)
             grid = part;
         else
@@ -224,7 +226,7 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
             RawLayout stated = layout;
             if (req.spacing) stated.spacing = *req.spacing;
             openvdb::FloatGrid::Ptr grid =
-                readInSlabs(req.path.string(), layout.dims, req.replaceNonFinite, req.slabBytes,
+                readInSlabs(req.path.string(), layout.dims, layout.type, req.replaceNonFinite, req.slabBytes,
                             [&](int z0, int n, float keep) {
                                 return readRawBox(req.path, stated, {0, 0, z0},
                                                   {int(layout.dims[0]), int(layout.dims[1]), n}, keep);
@@ -244,7 +246,8 @@ openvdb::FloatGrid::Ptr openVolume(const VolumeRequest& req)
         } else if (const auto raw = nrrdRawData(req.path); raw && isPlainRaw(raw->file, raw->layout)) {
             const auto& d = raw->layout.dims;
             openvdb::FloatGrid::Ptr grid = readInSlabs(
-                req.path.string(), d, req.replaceNonFinite, req.slabBytes, [&](int z0, int n, float keep) {
+                req.path.string(), d, raw->layout.type, req.replaceNonFinite, req.slabBytes,
+                [&](int z0, int n, float keep) {
                     DenseVolume v = readNrrdBox(req.path, {0, 0, z0}, {int(d[0]), int(d[1]), n}, keep);
                     if (req.spacing) v.spacing = *req.spacing;
                     return v;
