@@ -183,11 +183,29 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
     tbb::enumerable_thread_specific<openvdb::FloatGrid::ConstAccessor> accessors(
         [&density] { return density.getConstAccessor(); });
 
+    // A region's blocks are classified a layer of blocks (8 slices) per task:
+    // a volume of one or a few regions (hydrogen's 128^3 is one) would
+    // otherwise run on one thread.
+    const auto classifyLayer = [&](const Coord& o0, const int(&first)[3], const int(&last)[3]) {
+        auto& acc = accessors.local();
+        auto& out = found.local();
+        BlockValues values;
+        for (int y = first[1]; y <= last[1]; y += kLeafDim)
+            for (int x = first[0]; x <= last[0]; x += kLeafDim) {
+                const Coord o(x, y, o0.z());
+                int lo[3], hi[3];
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = std::max(0, domain.min()[a] - o[a]);
+                    hi[a] = std::min(kLeafDim, domain.max()[a] - o[a] + 1);
+                }
+                if (!values.gather(acc, o, thresholds)) continue;
+                for (std::size_t t = 0; t < nT; ++t)
+                    if (MaskLeaf* leaf = classifyBlock(values, o, thresholds[t], lo, hi))
+                        out[t].push_back(leaf);
+            }
+    };
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, regions, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-            auto& acc = accessors.local();
-            auto& out = found.local();
-            BlockValues values;
             std::size_t visited = 0;
             for (std::size_t n = r.begin(); n != r.end(); ++n) {
                 const Coord s = s0 + Coord(int(n % ns[0]) * kNodeDim, int((n / ns[0]) % ns[1]) * kNodeDim,
@@ -198,25 +216,17 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
                     first[a] = std::max(s[a], floorToLeaf(domain.min()[a]));
                     last[a] = std::min(s[a] + kNodeDim - kLeafDim, floorToLeaf(domain.max()[a]));
                 }
+                const int layers = (last[2] - first[2]) / kLeafDim + 1;
                 const std::size_t count = std::size_t((last[0] - first[0]) / kLeafDim + 1) *
                                           std::size_t((last[1] - first[1]) / kLeafDim + 1) *
-                                          std::size_t((last[2] - first[2]) / kLeafDim + 1);
+                                          std::size_t(layers);
                 visited += count;
-                if (uniformRegion(acc, s, thresholds)) continue;
-                for (int z = first[2]; z <= last[2]; z += kLeafDim)
-                    for (int y = first[1]; y <= last[1]; y += kLeafDim)
-                        for (int x = first[0]; x <= last[0]; x += kLeafDim) {
-                            const Coord o(x, y, z);
-                            int lo[3], hi[3];
-                            for (int a = 0; a < 3; ++a) {
-                                lo[a] = std::max(0, domain.min()[a] - o[a]);
-                                hi[a] = std::min(kLeafDim, domain.max()[a] - o[a] + 1);
-                            }
-                            if (!values.gather(acc, o, thresholds)) continue;
-                            for (std::size_t t = 0; t < nT; ++t)
-                                if (MaskLeaf* leaf = classifyBlock(values, o, thresholds[t], lo, hi))
-                                    out[t].push_back(leaf);
-                        }
+                if (uniformRegion(accessors.local(), s, thresholds)) continue;
+                tbb::parallel_for(tbb::blocked_range<int>(0, layers, 1),
+                                  [&](const tbb::blocked_range<int>& l) {
+                                      for (int i = l.begin(); i != l.end(); ++i)
+                                          classifyLayer(Coord(0, 0, first[2] + i * kLeafDim), first, last);
+                                  });
             }
             if (progress) progress->advance(visited);
         });
