@@ -186,13 +186,15 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
     // A region's blocks are classified a layer of blocks (8 slices) per task:
     // a volume of one or a few regions (hydrogen's 128^3 is one) would
     // otherwise run on one thread.
-    const auto classifyLayer = [&](const Coord& o0, const int(&first)[3], const int(&last)[3]) {
+    // (The accessor and the lists are the running thread's; a thread that
+    // waits in a nested loop runs other tasks, one at a time.)
+    const auto classifyLayer = [&](int z, const int(&first)[3], const int(&last)[3]) {
         auto& acc = accessors.local();
         auto& out = found.local();
         BlockValues values;
         for (int y = first[1]; y <= last[1]; y += kLeafDim)
             for (int x = first[0]; x <= last[0]; x += kLeafDim) {
-                const Coord o(x, y, o0.z());
+                const Coord o(x, y, z);
                 int lo[3], hi[3];
                 for (int a = 0; a < 3; ++a) {
                     lo[a] = std::max(0, domain.min()[a] - o[a]);
@@ -225,7 +227,7 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
                 tbb::parallel_for(tbb::blocked_range<int>(0, layers, 1),
                                   [&](const tbb::blocked_range<int>& l) {
                                       for (int i = l.begin(); i != l.end(); ++i)
-                                          classifyLayer(Coord(0, 0, first[2] + i * kLeafDim), first, last);
+                                          classifyLayer(first[2] + i * kLeafDim, first, last);
                                   });
             }
             if (progress) progress->advance(visited);
