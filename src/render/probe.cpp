@@ -1,6 +1,7 @@
 #include "render/probe.h"
 
 #include "intersect/normals.h"
+#include "render/cast_image.h"
 #include "render/hit_normal.h"
 #include "render/ray_loop.h"
 #include "util/atomic_file.h"
@@ -16,8 +17,8 @@ namespace isocut {
 std::vector<ProbeHit> probeRays(const RenderVolume& volume, std::span<const IndexRay> rays,
                                 const ProbeOptions& options)
 {
-    const TraversalKind kind =
-        options.traversal == TraversalKind::Auto ? TraversalKind::Flat : options.traversal;
+    // Auto as every caster resolves it: a probe wants every hit.
+    const TraversalKind kind = resolveTraversal(volume, options.traversal, RayHits::All);
     std::vector<std::vector<ProbeHit>> perRay(rays.size());
     CastStats stats;
     runRayLoop(

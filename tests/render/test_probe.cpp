@@ -88,6 +88,28 @@ TEST(Probe, BothTraversalsGiveIdenticalHits)
     }
 }
 
+// Auto is the volume's choice, as for the casters: past the flat bits'
+// budget that is the hierarchical DDA (flat would be refused), and its hits
+// are those of asking for it by name.
+TEST(Probe, AutoIsTheVolumesChoiceNotTheFlatDda)
+{
+    setFlatBitsBudget(1000);  // bytes: far less than the volume's bits
+    const RenderVolume vol = makeVolume("noise:res=48,seed=3");
+    setFlatBitsBudget(kDefaultFlatBitsBudget);
+    ASSERT_EQ(vol.autoTraversal(RayHits::All), TraversalKind::Hierarchical);
+    const auto rays = randomRays(500, Vec3d(-20), Vec3d(68), 7);
+    ProbeOptions automatic, hier;
+    automatic.traversal = TraversalKind::Auto;
+    hier.traversal = TraversalKind::Hierarchical;
+    const auto a = probeRays(vol, rays, automatic), b = probeRays(vol, rays, hier);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 100u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].ray, b[i].ray);
+        ASSERT_EQ(a[i].t, b[i].t) << "hit " << i;
+    }
+}
+
 TEST(Probe, SeveralSurfacesEqualEachAlone)
 {
     const std::vector<float> Ts = {0.35f, 0.5f, 0.65f};
