@@ -51,10 +51,8 @@ CubeBox startBox(const RenderVolume& volume, const std::array<int, 3>& cube)
     const std::array<int, 3> lo{cube[0] & ~(kDim - 1), cube[1] & ~(kDim - 1), cube[2] & ~(kDim - 1)};
     const auto* leaf = volume.unionMask().tree().probeConstLeaf(c);
     if (!leaf) return CubeBox{lo, {lo[0] + kDim - 1, lo[1] + kDim - 1, lo[2] + kDim - 1}};
-    std::uint64_t words[8];
-    for (int w = 0; w < 8; ++w) words[w] = leaf->getValueMask().getWord<std::uint64_t>(openvdb::Index(w));
     const int o = ((cube[0] >> 2) & 1) | ((cube[1] >> 2) & 1) << 1 | ((cube[2] >> 2) & 1) << 2;
-    return LeafOctants::fromMask(words).box(o, lo);
+    return LeafOctants::fromLeaf(*leaf).box(o, lo);
 }
 
 }  // namespace

@@ -22,6 +22,15 @@ class LeafOctants {
   public:
     static constexpr int kCount = 8;  // octant o = (x >> 2) | (y >> 2) << 1 | (z >> 2) << 2, local x, y, z
 
+    // From an 8^3 OpenVDB leaf's value mask (a template, so that this header
+    // needs no OpenVDB).
+    template <class Leaf> static LeafOctants fromLeaf(const Leaf& leaf)
+    {
+        std::uint64_t words[8];
+        for (int w = 0; w < 8; ++w) words[w] = leaf.getValueMask().template getWord<std::uint64_t>(w);
+        return fromMask(words);
+    }
+
     // From the leaf's 512-bit value mask, as OpenVDB lays it out: word x
     // holds the cubes (x, y, z) at bit y * 8 + z.
     static LeafOctants fromMask(const std::uint64_t (&words)[8])

@@ -116,10 +116,7 @@ std::vector<CubeBox> occupiedBoxesOf(const openvdb::MaskGrid& mask, std::vector<
             leaf.evalActiveBoundingBox(b, true);
             if (b.empty()) continue;
             out[i] = box(b);
-            std::uint64_t words[8];
-            for (int w = 0; w < 8; ++w)
-                words[w] = leaf.getValueMask().getWord<std::uint64_t>(openvdb::Index(w));
-            octants[i] = LeafOctants::fromMask(words);
+            octants[i] = LeafOctants::fromLeaf(leaf);
             occupied[i] = 1;
         }
     });
