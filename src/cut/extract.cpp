@@ -1,6 +1,7 @@
 #include "cut/extract.h"
 
 #include "cut/composite.h"
+#include "cut/first_kept_row.h"
 #include "shade/oct_normal.h"
 #include "shade/pixel.h"
 #include "shade/shade_table.h"
@@ -19,7 +20,6 @@ namespace isocut {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
 // One pixel's hits in the buffer.
 struct BufferHits {
@@ -364,42 +364,12 @@ void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, st
 
 namespace {
 
-// The paper's case and the classic cut-away: a cut that applies to all
-// surfaces alike (one surface group), plain colours (surface colour x stored
-// intensity), and no, one or several carved intervals. Decides exactly as
-// CutShader::shadeHits does (near <= t <= far and outside every removed
-// interval is visible() for one group), on the row arrays directly, in two
-// passes per row: first each pixel's shown hit (a tight loop of compares over
-// depths), then its colour (lookups). Split, each loop keeps its values in
-// registers; the hardware prefetcher follows both, as a row's hits are
-// consecutive in memory. Hit indices are from the row's first hit: depth
-// points at it and off[x] - o0 is pixel x's first (hit_buffer.h). Below 2^32
-// hits in the buffer the offsets are the indices themselves (kWide false: o0
-// = 0 and depth the array's start), and the row loop keeps the registers the
-// subtraction would take (measured: 15% more instructions per pixel).
-template <bool kWide, class Keep>
-void firstKeptRow(const std::uint32_t* off, std::uint32_t o0, const float* depth, const float* nearT,
-                  const float* farT, int width, Keep keep, std::uint32_t* shown)
-{
-    if constexpr (!kWide) o0 = 0;
-    for (int x = 0; x < width; ++x) {
-        const float n = nearT[x], f = farT[x];
-        std::uint32_t s = kNone;
-        for (std::uint32_t h = off[x] - o0, e = off[x + 1] - o0; h < e; ++h) {
-            const float t = depth[h];
-            if (t > f) break;
-            if (t >= n && keep(x, t)) {
-                s = h;
-                break;
-            }
-        }
-        shown[x] = s;
-    }
-}
-
-// shown[x]: pixel x's hit from base, or kNone. Inlined into plainRowT: as a
-// call of its own (GCC's choice once plainRow became a template) the uncut
-// 1024² extraction measured 11% slower.
+// shown[x]: pixel x's hit from base, or cutrow::kNoHit. Inlined into
+// plainRowT: as a call of its own (GCC's choice once plainRow became a
+// template) the uncut 1024² extraction measured 11% slower. (Gathers of the
+// intensities, the table's colours and the depths, 16 pixels at a time, were
+// measured slower still: 0.95 against the vector first pass alone's 0.72 of
+// the old extraction, on AVX-512.)
 [[gnu::always_inline]] inline void shadeRow(const HitBuffer& buf, HitOffset base, const std::uint32_t* shown,
                                             int width, std::uint8_t* rgb, float* z, Rgb8 background,
                                             const ShadeTable& shade)
@@ -409,7 +379,7 @@ void firstKeptRow(const std::uint32_t* off, std::uint32_t o0, const float* depth
     const std::uint8_t* surfaceKind = buf.surfaceKind().empty() ? nullptr : buf.surfaceKind().data() + base;
     for (int x = 0; x < width; ++x) {
         const std::uint32_t h = shown[x];
-        if (h == kNone) {
+        if (h == cutrow::kNoHit) {
             write(rgb, z, x, background, kInf);
         } else {
             const int s = surfaceKind ? surfaceOf(surfaceKind[h]) : 0;
@@ -418,6 +388,18 @@ void firstKeptRow(const std::uint32_t* off, std::uint32_t o0, const float* depth
     }
 }
 
+// The paper's case and the classic cut-away: a cut that applies to all
+// surfaces alike (one surface group), plain colours (surface colour x stored
+// intensity), and any number of carved intervals. Decides exactly as
+// CutShader::shadeHits does (near <= t <= far and outside every removed
+// interval is visible() for one group), on the row arrays directly, in two
+// passes per row: first each pixel's shown hit (cut/first_kept_row.h's vector
+// compares over its depths), then its colour (lookups). Split, each loop keeps
+// its values in registers; the hardware prefetcher follows both, as a row's
+// hits are consecutive in memory. Hit indices are from the row's first hit:
+// depth points at it and off[x] - o0 is pixel x's first (hit_buffer.h). Below
+// 2^32 hits in the buffer the offsets are the indices themselves (kWide false:
+// o0 = 0 and depth the array's start), which spares the kernel a register.
 template <bool kWide>
 void plainRowT(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
                float* z, Rgb8 background, const ShadeTable& shade, std::vector<std::uint32_t>& shown)
@@ -426,29 +408,16 @@ void plainRowT(const HitBuffer& buf, const CutView::Row& row, int intervals, int
     shown.resize(std::size_t(width));
     const std::uint32_t* off = buf.offsets().data() + std::size_t(y) * std::size_t(width);
     const std::uint32_t o0 = off[0];
-    const float* depth = buf.depth().data() + (kWide ? buf.rowStart(y) : 0);
-    const float* nearT = row.near(0);
-    const float* farT = row.far(0);
-    if (intervals == 0) {
-        firstKeptRow<kWide>(
-            off, o0, depth, nearT, farT, width, [](int, float) { return true; }, shown.data());
-    } else if (intervals == 1) {
-        const float* t0 = row.t0(0);
-        const float* t1 = row.t1(0);
-        firstKeptRow<kWide>(
-            off, o0, depth, nearT, farT, width, [&](int x, float t) { return !(t0[x] < t && t < t1[x]); },
-            shown.data());
-    } else {
-        firstKeptRow<kWide>(
-            off, o0, depth, nearT, farT, width,
-            [&](int x, float t) {
-                for (int i = 0; i < intervals; ++i)
-                    if (row.t0(i)[x] < t && t < row.t1(i)[x]) return false;
-                return true;
-            },
-            shown.data());
+    const HitOffset from = kWide ? buf.rowStart(y) : 0;
+    const float* depth = buf.depth().data() + from;
+    std::array<const float*, CutSet::kMaxIntervals> t0, t1;
+    for (int i = 0; i < intervals; ++i) {
+        t0[std::size_t(i)] = row.t0(i);
+        t1[std::size_t(i)] = row.t1(i);
     }
-    shadeRow(buf, kWide ? buf.rowStart(y) : 0, shown.data(), width, rgb, z, background, shade);
+    cutrow::firstKeptRow({off, kWide ? o0 : 0, depth}, row.near(0), row.far(0), intervals, t0.data(),
+                         t1.data(), std::size_t(width), shown.data());
+    shadeRow(buf, from, shown.data(), width, rgb, z, background, shade);
 }
 
 // Not inlined into extract()'s row loop: there, next to the general and the

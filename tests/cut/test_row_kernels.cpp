@@ -9,9 +9,9 @@
 #include "cut/cut_view.h"
 #include "cut/row_kernels.h"
 #include "cut_testing.h"
+#include "hwy_targets.h"
 
 #include <gtest/gtest.h>
-#include <hwy/targets.h>
 
 #include <bit>
 #include <cmath>
@@ -46,22 +46,9 @@ bool sameValue(float a, float b)
     return sameBits(a, b) || (std::isnan(a) && std::isnan(b));
 }
 
-// Runs body once per target compiled into the kernels and supported here,
-// with dispatch forced to it; returns the targets' names.
 template <class Body> std::vector<std::string> forEachTarget(Body body)
 {
-    std::vector<std::string> names;
-    for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
-        hwy::SetSupportedTargetsForTest(target);
-        const std::string name = hwy::TargetName(target);
-        // The dispatch really runs the forced target's instantiation.
-        EXPECT_EQ(cutrow::rowKernelTarget(), name);
-        names.push_back(name);
-        SCOPED_TRACE("target " + name);
-        body();
-    }
-    hwy::SetSupportedTargetsForTest(0);
-    return names;
+    return testing::forEachTarget(cutrow::rowKernelTarget, body);
 }
 
 // ---- The scalar reference, straight from cut_view.h ----
