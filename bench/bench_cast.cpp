@@ -25,6 +25,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tuple>
+#include <vector>
 
 namespace isocut {
 namespace {
@@ -67,9 +68,11 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool b
 
 // Extraction of table1's cuts from the CThead buffer, the output image
 // reused as the viewer's frame loop does (the buffer stays warm in cache
-// between frames, as it does while a user drags a cut).
+// between frames, as it does while a user drags a cut); *_cold first evicts
+// the buffer from every cache, as the mesh route's rebuild does between its
+// cuts.
 void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps = false,
-                      bool translucent = false)
+                      bool translucent = false, bool cold = false)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
@@ -87,12 +90,21 @@ void BM_ExtractCThead(benchmark::State& state, int cut, int threads, bool caps =
     const std::vector<NamedCut> cuts = paperCuts(d);
     const CutSet set = cut == 0 ? CutSet() : cuts[std::size_t(cut - 1)].cuts;
     CutImage out;
+    std::vector<std::uint8_t> sweep(cold ? std::size_t(256) << 20 : 0);
     for (auto _ : state) {
+        if (cold) {
+            // The buffer out of every cache, as after the mesh route's BVH
+            // rebuild: 256 MB written and read, untimed.
+            state.PauseTiming();
+            for (std::size_t i = 0; i < sweep.size(); i += 64) sweep[i] = std::uint8_t(sweep[i] + 1);
+            benchmark::DoNotOptimize(sweep.data());
+            state.ResumeTiming();
+        }
         extractImage(*d.volume, buffer, cam, set, o, out);
         benchmark::DoNotOptimize(out.colour.rgb.data());
     }
     state.SetLabel((cut == 0 ? std::string("uncut") : cuts[std::size_t(cut - 1)].name) +
-                   (caps ? ", caps" : "") + (translucent ? ", translucent" : ""));
+                   (caps ? ", caps" : "") + (translucent ? ", translucent" : "") + (cold ? ", cold" : ""));
 }
 
 // Lower bounds for any extraction, from the same buffer with the same TBB row
@@ -141,6 +153,9 @@ BENCHMARK_CAPTURE(BM_ExtractCThead, cut3, 3, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_caps, 1, 0, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut2_caps, 2, 0, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_translucent, 1, 0, false, true) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, uncut_cold, 0, 0, false, false, true) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut1_cold, 1, 0, false, false, true) EXTRACT_SIZES;
+BENCHMARK_CAPTURE(BM_ExtractCThead, cut2_cold, 2, 0, false, false, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_first_hit, false) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractFloorCThead, floor_copy, true) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, uncut_single_thread, 0, 1) EXTRACT_SIZES;
