@@ -119,6 +119,21 @@ void prefetchHits(const HitBuffer& b, HitOffset h)
     if (!b.surfaceKind().empty()) __builtin_prefetch(b.surfaceKind().data() + h);
 }
 
+// Load a byte of every cache line of [p, p + bytes) and use none: before the
+// first-kept kernel's gathers, the row's depths. Its gathers, each waiting on
+// its slowest lane, took a cold buffer's misses nearly one by one (1.13-1.23x
+// the scalar loop's time from a cold buffer); these loads, independent of
+// each other, overlap them. Prefetch instructions a row ahead measured no
+// faster (hints a core may drop), and touching the intensities and kinds too
+// made the warm extraction 1.2x slower.
+void touchLines(const void* p, std::size_t bytes)
+{
+    const auto* c = static_cast<const unsigned char*>(p);
+    unsigned sink = 0;
+    for (std::size_t i = 0; i < bytes; i += 64) sink += c[i];
+    asm volatile("" ::"r"(sink));
+}
+
 void write(std::uint8_t* rgb, float* z, int x, Rgb8 c, float t)
 {
     rgb[3 * x] = c.r;
@@ -395,8 +410,9 @@ namespace {
 // interval is visible() for one group), on the row arrays directly, in two
 // passes per row: first each pixel's shown hit (cut/first_kept_row.h's vector
 // compares over its depths), then its colour (lookups). Split, each loop keeps
-// its values in registers; the hardware prefetcher follows both, as a row's
-// hits are consecutive in memory. Hit indices are from the row's first hit:
+// its values in registers. A row's hits are consecutive in memory: the shade
+// pass's lookups the hardware prefetcher follows; the gathers of the first it
+// does not, so the row's depths are touched first (touchLines). Hit indices are from the row's first hit:
 // depth points at it and off[x] - o0 is pixel x's first (hit_buffer.h). Below
 // 2^32 hits in the buffer the offsets are the indices themselves (kWide false:
 // o0 = 0 and depth the array's start), which spares the kernel a register.
@@ -415,6 +431,8 @@ void plainRowT(const HitBuffer& buf, const CutView::Row& row, int intervals, int
         t0[std::size_t(i)] = row.t0(i);
         t1[std::size_t(i)] = row.t1(i);
     }
+    const HitOffset first = buf.rowStart(y), count = buf.rowStart(y + 1) - first;
+    touchLines(buf.depth().data() + first, count * sizeof(float));
     cutrow::firstKeptRow({off, kWide ? o0 : 0, depth}, row.near(0), row.far(0), intervals, t0.data(),
                          t1.data(), std::size_t(width), shown.data());
     shadeRow(buf, from, shown.data(), width, rgb, z, background, shade);
