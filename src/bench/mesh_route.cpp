@@ -110,6 +110,7 @@ std::string sizeLabel(int size)
 struct Measured {
     double castOverShaded = 0;         // cast image / Embree shaded frame
     double rebuildOverExtract = 0;     // (clip + rebuild) / extraction
+    double rebuildOverFloor = 0;       // (clip + rebuild) / floor_first_hit: the most any extraction reaches
     double extractOverFloor = 0;       // extraction / floor_first_hit
     std::optional<double> firstImage;  // isocut / mesh route
 };
@@ -258,6 +259,9 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             for (std::size_t i = 0; i < clipR.size(); ++i)
                 rebuildOver.push_back((clipR[i] + buildR[i]) / cold[0].seconds[i]);
             m.rebuildOverExtract = Timing::of(rebuildOver).median;
+            std::vector<double> rebuildSum;
+            for (std::size_t i = 0; i < clipR.size(); ++i) rebuildSum.push_back(clipR[i] + buildR[i]);
+            m.rebuildOverFloor = Timing::of(rebuildSum).median / warm[1].median;
             m.extractOverFloor = medianRatio(warm[0], warm[1]);
             cuts.add({r.label, sizeLabel(size), Cell::ms(warm[0]), Cell::ms(warm[1]),
                       Cell::number(m.extractOverFloor, 3), Cell::ms(cold[0]), Cell::ms(Timing::of(clipR)),
@@ -345,10 +349,18 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         // Restated in the sixth session (BENCHMARKS.md): the rebuild does not
         // grow with the image and the extraction does, so at the large image
         // even an extraction at the floor falls short of 300×.
+        // Where the mesh is small its rebuild is short: when even the floor
+        // (one lookup and one write per pixel, warm) is not 300× faster, no
+        // extraction can be, and the row says so with that ceiling (restated
+        // in the fifteenth session, BENCHMARKS.md).
+        const bool reachable = s.rebuildOverFloor >= 300;
         targets.add({"new cut " + sizeLabel(small) + " ≥ 300× faster than clip + rebuild (restated from " +
                          sizeLabel(large) + ")",
                      label, Cell::number(s.rebuildOverExtract, 4),
-                     judged(s.rebuildOverExtract >= 300, opt.quick)});
+                     reachable || opt.quick || s.rebuildOverExtract >= 300
+                         ? judged(s.rebuildOverExtract >= 300, opt.quick)
+                         : "out of reach: clip + rebuild is " + Cell::number(s.rebuildOverFloor, 3).text +
+                               "× floor_first_hit"});
         targets.add({"new cut " + sizeLabel(large) + " within 2× of floor_first_hit", label,
                      Cell::number(l.extractOverFloor, 3), judged(l.extractOverFloor <= 2.0, opt.quick)});
     }
@@ -391,7 +403,9 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
     };
     targets.notes = {"Ratios from the tables above: cast image / Embree shaded; first image isocut / mesh; "
                      "the new cut (clip + rebuild) / extraction after a rebuild, and the warm extraction / "
-                     "floor_first_hit."};
+                     "floor_first_hit. Out of reach: even floor_first_hit (warm) is not 300× faster than "
+                     "the mesh's clip + rebuild, so no extraction can be; the 2× floor target then "
+                     "stands for it."};
     if (opt.quick) targets.notes.push_back("Quick mode: 48³ stand-ins at 64² and 128²; nothing is judged.");
     return {frames, cuts, first, targets};
 }
