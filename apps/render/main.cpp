@@ -155,13 +155,14 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
 // would (mpi/distributed_cast.h). What needs the whole volume in one process
 // is refused before anything is read.
 int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::string& output,
-                      const std::string& depth, const std::string& saveBuffer, bool quiet)
+                      const std::string& depth, const std::string& saveBuffer, bool quiet,
+                      BrickBalance balance)
 {
     const auto t0 = Clock::now();
     agree(mpi, scene.effects.capColor != EffectsSpec::CapColor::Density,
           "density-coloured caps read the whole volume at each cap; under mpirun caps take the surface "
           "colour (effects.capColor \"surface\"), or render in one process");
-    const DistributedCast d = castDistributed(mpi, scene, !quiet);
+    const DistributedCast d = castDistributed(mpi, scene, !quiet, balance);
     const double tAll = secondsSince(t0);
     if (mpi.rank() != 0) return 0;
     if (!quiet) {
@@ -309,6 +310,11 @@ int main(int argc, char** argv)
                    "For measurement: 'dense' reads the density from a dense copy of its box, as before the "
                    "renderer read the tree (the same images; the box's memory)")
         ->check(CLI::IsMember({"tree", "dense"}));
+    std::string balance = "work";
+    app.add_option("--balance", balance,
+                   "Under mpirun: what the bricks share evenly, 'work' (the transverse cubes a cast walks) "
+                   "or 'memory' (the density's leaves a rank holds)")
+        ->check(CLI::IsMember({"work", "memory"}));
     // Under mpirun every rank parses the same arguments; MPI starts first so
     // that a rank's failure can reach the others.
     std::unique_ptr<MpiSession> mpi;
@@ -351,7 +357,8 @@ int main(int argc, char** argv)
                   "--rays, --load-buffer, --turntable, --camera-path, --hits, --direct and "
                   "--samples dense need one process");
             if (saveBuffer.empty()) saveBuffer = scene.output.buffer;
-            return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet);
+            return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet,
+                                     parseBrickBalance(balance));
         }
         const PreparedScene prepared = withSamples(prepareScene(scene), samples);
         const RenderVolume& vol = *prepared.volume;

@@ -31,6 +31,16 @@ namespace {
 // A link of 100 Gb/s (InfiniBand EDR, 100 GbE): the model's transfer rate.
 constexpr double kLinkBytesPerSecond = 12.5e9;
 
+// What a brick must hold for the hierarchical cast this suite times: the
+// density and the masks. The flat traversal's bits are left out: built on
+// demand (the whole volume's `auto` probe may build them, a brick's not),
+// they would compare a volume that has them with bricks that do not.
+std::size_t dataBytes(const RenderVolume& v)
+{
+    const RenderMemory m = v.memory();
+    return m.grid + m.masks;
+}
+
 }  // namespace
 
 std::vector<Table> runBricks(const BenchOptions& opt)
@@ -38,6 +48,9 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     const int repeats = opt.quick ? 3 : opt.repeats;
     const int size = opt.quick ? 64 : 512;
     const std::vector<int> counts = opt.quick ? std::vector<int>{1, 2, 3} : std::vector<int>{1, 2, 4, 8};
+    std::vector<std::pair<int, BrickBalance>> plans;
+    for (int n : counts)
+        for (BrickBalance b : {BrickBalance::Work, BrickBalance::Memory}) plans.emplace_back(n, b);
     std::vector<BenchDataset> sets;
     if (opt.quick) {
         for (const char* spec : {"torus:res=48", "nested:res=40"}) sets.push_back(generatedDataset(spec));
@@ -64,9 +77,11 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     t.name = "bricks";
     t.title = "The cast over N bricks, measured brick by brick in one process (" + std::to_string(size) +
               "², linear finder, every hit), and the model of N nodes";
-    t.columns = {"dataset",        "bricks",         "whole ms",         "slowest brick ms",
-                 "bricks' sum ms", "merge ms",       "sent bytes/pixel", "largest brick memory",
-                 "model ms",       "model speed-up", "identical"};
+    t.columns = {"dataset",         "bricks",           "balance",
+                 "whole ms",        "slowest brick ms", "bricks' sum ms",
+                 "merge ms",        "sent bytes/pixel", "largest brick memory",
+                 "largest / (1/N)", "bricks' memory",   "model ms",
+                 "model speed-up",  "identical"};
     for (const BenchDataset& d : sets) {
         const RenderVolume& whole = *d.volume;
         const Camera cam = d.camera(size);
@@ -75,25 +90,30 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         const CubeBox cubes = whole.cubeBox();
         const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
         const int axis = longestAxis(cubes);
-        const std::vector<std::uint64_t> weights = layerWeights(whole, cubes, axis);
         std::vector<float> Ts;
         for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
         const auto order = brickOrder(whole, cam, axis, 0, cam.height);
-        for (int n : counts) {
-            opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks");
-            const BrickPlan plan = balancedBricks(cubes, axis, weights, n);
+        for (const auto& [n, balance] : plans) {
+            if (n == 1 && balance != BrickBalance::Work) continue;  // one brick is the whole either way
+            opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks by " +
+                    brickBalanceName(balance));
+            const BrickPlan plan = balancedBricks(cubes, axis, layerWeights(whole, cubes, axis, balance), n);
             std::vector<std::shared_ptr<const RenderVolume>> bricks;
-            std::size_t largest = 0;
+            std::size_t largest = 0, held = 0;
             for (int b = 0; b < n; ++b) {
+                // Clipped out to leaf faces, as every reader clips a brick
+                // (volume/open_volume.h): a box ending inside a leaf would
+                // split the constant tiles it crosses into leaves.
                 const openvdb::CoordBBox voxels = plan.voxels(b, domain);
                 openvdb::FloatGrid::Ptr g = whole.density().deepCopy();
                 if (voxels.empty())
                     g->clear();
                 else
-                    g->clip(voxels);
+                    g->clip(openvdb::CoordBBox(voxels.min() & ~7, voxels.max() | 7));
                 bricks.push_back(
                     std::make_shared<const RenderVolume>(g, Ts, BrickRegion{domain, plan.owned(b, cubes)}));
-                largest = std::max(largest, bricks.back()->bytes());
+                largest = std::max(largest, dataBytes(*bricks.back()));
+                held += dataBytes(*bricks.back());
             }
             std::vector<HitBuffer> parts(static_cast<std::size_t>(n));
             std::vector<std::function<void()>> fns{[&] { castBuffer(whole, cam, o); }};
@@ -117,10 +137,12 @@ std::vector<Table> runBricks(const BenchOptions& opt)
             const double model =
                 slowest + (double(sentMax) + gatherBytes) / kLinkBytesPerSecond + merge.median / n;
             const double pixels = double(cam.width) * cam.height;
+            const double wholeBytes = double(std::max<std::size_t>(1, dataBytes(whole)));
             t.add({d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
-                   Cell::integer(n), Cell::ms(tm[0]), Cell::number(slowest * 1e3), Cell::number(sum * 1e3),
-                   Cell::ms(merge), Cell::number(double(sentMax) / pixels),
-                   Cell::percent(double(largest) / double(std::max<std::size_t>(1, whole.bytes()))),
+                   Cell::integer(n), brickBalanceName(balance), Cell::ms(tm[0]), Cell::number(slowest * 1e3),
+                   Cell::number(sum * 1e3), Cell::ms(merge), Cell::number(double(sentMax) / pixels),
+                   Cell::percent(double(largest) / wholeBytes),
+                   Cell::number(double(largest) * n / wholeBytes), Cell::number(double(held) / wholeBytes),
                    Cell::number(model * 1e3), Cell::number(tm[0].median / model),
                    bitwiseEqual(merged, reference) ? "yes" : "NO"});
         }
@@ -128,9 +150,13 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     t.notes = {
         "Each brick is cast alone with every core of this machine, as one node of N would; the whole "
         "volume's cast is timed in the same rounds. model ms = slowest brick + (its bytes sent + its "
-        "share of the gather) / 12.5 GB/s (a 100 Gb/s link, assumed) + merge / N. largest brick "
-        "memory: its RenderVolume's bytes against the whole one's. identical: the merged buffer equals "
-        "the whole volume's, bit for bit."};
+        "share of the gather) / 12.5 GB/s (a 100 Gb/s link, assumed) + merge / N. balance: what the "
+        "plan shares evenly (distrib/brick_plan.h: work, the transverse cubes; memory, the density's "
+        "leaves). largest brick memory: its density grid and masks against the whole volume's (the flat "
+        "traversal's bits, built on demand, left out); largest / "
+        "(1/N): the same against an even share (1 is ideal; the issue's target is at most 1.5); bricks' "
+        "memory: all bricks' bytes over the whole one's (what the ghost layers add). identical: the merged "
+        "buffer equals the whole volume's, bit for bit."};
     return {t};
 }
 

@@ -66,11 +66,12 @@ BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::ui
     BrickPlan p;
     p.axis = axis;
     p.cuts.push_back(lo);
-    // Candidate cuts: the aligned coordinates inside (lo, hi]; each brick ends
+    // Candidate cuts: the places inside (lo, hi]; each brick ends
     // at the candidate whose prefix weight is nearest its share.
     std::vector<int> candidates;
     const auto floorDiv = [](int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
-    for (int c = (floorDiv(lo, align) + 1) * align; c <= hi; c += align) candidates.push_back(c);
+    for (int c = floorDiv(lo, align) * align + align / 2; c <= hi; c += align)
+        if (c > lo) candidates.push_back(c);
     std::vector<std::uint64_t> prefix(weights.size() + 1, 0);
     for (std::size_t i = 0; i < weights.size(); ++i) prefix[i + 1] = prefix[i] + weights[i];
     const auto before = [&](int c) { return prefix[std::size_t(c - lo)]; };
@@ -97,11 +98,35 @@ BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::ui
     return p;
 }
 
-std::vector<std::uint64_t> layerWeights(const RenderVolume& v, const CubeBox& cubes, int axis)
+BrickBalance parseBrickBalance(const std::string& name)
+{
+    if (name == "work") return BrickBalance::Work;
+    if (name == "memory") return BrickBalance::Memory;
+    throw Error("unknown brick balance '" + name + "': use work (transverse cubes) or memory (leaves)");
+}
+
+const char* brickBalanceName(BrickBalance balance)
+{
+    return balance == BrickBalance::Memory ? "memory" : "work";
+}
+
+std::vector<std::uint64_t> layerWeights(const RenderVolume& v, const CubeBox& cubes, int axis,
+                                        BrickBalance balance)
 {
     const auto a = std::size_t(axis);
     std::vector<std::uint64_t> w(cubes.empty() ? 0 : std::size_t(cubes.hi[a] - cubes.lo[a] + 1), 0);
     const CubeBox& own = v.ownedCubes();
+    if (cubes.empty()) return w;
+    if (balance == BrickBalance::Memory) {
+        const int lo = std::max(own.lo[a], cubes.lo[a]), hi = std::min(own.hi[a], cubes.hi[a]);
+        for (auto leaf = v.density().tree().cbeginLeaf(); leaf; ++leaf) {
+            const int o = leaf->origin()[axis];
+            constexpr int D = openvdb::FloatTree::LeafNodeType::DIM;
+            for (int c = std::max(o, lo); c <= std::min(o + D - 1, hi); ++c)
+                w[std::size_t(c - cubes.lo[a])] += std::uint64_t(D) * D;
+        }
+        return w;
+    }
     for (auto it = v.unionMask().tree().cbeginValueOn(); it; ++it) {
         openvdb::CoordBBox b;
         it.getBoundingBox(b);

@@ -5,15 +5,20 @@
 // index-space direction is positive on it, descending where negative; a ray
 // with no component on the axis stays in one layer, so in one brick).
 //
-// The cuts fall on leaf boundaries (multiples of 8) when planned from weights,
-// so a brick is whole leaves of the VDB tree; any cut is allowed (the tests
-// cut through the surface and at odd offsets), because nothing of the result
-// depends on where the cuts are.
-//
 // A brick's process needs the voxels of its cubes (c .. c+1 per axis), the
 // paper's central-difference normals one voxel further on each side, and one
 // ghost cube on each side (render/render_volume.h, BrickRegion): voxels
 // [lo - 1, hi + 2] of its cubes lo..hi, within the domain.
+//
+// Planned from weights, the cuts fall in the middle of a layer of leaves
+// (8k + 4): the voxels both sides of such a cut read, [8k + 3, 8k + 5], lie in
+// that one layer of leaves, so each cut makes one layer held twice. A cut on
+// a leaf face (8k) makes it two: the brick below reads the leaves above the
+// face for its two ghost voxels, the one above the leaves below for its one
+// (BENCHMARKS.md: 8 bricks of CThead held 1.78x the whole volume's grid and
+// masks with cuts on leaf faces, 1.54x mid-leaf). Any cut is allowed (the
+// tests cut through the surface and at odd offsets), because nothing of the
+// result depends on where the cuts are.
 #pragma once
 
 #include "traverse/cube_box.h"
@@ -22,6 +27,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace isocut {
@@ -48,20 +54,35 @@ void checkPlan(const BrickPlan& plan, const CubeBox& cubes);
 // n slabs of (nearly) equal thickness.
 BrickPlan evenBricks(const CubeBox& cubes, int axis, int n);
 
-// n slabs cut on multiples of `align` (absolute index, 8 = the tree's leaves)
-// so that each holds about 1/n of the total weight; weights[i] is the weight
-// (transverse cubes) of layer cubes.lo[axis] + i. Every brick gets at least
-// one run of layers while there are enough leaf faces; past that the last
-// bricks stay empty.
+// n slabs cut at k * align + align / 2 (absolute index; 8, the tree's leaves,
+// puts the cuts mid-leaf) so that each holds about 1/n of the total weight;
+// weights[i] is the weight of layer cubes.lo[axis] + i. Every brick gets at
+// least one run of layers while there are enough places to cut; past that
+// the last bricks stay empty.
 BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::uint64_t> weights, int n,
                          int align = 8);
 
-// The weights balancedBricks takes: per layer of `cubes` along axis, the
-// transverse cubes of the brick's own cubes (RenderVolume::ownedCubes; the
-// whole box for a volume that is not a brick) in its union mask, active
-// tiles counted by the cubes they cover. Summed over the bricks of any plan
-// (MPI_Allreduce), the whole volume's.
-std::vector<std::uint64_t> layerWeights(const RenderVolume& volume, const CubeBox& cubes, int axis);
+// What the bricks share evenly. Work: the transverse cubes, which the cast
+// walks (a brick's cast time follows them). Memory: the density's leaves,
+// which a rank holds (a dense scan's leaves fill its box, while its surface's
+// cubes crowd where the surface is long: of MRbrain's 8 bricks the largest
+// holds 36% of the volume's memory balanced by work, 19% by memory, and
+// casts 1.4x faster). A slab can follow only one of them.
+enum class BrickBalance { Work, Memory };
+
+// "work" or "memory"; throws isocut::Error naming the choices otherwise.
+BrickBalance parseBrickBalance(const std::string& name);
+const char* brickBalanceName(BrickBalance balance);
+
+// The weights balancedBricks takes: per layer of `cubes` along axis, over the
+// brick's own cubes only (RenderVolume::ownedCubes; the whole box for a
+// volume that is not a brick), so that summed over the bricks of any plan
+// (MPI_Allreduce) they are the whole volume's. Work: the transverse cubes of
+// the union mask, active tiles counted by the cubes they cover. Memory: the
+// density's leaf voxels in the voxel layer of the same index (a leaf's 8x8
+// voxels in each of its 8 layers; tiles hold no voxels).
+std::vector<std::uint64_t> layerWeights(const RenderVolume& volume, const CubeBox& cubes, int axis,
+                                        BrickBalance balance = BrickBalance::Work);
 
 // The axis a volume of these cube extents is best split along: the longest
 // (fewest cubes per cut face, so the least ghost data), z on ties.

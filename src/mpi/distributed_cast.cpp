@@ -199,7 +199,7 @@ void agree(const MpiSession& s, bool ok, const std::string& message)
     throw Error(out);
 }
 
-DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool progress)
+DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool progress, BrickBalance balance)
 {
     const int N = s.size(), me = s.rank();
     const auto say = [&](const char* fmt, auto... args) {
@@ -217,8 +217,13 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     const CubeBox cubes = toCubeBox(cubesOf(domain));
     if (cubes.empty()) agree(s, false, "the volume has no cubes (fewer than 2 voxels along an axis)");
     const int axis = together(s, [&] { return splitAxis(scene, cubes); });
-    const auto open = [&](const BrickPlan& plan) {
-        return together(s, [&] {
+    // Collective (together agrees on a failure): every rank takes part, the
+    // ranks whose brick is already read (kept) too. Only some of them calling
+    // it left the others waiting for ever once a balanced plan kept one
+    // rank's even brick.
+    const auto open = [&](const BrickPlan& plan, PreparedScene kept) {
+        return together(s, [&]() -> PreparedScene {
+            if (kept.volume) return std::move(kept);
             try {
                 return prepareBrickScene(scene, BrickRegion{domain, plan.owned(me, cubes)},
                                          plan.voxels(me, domain));
@@ -231,18 +236,17 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
         });
     };
     BrickPlan plan = evenBricks(cubes, axis, N);
-    PreparedScene prepared = open(plan);
+    PreparedScene prepared = open(plan, PreparedScene{});
     if (N > 1) {
-        std::vector<std::uint64_t> w = layerWeights(*prepared.volume, cubes, axis), all(w.size(), 0);
+        std::vector<std::uint64_t> w = layerWeights(*prepared.volume, cubes, axis, balance), all(w.size(), 0);
         MPI_Allreduce(w.data(), all.data(), int(w.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
         const BrickPlan balanced = balancedBricks(cubes, axis, all, N);
         const bool same = balanced.owned(me, cubes).lo == plan.owned(me, cubes).lo &&
                           balanced.owned(me, cubes).hi == plan.owned(me, cubes).hi;
         plan = balanced;
-        if (!same) {
+        if (!same)
             prepared = PreparedScene{};  // the even brick's memory goes before the balanced one is read
-            prepared = open(plan);
-        }
+        prepared = open(plan, std::move(prepared));
     }
     // The flat traversal's bits are built here, in the open, not inside the
     // first cast (and a brick over their budget is refused on every rank).
@@ -253,7 +257,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     rep.owned = plan.owned(me, cubes);
     rep.voxelsHeld = prepared.volume->density().activeVoxelCount();
     rep.open = since(t);
-    say("bricks     %d along %c, cuts", N, "xyz"[axis]);
+    say("bricks     %d along %c by %s, cuts", N, "xyz"[axis], brickBalanceName(balance));
     for (int c : plan.cuts) say(" %d", c);
     say(" (%d thread%s a rank; opened in %.3f s)\n", s.threads(), s.threads() > 1 ? "s" : "", rep.open);
 

@@ -8,10 +8,10 @@
 // an extraction from it, as in one process.
 //
 // Opening: with more than one rank, each first reads an even slab, counts its
-// transverse cubes per layer, and the plan cuts the volume on leaf boundaries
-// so that each brick holds about 1/N of them; then each reads its balanced
-// brick (the even one again where it is the same). That reads about twice a
-// rank's share of the file, never the whole.
+// transverse cubes (or, balancing memory, its leaves) per layer, and the plan
+// cuts the volume mid-leaf so that each brick holds about 1/N of them; then
+// each reads its balanced brick (the even one again where it is the same).
+// That reads about twice a rank's share of the file, never the whole.
 //
 // The only module that includes mpi.h; built when CMake finds MPI.
 #pragma once
@@ -88,7 +88,10 @@ struct DistributedCast {
 // Collective: every rank calls it with the same scene. An error on any rank
 // (a brick it cannot read) reaches every rank as isocut::Error, on rank 0
 // with each failing rank's message. progress: rank 0 prints each phase.
-DistributedCast castDistributed(const MpiSession& session, const Scene& scene, bool progress);
+// balance: what the bricks share evenly (distrib/brick_plan.h): the cast's
+// work (transverse cubes) or the ranks' memory (the density's leaves).
+DistributedCast castDistributed(const MpiSession& session, const Scene& scene, bool progress,
+                                BrickBalance balance = BrickBalance::Work);
 
 // True on every rank when all pass `ok`, else throws on every rank (with the
 // failing ranks' messages on rank 0): how an app fails together.

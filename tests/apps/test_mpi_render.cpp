@@ -37,8 +37,12 @@ std::string readBytes(const fs::path& p)
 // single-copy shared memory, which containers often forbid).
 isocut::testing::RunResult runMpi(int n, const std::vector<std::string>& args)
 {
+    // A collective one rank never reaches would hang the run: mpirun ends it
+    // (exit non-zero) after 5 minutes, many times the slowest run here.
     std::vector<std::string> all{"-np",
                                  std::to_string(n),
+                                 "--timeout",
+                                 "300",
                                  "--oversubscribe",
                                  "--allow-run-as-root",
                                  "--mca",
@@ -61,15 +65,17 @@ bool sameOutput(const fs::path& a, const fs::path& b)
 }
 
 // Renders args into dir/<tag>.png (+ depth, buffer) with one process and with
-// 1..4 ranks, and compares every file written.
-void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFiles)
+// 1..4 ranks, and compares every file written. balance: --balance for both.
+void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFiles,
+                                const std::string& balance = "work")
 {
     const fs::path dir = scratchDir();
     const auto withOut = [&](const std::string& tag) {
         std::vector<std::string> a = args;
-        for (const std::string& x : {std::string("-o"), (dir / tag / "img.png").string(),
-                                     std::string("--depth"), (dir / tag / "depth.exr").string(),
-                                     std::string("--buffer"), (dir / tag / "hits.ibuf").string()})
+        for (const std::string& x :
+             {std::string("-o"), (dir / tag / "img.png").string(), std::string("--depth"),
+              (dir / tag / "depth.exr").string(), std::string("--buffer"), (dir / tag / "hits.ibuf").string(),
+              std::string("--balance"), balance})
             a.push_back(x);
         fs::create_directories(dir / tag);
         return a;
@@ -84,6 +90,7 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
         const auto r = runMpi(n, withOut(tag));
         ASSERT_EQ(r.exitCode, 0) << "N = " << n << "\n" << r.out << r.err;
         EXPECT_NE(r.out.find("bricks     " + std::to_string(n)), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("by " + balance), std::string::npos) << r.out;
         for (const fs::path& f : files) {
             ASSERT_TRUE(fs::exists(dir / tag / f)) << "N = " << n << ": " << f;
             EXPECT_TRUE(sameOutput(dir / "one" / f, dir / tag / f))
@@ -97,6 +104,15 @@ TEST(MpiRender, GeneratedVolumeWithCapsAndCutSets)
 {
     expectRanksMatchOneProcess(
         {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 5);
+}
+
+// Bricks that share the leaves instead of the cubes: other cuts, the same
+// files.
+TEST(MpiRender, GeneratedVolumeBalancedByMemory)
+{
+    expectRanksMatchOneProcess(
+        {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 5,
+        "memory");
 }
 
 TEST(MpiRender, CTheadTwoSurfacesLinearFinder)

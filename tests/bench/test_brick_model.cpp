@@ -1,4 +1,4 @@
-// The bricks suite in quick mode: a row per volume and brick count, every
+// The bricks suite in quick mode: a row per volume, brick count and balance, every
 // merged buffer identical to the whole volume's, the bricks' hits adding up,
 // and a model that is a finite time.
 #include "bench/suite.h"
@@ -6,6 +6,8 @@
 #include "util/error.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 namespace isocut {
 namespace {
@@ -18,14 +20,27 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
     const std::vector<Table> tables = runBricks(opt);
     ASSERT_EQ(tables.size(), 1u);
     const Table& t = tables.front();
-    ASSERT_EQ(t.rows.size(), 6u);  // two volumes × 1, 2, 3 bricks
+    // Two volumes × (1 brick, then 2 and 3 bricks by work and by memory).
+    ASSERT_EQ(t.rows.size(), 10u);
+    const auto col = [&](const std::string& name) {
+        const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+        EXPECT_NE(it, t.columns.end()) << name;
+        return std::size_t(it - t.columns.begin());
+    };
     for (const auto& row : t.rows) {
         ASSERT_EQ(row.size(), t.columns.size());
-        EXPECT_EQ(row[10].text, "yes") << row[0].text << " " << row[1].text;
-        EXPECT_GT(row[8].value.value_or(0), 0) << row[0].text;          // model ms
-        EXPECT_GE(row[4].value.value_or(0), row[3].value.value_or(0));  // sum ≥ slowest
+        const std::string what = row[0].text + " " + row[1].text + " " + row[col("balance")].text;
+        EXPECT_EQ(row[col("identical")].text, "yes") << what;
+        EXPECT_GT(row[col("model ms")].value.value_or(0), 0) << what;
+        EXPECT_GE(row[col("bricks' sum ms")].value.value_or(0),
+                  row[col("slowest brick ms")].value.value_or(0));
+        // The bricks hold at least the whole volume between them.
+        EXPECT_GE(row[col("bricks' memory")].value.value_or(0), 0.999) << what;
+        EXPECT_GE(row[col("largest / (1/N)")].value.value_or(0), 0.999) << what;
     }
-    EXPECT_EQ(t.rows[0][6].value.value_or(-1), 0) << "one brick sends nothing";
+    EXPECT_EQ(t.rows[0][col("sent bytes/pixel")].value.value_or(-1), 0) << "one brick sends nothing";
+    EXPECT_EQ(t.rows[1][col("balance")].text, "work");
+    EXPECT_EQ(t.rows[2][col("balance")].text, "memory");
 }
 
 TEST(DistributedBench, OutsideMpirunItSaysHowToRunIt)

@@ -22,6 +22,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <map>
+#include <numeric>
 #include <random>
 
 namespace isocut {
@@ -257,7 +259,7 @@ TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
     expectSameBuffers(merged, reference, "hydrogen bricks");
 }
 
-TEST(BrickPlan, BalancedCutsFallOnLeavesAndShareTheWeight)
+TEST(BrickPlan, BalancedCutsFallMidLeafAndShareTheWeight)
 {
     const CubeBox cubes{{0, 0, 0}, {9, 9, 99}};
     std::vector<std::uint64_t> w(100, 0);
@@ -266,10 +268,10 @@ TEST(BrickPlan, BalancedCutsFallOnLeavesAndShareTheWeight)
     ASSERT_EQ(p.count(), 4);
     EXPECT_EQ(p.cuts.front(), 0);
     EXPECT_EQ(p.cuts.back(), 100);
-    for (int b = 1; b < 4; ++b) EXPECT_EQ(p.cuts[std::size_t(b)] % 8, 0) << b;
-    EXPECT_EQ(p.cuts[1], 48);  // 100 of 400 lie below 50: the nearest leaf face is 48 (80) vs 56 (160)
-    EXPECT_EQ(p.cuts[2], 56);
-    EXPECT_EQ(p.cuts[3], 72);
+    for (int b = 1; b < 4; ++b) EXPECT_EQ(p.cuts[std::size_t(b)] % 8, 4) << b;
+    EXPECT_EQ(p.cuts[1], 52);  // 100 of 400 lie below 50: the nearest mid-leaf is 52 (120) vs 44 (40)
+    EXPECT_EQ(p.cuts[2], 60);  // 200 below 60 exactly
+    EXPECT_EQ(p.cuts[3], 68);  // 280 below 68 against 360 below 76
     EXPECT_NO_THROW(checkPlan(p, cubes));
     // All the weight in one layer: still no idle rank while leaf faces remain.
     std::vector<std::uint64_t> one(100, 0);
@@ -279,14 +281,84 @@ TEST(BrickPlan, BalancedCutsFallOnLeavesAndShareTheWeight)
     // More bricks than leaf faces: the last ones stay empty.
     const BrickPlan thin =
         balancedBricks(CubeBox{{0, 0, 0}, {9, 9, 9}}, 2, std::vector<std::uint64_t>(10, 1), 4);
-    EXPECT_EQ(thin.cuts, (std::vector<int>{0, 8, 10, 10, 10}));
+    EXPECT_EQ(thin.cuts, (std::vector<int>{0, 4, 10, 10, 10}));
+    // Negative coordinates (a level set's) cut mid-leaf too.
+    const BrickPlan neg =
+        balancedBricks(CubeBox{{0, 0, -20}, {9, 9, 19}}, 2, std::vector<std::uint64_t>(40, 1), 2);
+    EXPECT_EQ(neg.cuts, (std::vector<int>{-20, -4, 20}));
     EXPECT_THROW(checkPlan(BrickPlan{2, {1, 100}}, cubes), Error);
     EXPECT_THROW(balancedBricks(cubes, 2, std::vector<std::uint64_t>(3, 1), 2), Error);
     // The voxels a brick reads: one below its first cube, two above its last.
     const openvdb::CoordBBox domain(openvdb::Coord(0), openvdb::Coord(10, 10, 100));
-    EXPECT_EQ(p.voxels(1, domain), openvdb::CoordBBox(openvdb::Coord(0, 0, 47), openvdb::Coord(10, 10, 57)));
+    EXPECT_EQ(p.voxels(1, domain), openvdb::CoordBBox(openvdb::Coord(0, 0, 51), openvdb::Coord(10, 10, 61)));
     EXPECT_EQ(p.voxels(0, domain).min().z(), 0);
     EXPECT_EQ(p.voxels(3, domain).max().z(), 100);
+}
+
+// The memory weights against a count of the leaves' voxels one by one, and
+// summed over bricks (each counting its own cubes' layers only) the whole's.
+TEST(BrickPlan, MemoryWeightsCountEachLeafVoxelOnceOverTheBricks)
+{
+    Scene scene;
+    scene.volume.generate = "hydrogen:res=48";
+    const PreparedScene one = prepareScene(scene);
+    const CubeBox& cubes = one.volume->cubeBox();
+    const std::vector<std::uint64_t> w = layerWeights(*one.volume, cubes, 2, BrickBalance::Memory);
+    std::vector<std::uint64_t> counted(w.size(), 0);
+    for (auto leaf = one.volume->density().tree().cbeginLeaf(); leaf; ++leaf)
+        for (auto v = leaf->cbeginValueAll(); v; ++v) {
+            const int z = v.getCoord().z();
+            if (z >= cubes.lo[2] && z <= cubes.hi[2]) ++counted[std::size_t(z - cubes.lo[2])];
+        }
+    EXPECT_EQ(w, counted);
+    EXPECT_GT(std::accumulate(w.begin(), w.end(), std::uint64_t(0)), 0u);
+    EXPECT_NE(w, layerWeights(*one.volume, cubes, 2, BrickBalance::Work));
+
+    const openvdb::CoordBBox domain = sceneVolumeDomain(scene);
+    const BrickPlan plan = evenBricks(cubes, 2, 3);
+    std::vector<std::uint64_t> sum(w.size(), 0);
+    for (int b = 0; b < plan.count(); ++b) {
+        const PreparedScene p =
+            prepareBrickScene(scene, BrickRegion{domain, plan.owned(b, cubes)}, plan.voxels(b, domain));
+        const std::vector<std::uint64_t> part = layerWeights(*p.volume, cubes, 2, BrickBalance::Memory);
+        for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += part[i];
+    }
+    EXPECT_EQ(sum, w);
+    EXPECT_EQ(parseBrickBalance("memory"), BrickBalance::Memory);
+    EXPECT_STREQ(brickBalanceName(parseBrickBalance("work")), "work");
+    EXPECT_THROW(parseBrickBalance("voxels"), Error);
+}
+
+// A cut mid-leaf makes the bricks on its two sides hold one layer of leaves
+// in common; a cut on a leaf face made them hold two.
+TEST(BrickPlan, EachMidLeafCutHoldsOneLayerOfLeavesTwice)
+{
+    Scene scene;
+    scene.volume.generate = "hydrogen:res=64";
+    const PreparedScene one = prepareScene(scene);
+    const CubeBox& cubes = one.volume->cubeBox();
+    const openvdb::CoordBBox domain = sceneVolumeDomain(scene);
+    std::map<int, std::size_t> perLayer;
+    for (auto leaf = one.volume->density().tree().cbeginLeaf(); leaf; ++leaf) ++perLayer[leaf->origin().z()];
+    std::size_t widest = 0;
+    for (const auto& [z, n] : perLayer) widest = std::max(widest, n);
+    const std::size_t whole = one.volume->density().tree().leafCount();
+    const auto held = [&](const BrickPlan& plan) {
+        std::size_t n = 0;
+        for (int b = 0; b < plan.count(); ++b)
+            n += prepareBrickScene(scene, BrickRegion{domain, plan.owned(b, cubes)}, plan.voxels(b, domain))
+                     .volume->density()
+                     .tree()
+                     .leafCount();
+        return n;
+    };
+    const BrickPlan mid =
+        balancedBricks(cubes, 2, layerWeights(*one.volume, cubes, 2, BrickBalance::Memory), 4);
+    ASSERT_EQ(mid.count(), 4);
+    for (int b = 1; b < 4; ++b) ASSERT_EQ(mid.cuts[std::size_t(b)] % 8, 4) << b;
+    EXPECT_LE(held(mid), whole + 3 * widest);
+    const BrickPlan faces{2, {cubes.lo[2], 16, 32, 48, cubes.hi[2] + 1}};
+    EXPECT_GT(held(faces), whole + 3 * widest);
 }
 
 TEST(BrickMerge, PackAndRowsRoundTrip)
