@@ -216,22 +216,32 @@ def bricks(results, out):
     for r in rows:
         if r["dataset"] not in names:
             names.append(r["dataset"])
-    for name in names:
+    balance = lambda r: r.get("balance") or "work"  # CSVs before the balance column: work
+    for i, name in enumerate(names):
+        colour = f"C{i}"
         rs = [r for r in rows if r["dataset"] == name]
-        n = [num(r, "bricks") for r in rs]
-        axes[0].plot(n, [num(r, "model speed-up") for r in rs], marker="o", label=name)
-        axes[1].plot(n, [num(r, "slowest brick ms") / num(r, "whole ms") for r in rs], marker="o", label=name)
+        work = [r for r in rs if balance(r) == "work"]
+        # The one-brick row is the whole volume under either balance.
+        memory = [r for r in rs if balance(r) == "memory" or num(r, "bricks") == 1]
+        axes[0].plot([num(r, "bricks") for r in work], [num(r, "model speed-up") for r in work], marker="o",
+                     color=colour, label=name)
+        if "largest / (1/N)" in rs[0]:
+            for part, style, what in ((work, "--", "work"), (memory, "-", "memory")):
+                axes[1].plot([num(r, "bricks") for r in part], [num(r, "largest / (1/N)") for r in part],
+                             marker="o", linestyle=style, color=colour, label=f"{name}, by {what}")
     top = max(num(r, "bricks") for r in rows)
     axes[0].plot([1, top], [1, top], color="grey", linestyle=":", label="ideal")
     axes[0].set_xlabel("bricks (nodes)")
     axes[0].set_ylabel("modelled speed-up over one process")
-    axes[0].set_title("model of N nodes (measured parts, 100 Gb/s link)")
+    axes[0].set_title("model of N nodes (bricks by work; 100 Gb/s link)")
+    axes[1].axhline(1.5, color="grey", linestyle=":", label="target (1.5)")
     axes[1].set_xlabel("bricks")
-    axes[1].set_ylabel("slowest brick / whole cast")
-    axes[1].set_title("the slowest brick's share of the cast")
+    axes[1].set_ylabel("largest brick's memory / (whole / N)")
+    axes[1].set_title("the largest brick against an even share")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
+    axes[0].legend(fontsize=8)
+    axes[1].legend(fontsize=6, ncol=2)
     save(fig, out, "bricks")
 
 
