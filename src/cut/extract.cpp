@@ -412,10 +412,11 @@ namespace {
 // compares over its depths), then its colour (lookups). Split, each loop keeps
 // its values in registers. A row's hits are consecutive in memory: the shade
 // pass's lookups the hardware prefetcher follows; the gathers of the first it
-// does not, so the row's depths are touched first (touchLines). Hit indices are from the row's first hit:
-// depth points at it and off[x] - o0 is pixel x's first (hit_buffer.h). Below
-// 2^32 hits in the buffer the offsets are the indices themselves (kWide false:
-// o0 = 0 and depth the array's start), which spares the kernel a register.
+// does not, so the row's depths are touched first (touchLines). Hit indices
+// are from the row's first hit: depth points at it and off[x] - o0 is pixel
+// x's first (hit_buffer.h). Below 2^32 hits in the buffer the offsets are the
+// indices themselves (kWide false: o0 = 0 and depth the array's start), which
+// spares the kernel a register.
 template <bool kWide>
 void plainRowT(const HitBuffer& buf, const CutView::Row& row, int intervals, int y, std::uint8_t* rgb,
                float* z, Rgb8 background, const ShadeTable& shade, std::vector<std::uint32_t>& shown)
