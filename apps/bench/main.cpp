@@ -75,6 +75,11 @@ int main(int argc, char** argv)
     std::vector<std::string> scenes;
     subs.back()->add_option("--scene", scenes,
                             "Scene file(s) to cast (default: generated nested spheres, 256³)");
+    subs.back()
+        ->add_option(
+            "--balance", opt.balance,
+            "What the bricks share evenly: 'work' (transverse cubes) or 'memory' (the density's leaves)")
+        ->check(CLI::IsMember({"work", "memory"}));
     CLI::App* all = app.add_subcommand("all", "Every suite in turn");
     // Under mpirun the ranks run the distributed suite together; rank 0 prints.
     std::unique_ptr<MpiSession> mpi;

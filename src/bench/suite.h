@@ -43,6 +43,7 @@ struct BenchOptions {
     // casts (empty: its defaults).
     MpiSession* mpi = nullptr;
     std::vector<std::filesystem::path> scenes;
+    std::string balance = "work";  // what its bricks share (distrib/brick_plan.h: work or memory)
     // A line of what is being measured now, for the terminal (may be empty).
     std::function<void(const std::string&)> status;
 

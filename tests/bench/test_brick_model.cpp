@@ -60,19 +60,36 @@ TEST(DistributedBench, OutsideMpirunItSaysHowToRunIt)
 TEST(MpiRender, TheDistributedSuiteRunsUnderMpirun)
 {
     const std::filesystem::path dir = testing::scratchDir();
-    const auto mpirun = [&](const std::string& suite) {
-        return testing::runProgram("mpirun", {"-np", "2", "--oversubscribe", "--allow-run-as-root", "--mca",
-                                              "btl_vader_single_copy_mechanism", "none",
-                                              (testing::binDir() / "isocut-bench").string(), "--quick",
-                                              "--results", (dir / "results").string(), suite});
+    const auto mpirun = [&](const std::vector<std::string>& suite) {
+        std::vector<std::string> args{"-np",
+                                      "2",
+                                      "--timeout",
+                                      "300",
+                                      "--oversubscribe",
+                                      "--allow-run-as-root",
+                                      "--mca",
+                                      "btl_vader_single_copy_mechanism",
+                                      "none",
+                                      (testing::binDir() / "isocut-bench").string(),
+                                      "--quick",
+                                      "--results",
+                                      (dir / "results").string()};
+        args.insert(args.end(), suite.begin(), suite.end());
+        return testing::runProgram("mpirun", args);
     };
-    const auto r = mpirun("distributed");
+    const auto r = mpirun({"distributed"});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("mpirun -np 2: the cast over the ranks"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("bricks by work"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("| yes |"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("| NO |"), std::string::npos) << r.out;
     EXPECT_TRUE(std::filesystem::exists(dir / "results" / "distributed.csv"));
-    const auto other = mpirun("table1");
+    const auto byMemory = mpirun({"distributed", "--balance", "memory"});
+    ASSERT_EQ(byMemory.exitCode, 0) << byMemory.out << byMemory.err;
+    EXPECT_NE(byMemory.out.find("bricks by memory"), std::string::npos) << byMemory.out;
+    EXPECT_NE(byMemory.out.find("| yes |"), std::string::npos) << byMemory.out;
+    EXPECT_EQ(byMemory.out.find("| NO |"), std::string::npos) << byMemory.out;
+    const auto other = mpirun({"table1"});
     EXPECT_NE(other.exitCode, 0);
     EXPECT_NE(other.err.find("only the distributed suite"), std::string::npos) << other.err;
     std::filesystem::remove_all(dir);
