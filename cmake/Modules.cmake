@@ -43,9 +43,12 @@ function(isocut_test name)
   endif()
   # Paths reach the tests as compile-time defaults of isocut_testing (a list in
   # gtest_discover_tests' ENVIRONMENT property keeps only its first entry).
+  # TIMEOUT: a test that hangs (a collective one MPI rank never reaches, a
+  # wait on a thread) fails after 10 minutes instead of holding the CI run to
+  # its limit; the slowest test takes about 15 s in Release.
   if(T_LOCK)
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120 PROPERTIES RESOURCE_LOCK ${T_LOCK})
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RESOURCE_LOCK ${T_LOCK})
   else()
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120)
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
   endif()
 endfunction()
