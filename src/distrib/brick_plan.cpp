@@ -81,7 +81,7 @@ BrickPlan balancedBricks(const CubeBox& cubes, int axis, std::span<const std::ui
     for (int b = 1; b < n; ++b) {
         const double want = double(total) * b / n;
         if (next >= candidates.size()) {
-            p.cuts.push_back(hi + 1);  // out of leaf faces: the rest stay empty
+            p.cuts.push_back(hi + 1);  // out of places to cut: the rest stay empty
             continue;
         }
         const std::size_t avail = candidates.size() - next;

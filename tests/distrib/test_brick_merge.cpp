@@ -273,12 +273,12 @@ TEST(BrickPlan, BalancedCutsFallMidLeafAndShareTheWeight)
     EXPECT_EQ(p.cuts[2], 60);  // 200 below 60 exactly
     EXPECT_EQ(p.cuts[3], 68);  // 280 below 68 against 360 below 76
     EXPECT_NO_THROW(checkPlan(p, cubes));
-    // All the weight in one layer: still no idle rank while leaf faces remain.
+    // All the weight in one layer: still no idle rank while places to cut remain.
     std::vector<std::uint64_t> one(100, 0);
     one[50] = 1000;
     const BrickPlan q = balancedBricks(cubes, 2, one, 3);
     for (int b = 0; b < 3; ++b) EXPECT_LT(q.cuts[std::size_t(b)], q.cuts[std::size_t(b) + 1]) << b;
-    // More bricks than leaf faces: the last ones stay empty.
+    // More bricks than places to cut (one, at 4): the last ones stay empty.
     const BrickPlan thin =
         balancedBricks(CubeBox{{0, 0, 0}, {9, 9, 9}}, 2, std::vector<std::uint64_t>(10, 1), 4);
     EXPECT_EQ(thin.cuts, (std::vector<int>{0, 4, 10, 10, 10}));
