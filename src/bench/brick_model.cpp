@@ -50,7 +50,9 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     const std::vector<int> counts = opt.quick ? std::vector<int>{1, 2, 3} : std::vector<int>{1, 2, 4, 8};
     std::vector<std::pair<int, BrickBalance>> plans;
     for (int n : counts)
-        for (BrickBalance b : {BrickBalance::Work, BrickBalance::Memory}) plans.emplace_back(n, b);
+        for (BrickBalance b : {BrickBalance::Work, BrickBalance::Memory})
+            if (n > 1 || b == BrickBalance::Work)
+                plans.emplace_back(n, b);  // one brick is the whole either way
     std::vector<BenchDataset> sets;
     if (opt.quick) {
         for (const char* spec : {"torus:res=48", "nested:res=40"}) sets.push_back(generatedDataset(spec));
@@ -93,11 +95,13 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         std::vector<float> Ts;
         for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
         const auto order = brickOrder(whole, cam, axis, 0, cam.height);
+        const std::vector<std::uint64_t> weights[2] = {
+            layerWeights(whole, cubes, axis, BrickBalance::Work),
+            layerWeights(whole, cubes, axis, BrickBalance::Memory)};
         for (const auto& [n, balance] : plans) {
-            if (n == 1 && balance != BrickBalance::Work) continue;  // one brick is the whole either way
             opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks by " +
                     brickBalanceName(balance));
-            const BrickPlan plan = balancedBricks(cubes, axis, layerWeights(whole, cubes, axis, balance), n);
+            const BrickPlan plan = balancedBricks(cubes, axis, weights[balance == BrickBalance::Memory], n);
             std::vector<std::shared_ptr<const RenderVolume>> bricks;
             std::size_t largest = 0, held = 0;
             for (int b = 0; b < n; ++b) {

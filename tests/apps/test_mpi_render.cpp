@@ -33,24 +33,10 @@ std::string readBytes(const fs::path& p)
     return s.str();
 }
 
-// isocut-render under mpirun with n ranks (as root too, as CI runs; no
-// single-copy shared memory, which containers often forbid).
+// isocut-render under mpirun with n ranks (test_support.h).
 isocut::testing::RunResult runMpi(int n, const std::vector<std::string>& args)
 {
-    // A collective one rank never reaches would hang the run: mpirun ends it
-    // (exit non-zero) after 5 minutes, many times the slowest run here.
-    std::vector<std::string> all{"-np",
-                                 std::to_string(n),
-                                 "--timeout",
-                                 "300",
-                                 "--oversubscribe",
-                                 "--allow-run-as-root",
-                                 "--mca",
-                                 "btl_vader_single_copy_mechanism",
-                                 "none",
-                                 (isocut::testing::binDir() / "isocut-render").string()};
-    all.insert(all.end(), args.begin(), args.end());
-    return isocut::testing::runProgram("mpirun", all);
+    return isocut::testing::runMpi(n, "isocut-render", args);
 }
 
 // The same file content: EXRs by their pixels and channels (their headers may

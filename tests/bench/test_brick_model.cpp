@@ -61,21 +61,9 @@ TEST(MpiRender, TheDistributedSuiteRunsUnderMpirun)
 {
     const std::filesystem::path dir = testing::scratchDir();
     const auto mpirun = [&](const std::vector<std::string>& suite) {
-        std::vector<std::string> args{"-np",
-                                      "2",
-                                      "--timeout",
-                                      "300",
-                                      "--oversubscribe",
-                                      "--allow-run-as-root",
-                                      "--mca",
-                                      "btl_vader_single_copy_mechanism",
-                                      "none",
-                                      (testing::binDir() / "isocut-bench").string(),
-                                      "--quick",
-                                      "--results",
-                                      (dir / "results").string()};
+        std::vector<std::string> args{"--quick", "--results", (dir / "results").string()};
         args.insert(args.end(), suite.begin(), suite.end());
-        return testing::runProgram("mpirun", args);
+        return testing::runMpi(2, "isocut-bench", args);
     };
     const auto r = mpirun({"distributed"});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;

@@ -96,4 +96,20 @@ RunResult runProgram(const std::string& program, const std::vector<std::string>&
     return r;
 }
 
+RunResult runMpi(int ranks, const std::string& app, const std::vector<std::string>& args)
+{
+    std::vector<std::string> all{"-np",
+                                 std::to_string(ranks),
+                                 "--timeout",
+                                 "300",
+                                 "--oversubscribe",
+                                 "--allow-run-as-root",
+                                 "--mca",
+                                 "btl_vader_single_copy_mechanism",
+                                 "none",
+                                 (binDir() / app).string()};
+    all.insert(all.end(), args.begin(), args.end());
+    return runProgram("mpirun", all);
+}
+
 }  // namespace isocut::testing

@@ -70,5 +70,10 @@ struct RunResult {
 RunResult runApp(const std::string& app, const std::vector<std::string>& args);
 // The same for any program (a path, or a name looked up on the PATH: mpirun).
 RunResult runProgram(const std::string& program, const std::vector<std::string>& args);
+// binDir()/app under `mpirun -np ranks`, as CI runs it: as root, ranks past
+// the cores allowed, no single-copy shared memory (containers often forbid
+// it), and ended after 5 minutes, so that a collective one rank never
+// reaches fails the test instead of hanging it.
+RunResult runMpi(int ranks, const std::string& app, const std::vector<std::string>& args);
 
 }  // namespace isocut::testing
