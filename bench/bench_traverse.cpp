@@ -58,7 +58,7 @@ template <class Traversal> void run(benchmark::State& state, const Scene& s, Tra
 void BM_Flat(benchmark::State& state, const char* spec)
 {
     const Scene& s = scene(spec);
-    FlatDda t(s.d.volume->flatBits());
+    FlatDda t = s.d.volume->flatTraversal();
     run(state, s, t);
 }
 

@@ -30,7 +30,7 @@ constexpr double kPi = 3.14159265358979323846;
 // of crossings closer together than 1/256 of a cube.
 double trilinearFirstCrossing(const RenderVolume& v, const IndexRay& ray, double T)
 {
-    const FlatDda dda(v.flatBits());
+    const FlatDda dda = v.flatTraversal();
     SampleReader samples(v.samples());
     double found = kInf;
     int state = -1;  // inside-ness at the previous sample; -1 = none yet

@@ -82,8 +82,8 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     t.columns = {"dataset",         "bricks",           "balance",
                  "whole ms",        "slowest brick ms", "bricks' sum ms",
                  "merge ms",        "sent bytes/pixel", "largest brick memory",
-                 "largest / (1/N)", "bricks' memory",   "model ms",
-                 "model speed-up",  "identical"};
+                 "largest / (1/N)", "bricks' memory",   "largest flat bits / whole's",
+                 "model ms",        "model speed-up",   "identical"};
     for (const BenchDataset& d : sets) {
         const RenderVolume& whole = *d.volume;
         const Camera cam = d.camera(size);
@@ -103,7 +103,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                     brickBalanceName(balance));
             const BrickPlan plan = balancedBricks(cubes, axis, weights[balance == BrickBalance::Memory], n);
             std::vector<std::shared_ptr<const RenderVolume>> bricks;
-            std::size_t largest = 0, held = 0;
+            std::size_t largest = 0, held = 0, largestBits = 0;
             for (int b = 0; b < n; ++b) {
                 // Clipped out to leaf faces, as every reader clips a brick
                 // (volume/open_volume.h): a box ending inside a leaf would
@@ -118,6 +118,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                     std::make_shared<const RenderVolume>(g, Ts, BrickRegion{domain, plan.owned(b, cubes)}));
                 largest = std::max(largest, dataBytes(*bricks.back()));
                 held += dataBytes(*bricks.back());
+                largestBits = std::max(largestBits, bricks.back()->flatBitsBytes());
             }
             std::vector<HitBuffer> parts(static_cast<std::size_t>(n));
             std::vector<std::function<void()>> fns{[&] { castBuffer(whole, cam, o); }};
@@ -142,13 +143,15 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                 slowest + (double(sentMax) + gatherBytes) / kLinkBytesPerSecond + merge.median / n;
             const double pixels = double(cam.width) * cam.height;
             const double wholeBytes = double(std::max<std::size_t>(1, dataBytes(whole)));
-            t.add({d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
-                   Cell::integer(n), brickBalanceName(balance), Cell::ms(tm[0]), Cell::number(slowest * 1e3),
-                   Cell::number(sum * 1e3), Cell::ms(merge), Cell::number(double(sentMax) / pixels),
-                   Cell::percent(double(largest) / wholeBytes),
-                   Cell::number(double(largest) * n / wholeBytes), Cell::number(double(held) / wholeBytes),
-                   Cell::number(model * 1e3), Cell::number(tm[0].median / model),
-                   bitwiseEqual(merged, reference) ? "yes" : "NO"});
+            t.add(
+                {d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
+                 Cell::integer(n), brickBalanceName(balance), Cell::ms(tm[0]), Cell::number(slowest * 1e3),
+                 Cell::number(sum * 1e3), Cell::ms(merge), Cell::number(double(sentMax) / pixels),
+                 Cell::percent(double(largest) / wholeBytes), Cell::number(double(largest) * n / wholeBytes),
+                 Cell::number(double(held) / wholeBytes),
+                 Cell::number(double(largestBits) / double(std::max<std::size_t>(1, whole.flatBitsBytes()))),
+                 Cell::number(model * 1e3), Cell::number(tm[0].median / model),
+                 bitwiseEqual(merged, reference) ? "yes" : "NO"});
         }
     }
     t.notes = {
@@ -159,7 +162,9 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         "leaves). largest brick memory: its density grid and masks against the whole volume's (the flat "
         "traversal's bits, built on demand, left out); largest / "
         "(1/N): the same against an even share (1 is ideal; the issue's target is at most 1.5); bricks' "
-        "memory: all bricks' bytes over the whole one's (what the ghost layers add). identical: the merged "
+        "memory: all bricks' bytes over the whole one's (what the ghost layers add). largest flat bits / "
+        "whole's: the flat traversal's bit volume of the largest brick against the whole volume's, the "
+        "size each would take (each covers its own transverse cubes' box). identical: the merged "
         "buffer equals the whole volume's, bit for bit."};
     return {t};
 }

@@ -74,14 +74,15 @@ TraversalChoice chooseTraversal(const RenderVolume& volume)
     // for steps camera rays never take, and hydrogen's images went to the
     // slower traversal.) The counts come from probe rays through the mask, so
     // the rule sees the mask's layout rather than a proxy such as its
-    // occupancy. The flat traversal needs a dense bit volume over the whole
-    // box: worth weighing only while it stays small beside the data (half the
-    // grid's memory, and within its budget), or memory would follow the box.
+    // occupancy. The flat traversal needs a dense bit volume over the
+    // surfaces' whole box (flatBox): worth weighing only while it stays small
+    // beside the data (half the grid's memory, and within its budget), or
+    // memory would follow the box.
     const std::size_t bits = volume.flatBitsBytes();
     if (volume.cubeBox().empty() || bits > volume.flatBitsBudget() ||
         bits > std::size_t(volume.density().memUsage()) / 2)
         return {TraversalKind::Hierarchical, TraversalKind::Hierarchical};
-    const FlatDda flat(volume.flatBits());
+    const FlatDda flat = volume.flatTraversal();
     HierarchicalDda hdda(volume.hierarchical());
     TraversalCounters f1, h1, fAll, hAll;
     const auto first = [](const CubeSpan&) { return false; };

@@ -39,7 +39,7 @@ template <class Finder> class RayTracer {
         if (traversal == TraversalKind::Hierarchical)
             hierarchical_.emplace(volume.hierarchical());
         else
-            flat_.emplace(volume.flatBits());
+            flat_.emplace(volume.flatTraversal());
         if (volume.surfaceCount() > 1 && !volume.masksFollowCorners())
             for (const auto& s : volume.surfaces()) masks_.emplace_back(s.mask->tree());
     }

@@ -182,11 +182,18 @@ void RenderVolume::finish(const openvdb::CoordBBox& domain)
     autoTraversal_ = chooseTraversal(*this);
 }
 
+CubeBox RenderVolume::flatBox() const
+{
+    // The mask's active box lies in the domain (it was classified there).
+    return hierarchical_->box();
+}
+
 std::size_t RenderVolume::flatBitsBytes() const
 {
-    if (cubeBox_.empty()) return 0;
+    const CubeBox box = flatBox();
+    if (box.empty()) return 0;
     std::uint64_t n = 1;
-    for (int a = 0; a < 3; ++a) n *= std::uint64_t(cubeBox_.hi[a] - cubeBox_.lo[a] + 1);
+    for (int a = 0; a < 3; ++a) n *= std::uint64_t(box.hi[a] - box.lo[a] + 1);
     return std::size_t((n + 63) / 64 * sizeof(std::uint64_t));
 }
 
@@ -196,20 +203,20 @@ const CubeBits& RenderVolume::flatBits() const
     // std::call_once leaves libstdc++'s flag (pthread_once) stuck, and the
     // next call waits for ever (GCC PR 66146; it hung under ThreadSanitizer).
     const std::size_t need = flatBitsBytes();
+    const CubeBox box = flatBox();
     if (need > flat_->budget) {
         const auto mb = [](std::size_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
         std::string dims;
-        for (int a = 0; a < 3; ++a)
-            dims += (a ? "x" : "") + std::to_string(cubeBox_.hi[a] - cubeBox_.lo[a] + 1);
+        for (int a = 0; a < 3; ++a) dims += (a ? "x" : "") + std::to_string(box.hi[a] - box.lo[a] + 1);
         throw Error("the flat traversal needs a dense bit volume of " + mb(need) + " (" + dims +
                     " cubes), over its budget of " + mb(flat_->budget) +
                     ": use the hierarchical traversal (hdda or auto), which reads the VDB tree, or raise "
                     "the budget (--flat-budget)");
     }
     std::call_once(flat_->once, [&] {
-        if (!cubeBox_.empty())
-            flat_->bits = toCubeBits(*unionMask_, openvdb::CoordBBox(openvdb::Coord(cubeBox_.lo.data()),
-                                                                     openvdb::Coord(cubeBox_.hi.data())));
+        if (!box.empty())
+            flat_->bits = toCubeBits(*unionMask_, openvdb::CoordBBox(openvdb::Coord(box.lo.data()),
+                                                                     openvdb::Coord(box.hi.data())));
         flat_->builtBytes = flat_->bits.bytes();
     });
     return flat_->bits;

@@ -18,6 +18,7 @@
 #include "shade/colour_map.h"
 #include "transverse/cube_bits.h"
 #include "traverse/cube_box.h"
+#include "traverse/flat_dda.h"
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -114,10 +115,16 @@ class RenderVolume {
     // converted file, which need not follow the rule.
     bool masksFollowCorners() const { return masksFollowCorners_; }
 
-    // The union as the flat traversal's dense bit volume, built on first use
-    // (thread-safe). Throws isocut::Error, saying why and what to do instead,
-    // when it would take more than flatBitsBudget() bytes.
+    // The union as the flat traversal's dense bit volume over flatBox(),
+    // built on first use (thread-safe). Throws isocut::Error, saying why and
+    // what to do instead, when it would take more than flatBitsBudget() bytes.
     const CubeBits& flatBits() const;
+    // The box the flat bits cover: the union mask's active box, not the
+    // domain's (cubeBox()), so that a brick's bits cover its own part of the
+    // domain and a sparse volume's its surfaces' reach. Empty with no cube.
+    CubeBox flatBox() const;
+    // The flat traversal: flatBits() walked in this volume's domain.
+    FlatDda flatTraversal() const { return FlatDda(flatBits(), cubeBox_); }
     // Bytes the flat bits take (or would take once built).
     std::size_t flatBitsBytes() const;
     std::size_t flatBitsBudget() const { return flat_->budget; }

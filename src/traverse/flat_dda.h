@@ -4,8 +4,12 @@
 // ray, transverse or not. The hierarchical traversal (hierarchical_dda.h)
 // reports exactly the same spans; ray_cells.h is the contract both follow.
 //
-// The CubeBits' box is the domain (toCubeBits over cubeDomain): its upper
-// faces are closed, so rays lying in them see its last cubes (clip.h).
+// The CubeBits' box need only hold the transverse cubes (a volume's are its
+// union mask's active box, a brick's its own part of the domain): rays are
+// clipped to it, and the domain, the box of cubes the masks were classified
+// over, decides which faces are closed (clip.h: rays lying in the domain's
+// upper faces see its last cubes), so a smaller box reports the spans the
+// domain's whole box would (ray_cells.h) while its bits cost only its size.
 //
 // Light header (no openvdb.h). Holds a pointer to the CubeBits, which must
 // outlive it; const and shareable between threads.
@@ -27,14 +31,13 @@ namespace isocut {
 
 class FlatDda {
   public:
-    explicit FlatDda(const CubeBits& bits) : bits_(&bits)
-    {
-        const auto o = bits.origin();
-        const auto n = bits.dims();
-        box_ = CubeBox{o, {o[0] + n[0] - 1, o[1] + n[1] - 1, o[2] + n[2] - 1}};
-    }
+    // bits over the whole domain: their box is the domain.
+    explicit FlatDda(const CubeBits& bits) : FlatDda(bits, boxOf(bits)) {}
+    // bits over part of domain (every transverse cube inside the bits' box).
+    FlatDda(const CubeBits& bits, const CubeBox& domain) : bits_(&bits), box_(boxOf(bits)), domain_(domain) {}
 
     CubeBox box() const { return box_; }
+    CubeBox domain() const { return domain_; }
 
     // Calls visit(CubeSpan) for each transverse cube along ray within
     // [tMin, tMax), in ray order, until visit returns false.
@@ -43,17 +46,24 @@ class FlatDda {
                                double tMax = std::numeric_limits<double>::infinity()) const;
 
   private:
+    static CubeBox boxOf(const CubeBits& bits)
+    {
+        const auto o = bits.origin();
+        const auto n = bits.dims();
+        return CubeBox{o, {o[0] + n[0] - 1, o[1] + n[1] - 1, o[2] + n[2] - 1}};
+    }
+
     const CubeBits* bits_;
-    CubeBox box_;
+    CubeBox box_, domain_;
 };
 
 template <CubeVisitor V>
 TraversalCounters FlatDda::traverse(const IndexRay& ray, V&& visit, double tMin, double tMax) const
 {
     TraversalCounters n;
-    const RaySegment seg = clipRay(ray, box_, box_, tMin, tMax);
+    const RaySegment seg = clipRay(ray, box_, domain_, tMin, tMax);
     if (!seg.hit()) return n;
-    const RayCells rc(ray, box_);
+    const RayCells rc(ray, domain_);
     DdaCursor cur = rc.start(seg.tEnter, box_);
     StepLimit limit(rc, seg, box_);
 

@@ -37,6 +37,14 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
         // The bricks hold at least the whole volume between them.
         EXPECT_GE(row[col("bricks' memory")].value.value_or(0), 0.999) << what;
         EXPECT_GE(row[col("largest / (1/N)")].value.value_or(0), 0.999) << what;
+        // A brick's flat bits cover its own cubes (and its ghosts', whole
+        // leaves of them: most of these small stand-ins), under the whole
+        // volume's once there are bricks to share.
+        const double bits = row[col("largest flat bits / whole's")].value.value_or(-1);
+        if (row[1].text == "1")
+            EXPECT_DOUBLE_EQ(bits, 1.0) << what;
+        else
+            EXPECT_LT(bits, 0.95) << what;
     }
     EXPECT_EQ(t.rows[0][col("sent bytes/pixel")].value.value_or(-1), 0) << "one brick sends nothing";
     EXPECT_EQ(t.rows[1][col("balance")].text, "work");

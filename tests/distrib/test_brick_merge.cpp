@@ -109,6 +109,17 @@ void expectMergedEqualsWhole(const openvdb::FloatGrid::Ptr& grid, const std::vec
         const RenderVolume brick(clipped(*grid, plan.voxels(b, domain)), Ts, region);
         parts.push_back(castBuffer(brick, cam, part));
         partHits += parts.back().hitCount();
+        if (brick.memory().flatBits > 0) {
+            // A flat brick's bits cover its own cubes (those its voxels hold
+            // all eight corners of), not the whole domain's box.
+            const CubeBox bits = brick.flatBox();
+            const openvdb::CoordBBox voxels = plan.voxels(b, domain);
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_GE(bits.lo[a], voxels.min()[a]) << what << ", brick " << b;
+                EXPECT_LE(bits.hi[a], voxels.max()[a] - 1) << what << ", brick " << b;
+            }
+            EXPECT_LE(brick.flatBitsBytes(), whole.flatBitsBytes()) << what << ", brick " << b;
+        }
     }
     const auto order = brickOrder(whole, cam, plan.axis, 0, cam.height);
     const HitBuffer merged = mergeBricks(parts, order, o.maxHitsPerRay);

@@ -88,15 +88,21 @@ TEST(RenderVolume, UnionCoversEverySurfaceAndTheFlatBitsAreTheUnion)
     const CubeBits& bits = vol.flatBits();
     EXPECT_EQ(vol.memory().flatBits, bits.bytes());
     EXPECT_EQ(bits.bytes(), vol.flatBitsBytes());
-    const auto dims = bits.dims();
-    ASSERT_EQ(dims, (std::array<int, 3>{19, 5, 3}));
-    for (int z = 0; z < dims[2]; ++z)
-        for (int y = 0; y < dims[1]; ++y)
-            for (int x = 0; x < dims[0]; ++x) {
+    // The bits cover the union's active box, inside the 19x5x3 domain; every
+    // cube of the domain outside it is in no surface.
+    const CubeBox domain = vol.cubeBox(), box = vol.flatBox();
+    ASSERT_EQ(domain.hi, (std::array<int, 3>{18, 4, 2}));
+    ASSERT_EQ(bits.origin(), box.lo);
+    for (int z = domain.lo[2]; z <= domain.hi[2]; ++z)
+        for (int y = domain.lo[1]; y <= domain.hi[1]; ++y)
+            for (int x = domain.lo[0]; x <= domain.hi[0]; ++x) {
                 bool any = false;
                 for (const auto& s : vol.surfaces()) any |= s.mask->tree().isValueOn(openvdb::Coord(x, y, z));
                 ASSERT_EQ(vol.unionMask().tree().isValueOn(openvdb::Coord(x, y, z)), any);
-                ASSERT_EQ(bits.test(x, y, z), any);
+                if (box.contains({x, y, z}))
+                    ASSERT_EQ(bits.test(x, y, z), any);
+                else
+                    ASSERT_FALSE(any) << x << "," << y << "," << z << " lies outside the flat bits' box";
             }
 }
 
@@ -105,11 +111,11 @@ TEST(RenderVolume, UnionCoversEverySurfaceAndTheFlatBitsAreTheUnion)
 TEST(RenderVolume, FlatBitsOverTheirBudgetAreRefusedAndAutoAvoidsThem)
 {
     const auto grid = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=48")));
-    setFlatBitsBudget(1000);  // bytes: far less than 47^3 bits
+    setFlatBitsBudget(100);  // bytes: far less than the sphere's box of cubes in bits
     const RenderVolume small(grid, {0.5f});
     setFlatBitsBudget(kDefaultFlatBitsBudget);
-    EXPECT_EQ(small.flatBitsBudget(), 1000u);
-    EXPECT_GT(small.flatBitsBytes(), 1000u);
+    EXPECT_EQ(small.flatBitsBudget(), 100u);
+    EXPECT_GT(small.flatBitsBytes(), 100u);
     EXPECT_EQ(small.autoTraversal(), TraversalKind::Hierarchical);
     EXPECT_EQ(small.autoTraversal(RayHits::All), TraversalKind::Hierarchical);
     try {
@@ -118,7 +124,13 @@ TEST(RenderVolume, FlatBitsOverTheirBudgetAreRefusedAndAutoAvoidsThem)
     } catch (const Error& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find("budget"), std::string::npos) << m;
-        EXPECT_NE(m.find("47x47x47 cubes"), std::string::npos) << m;
+        // The bits would cover the sphere's box of cubes, not the domain's 47^3.
+        const CubeBox b = small.flatBox();
+        const std::string dims = std::to_string(b.hi[0] - b.lo[0] + 1) + "x" +
+                                 std::to_string(b.hi[1] - b.lo[1] + 1) + "x" +
+                                 std::to_string(b.hi[2] - b.lo[2] + 1) + " cubes";
+        EXPECT_NE(m.find(dims), std::string::npos) << m;
+        EXPECT_EQ(m.find("47x47x47"), std::string::npos) << m;
         EXPECT_NE(m.find("hdda"), std::string::npos) << m;
     }
     Camera cam;

@@ -7,6 +7,7 @@
 #include "render/probe.h"
 #include "render/ray_tracer.h"
 #include "render/render_volume.h"
+#include "transverse/classify.h"
 #include "volume/density_grid.h"
 
 #include <algorithm>
@@ -101,7 +102,12 @@ struct RayChecker::Impl {
     HardField field;
     RenderVolume volume;
     SampleReader samples;
+    // The flat traversal as the renderers have it (bits over the surfaces'
+    // active box), and over bits of the whole domain: a smaller box must not
+    // change one span (ray_cells.h).
     FlatDda flat;
+    CubeBits wholeBits;
+    FlatDda wholeFlat;
     HierarchicalDda hier;
     RayTracer<ExactFinder> exactFlat, exactHier;
     RayTracer<LinearFinder> linearFlat, linearHier;
@@ -110,15 +116,15 @@ struct RayChecker::Impl {
     PropertyStats stats;
     std::uint64_t stepLimit;
 
-    std::vector<CubeSpan> spansFlat, spansHier;
+    std::vector<CubeSpan> spansFlat, spansHier, spansWhole;
     std::vector<SurfaceHit> hitsA, hitsB;
     std::vector<RefPoint> refPoints;
     std::vector<std::size_t> hitSpans;
 
     explicit Impl(const HardField& f)
         : field(f), volume(makeDensityGrid(f.volume), f.thresholds), samples(volume.samples()),
-          flat(volume.flatBits()), hier(volume.hierarchical()),
-          exactFlat(volume, TraversalKind::Flat, ExactFinder{}),
+          flat(volume.flatTraversal()), wholeBits(wholeDomainBits(volume)), wholeFlat(wholeBits),
+          hier(volume.hierarchical()), exactFlat(volume, TraversalKind::Flat, ExactFinder{}),
           exactHier(volume, TraversalKind::Hierarchical, ExactFinder{}),
           linearFlat(volume, TraversalKind::Flat, LinearFinder{}),
           linearHier(volume, TraversalKind::Hierarchical, LinearFinder{}),
@@ -145,10 +151,19 @@ struct RayChecker::Impl {
         return false;  // starts strictly inside the domain
     }
 
+    static CubeBits wholeDomainBits(const RenderVolume& v)
+    {
+        const CubeBox& d = v.cubeBox();
+        if (d.empty()) return {};
+        return toCubeBits(v.unionMask(),
+                          openvdb::CoordBBox(openvdb::Coord(d.lo.data()), openvdb::Coord(d.hi.data())));
+    }
+
     std::string checkSpans(const HardRay& r)
     {
         spansFlat.clear();
         spansHier.clear();
+        spansWhole.clear();
         const TraversalCounters a = flat.traverse(
             r.ray,
             [&](const CubeSpan& s) {
@@ -163,7 +178,26 @@ struct RayChecker::Impl {
                 return true;
             },
             r.tMin, r.tMax);
+        const TraversalCounters w = wholeFlat.traverse(
+            r.ray,
+            [&](const CubeSpan& s) {
+                spansWhole.push_back(s);
+                return true;
+            },
+            r.tMin, r.tMax);
         std::ostringstream e;
+        if (w.overruns)
+            e << "the whole domain's flat traversal overran its step bound";
+        else if (spansWhole.size() != spansFlat.size())
+            e << "flat visits " << spansFlat.size() << " cubes over the surfaces' box, " << spansWhole.size()
+              << " over the whole domain's";
+        else
+            for (std::size_t i = 0; i < spansFlat.size(); ++i)
+                if (!sameSpan(spansFlat[i], spansWhole[i])) {
+                    e << "cube " << i << " differs between the surfaces' box and the whole domain's";
+                    break;
+                }
+        if (!e.str().empty()) return e.str();
         if (a.overruns || b.overruns)
             e << "traversal overran its step bound (flat " << a.overruns << ", hierarchical " << b.overruns
               << ")";

@@ -180,6 +180,61 @@ TEST(Traverse, EarlyStopAgrees)
     EXPECT_GT(stopped, 100);
 }
 
+// Flat bits over only the transverse cubes' box (what a volume and a brick
+// build, render_volume.h: flatBox), walked in the whole domain, report the
+// spans the domain's bits report, bit for bit: rays clip to the smaller box,
+// and the domain still closes its upper faces (rays lying in them included:
+// the structured rays).
+TEST(Traverse, BitsOverTheActiveBoxMatchTheWholeDomain)
+{
+    std::mt19937_64 rng(23);
+    std::uniform_int_distribution<int> margin(0, 13);
+    std::uint64_t compared = 0;
+    for (const Scenario& sc : scenarios()) {
+        SCOPED_TRACE(sc.set.name);
+        // The scenario's cubes inside a larger domain, by a different margin
+        // on each side (none on some, so the active box touches the domain's
+        // faces there too).
+        CubeSet domain = sc.set;
+        for (int a = 0; a < 3; ++a) {
+            domain.box.lo[a] -= margin(rng);
+            domain.box.hi[a] += margin(rng);
+        }
+        const auto grid = toMaskGrid(sc.set, false);
+        HierarchicalDda hier(*grid, domain.box);  // for its active box
+        CubeSet tight = sc.set;
+        tight.box = hier.box();
+        const CubeBits whole = toCubeBits(domain), part = toCubeBits(tight);
+        ASSERT_EQ(part.count(), sc.set.cubes.size());
+        const FlatDda reference(whole), flat(part, domain.box);
+        EXPECT_EQ(flat.domain().hi, domain.box.hi);
+        std::vector<RayCase> rays = structuredRays(domain.box);
+        if (!tight.box.empty()) {
+            const std::vector<RayCase> near = structuredRays(tight.box);
+            rays.insert(rays.end(), near.begin(), near.end());
+        }
+        for (int i = 0; i < 2000; ++i)
+            rays.push_back(randomRay(rng, i % 2 && !tight.box.empty() ? tight.box : domain.box));
+        int failures = 0;
+        for (const RayCase& rc : rays) {
+            std::vector<CubeSpan> a, b;
+            const TraversalCounters na = reference.traverse(rc.ray, Recorder{&a}, rc.tMin, rc.tMax);
+            const TraversalCounters nb = flat.traverse(rc.ray, Recorder{&b}, rc.tMin, rc.tMax);
+            EXPECT_EQ(na.overruns + nb.overruns, 0u) << describe(rc);
+            bool same = a.size() == b.size();
+            for (std::size_t i = 0; same && i < a.size(); ++i)
+                same = a[i].cube == b[i].cube &&
+                       std::bit_cast<std::uint64_t>(a[i].tIn) == std::bit_cast<std::uint64_t>(b[i].tIn) &&
+                       std::bit_cast<std::uint64_t>(a[i].tOut) == std::bit_cast<std::uint64_t>(b[i].tOut);
+            EXPECT_TRUE(same) << describe(rc) << "\nwhole domain: " << a.size()
+                              << " cubes, active box: " << b.size();
+            if (!same && ++failures >= 5) break;
+            ++compared;
+        }
+    }
+    EXPECT_GT(compared, 20000u);
+}
+
 // A root-level active tile (4096^3, every cube transverse) has no CubeBits
 // equivalent; rays confined by [tMin, tMax) to a region inside it must give
 // what the flat DDA gives over that region filled solid.
