@@ -14,6 +14,7 @@
 #include "bench/paper_cuts.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
+#include "render/render_volume.h"
 
 #include "shade/shade_table.h"
 
@@ -36,25 +37,36 @@ const BenchDataset& cthead()
     return d;
 }
 
+// The same volume with skin and bone (T = 600 and 1250), as the viewer's
+// cthead scene has them: the tracer's several-surfaces path.
+const RenderVolume& ctheadSkinAndBone()
+{
+    static const RenderVolume v(cthead().volume->density().deepCopy(), {600.f, 1250.f});
+    return v;
+}
+
 // buffer: the intersection buffer of the same frame instead (every hit, each
-// shaded), what the viewer casts on every change of view.
-void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool buffer = false)
+// shaded), what the viewer casts on every change of view. skinAndBone: two
+// surfaces instead of the skin alone.
+void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool buffer = false,
+                   bool skinAndBone = false)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
                                                 : tbb::this_task_arena::max_concurrency());
     const BenchDataset& d = cthead();
+    const RenderVolume& volume = skinAndBone ? ctheadSkinAndBone() : *d.volume;
     const Camera cam = d.camera(int(state.range(0)));
     const CastOptions o = paperCast("linear", t);
     CastStats stats;
     for (auto _ : state) {
         if (buffer) {
             BufferStats b;
-            const HitBuffer hits = castBuffer(*d.volume, cam, o, &b);
+            const HitBuffer hits = castBuffer(volume, cam, o, &b);
             stats = b.cast;
             benchmark::DoNotOptimize(hits.depth().data());
         } else {
-            CastImage img = castImage(*d.volume, cam, o);
+            CastImage img = castImage(volume, cam, o);
             stats = img.stats;
             benchmark::DoNotOptimize(img.colour.rgb.data());
         }
@@ -144,6 +156,10 @@ BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZ
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread, TraversalKind::Flat, 1, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_hierarchical_single_thread, TraversalKind::Hierarchical, 1, true)
+SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone, TraversalKind::Auto, 0, false, true) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_single_thread, TraversalKind::Flat, 1, false, true) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_single_thread, TraversalKind::Flat, 1, true, true)
 SIZES;
 #define EXTRACT_SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0, 0) EXTRACT_SIZES;

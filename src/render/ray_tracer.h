@@ -23,6 +23,8 @@
 #include "traverse/hierarchical_dda.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -100,10 +102,24 @@ template <class Finder> class RayTracer {
                 if (!sink(SurfaceHit{h.t, 0, h.kind, span.cube, h.point})) return false;
             return true;
         }
-        // Several surfaces: gather this cube's hits of each, then emit by t.
+        // Several surfaces. Most cubes are one surface's only: its finder's
+        // hits are in t order already (what the sort below, stable at these
+        // sizes, leaves them in), so they go straight to the sink.
+        std::uint64_t on = 0;
+        for (int s = 0; s < n; ++s)
+            if (onSurface(s)) on |= std::uint64_t(1) << s;
+        if (!(on & (on - 1))) {
+            if (!on) return true;
+            const int s = std::countr_zero(on);
+            for (const Hit& h :
+                 finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold)))
+                if (!sink(SurfaceHit{h.t, s, h.kind, span.cube, h.point})) return false;
+            return true;
+        }
+        // Gather each surface's hits, then emit by t.
         hits_.clear();
         for (int s = 0; s < n; ++s) {
-            if (!onSurface(s)) continue;
+            if (!((on >> s) & 1u)) continue;
             for (const Hit& h :
                  finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold)))
                 hits_.push_back(SurfaceHit{h.t, s, h.kind, span.cube, h.point});
