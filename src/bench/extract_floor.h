@@ -14,4 +14,11 @@ namespace isocut {
 // out must have the buffer's size.
 void extractFloorFirstHit(const HitBuffer& buffer, const ShadeTable& shade, Rgb8Image& out);
 
+// The same, and every cache line of each row's depths read once (one load a
+// line, as the extraction's own touch does): what any cut must move from
+// memory on top of the floor, since it decides by the depths and the floor
+// reads none. Against it the mesh-route suite sees how much of a cut's cost
+// over the floor is that traffic.
+void extractFloorWithDepths(const HitBuffer& buffer, const ShadeTable& shade, Rgb8Image& out);
+
 }  // namespace isocut

@@ -177,6 +177,9 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                     "extract (warm)",
                     "floor_first_hit",
                     "extract / floor",
+                    "hits/pixel",
+                    "floor + depths",
+                    "extract / (floor + depths)",
                     "extract (after a rebuild)",
                     "clip",
                     "BVH rebuild",
@@ -236,7 +239,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             // nothing else in between.
             const auto warm = timeSideBySide(
                 repeats * 5, {[&] { extractImage(volume, buffer, cam, cut, shaded, extracted); },
-                              [&] { extractFloorFirstHit(buffer, floorShade, floor); }});
+                              [&] { extractFloorFirstHit(buffer, floorShade, floor); },
+                              [&] { extractFloorWithDepths(buffer, floorShade, floor); }});
             std::vector<double> clipS, buildS, frameS;
             MeshFrame cutFrame;
             std::size_t kept = 0;
@@ -264,10 +268,13 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             m.rebuildOverFloor = Timing::of(rebuildSum).median / warm[1].median;
             m.extractOverFloor = medianRatio(warm[0], warm[1]);
             cuts.add({r.label, sizeLabel(size), Cell::ms(warm[0]), Cell::ms(warm[1]),
-                      Cell::number(m.extractOverFloor, 3), Cell::ms(cold[0]), Cell::ms(Timing::of(clipR)),
-                      Cell::ms(Timing::of(buildR)), Cell::ms(Timing::of(timedRounds(frameS))),
-                      Cell::ms(cold[1]), Cell::number(medianRatio(cold[0], cold[1]), 3),
-                      Cell::number(m.rebuildOverExtract, 4), Cell::integer((long long)kept)});
+                      Cell::number(m.extractOverFloor, 3),
+                      Cell::number(double(buffer.hitCount()) / (double(size) * size), 3), Cell::ms(warm[2]),
+                      Cell::number(medianRatio(warm[0], warm[2]), 3), Cell::ms(cold[0]),
+                      Cell::ms(Timing::of(clipR)), Cell::ms(Timing::of(buildR)),
+                      Cell::ms(Timing::of(timedRounds(frameS))), Cell::ms(cold[1]),
+                      Cell::number(medianRatio(cold[0], cold[1]), 3), Cell::number(m.rebuildOverExtract, 4),
+                      Cell::integer((long long)kept)});
 
             if (!opt.picturesDir.empty()) {
                 const std::string stem = "mesh_route_" + name + "_" + std::to_string(size);
@@ -387,9 +394,11 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
     cuts.notes = {
         "The cut: table1's first, a keep plane through the centre that removes the half towards the eye. "
         "isocut: extractImage from the frame's hit buffer into the same image frame after frame. Warm: "
-        "alternated with floor_first_hit (extract_floor.h; bench_cast's floor) and nothing else, as a "
-        "dragged cut's frames run. After a rebuild: alternated with the mesh route's cut, so each extraction "
-        "follows a BVH build that has flushed the caches.",
+        "alternated with floor_first_hit (extract_floor.h; bench_cast's floor) and floor + depths (the same "
+        "floor reading every cache line of each row's depths once, the traffic a cut adds: the floor reads "
+        "no depth) and nothing else, as a dragged cut's frames run. hits/pixel: the buffer's. After a "
+        "rebuild: alternated with the mesh route's cut, so each extraction follows a BVH build that has "
+        "flushed the caches.",
         "Mesh route: clipMesh (keep side (X − P)·N ≥ 0, crossing triangles split, one thread), a new "
         "EmbreeScene (buffers copied, rtcCommitScene), one shaded frame. isocut / mesh: extraction (after a "
         "rebuild) over clip + rebuild + frame, per round; (clip + rebuild) / extract: the issue's ratio, "

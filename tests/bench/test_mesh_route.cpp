@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace isocut {
@@ -35,7 +36,16 @@ TEST(MeshRouteSuite, QuickRunFillsEveryTableAndWritesThePictures)
         }
     // cast / Embree shaded and the new cut's ratios are numbers.
     for (const auto& row : tables[0].rows) EXPECT_GT(row[5].value.value_or(0), 0);
-    for (const auto& row : tables[1].rows) EXPECT_GT(row[11].value.value_or(0), 0);
+    const auto col = [&](const Table& t, const std::string& name) {
+        const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+        EXPECT_NE(it, t.columns.end()) << name;
+        return std::size_t(it - t.columns.begin());
+    };
+    for (const auto& row : tables[1].rows) {
+        EXPECT_GT(row[col(tables[1], "(clip + rebuild) / extract")].value.value_or(0), 0);
+        EXPECT_GT(row[col(tables[1], "extract / (floor + depths)")].value.value_or(0), 0);
+        EXPECT_GT(row[col(tables[1], "hits/pixel")].value.value_or(0), 0);
+    }
     for (const char* name : {"CThead", "MRbrain", "hydrogen"})
         for (int size : {64, 128}) {
             const auto stem = std::string("mesh_route_") + name + "_" + std::to_string(size);
