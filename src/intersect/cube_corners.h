@@ -23,13 +23,15 @@ struct CubeCorners {
     // cube). The halves first, lane by lane, so that the compiler makes one
     // vector min (max) of the two; the value min_element and max_element give
     // (a zero's sign aside, which no caller reads: they compare or subtract).
-    float min() const
+    // Always inline: GCC otherwise calls them from the tracer's cube visit,
+    // per cube of a several-surface cast (2% of CThead's skin-and-bone buffer).
+    [[gnu::always_inline]] float min() const
     {
         float m[4];
         for (int i = 0; i < 4; ++i) m[i] = std::min(v[i], v[i + 4]);
         return std::min(std::min(m[0], m[1]), std::min(m[2], m[3]));
     }
-    float max() const
+    [[gnu::always_inline]] float max() const
     {
         float m[4];
         for (int i = 0; i < 4; ++i) m[i] = std::max(v[i], v[i + 4]);

@@ -159,44 +159,36 @@ struct RayChecker::Impl {
                           openvdb::CoordBBox(openvdb::Coord(d.lo.data()), openvdb::Coord(d.hi.data())));
     }
 
+    // Whether two traversals' spans are the same sequence, bit for bit.
+    static bool sameSpans(const std::vector<CubeSpan>& a, const std::vector<CubeSpan>& b, std::size_t& at)
+    {
+        for (at = 0; at < std::min(a.size(), b.size()); ++at)
+            if (!sameSpan(a[at], b[at])) return false;
+        return a.size() == b.size();
+    }
+
     std::string checkSpans(const HardRay& r)
     {
-        spansFlat.clear();
-        spansHier.clear();
-        spansWhole.clear();
-        const TraversalCounters a = flat.traverse(
-            r.ray,
-            [&](const CubeSpan& s) {
-                spansFlat.push_back(s);
-                return true;
-            },
-            r.tMin, r.tMax);
-        const TraversalCounters b = hier.traverse(
-            r.ray,
-            [&](const CubeSpan& s) {
-                spansHier.push_back(s);
-                return true;
-            },
-            r.tMin, r.tMax);
-        const TraversalCounters w = wholeFlat.traverse(
-            r.ray,
-            [&](const CubeSpan& s) {
-                spansWhole.push_back(s);
-                return true;
-            },
-            r.tMin, r.tMax);
+        const auto record = [&](auto& traversal, std::vector<CubeSpan>& out) {
+            out.clear();
+            return traversal.traverse(
+                r.ray,
+                [&](const CubeSpan& s) {
+                    out.push_back(s);
+                    return true;
+                },
+                r.tMin, r.tMax);
+        };
+        const TraversalCounters a = record(flat, spansFlat);
+        const TraversalCounters b = record(hier, spansHier);
+        const TraversalCounters w = record(wholeFlat, spansWhole);
         std::ostringstream e;
+        std::size_t at = 0;
         if (w.overruns)
             e << "the whole domain's flat traversal overran its step bound";
-        else if (spansWhole.size() != spansFlat.size())
-            e << "flat visits " << spansFlat.size() << " cubes over the surfaces' box, " << spansWhole.size()
-              << " over the whole domain's";
-        else
-            for (std::size_t i = 0; i < spansFlat.size(); ++i)
-                if (!sameSpan(spansFlat[i], spansWhole[i])) {
-                    e << "cube " << i << " differs between the surfaces' box and the whole domain's";
-                    break;
-                }
+        else if (!sameSpans(spansFlat, spansWhole, at))
+            e << "flat over the surfaces' box and over the whole domain's differ at cube " << at << " (of "
+              << spansFlat.size() << " and " << spansWhole.size() << ")";
         if (!e.str().empty()) return e.str();
         if (a.overruns || b.overruns)
             e << "traversal overran its step bound (flat " << a.overruns << ", hierarchical " << b.overruns
@@ -206,12 +198,8 @@ struct RayChecker::Impl {
               << stepLimit;
         else if (spansFlat.size() != spansHier.size() || a.cubesVisited != b.cubesVisited)
             e << "flat visits " << spansFlat.size() << " cubes, hierarchical " << spansHier.size();
-        else
-            for (std::size_t i = 0; i < spansFlat.size(); ++i)
-                if (!sameSpan(spansFlat[i], spansHier[i])) {
-                    e << "cube " << i << " differs between the traversals";
-                    break;
-                }
+        else if (!sameSpans(spansFlat, spansHier, at))
+            e << "cube " << at << " differs between the traversals";
         if (!e.str().empty()) return e.str();
         const auto& d = field.volume.dims;
         const CubeBox domain{{0, 0, 0}, {d[0] - 2, d[1] - 2, d[2] - 2}};
