@@ -22,7 +22,9 @@
 #include <openvdb/tools/LevelSetSphere.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <limits>
 
 namespace isocut {
 
@@ -39,6 +41,122 @@ std::size_t dataBytes(const RenderVolume& v)
 {
     const RenderMemory m = v.memory();
     return m.grid + m.masks;
+}
+
+// A brick read as the readers read it: its voxels widened out to leaf faces
+// (volume/open_volume.h: a box ending inside a leaf would split the constant
+// tiles it crosses into leaves).
+std::shared_ptr<const RenderVolume> clippedBrick(const RenderVolume& whole, const std::vector<float>& Ts,
+                                                 const openvdb::CoordBBox& domain,
+                                                 const openvdb::CoordBBox& voxels, const CubeBox& owned)
+{
+    openvdb::FloatGrid::Ptr g = whole.density().deepCopy();
+    if (voxels.empty())
+        g->clear();
+    else
+        g->clip(openvdb::CoordBBox(voxels.min() & ~7, voxels.max() | 7));
+    return std::make_shared<const RenderVolume>(g, Ts, BrickRegion{domain, owned});
+}
+
+// n bricks as nx x ny x nz: the factorisation whose cut faces are smallest
+// (the fewest ghost voxels), given the cube box's extents.
+std::array<int, 3> gridShape(const CubeBox& cubes, int n)
+{
+    std::array<double, 3> e{};
+    for (int a = 0; a < 3; ++a)
+        e[std::size_t(a)] = double(cubes.hi[std::size_t(a)] - cubes.lo[std::size_t(a)] + 1);
+    std::array<int, 3> best{n, 1, 1};
+    double bestFaces = std::numeric_limits<double>::infinity();
+    for (int x = 1; x <= n; ++x)
+        for (int y = 1; x * y <= n; ++y) {
+            if (n % (x * y)) continue;
+            const int z = n / (x * y);
+            const double faces = (x - 1) * e[1] * e[2] + (y - 1) * e[0] * e[2] + (z - 1) * e[0] * e[1];
+            if (faces < bestFaces) {
+                bestFaces = faces;
+                best = {x, y, z};
+            }
+        }
+    return best;
+}
+
+// The bricks' memory along one axis and as a grid (the second table).
+std::vector<Table> runBricksShapes(const BenchOptions& opt, const std::vector<BenchDataset>& sets)
+{
+    Table t;
+    t.name = "bricks_shapes";
+    t.title = "Memory of bricks along one axis against a grid of bricks (each axis balanced by memory)";
+    t.columns = {"dataset", "bricks", "shape", "largest brick memory", "largest / (1/N)", "bricks' memory"};
+    const std::vector<int> counts = opt.quick ? std::vector<int>{2, 4} : std::vector<int>{4, 8};
+    for (const BenchDataset& d : sets) {
+        const RenderVolume& whole = *d.volume;
+        const CubeBox cubes = whole.cubeBox();
+        const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
+        std::vector<float> Ts;
+        for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
+        std::array<std::vector<std::uint64_t>, 3> weights;
+        for (int a = 0; a < 3; ++a)
+            weights[std::size_t(a)] = layerWeights(whole, cubes, a, BrickBalance::Memory);
+        const double wholeBytes = double(std::max<std::size_t>(1, dataBytes(whole)));
+        for (int n : counts) {
+            std::array<int, 3> slab{1, 1, 1};
+            slab[std::size_t(longestAxis(cubes))] = n;
+            const std::array<int, 3> grid = gridShape(cubes, n);
+            std::vector<std::array<int, 3>> shapes{slab};
+            if (grid != slab) shapes.push_back(grid);
+            for (const std::array<int, 3>& shape : shapes) {
+                opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks as " +
+                        std::to_string(shape[0]) + "x" + std::to_string(shape[1]) + "x" +
+                        std::to_string(shape[2]));
+                std::array<BrickPlan, 3> plans;
+                for (int a = 0; a < 3; ++a)
+                    plans[std::size_t(a)] =
+                        balancedBricks(cubes, a, weights[std::size_t(a)], shape[std::size_t(a)]);
+                std::size_t largest = 0, held = 0;
+                for (int k = 0; k < shape[2]; ++k)
+                    for (int j = 0; j < shape[1]; ++j)
+                        for (int i = 0; i < shape[0]; ++i) {
+                            // The brick's cubes and voxels: its slab's along every axis.
+                            const std::array<int, 3> at{i, j, k};
+                            CubeBox owned = cubes;
+                            openvdb::CoordBBox voxels = domain;
+                            for (int a = 0; a < 3; ++a) {
+                                const BrickPlan& p = plans[std::size_t(a)];
+                                const CubeBox slabCubes = p.owned(at[std::size_t(a)], cubes);
+                                const openvdb::CoordBBox slabVoxels = p.voxels(at[std::size_t(a)], domain);
+                                owned.lo[std::size_t(a)] = slabCubes.lo[std::size_t(a)];
+                                owned.hi[std::size_t(a)] = slabCubes.hi[std::size_t(a)];
+                                if (slabVoxels.empty()) {
+                                    voxels = openvdb::CoordBBox();
+                                    break;
+                                }
+                                voxels.min()[a] = slabVoxels.min()[a];
+                                voxels.max()[a] = slabVoxels.max()[a];
+                            }
+                            const std::size_t bytes =
+                                dataBytes(*clippedBrick(whole, Ts, domain, voxels, owned));
+                            largest = std::max(largest, bytes);
+                            held += bytes;
+                        }
+                t.add({d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
+                       Cell::integer(n),
+                       std::to_string(shape[0]) + "×" + std::to_string(shape[1]) + "×" +
+                           std::to_string(shape[2]),
+                       Cell::percent(double(largest) / wholeBytes),
+                       Cell::number(double(largest) * n / wholeBytes),
+                       Cell::number(double(held) / wholeBytes)});
+            }
+        }
+    }
+    t.notes = {
+        "Memory only: each brick's density grid and masks, read as the readers read a brick (its cubes, "
+        "normals and ghosts, widened to leaf faces), against the whole volume's. shape: bricks along x × y × "
+        "z; "
+        "the slab is the bricks table's (N along the longest axis), the grid the factorisation of N with the "
+        "smallest cut faces. Every axis is cut by balancedBricks on that axis's memory weights "
+        "(mid-leaf). The cast and merge over a grid of bricks are not built yet (brick_plan.h plans slabs): "
+        "this measures what such bricks would hold."};
+    return {t};
 }
 
 }  // namespace
@@ -105,17 +223,8 @@ std::vector<Table> runBricks(const BenchOptions& opt)
             std::vector<std::shared_ptr<const RenderVolume>> bricks;
             std::size_t largest = 0, held = 0, largestBits = 0;
             for (int b = 0; b < n; ++b) {
-                // Clipped out to leaf faces, as every reader clips a brick
-                // (volume/open_volume.h): a box ending inside a leaf would
-                // split the constant tiles it crosses into leaves.
-                const openvdb::CoordBBox voxels = plan.voxels(b, domain);
-                openvdb::FloatGrid::Ptr g = whole.density().deepCopy();
-                if (voxels.empty())
-                    g->clear();
-                else
-                    g->clip(openvdb::CoordBBox(voxels.min() & ~7, voxels.max() | 7));
                 bricks.push_back(
-                    std::make_shared<const RenderVolume>(g, Ts, BrickRegion{domain, plan.owned(b, cubes)}));
+                    clippedBrick(whole, Ts, domain, plan.voxels(b, domain), plan.owned(b, cubes)));
                 largest = std::max(largest, dataBytes(*bricks.back()));
                 held += dataBytes(*bricks.back());
                 largestBits = std::max(largestBits, bricks.back()->flatBitsBytes());
@@ -166,7 +275,9 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         "whole's: the flat traversal's bit volume of the largest brick against the whole volume's, the "
         "size each would take (each covers its own transverse cubes' box). identical: the merged "
         "buffer equals the whole volume's, bit for bit."};
-    return {t};
+    std::vector<Table> out{t};
+    for (Table& s : runBricksShapes(opt, sets)) out.push_back(std::move(s));
+    return out;
 }
 
 }  // namespace isocut

@@ -65,7 +65,8 @@ std::vector<Table> runCastSpeed(const BenchOptions& options);
 // isocut against volumeToMesh + Embree, side by side (src/bench/mesh_route.cpp).
 std::vector<Table> runMeshRoute(const BenchOptions& options);
 // The cast over N bricks measured brick by brick, the merge, and the model of
-// N nodes (src/bench/brick_model.cpp).
+// N nodes; then what bricks along one axis and a grid of bricks would hold
+// (src/bench/brick_model.cpp).
 std::vector<Table> runBricks(const BenchOptions& options);
 // Under mpirun: the distributed cast against one process's cast of the same
 // scene, side by side in one run (src/bench/distributed.cpp).

@@ -18,7 +18,7 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
     opt.quick = true;
     opt.repeats = 1;
     const std::vector<Table> tables = runBricks(opt);
-    ASSERT_EQ(tables.size(), 1u);
+    ASSERT_EQ(tables.size(), 2u);
     const Table& t = tables.front();
     // Two volumes × (1 brick, then 2 and 3 bricks by work and by memory).
     ASSERT_EQ(t.rows.size(), 10u);
@@ -49,6 +49,28 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
     EXPECT_EQ(t.rows[0][col("sent bytes/pixel")].value.value_or(-1), 0) << "one brick sends nothing";
     EXPECT_EQ(t.rows[1][col("balance")].text, "work");
     EXPECT_EQ(t.rows[2][col("balance")].text, "memory");
+
+    // The shapes table: per volume and count the slab, and the grid where it
+    // differs; each shape's bricks number N, and hold the whole between them.
+    const Table& shapes = tables[1];
+    EXPECT_EQ(shapes.name, "bricks_shapes");
+    int grids = 0;
+    for (const auto& row : shapes.rows) {
+        ASSERT_EQ(row.size(), shapes.columns.size());
+        const std::string shape = row[2].text;  // "nx×ny×nz"
+        int dims[3] = {0, 0, 0};
+        std::size_t at = 0;
+        for (int a = 0; a < 3; ++a) {
+            const std::size_t next = shape.find("×", at);
+            dims[a] = std::stoi(shape.substr(at, next - at));
+            at = next == std::string::npos ? next : next + std::string("×").size();
+        }
+        EXPECT_EQ(dims[0] * dims[1] * dims[2], int(row[1].value.value_or(0))) << shape;
+        if (std::count(dims, dims + 3, 1) < 2) ++grids;
+        EXPECT_GE(row[5].value.value_or(0), 0.999) << row[0].text << " " << shape;
+        EXPECT_GE(row[4].value.value_or(0), 0.999) << row[0].text << " " << shape;
+    }
+    EXPECT_GE(grids, 2) << "4 bricks of each stand-in come as a grid too";
 }
 
 TEST(DistributedBench, OutsideMpirunItSaysHowToRunIt)
