@@ -1,5 +1,7 @@
 #include "traverse/hierarchical_dda.h"
 
+#include <algorithm>
+
 namespace isocut {
 
 HierarchicalDda::HierarchicalDda(const openvdb::MaskGrid& mask, const CubeBox& domain)
@@ -7,8 +9,11 @@ HierarchicalDda::HierarchicalDda(const openvdb::MaskGrid& mask, const CubeBox& d
 {
     openvdb::CoordBBox bbox;
     if (tree_->evalActiveVoxelBoundingBox(bbox)) {
-        box_ = CubeBox{{bbox.min().x(), bbox.min().y(), bbox.min().z()},
-                       {bbox.max().x(), bbox.max().y(), bbox.max().z()}};
+        for (int a = 0; a < 3; ++a) {
+            box_.lo[std::size_t(a)] = std::max(bbox.min()[a], domain.lo[std::size_t(a)]);
+            box_.hi[std::size_t(a)] = std::min(bbox.max()[a], domain.hi[std::size_t(a)]);
+        }
+        if (box_.empty()) box_ = CubeBox{};
     }
 }
 

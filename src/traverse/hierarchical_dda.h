@@ -54,8 +54,10 @@ class HierarchicalDda {
     // active box, so both traversals agree on rays lying in them.
     HierarchicalDda(const openvdb::MaskGrid& mask, const CubeBox& domain);
 
-    // The active bounding box: rays are clipped to it, so a ray that misses
-    // every transverse cube's neighbourhood costs one clip.
+    // The active bounding box within the domain: rays are clipped to it, so a
+    // ray that misses every transverse cube's neighbourhood costs one clip,
+    // and no cube outside the domain is reported even where a mask (one read
+    // from a file) has some.
     CubeBox box() const { return box_; }
 
     // Same contract as FlatDda::traverse.

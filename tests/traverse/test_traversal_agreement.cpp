@@ -5,6 +5,7 @@
 // and 1e6 offsets, random rays and structured hard rays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <random>
@@ -233,6 +234,39 @@ TEST(Traverse, BitsOverTheActiveBoxMatchTheWholeDomain)
         }
     }
     EXPECT_GT(compared, 20000u);
+}
+
+// A mask may hold cubes outside the domain it is walked in (one read from a
+// converted file need not have been classified there): neither traversal
+// reports them, the hierarchical one's box lies in the domain, and both agree
+// with flat bits of the domain alone.
+TEST(Traverse, CubesOutsideTheDomainAreNotReported)
+{
+    std::mt19937_64 rng(29);
+    const CubeBox domain{{-10, 0, 5}, {21, 30, 40}};
+    const CubeSet inside = bernoulliSet(rng, "inside", domain, 0.1);
+    CubeSet all = inside;
+    all.box = CubeBox{{-30, -9, 0}, {40, 45, 52}};
+    for (const Cube& c : bernoulliSet(rng, "around", all.box, 0.05).cubes)
+        if (!domain.contains(c) && std::find(all.cubes.begin(), all.cubes.end(), c) == all.cubes.end())
+            all.cubes.push_back(c);
+    ASSERT_GT(all.cubes.size(), inside.cubes.size());
+    const auto grid = toMaskGrid(all, false);
+    HierarchicalDda hier(*grid, domain);
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(hier.box().lo[std::size_t(a)], domain.lo[std::size_t(a)]);
+        EXPECT_LE(hier.box().hi[std::size_t(a)], domain.hi[std::size_t(a)]);
+    }
+    const CubeBits bits = toCubeBits(inside);
+    const FlatDda flat(bits);
+    int failures = 0;
+    std::vector<RayCase> rays = structuredRays(all.box);
+    for (int i = 0; i < 4000; ++i) rays.push_back(randomRay(rng, i % 2 ? domain : all.box));
+    for (const RayCase& rc : rays) {
+        const std::string d = disagreement(flat, hier, rc);
+        EXPECT_TRUE(d.empty()) << d;
+        if (!d.empty() && ++failures >= 5) break;
+    }
 }
 
 // A root-level active tile (4096^3, every cube transverse) has no CubeBits
