@@ -34,9 +34,10 @@ namespace {
 constexpr double kLinkBytesPerSecond = 12.5e9;
 
 // What a brick must hold for the hierarchical cast this suite times: the
-// density and the masks. The flat traversal's bits are left out: built on
-// demand (the whole volume's `auto` probe may build them, a brick's not),
-// they would compare a volume that has them with bricks that do not.
+// density and the masks. The flat traversal's bits are left out: built only
+// where `auto`'s probe or a flat cast asks for them, which differs between a
+// volume and its bricks, they would compare a volume that has them with
+// bricks that may not (the table gives their sizes in a column of their own).
 std::size_t dataBytes(const RenderVolume& v)
 {
     const RenderMemory m = v.memory();
@@ -80,6 +81,28 @@ std::array<int, 3> gridShape(const CubeBox& cubes, int n)
     return best;
 }
 
+// Brick `at` of a grid whose axis a is cut by plans[a]: its cubes, and the
+// voxels it reads (each axis's slab's, so its ghosts on every cut face).
+void gridBrick(const std::array<BrickPlan, 3>& plans, const std::array<int, 3>& at, const CubeBox& cubes,
+               const openvdb::CoordBBox& domain, CubeBox& owned, openvdb::CoordBBox& voxels)
+{
+    owned = cubes;
+    voxels = domain;
+    for (int a = 0; a < 3; ++a) {
+        const auto i = std::size_t(a);
+        const CubeBox slabCubes = plans[i].owned(at[i], cubes);
+        owned.lo[i] = slabCubes.lo[i];
+        owned.hi[i] = slabCubes.hi[i];
+        const openvdb::CoordBBox slabVoxels = plans[i].voxels(at[i], domain);
+        if (slabVoxels.empty()) {
+            voxels = openvdb::CoordBBox();
+            return;
+        }
+        voxels.min()[a] = slabVoxels.min()[a];
+        voxels.max()[a] = slabVoxels.max()[a];
+    }
+}
+
 // The bricks' memory along one axis and as a grid (the second table).
 std::vector<Table> runBricksShapes(const BenchOptions& opt, const std::vector<BenchDataset>& sets)
 {
@@ -116,23 +139,9 @@ std::vector<Table> runBricksShapes(const BenchOptions& opt, const std::vector<Be
                 for (int k = 0; k < shape[2]; ++k)
                     for (int j = 0; j < shape[1]; ++j)
                         for (int i = 0; i < shape[0]; ++i) {
-                            // The brick's cubes and voxels: its slab's along every axis.
-                            const std::array<int, 3> at{i, j, k};
-                            CubeBox owned = cubes;
-                            openvdb::CoordBBox voxels = domain;
-                            for (int a = 0; a < 3; ++a) {
-                                const BrickPlan& p = plans[std::size_t(a)];
-                                const CubeBox slabCubes = p.owned(at[std::size_t(a)], cubes);
-                                const openvdb::CoordBBox slabVoxels = p.voxels(at[std::size_t(a)], domain);
-                                owned.lo[std::size_t(a)] = slabCubes.lo[std::size_t(a)];
-                                owned.hi[std::size_t(a)] = slabCubes.hi[std::size_t(a)];
-                                if (slabVoxels.empty()) {
-                                    voxels = openvdb::CoordBBox();
-                                    break;
-                                }
-                                voxels.min()[a] = slabVoxels.min()[a];
-                                voxels.max()[a] = slabVoxels.max()[a];
-                            }
+                            CubeBox owned;
+                            openvdb::CoordBBox voxels;
+                            gridBrick(plans, {i, j, k}, cubes, domain, owned, voxels);
                             const std::size_t bytes =
                                 dataBytes(*clippedBrick(whole, Ts, domain, voxels, owned));
                             largest = std::max(largest, bytes);

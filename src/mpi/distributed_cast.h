@@ -10,7 +10,7 @@
 // Opening: with more than one rank, each first reads an even slab, counts its
 // transverse cubes (or, balancing memory, its leaves) per layer, and the plan
 // cuts the volume mid-leaf so that each brick holds about 1/N of them; then
-// each reads its balanced brick (the even one again where it is the same).
+// each reads its balanced brick (keeping the even one where it is the same).
 // That reads about twice a rank's share of the file, never the whole.
 //
 // The only module that includes mpi.h; built when CMake finds MPI.
