@@ -49,8 +49,7 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
 {
     if (thresholds.empty()) throw Error("no surface to render: give at least one threshold");
     checkSurfaceCount(thresholds.size(), "render");
-    const auto masks = classifyTransverse(*density_, thresholds);
-    for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s]});
+    classify(thresholds, cubeDomain(*density_));
     finish(density_->evalActiveVoxelBoundingBox());
 }
 
@@ -65,6 +64,11 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
     std::vector<float> missing;
     for (float T : want)
         if (std::find(have.begin(), have.end(), T) == have.end()) missing.push_back(T);
+    if (missing.size() == want.size()) {  // none from the file: they follow the corners
+        classify(want, cubeDomain(*density_));
+        finish(density_->evalActiveVoxelBoundingBox());
+        return;
+    }
     const auto computed =
         missing.empty() ? std::vector<openvdb::MaskGrid::Ptr>{} : classifyTransverse(*density_, missing);
     for (float T : want) {
@@ -75,7 +79,7 @@ RenderVolume::RenderVolume(const ConvertedVolume& converted, const std::vector<f
             mask = computed[std::size_t(std::find(missing.begin(), missing.end(), T) - missing.begin())];
         surfaces_.push_back({T, mask});
     }
-    masksFollowCorners_ = missing.size() == want.size();  // none from the file
+    masksFollowCorners_ = false;
     finish(density_->evalActiveVoxelBoundingBox());
 }
 
@@ -89,10 +93,19 @@ RenderVolume::RenderVolume(openvdb::FloatGrid::Ptr density, const std::vector<fl
                                   openvdb::Coord(region.owned.hi.data()) + openvdb::Coord(1));
     classified.intersect(cubesOf(region.domain));
     if (region.owned.empty()) classified = openvdb::CoordBBox();  // no ghosts for no cubes
-    const auto masks = classifyTransverse(*density_, thresholds, classified);
-    for (std::size_t s = 0; s < thresholds.size(); ++s) surfaces_.push_back({thresholds[s], masks[s]});
+    classify(thresholds, classified);
     owned_ = region.owned;
     finish(region.domain);
+}
+
+void RenderVolume::classify(const std::vector<float>& thresholds, const openvdb::CoordBBox& cubes)
+{
+    if (thresholds.size() == 1) {
+        surfaces_.push_back({thresholds[0], classifyTransverse(*density_, thresholds, cubes).front()});
+        return;  // the union of one is that mask (finish)
+    }
+    unionMask_ = classifyTransverseUnion(*density_, thresholds, cubes);
+    for (float T : thresholds) surfaces_.push_back({T, nullptr});
 }
 
 namespace {
@@ -163,7 +176,7 @@ void RenderVolume::finish(const openvdb::CoordBBox& domain)
     const openvdb::CoordBBox cubes = cubesOf(domain);
     if (surfaces_.size() == 1) {
         unionMask_ = surfaces_[0].mask;  // the union of one: shared, not copied
-    } else {
+    } else if (!unionMask_) {            // masks from a file: their union
         unionMask_ = openvdb::MaskGrid::create();
         unionMask_->setTransform(density_->transform().copy());
         for (auto& s : surfaces_) unionMask_->tree().topologyUnion(s.mask->tree());
@@ -289,7 +302,8 @@ RenderMemory RenderVolume::memory() const
 {
     RenderMemory m;
     m.grid = std::size_t(density_->memUsage());
-    for (const auto& s : surfaces_) m.masks += std::size_t(s.mask->memUsage());
+    for (const auto& s : surfaces_)
+        if (s.mask) m.masks += std::size_t(s.mask->memUsage());
     if (unionMask_ != surfaces_.front().mask) m.masks += std::size_t(unionMask_->memUsage());
     m.masks += occupied_.capacity() * sizeof(CubeBox) + octants_.capacity() * sizeof(LeafOctants);
     m.flatBits = flat_->builtBytes;

@@ -56,6 +56,11 @@ struct BrickRegion {
 
 struct RenderSurface {
     float threshold = 0;
+    // The surface's transverse cubes: held only where they need not follow
+    // the corners (masks read from a converted file) or where it is the one
+    // surface (then also the union). A volume that classified several
+    // surfaces itself holds their union alone (unionMask): the tracer tests
+    // the corners, and a tree per surface would cost memory it never reads.
     openvdb::MaskGrid::Ptr mask;
 };
 
@@ -167,6 +172,10 @@ class RenderVolume {
     std::size_t bytes() const { return memory().total(); }
 
   private:
+    // The surfaces' masks for these thresholds over `cubes`, classified from
+    // the density (so they follow the corners): one mask for one surface,
+    // only the union for several.
+    void classify(const std::vector<float>& thresholds, const openvdb::CoordBBox& cubes);
     void finish(const openvdb::CoordBBox& domain);
 
     openvdb::FloatGrid::Ptr density_;

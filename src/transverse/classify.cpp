@@ -112,35 +112,44 @@ struct BlockValues {
     }
 };
 
-// Marks the transverse cubes of one block for threshold T inside [lo, hi)
-// (block-local cube ranges). Works a row of 9 corners at a time: a cube is
+// Marks the cubes of one block inside [lo, hi) (block-local cube ranges)
+// that are transverse for any of the thresholds Ts (one threshold: its own
+// mask; several: their union). Works a row of 9 corners at a time: a cube is
 // transverse when some but not all of its corners are inside.
-MaskLeaf* classifyBlock(const BlockValues& b, const Coord& o, float T, const int lo[3], const int hi[3])
+MaskLeaf* classifyBlock(const BlockValues& b, const Coord& o, std::span<const float> Ts, const int lo[3],
+                        const int hi[3])
 {
-    std::uint16_t row[kN][kN];  // inside bits of the 9 voxels along x, per [z][y]
-    for (int z = 0; z < kN; ++z)
-        for (int y = 0; y < kN; ++y) {
-            std::uint16_t r = 0;
-            for (int x = 0; x < kN; ++x) r |= std::uint16_t(b.v[z][y][x] > T) << x;
-            row[z][y] = r;
-        }
+    std::uint16_t cubes[kLeafDim][kLeafDim] = {};  // transverse bits along x, per [z][y]
     const std::uint16_t xRange = std::uint16_t(((1u << hi[0]) - 1u) & ~((1u << lo[0]) - 1u));
-    MaskLeaf* leaf = nullptr;
+    bool some = false;
+    for (float T : Ts) {
+        std::uint16_t row[kN][kN];  // inside bits of the 9 voxels along x, per [z][y]
+        for (int z = 0; z < kN; ++z)
+            for (int y = 0; y < kN; ++y) {
+                std::uint16_t r = 0;
+                for (int x = 0; x < kN; ++x) r |= std::uint16_t(b.v[z][y][x] > T) << x;
+                row[z][y] = r;
+            }
+        for (int z = lo[2]; z < hi[2]; ++z)
+            for (int y = lo[1]; y < hi[1]; ++y) {
+                const std::uint16_t all = row[z][y] & row[z][y + 1] & row[z + 1][y] & row[z + 1][y + 1];
+                const std::uint16_t any = row[z][y] | row[z][y + 1] | row[z + 1][y] | row[z + 1][y + 1];
+                // Cube x spans corners x and x+1.
+                const std::uint16_t allIn = all & (all >> 1);
+                const std::uint16_t anyIn = any | (any >> 1);
+                const std::uint16_t t = std::uint16_t(anyIn & ~allIn & xRange);
+                cubes[z][y] |= t;
+                some |= t != 0;
+            }
+    }
+    if (!some) return nullptr;
+    MaskLeaf* leaf = new MaskLeaf(o, false);
     for (int z = lo[2]; z < hi[2]; ++z)
-        for (int y = lo[1]; y < hi[1]; ++y) {
-            const std::uint16_t all = row[z][y] & row[z][y + 1] & row[z + 1][y] & row[z + 1][y + 1];
-            const std::uint16_t any = row[z][y] | row[z][y + 1] | row[z + 1][y] | row[z + 1][y + 1];
-            // Cube x spans corners x and x+1.
-            const std::uint16_t allIn = all & (all >> 1);
-            const std::uint16_t anyIn = any | (any >> 1);
-            std::uint16_t t = std::uint16_t(anyIn & ~allIn & xRange);
-            if (!t) continue;
-            if (!leaf) leaf = new MaskLeaf(o, false);
-            for (; t; t &= std::uint16_t(t - 1)) {
+        for (int y = lo[1]; y < hi[1]; ++y)
+            for (std::uint16_t t = cubes[z][y]; t; t &= std::uint16_t(t - 1)) {
                 const int x = std::countr_zero(t);
                 leaf->setValueOn(MaskLeaf::coordToOffset(o + Coord(x, y, z)));
             }
-        }
     return leaf;
 }
 
@@ -152,21 +161,16 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
     return classifyTransverse(density, thresholds, cubeDomain(density), progress);
 }
 
-std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid& density,
-                                                       std::span<const float> thresholds,
-                                                       const CoordBBox& domain, Progress* progress)
+namespace {
+
+// Into masks[0] the union of the thresholds' transverse cubes (unite), or
+// into masks[s] threshold s's.
+void classifyInto(const openvdb::FloatGrid& density, std::span<const float> thresholds,
+                  const CoordBBox& domain, bool unite, std::vector<openvdb::MaskGrid::Ptr>& masks,
+                  Progress* progress)
 {
-    initOpenVDB();
-    checkSurfaceCount(thresholds.size(), "classify");
     const std::size_t nT = thresholds.size();
-    std::vector<openvdb::MaskGrid::Ptr> masks(nT);
-    for (std::size_t s = 0; s < nT; ++s) {
-        masks[s] = openvdb::MaskGrid::create();
-        masks[s]->setName("transverse");
-        masks[s]->setTransform(density.transform().copy());
-        masks[s]->insertMeta("threshold", openvdb::FloatMetadata(thresholds[s]));
-    }
-    if (domain.empty() || nT == 0) return masks;
+    const std::size_t nMasks = masks.size();
 
     // Blocks are visited by 128^3 region (a lower internal node's extent): a
     // region whose blocks read only constant regions of 128^3 or more (tiles
@@ -179,7 +183,7 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
     const std::size_t regions = std::size_t(ns[0]) * ns[1] * ns[2];
 
     using LeafLists = std::vector<std::vector<MaskLeaf*>>;
-    tbb::enumerable_thread_specific<LeafLists> found([nT] { return LeafLists(nT); });
+    tbb::enumerable_thread_specific<LeafLists> found([nMasks] { return LeafLists(nMasks); });
     tbb::enumerable_thread_specific<openvdb::FloatGrid::ConstAccessor> accessors(
         [&density] { return density.getConstAccessor(); });
 
@@ -201,8 +205,12 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
                     hi[a] = std::min(kLeafDim, domain.max()[a] - o[a] + 1);
                 }
                 if (!values.gather(acc, o, thresholds)) continue;
+                if (unite) {
+                    if (MaskLeaf* leaf = classifyBlock(values, o, thresholds, lo, hi)) out[0].push_back(leaf);
+                    continue;
+                }
                 for (std::size_t t = 0; t < nT; ++t)
-                    if (MaskLeaf* leaf = classifyBlock(values, o, thresholds[t], lo, hi))
+                    if (MaskLeaf* leaf = classifyBlock(values, o, thresholds.subspan(t, 1), lo, hi))
                         out[t].push_back(leaf);
             }
     };
@@ -234,9 +242,46 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
         });
 
     for (auto& lists : found)
-        for (std::size_t s = 0; s < nT; ++s)
+        for (std::size_t s = 0; s < nMasks; ++s)
             for (MaskLeaf* leaf : lists[s]) masks[s]->tree().addLeaf(leaf);
+}
+
+openvdb::MaskGrid::Ptr newMask(const openvdb::FloatGrid& density)
+{
+    openvdb::MaskGrid::Ptr mask = openvdb::MaskGrid::create();
+    mask->setName("transverse");
+    mask->setTransform(density.transform().copy());
+    return mask;
+}
+
+}  // namespace
+
+std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid& density,
+                                                       std::span<const float> thresholds,
+                                                       const CoordBBox& domain, Progress* progress)
+{
+    initOpenVDB();
+    checkSurfaceCount(thresholds.size(), "classify");
+    std::vector<openvdb::MaskGrid::Ptr> masks(thresholds.size());
+    for (std::size_t s = 0; s < masks.size(); ++s) {
+        masks[s] = newMask(density);
+        masks[s]->insertMeta("threshold", openvdb::FloatMetadata(thresholds[s]));
+    }
+    if (!domain.empty() && !thresholds.empty())
+        classifyInto(density, thresholds, domain, false, masks, progress);
     return masks;
+}
+
+openvdb::MaskGrid::Ptr classifyTransverseUnion(const openvdb::FloatGrid& density,
+                                               std::span<const float> thresholds, const CoordBBox& domain,
+                                               Progress* progress)
+{
+    initOpenVDB();
+    checkSurfaceCount(thresholds.size(), "classify");
+    std::vector<openvdb::MaskGrid::Ptr> masks{newMask(density)};
+    if (!domain.empty() && !thresholds.empty())
+        classifyInto(density, thresholds, domain, true, masks, progress);
+    return masks.front();
 }
 
 openvdb::MaskGrid::Ptr classifyTransverse(const openvdb::FloatGrid& density, float threshold)

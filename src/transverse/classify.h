@@ -35,6 +35,16 @@ std::vector<openvdb::MaskGrid::Ptr> classifyTransverse(const openvdb::FloatGrid&
                                                        const openvdb::CoordBBox& cubes,
                                                        Progress* progress = nullptr);
 
+// One mask of the cubes transverse for any of the thresholds (the union of
+// classifyTransverse's masks over `cubes`, in one pass and one tree): what a
+// volume whose surfaces follow their corners keeps (render/render_volume.h),
+// since a mask per surface would cost a tree each (for a brick mostly its
+// top internal node, 0.27 MB) that the tracer never reads. Named
+// "transverse", with no threshold metadata.
+openvdb::MaskGrid::Ptr classifyTransverseUnion(const openvdb::FloatGrid& density,
+                                               std::span<const float> thresholds,
+                                               const openvdb::CoordBBox& cubes, Progress* progress = nullptr);
+
 // The same classification as a dense bit volume over `cubes` (usually
 // cubeDomain(density)): what the flat traversal reads.
 CubeBits toCubeBits(const openvdb::MaskGrid& mask, const openvdb::CoordBBox& cubes);

@@ -80,11 +80,29 @@ TEST(RenderVolume, TransformsFollowTheSpacingAndOrigin)
 
 TEST(RenderVolume, UnionCoversEverySurfaceAndTheFlatBitsAreTheUnion)
 {
-    const RenderVolume vol(rampGrid({20, 6, 4}, {1, 1, 1}), {5.5f, 12.5f, 30000.f});
+    const std::vector<float> Ts = {5.5f, 12.5f, 30000.f};
+    const auto grid = rampGrid({20, 6, 4}, {1, 1, 1});
+    const RenderVolume vol(grid, Ts);
     ASSERT_EQ(vol.surfaceCount(), 3u);
-    std::uint64_t sum = 0;
-    for (const auto& s : vol.surfaces()) sum += s.mask->activeVoxelCount();
-    EXPECT_GT(sum, 0u);
+    // Classified from the density, several surfaces keep their union alone.
+    for (const auto& s : vol.surfaces()) EXPECT_EQ(s.mask, nullptr);
+    EXPECT_TRUE(vol.masksFollowCorners());
+    std::size_t perSurface = std::size_t(vol.unionMask().memUsage());
+    for (const auto& m : classifyTransverse(*grid, Ts)) perSurface += std::size_t(m->memUsage());
+    EXPECT_LT(vol.memory().masks, perSurface);
+    EXPECT_GT(vol.unionMask().activeVoxelCount(), 0u);
+    auto acc = grid->getConstAccessor();
+    const auto straddlesAny = [&](int x, int y, int z) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int b = 0; b < 8; ++b) {
+            const float v = acc.getValue(openvdb::Coord(x + (b & 1), y + ((b >> 1) & 1), z + ((b >> 2) & 1)));
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+        bool any = false;
+        for (float T : Ts) any |= hi > T && lo <= T;
+        return any;
+    };
     const CubeBits& bits = vol.flatBits();
     EXPECT_EQ(vol.memory().flatBits, bits.bytes());
     EXPECT_EQ(bits.bytes(), vol.flatBitsBytes());
@@ -96,8 +114,7 @@ TEST(RenderVolume, UnionCoversEverySurfaceAndTheFlatBitsAreTheUnion)
     for (int z = domain.lo[2]; z <= domain.hi[2]; ++z)
         for (int y = domain.lo[1]; y <= domain.hi[1]; ++y)
             for (int x = domain.lo[0]; x <= domain.hi[0]; ++x) {
-                bool any = false;
-                for (const auto& s : vol.surfaces()) any |= s.mask->tree().isValueOn(openvdb::Coord(x, y, z));
+                const bool any = straddlesAny(x, y, z);
                 ASSERT_EQ(vol.unionMask().tree().isValueOn(openvdb::Coord(x, y, z)), any);
                 if (box.contains({x, y, z}))
                     ASSERT_EQ(bits.test(x, y, z), any);
@@ -281,9 +298,10 @@ TEST(RenderVolume, TheDenseCopyYardstickCastsTheTreesBuffersAndImages)
     }
 }
 
-// The tracer tests a cube's corners instead of each surface's mask when the
-// masks follow the corner rule; they must then agree on every cube it can
-// report (the union's), read here straight from the grid, a brick's included.
+// A volume that classifies its surfaces holds their union alone and the
+// tracer tests a cube's corners for each surface: the union must then hold
+// exactly the cubes whose corners straddle some threshold, read here
+// straight from the grid, a brick's included.
 TEST(RenderVolume, ClassifiedMasksHoldExactlyTheCubesWhoseCornersStraddle)
 {
     const auto grid = makeDensityGrid(generate(parseGeneratorSpec("noise:res=40,seed=7,octaves=3")));
@@ -295,26 +313,35 @@ TEST(RenderVolume, ClassifiedMasksHoldExactlyTheCubesWhoseCornersStraddle)
     const RenderVolume brick(grid, Ts, region);
     for (const RenderVolume* vol : {&whole, &brick}) {
         ASSERT_TRUE(vol->masksFollowCorners());
+        // The cubes classified: the whole box, or a brick's own and one ghost
+        // cube around them.
+        CubeBox box = vol->cubeBox();
+        if (vol->isBrick())
+            for (int a = 0; a < 3; ++a) {
+                box.lo[a] = std::max(box.lo[a], region.owned.lo[a] - 1);
+                box.hi[a] = std::min(box.hi[a], region.owned.hi[a] + 1);
+            }
         auto acc = grid->getConstAccessor();
         std::size_t checked = 0, onSome = 0;
-        for (auto it = vol->unionMask().tree().cbeginValueOn(); it; ++it) {
-            ASSERT_TRUE(it.isVoxelValue());
-            const openvdb::Coord c = it.getCoord();
-            float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-            for (int b = 0; b < 8; ++b) {
-                const float v = acc.getValue(c + openvdb::Coord(b & 1, (b >> 1) & 1, (b >> 2) & 1));
-                lo = std::min(lo, v);
-                hi = std::max(hi, v);
-            }
-            for (std::size_t s = 0; s < Ts.size(); ++s) {
-                const bool straddles = hi > Ts[s] && lo <= Ts[s];
-                ASSERT_EQ(vol->surfaces()[s].mask->tree().isValueOn(c), straddles) << c << " surface " << s;
-                onSome += straddles;
-            }
-            ++checked;
-        }
-        EXPECT_GT(checked, 1000u);
-        EXPECT_GE(onSome, checked);
+        for (int z = box.lo[2]; z <= box.hi[2]; ++z)
+            for (int y = box.lo[1]; y <= box.hi[1]; ++y)
+                for (int x = box.lo[0]; x <= box.hi[0]; ++x) {
+                    const openvdb::Coord c(x, y, z);
+                    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+                    for (int b = 0; b < 8; ++b) {
+                        const float v = acc.getValue(c + openvdb::Coord(b & 1, (b >> 1) & 1, (b >> 2) & 1));
+                        lo = std::min(lo, v);
+                        hi = std::max(hi, v);
+                    }
+                    bool straddles = false;
+                    for (float T : Ts) straddles |= hi > T && lo <= T;
+                    ASSERT_EQ(vol->unionMask().tree().isValueOn(c), straddles) << c;
+                    onSome += straddles;
+                    ++checked;
+                }
+        EXPECT_GT(checked, 10000u);
+        EXPECT_GT(onSome, 1000u);
+        EXPECT_EQ(std::uint64_t(onSome), vol->unionMask().activeVoxelCount()) << "nothing outside the box";
     }
 }
 

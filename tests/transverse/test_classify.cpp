@@ -202,6 +202,35 @@ TEST(Classify, SeveralThresholdsInOnePassEqualOneByOne)
     }
 }
 
+// The union in one mask: every cube that straddles some threshold, over the
+// whole domain and over a box of it (a brick's), on a dense volume with many
+// voxels equal to a threshold and on a sparse one with tiles.
+TEST(Classify, UnionOfSeveralThresholdsIsTheUnionOfTheirBruteForceSets)
+{
+    const std::vector<float> Ts = {0.5f, 1.f, 3.f, 2.f};
+    const auto dense = makeDensityGrid(randomVolume({30, 21, 12}, 5, 5));
+    auto sparse = openvdb::FloatGrid::create(0.f);
+    sparse->tree().addTile(1, Coord(16, 16, 16), 2.f, true);
+    sparse->tree().addTile(2, Coord(128, 0, 0), 1.f, true);
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<int> pos(0, 150), val(0, 4);
+    for (int n = 0; n < 600; ++n)
+        sparse->tree().setValueOn(Coord(pos(rng), pos(rng) / 4, pos(rng) / 4), float(val(rng)));
+    for (const openvdb::FloatGrid* g : {dense.get(), sparse.get()}) {
+        std::set<Coord> want;
+        for (float T : Ts) want.merge(bruteForce(*g, T));
+        const auto all = classifyTransverseUnion(*g, Ts, cubeDomain(*g));
+        EXPECT_EQ(activeSet(*all), want);
+        EXPECT_EQ(all->getName(), "transverse");
+        const CoordBBox box(Coord(3, 2, 1), Coord(19, 11, 9));
+        std::set<Coord> inBox;
+        for (const Coord& c : want)
+            if (box.isInside(c)) inBox.insert(c);
+        EXPECT_EQ(activeSet(*classifyTransverseUnion(*g, Ts, box)), inBox);
+        EXPECT_FALSE(inBox.empty());
+    }
+}
+
 TEST(Classify, CubeBitsEqualMask)
 {
     const DenseVolume v = randomVolume({70, 9, 13}, 3, 3);
