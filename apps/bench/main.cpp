@@ -80,6 +80,11 @@ int main(int argc, char** argv)
             "--balance", opt.balance,
             "What the bricks share evenly: 'work' (transverse cubes) or 'memory' (the density's leaves)")
         ->check(CLI::IsMember({"work", "memory"}));
+    subs.back()
+        ->add_option("--bricks", opt.bricks,
+                     "How the volume is cut: 'grid' (the bricks with the smallest cut faces) or 'slab' "
+                     "(along one axis)")
+        ->check(CLI::IsMember({"grid", "slab"}));
     CLI::App* all = app.add_subcommand("all", "Every suite in turn");
     // Under mpirun the ranks run the distributed suite together; rank 0 prints.
     std::unique_ptr<MpiSession> mpi;

@@ -156,25 +156,28 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
 // is refused before anything is read.
 int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::string& output,
                       const std::string& depth, const std::string& saveBuffer, bool quiet,
-                      BrickBalance balance)
+                      BrickBalance balance, BrickShape shape)
 {
     const auto t0 = Clock::now();
     agree(mpi, scene.effects.capColor != EffectsSpec::CapColor::Density,
           "density-coloured caps read the whole volume at each cap; under mpirun caps take the surface "
           "colour (effects.capColor \"surface\"), or render in one process");
-    const DistributedCast d = castDistributed(mpi, scene, !quiet, balance);
+    const DistributedCast d = castDistributed(mpi, scene, !quiet, balance, shape);
     const double tAll = secondsSince(t0);
     if (mpi.rank() != 0) return 0;
     if (!quiet) {
-        std::printf("ranks      %-4s %-13s %9s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes",
+        std::printf("ranks      %-4s %-27s %11s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes",
                     "voxels", "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent",
                     "peak RSS");
-        for (const RankReport& r : d.reports)
-            std::printf("ranks      %-4d %5d..%-6d %9s %8.3f %8.3f %9.3f %8.3f %8.3f %11s %10s %9s\n", r.rank,
-                        r.owned.lo[std::size_t(d.plan.axis)], r.owned.hi[std::size_t(d.plan.axis)],
-                        withCommas(r.voxelsHeld).c_str(), r.open, r.cast, r.exchange, r.merge, r.gather,
+        for (const RankReport& r : d.reports) {
+            char box[64];
+            std::snprintf(box, sizeof box, "%d,%d,%d..%d,%d,%d", r.owned.lo[0], r.owned.lo[1], r.owned.lo[2],
+                          r.owned.hi[0], r.owned.hi[1], r.owned.hi[2]);
+            std::printf("ranks      %-4d %-27s %11s %8.3f %8.3f %9.3f %8.3f %8.3f %11s %10s %9s\n", r.rank,
+                        box, withCommas(r.voxelsHeld).c_str(), r.open, r.cast, r.exchange, r.merge, r.gather,
                         withCommas(r.hits).c_str(), megabytes(r.bytesSent).c_str(),
                         megabytes(r.peakRssBytes).c_str());
+        }
     }
     double tOpen = 0;
     for (const RankReport& r : d.reports) tOpen = std::max(tOpen, r.open);
@@ -315,6 +318,12 @@ int main(int argc, char** argv)
                    "Under mpirun: what the bricks share evenly, 'work' (the transverse cubes a cast walks) "
                    "or 'memory' (the density's leaves a rank holds)")
         ->check(CLI::IsMember({"work", "memory"}));
+    std::string bricks = "grid";
+    app.add_option("--bricks", bricks,
+                   "Under mpirun: how the volume is cut into one brick a rank, 'grid' (the bricks whose cut "
+                   "faces are smallest, so the fewest ghost voxels) or 'slab' (along one axis: z for a dense "
+                   "file)")
+        ->check(CLI::IsMember({"grid", "slab"}));
     // Under mpirun every rank parses the same arguments; MPI starts first so
     // that a rank's failure can reach the others.
     std::unique_ptr<MpiSession> mpi;
@@ -358,7 +367,7 @@ int main(int argc, char** argv)
                   "--samples dense need one process");
             if (saveBuffer.empty()) saveBuffer = scene.output.buffer;
             return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet,
-                                     parseBrickBalance(balance));
+                                     parseBrickBalance(balance), parseBrickShape(bricks));
         }
         const PreparedScene prepared = withSamples(prepareScene(scene), samples);
         const RenderVolume& vol = *prepared.volume;

@@ -59,127 +59,24 @@ std::shared_ptr<const RenderVolume> clippedBrick(const RenderVolume& whole, cons
     return std::make_shared<const RenderVolume>(g, Ts, BrickRegion{domain, owned});
 }
 
-// n bricks as nx x ny x nz: the factorisation whose cut faces are smallest
-// (the fewest ghost voxels), given the cube box's extents.
-std::array<int, 3> gridShape(const CubeBox& cubes, int n)
-{
-    std::array<double, 3> e{};
-    for (int a = 0; a < 3; ++a)
-        e[std::size_t(a)] = double(cubes.hi[std::size_t(a)] - cubes.lo[std::size_t(a)] + 1);
-    std::array<int, 3> best{n, 1, 1};
-    double bestFaces = std::numeric_limits<double>::infinity();
-    for (int x = 1; x <= n; ++x)
-        for (int y = 1; x * y <= n; ++y) {
-            if (n % (x * y)) continue;
-            const int z = n / (x * y);
-            const double faces = (x - 1) * e[1] * e[2] + (y - 1) * e[0] * e[2] + (z - 1) * e[0] * e[1];
-            if (faces < bestFaces) {
-                bestFaces = faces;
-                best = {x, y, z};
-            }
-        }
-    return best;
-}
-
-// Brick `at` of a grid whose axis a is cut by plans[a]: its cubes, and the
-// voxels it reads (each axis's slab's, so its ghosts on every cut face).
-void gridBrick(const std::array<BrickPlan, 3>& plans, const std::array<int, 3>& at, const CubeBox& cubes,
-               const openvdb::CoordBBox& domain, CubeBox& owned, openvdb::CoordBBox& voxels)
-{
-    owned = cubes;
-    voxels = domain;
-    for (int a = 0; a < 3; ++a) {
-        const auto i = std::size_t(a);
-        const CubeBox slabCubes = plans[i].owned(at[i], cubes);
-        owned.lo[i] = slabCubes.lo[i];
-        owned.hi[i] = slabCubes.hi[i];
-        const openvdb::CoordBBox slabVoxels = plans[i].voxels(at[i], domain);
-        if (slabVoxels.empty()) {
-            voxels = openvdb::CoordBBox();
-            return;
-        }
-        voxels.min()[a] = slabVoxels.min()[a];
-        voxels.max()[a] = slabVoxels.max()[a];
-    }
-}
-
-// The bricks' memory along one axis and as a grid (the second table).
-std::vector<Table> runBricksShapes(const BenchOptions& opt, const std::vector<BenchDataset>& sets)
-{
-    Table t;
-    t.name = "bricks_shapes";
-    t.title = "Memory of bricks along one axis against a grid of bricks (each axis balanced by memory)";
-    t.columns = {"dataset", "bricks", "shape", "largest brick memory", "largest / (1/N)", "bricks' memory"};
-    const std::vector<int> counts = opt.quick ? std::vector<int>{2, 4} : std::vector<int>{4, 8};
-    for (const BenchDataset& d : sets) {
-        const RenderVolume& whole = *d.volume;
-        const CubeBox cubes = whole.cubeBox();
-        const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
-        std::vector<float> Ts;
-        for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
-        std::array<std::vector<std::uint64_t>, 3> weights;
-        for (int a = 0; a < 3; ++a)
-            weights[std::size_t(a)] = layerWeights(whole, cubes, a, BrickBalance::Memory);
-        const double wholeBytes = double(std::max<std::size_t>(1, dataBytes(whole)));
-        for (int n : counts) {
-            std::array<int, 3> slab{1, 1, 1};
-            slab[std::size_t(longestAxis(cubes))] = n;
-            const std::array<int, 3> grid = gridShape(cubes, n);
-            std::vector<std::array<int, 3>> shapes{slab};
-            if (grid != slab) shapes.push_back(grid);
-            for (const std::array<int, 3>& shape : shapes) {
-                opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks as " +
-                        std::to_string(shape[0]) + "x" + std::to_string(shape[1]) + "x" +
-                        std::to_string(shape[2]));
-                std::array<BrickPlan, 3> plans;
-                for (int a = 0; a < 3; ++a)
-                    plans[std::size_t(a)] =
-                        balancedBricks(cubes, a, weights[std::size_t(a)], shape[std::size_t(a)]);
-                std::size_t largest = 0, held = 0;
-                for (int k = 0; k < shape[2]; ++k)
-                    for (int j = 0; j < shape[1]; ++j)
-                        for (int i = 0; i < shape[0]; ++i) {
-                            CubeBox owned;
-                            openvdb::CoordBBox voxels;
-                            gridBrick(plans, {i, j, k}, cubes, domain, owned, voxels);
-                            const std::size_t bytes =
-                                dataBytes(*clippedBrick(whole, Ts, domain, voxels, owned));
-                            largest = std::max(largest, bytes);
-                            held += bytes;
-                        }
-                t.add({d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
-                       Cell::integer(n),
-                       std::to_string(shape[0]) + "×" + std::to_string(shape[1]) + "×" +
-                           std::to_string(shape[2]),
-                       Cell::percent(double(largest) / wholeBytes),
-                       Cell::number(double(largest) * n / wholeBytes),
-                       Cell::number(double(held) / wholeBytes)});
-            }
-        }
-    }
-    t.notes = {
-        "Memory only: each brick's density grid and masks, read as the readers read a brick (its cubes, "
-        "normals and ghosts, widened to leaf faces), against the whole volume's. shape: bricks along x × y × "
-        "z; "
-        "the slab is the bricks table's (N along the longest axis), the grid the factorisation of N with the "
-        "smallest cut faces. Every axis is cut by balancedBricks on that axis's memory weights "
-        "(mid-leaf). The cast and merge over a grid of bricks are not built yet (brick_plan.h plans slabs): "
-        "this measures what such bricks would hold."};
-    return {t};
-}
-
 }  // namespace
 
 std::vector<Table> runBricks(const BenchOptions& opt)
 {
     const int repeats = opt.quick ? 3 : opt.repeats;
     const int size = opt.quick ? 64 : 512;
-    const std::vector<int> counts = opt.quick ? std::vector<int>{1, 2, 3} : std::vector<int>{1, 2, 4, 8};
-    std::vector<std::pair<int, BrickBalance>> plans;
+    const std::vector<int> counts = opt.quick ? std::vector<int>{1, 2, 3, 4} : std::vector<int>{1, 2, 4, 8};
+    struct Layout {
+        int n;
+        BrickShape shape;
+        BrickBalance balance;
+    };
+    std::vector<Layout> layouts;
     for (int n : counts)
-        for (BrickBalance b : {BrickBalance::Work, BrickBalance::Memory})
-            if (n > 1 || b == BrickBalance::Work)
-                plans.emplace_back(n, b);  // one brick is the whole either way
+        for (BrickShape shape : {BrickShape::Slab, BrickShape::Grid})
+            for (BrickBalance b : {BrickBalance::Work, BrickBalance::Memory})
+                if (n > 1 || (b == BrickBalance::Work && shape == BrickShape::Slab))
+                    layouts.push_back({n, shape, b});  // one brick is the whole either way
     std::vector<BenchDataset> sets;
     if (opt.quick) {
         for (const char* spec : {"torus:res=48", "nested:res=40"}) sets.push_back(generatedDataset(spec));
@@ -206,11 +103,22 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     t.name = "bricks";
     t.title = "The cast over N bricks, measured brick by brick in one process (" + std::to_string(size) +
               "², linear finder, every hit), and the model of N nodes";
-    t.columns = {"dataset",         "bricks",           "balance",
-                 "whole ms",        "slowest brick ms", "bricks' sum ms",
-                 "merge ms",        "sent bytes/pixel", "largest brick memory",
-                 "largest / (1/N)", "bricks' memory",   "largest flat bits / whole's",
-                 "model ms",        "model speed-up",   "identical"};
+    t.columns = {"dataset",
+                 "bricks",
+                 "shape",
+                 "balance",
+                 "whole ms",
+                 "slowest brick ms",
+                 "bricks' sum ms",
+                 "merge ms",
+                 "sent bytes/pixel",
+                 "largest brick memory",
+                 "largest / (1/N)",
+                 "bricks' memory",
+                 "largest flat bits / whole's",
+                 "model ms",
+                 "model speed-up",
+                 "identical"};
     for (const BenchDataset& d : sets) {
         const RenderVolume& whole = *d.volume;
         const Camera cam = d.camera(size);
@@ -218,17 +126,24 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         const HitBuffer reference = castBuffer(whole, cam, o);
         const CubeBox cubes = whole.cubeBox();
         const openvdb::CoordBBox domain = whole.density().evalActiveVoxelBoundingBox();
-        const int axis = longestAxis(cubes);
         std::vector<float> Ts;
         for (const RenderSurface& s : whole.surfaces()) Ts.push_back(s.threshold);
-        const auto order = brickOrder(whole, cam, axis, 0, cam.height);
-        const std::vector<std::uint64_t> weights[2] = {
-            layerWeights(whole, cubes, axis, BrickBalance::Work),
-            layerWeights(whole, cubes, axis, BrickBalance::Memory)};
-        for (const auto& [n, balance] : plans) {
-            opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks by " +
+        const auto signs = raySigns(whole, cam, 0, cam.height);
+        std::array<std::vector<std::uint64_t>, 3> weights[2];  // [memory][axis]
+        for (int a = 0; a < 3; ++a)
+            for (BrickBalance b : {BrickBalance::Work, BrickBalance::Memory})
+                weights[b == BrickBalance::Memory][std::size_t(a)] = layerWeights(whole, cubes, a, b);
+        for (const auto& [n, shape, balance] : layouts) {
+            std::array<int, 3> slab{1, 1, 1};
+            slab[std::size_t(longestAxis(cubes))] = n;
+            const std::array<int, 3> grid = shape == BrickShape::Grid ? gridShape(cubes, n) : slab;
+            const std::string shapeText =
+                std::to_string(grid[0]) + "×" + std::to_string(grid[1]) + "×" + std::to_string(grid[2]);
+            // A grid that is the slab (a prime n) was measured as the slab.
+            if (shape == BrickShape::Grid && grid == slab) continue;
+            opt.say("bricks: " + d.name + ", " + std::to_string(n) + " bricks as " + shapeText + " by " +
                     brickBalanceName(balance));
-            const BrickPlan plan = balancedBricks(cubes, axis, weights[balance == BrickBalance::Memory], n);
+            const BrickPlan plan = balancedBricks(cubes, weights[balance == BrickBalance::Memory], grid);
             std::vector<std::shared_ptr<const RenderVolume>> bricks;
             std::size_t largest = 0, held = 0, largestBits = 0;
             for (int b = 0; b < n; ++b) {
@@ -238,6 +153,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
                 held += dataBytes(*bricks.back());
                 largestBits = std::max(largestBits, bricks.back()->flatBitsBytes());
             }
+            const auto orders = brickOrders(plan);
             std::vector<HitBuffer> parts(static_cast<std::size_t>(n));
             std::vector<std::function<void()>> fns{[&] { castBuffer(whole, cam, o); }};
             for (int b = 0; b < n; ++b)
@@ -246,7 +162,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
             const std::vector<Timing> tm = timeSideBySide(repeats, fns);
             HitBuffer merged;
             const Timing merge =
-                timeRepeats(repeats, [&] { merged = mergeBricks(parts, order, o.maxHitsPerRay); });
+                timeRepeats(repeats, [&] { merged = mergeBricks(parts, signs, orders, o.maxHitsPerRay); });
             double slowest = 0, sum = 0;
             std::size_t sentMax = 0;
             for (int b = 0; b < n; ++b) {
@@ -263,10 +179,10 @@ std::vector<Table> runBricks(const BenchOptions& opt)
             const double wholeBytes = double(std::max<std::size_t>(1, dataBytes(whole)));
             t.add(
                 {d.name + (d.real || d.source == "createLevelSetSphere" ? "" : " (stand-in)"),
-                 Cell::integer(n), brickBalanceName(balance), Cell::ms(tm[0]), Cell::number(slowest * 1e3),
-                 Cell::number(sum * 1e3), Cell::ms(merge), Cell::number(double(sentMax) / pixels),
-                 Cell::percent(double(largest) / wholeBytes), Cell::number(double(largest) * n / wholeBytes),
-                 Cell::number(double(held) / wholeBytes),
+                 Cell::integer(n), shapeText, brickBalanceName(balance), Cell::ms(tm[0]),
+                 Cell::number(slowest * 1e3), Cell::number(sum * 1e3), Cell::ms(merge),
+                 Cell::number(double(sentMax) / pixels), Cell::percent(double(largest) / wholeBytes),
+                 Cell::number(double(largest) * n / wholeBytes), Cell::number(double(held) / wholeBytes),
                  Cell::number(double(largestBits) / double(std::max<std::size_t>(1, whole.flatBitsBytes()))),
                  Cell::number(model * 1e3), Cell::number(tm[0].median / model),
                  bitwiseEqual(merged, reference) ? "yes" : "NO"});
@@ -274,7 +190,10 @@ std::vector<Table> runBricks(const BenchOptions& opt)
     }
     t.notes = {
         "Each brick is cast alone with every core of this machine, as one node of N would; the whole "
-        "volume's cast is timed in the same rounds. model ms = slowest brick + (its bytes sent + its "
+        "volume's cast is timed in the same rounds. shape: bricks along x × y × z, the slab along the "
+        "longest axis or the grid with the smallest cut faces (distrib/brick_plan.h: gridShape; a grid "
+        "that is the slab is not repeated), each cut axis balanced on its own layer weights. model ms = "
+        "slowest brick + (its bytes sent + its "
         "share of the gather) / 12.5 GB/s (a 100 Gb/s link, assumed) + merge / N. balance: what the "
         "plan shares evenly (distrib/brick_plan.h: work, the transverse cubes; memory, the density's "
         "leaves). largest brick memory: its density grid and masks against the whole volume's (the flat "
@@ -284,9 +203,7 @@ std::vector<Table> runBricks(const BenchOptions& opt)
         "whole's: the flat traversal's bit volume of the largest brick against the whole volume's, the "
         "size each would take (each covers its own transverse cubes' box). identical: the merged "
         "buffer equals the whole volume's, bit for bit."};
-    std::vector<Table> out{t};
-    for (Table& s : runBricksShapes(opt, sets)) out.push_back(std::move(s));
-    return out;
+    return {t};
 }
 
 }  // namespace isocut

@@ -46,6 +46,7 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
     const int repeats = opt.quick ? 2 : opt.repeats;
     const int size = opt.quick ? 96 : 512;
     const BrickBalance balance = parseBrickBalance(opt.balance);
+    const BrickShape shape = parseBrickShape(opt.bricks);
     std::vector<std::pair<std::string, Scene>> scenes;
     for (const auto& p : opt.scenes)
         scenes.emplace_back(p.filename().string(), loadScene(p, std::filesystem::current_path()));
@@ -59,8 +60,8 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
     t.name = "distributed";
     t.title = "mpirun -np " + std::to_string(mpi.size()) +
               ": the cast over the ranks against one process on rank 0 (" + std::to_string(size) +
-              "², every hit, bricks by " + brickBalanceName(balance) + "; median of " +
-              std::to_string(repeats) + " interleaved rounds)";
+              "², every hit, bricks as a " + brickShapeName(shape) + " by " + brickBalanceName(balance) +
+              "; median of " + std::to_string(repeats) + " interleaved rounds)";
     t.columns = {"scene",       "ranks",    "threads a rank", "one process ms",
                  "ranks ms",    "speed-up", "open ms",        "cast ms",
                  "exchange ms", "merge ms", "gather ms",      "sent bytes/pixel",
@@ -76,7 +77,7 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
         bool identical = true;
         for (int round = 0; round <= repeats; ++round) {  // round 0 warms up
             mpi.idleBarrier();
-            const DistributedCast d = castDistributed(mpi, scene, false, balance);
+            const DistributedCast d = castDistributed(mpi, scene, false, balance, shape);
             mpi.idleBarrier();
             double tOne = 0;
             HitBuffer reference;

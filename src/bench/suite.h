@@ -44,6 +44,7 @@ struct BenchOptions {
     MpiSession* mpi = nullptr;
     std::vector<std::filesystem::path> scenes;
     std::string balance = "work";  // what its bricks share (distrib/brick_plan.h: work or memory)
+    std::string bricks = "grid";   // how they are laid out (grid or slab)
     // A line of what is being measured now, for the terminal (may be empty).
     std::function<void(const std::string&)> status;
 

@@ -55,22 +55,23 @@ void copyHit(HitChannels& to, std::size_t i, const HitChannels& from, std::size_
 
 }  // namespace
 
-std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0,
-                                    int y1)
+std::vector<std::uint8_t> raySigns(const RenderVolume& volume, const Camera& camera, int y0, int y1)
 {
     const RayGenerator gen(camera);
     const int w = camera.width;
-    std::vector<std::int8_t> order(std::size_t(w) * std::size_t(std::max(0, y1 - y0)));
+    std::vector<std::uint8_t> signs(std::size_t(w) * std::size_t(std::max(0, y1 - y0)));
     tbb::parallel_for(y0, y1, [&](int y) {
         for (int x = 0; x < w; ++x) {
             const IndexRay r = indexRay(gen.pixelRay(x, y), volume.worldToIndex());
-            order[std::size_t(y - y0) * std::size_t(w) + std::size_t(x)] = r.dir[axis] < 0 ? -1 : 1;
+            signs[std::size_t(y - y0) * std::size_t(w) + std::size_t(x)] =
+                std::uint8_t((r.dir[0] < 0 ? 1 : 0) | (r.dir[1] < 0 ? 2 : 0) | (r.dir[2] < 0 ? 4 : 0));
         }
     });
-    return order;
+    return signs;
 }
 
-HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int8_t> order, int maxHitsPerRay)
+HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::uint8_t> signs,
+                      const std::array<std::vector<int>, 8>& orders, int maxHitsPerRay)
 {
     if (parts.empty()) throw Error("brick merge: no parts");
     const HitBuffer& first = parts.front();
@@ -78,10 +79,14 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
         if (p.width() != first.width() || p.height() != first.height() || !(p.layout() == first.layout()))
             throw Error("brick merge: the bricks' buffers differ in size or channels");
     const std::size_t pixels = first.pixelCount();
-    if (order.size() != pixels)
-        throw Error("brick merge: " + std::to_string(order.size()) + " ray orders for " +
+    if (signs.size() != pixels)
+        throw Error("brick merge: " + std::to_string(signs.size()) + " ray directions for " +
                     std::to_string(pixels) + " pixels");
     const int n = int(parts.size());
+    for (const std::vector<int>& o : orders)
+        if (o.size() != parts.size())
+            throw Error("brick merge: " + std::to_string(parts.size()) + " parts for a plan of " +
+                        std::to_string(o.size()) + " bricks");
     const std::uint32_t cap = maxHitsPerRay > 0 ? std::uint32_t(maxHitsPerRay) : 0;
     if (n == 1) {  // one brick (one rank): its buffer is the merge, unless the cap cuts it
         bool fits = true;
@@ -132,8 +137,7 @@ HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int
                 continue;
             }
             refs.clear();
-            for (int k = 0; k < n; ++k) {
-                const int b = order[p] < 0 ? n - 1 - k : k;  // the order the ray meets the bricks
+            for (int b : orders[signs[p] & 7u]) {  // in the order the ray meets the bricks
                 const HitBuffer& part = parts[std::size_t(b)];
                 for (HitOffset i = part.begin(p), e = part.end(p); i != e; ++i)
                     refs.push_back({part.depth()[i], b, i});

@@ -6,7 +6,7 @@
 // buffer: one process receives a ray's hits in traversal order and keeps them
 // stably sorted by depth (hitbuffer/hit_buffer_builder.h). Each brick
 // receives the subsequence of its own cubes; along a ray the bricks come in
-// the order brickOrder gives (slabs are convex, a ray crosses each once), so
+// the order brickOrders gives (bricks are convex, a ray crosses each once), so
 // the traversal order is the concatenation in that order, and the stable
 // sort of that concatenation is a merge of the sorted parts by depth with
 // equal depths taken from the earlier brick first.
@@ -17,6 +17,7 @@
 
 #include "hitbuffer/hit_buffer.h"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,17 +27,17 @@ namespace isocut {
 class Camera;
 class RenderVolume;
 
-// Per pixel of rows y0 .. y1 - 1 (row-major), the order in which its ray
-// meets slabs along axis: +1 ascending brick index, -1 descending. The ray is
-// the camera's through the pixel centre, in the volume's index space (the
-// traversal's own rays).
-std::vector<std::int8_t> brickOrder(const RenderVolume& volume, const Camera& camera, int axis, int y0,
-                                    int y1);
+// Per pixel of rows y0 .. y1 - 1 (row-major), the sign pattern of its ray's
+// direction: bit a set where the component on axis a is negative (the index
+// into brickOrders, distrib/brick_plan.h). The ray is the camera's through
+// the pixel centre, in the volume's index space (the traversal's own rays).
+std::vector<std::uint8_t> raySigns(const RenderVolume& volume, const Camera& camera, int y0, int y1);
 
-// parts[b]: brick b's buffer of the same pixels (same size and layout).
-// Throws isocut::Error when they differ.
-HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::int8_t> order,
-                      int maxHitsPerRay);
+// parts[b]: brick b's buffer of the same pixels (same size and layout);
+// signs: per pixel, raySigns; orders: brickOrders of the plan the parts were
+// cast over. Throws isocut::Error when they differ.
+HitBuffer mergeBricks(std::span<const HitBuffer> parts, std::span<const std::uint8_t> signs,
+                      const std::array<std::vector<int>, 8>& orders, int maxHitsPerRay);
 
 // Rows y0 .. y1 - 1 of a buffer, as a buffer of width x (y1 - y0).
 HitBuffer bufferRows(const HitBuffer& buffer, int y0, int y1);

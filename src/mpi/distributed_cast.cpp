@@ -199,7 +199,8 @@ void agree(const MpiSession& s, bool ok, const std::string& message)
     throw Error(out);
 }
 
-DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool progress, BrickBalance balance)
+DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool progress, BrickBalance balance,
+                                BrickShape shape)
 {
     const int N = s.size(), me = s.rank();
     const auto say = [&](const char* fmt, auto... args) {
@@ -217,6 +218,16 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     const CubeBox cubes = toCubeBox(cubesOf(domain));
     if (cubes.empty()) agree(s, false, "the volume has no cubes (fewer than 2 voxels along an axis)");
     const int axis = together(s, [&] { return splitAxis(scene, cubes); });
+    std::array<int, 3> grid{1, 1, 1};
+    if (shape == BrickShape::Grid)
+        grid = gridShape(cubes, N);
+    else
+        grid[std::size_t(axis)] = N;
+    const auto boxText = [](const CubeBox& b) {
+        return "(" + std::to_string(b.lo[0]) + "," + std::to_string(b.lo[1]) + "," + std::to_string(b.lo[2]) +
+               ")..(" + std::to_string(b.hi[0]) + "," + std::to_string(b.hi[1]) + "," +
+               std::to_string(b.hi[2]) + ")";
+    };
     // Collective (together agrees on a failure): every rank takes part, the
     // ranks whose brick is already read (kept) too. Only some of them calling
     // it left the others waiting for ever once a balanced plan kept one
@@ -228,19 +239,24 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
                 return prepareBrickScene(scene, BrickRegion{domain, plan.owned(me, cubes)},
                                          plan.voxels(me, domain));
             } catch (const std::exception& e) {
-                const CubeBox own = plan.owned(me, cubes);
-                throw Error("cannot read its brick (cubes " + std::to_string(own.lo[std::size_t(axis)]) +
-                            ".." + std::to_string(own.hi[std::size_t(axis)]) + " along " + "xyz"[axis] +
+                throw Error("cannot read its brick (cubes " + boxText(plan.owned(me, cubes)) +
                             "): " + failureMessage(e));
             }
         });
     };
-    BrickPlan plan = evenBricks(cubes, axis, N);
+    BrickPlan plan = evenBricks(cubes, grid);
     PreparedScene prepared = open(plan, PreparedScene{});
     if (N > 1) {
-        std::vector<std::uint64_t> w = layerWeights(*prepared.volume, cubes, axis, balance), all(w.size(), 0);
-        MPI_Allreduce(w.data(), all.data(), int(w.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
-        const BrickPlan balanced = balancedBricks(cubes, axis, all, N);
+        // Each cut axis's weights over every brick: the whole volume's.
+        std::array<std::vector<std::uint64_t>, 3> all;
+        for (int a = 0; a < 3; ++a) {
+            if (grid[std::size_t(a)] == 1) continue;
+            const std::vector<std::uint64_t> w = layerWeights(*prepared.volume, cubes, a, balance);
+            all[std::size_t(a)].assign(w.size(), 0);
+            MPI_Allreduce(w.data(), all[std::size_t(a)].data(), int(w.size()), MPI_UINT64_T, MPI_SUM,
+                          MPI_COMM_WORLD);
+        }
+        const BrickPlan balanced = balancedBricks(cubes, all, grid);
         const bool same = balanced.owned(me, cubes).lo == plan.owned(me, cubes).lo &&
                           balanced.owned(me, cubes).hi == plan.owned(me, cubes).hi;
         plan = balanced;
@@ -257,8 +273,13 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     rep.owned = plan.owned(me, cubes);
     rep.voxelsHeld = prepared.volume->density().activeVoxelCount();
     rep.open = since(t);
-    say("bricks     %d along %c by %s, cuts", N, "xyz"[axis], brickBalanceName(balance));
-    for (int c : plan.cuts) say(" %d", c);
+    say("bricks     %d as %dx%dx%d by %s, cuts", N, grid[0], grid[1], grid[2], brickBalanceName(balance));
+    for (int a = 0; a < 3; ++a) {
+        if (grid[std::size_t(a)] == 1) continue;
+        say(" %c", "xyz"[a]);
+        for (std::size_t c = 1; c + 1 < plan.cuts[std::size_t(a)].size(); ++c)
+            say(" %d", plan.cuts[std::size_t(a)][c]);
+    }
     say(" (%d thread%s a rank; opened in %.3f s)\n", s.threads(), s.threads() > 1 ? "s" : "", rep.open);
 
     // The partial buffer: this brick's hits of every pixel, uncapped.
@@ -324,9 +345,8 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             parts.push_back(unpackBuffer(std::span<const std::uint8_t>(
                 recvBuf.data() + std::size_t(recvDispls[std::size_t(r)]) * kBlock,
                 std::size_t(recvBytes[std::size_t(r)]))));
-        const auto order =
-            brickOrder(*prepared.volume, prepared.camera, axis, bandStart(me), bandStart(me + 1));
-        return mergeBricks(parts, order, prepared.cast.maxHitsPerRay);
+        const auto signs = raySigns(*prepared.volume, prepared.camera, bandStart(me), bandStart(me + 1));
+        return mergeBricks(parts, signs, brickOrders(plan), prepared.cast.maxHitsPerRay);
     });
     recvBuf = {};
     rep.merge = since(t);

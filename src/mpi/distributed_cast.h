@@ -7,10 +7,11 @@
 // process would have cast, bit for bit; every cut, cap and relighting is then
 // an extraction from it, as in one process.
 //
-// Opening: with more than one rank, each first reads an even slab, counts its
-// transverse cubes (or, balancing memory, its leaves) per layer, and the plan
-// cuts the volume mid-leaf so that each brick holds about 1/N of them; then
-// each reads its balanced brick (keeping the even one where it is the same).
+// Opening: with more than one rank, each first reads an even brick, counts
+// its transverse cubes (or, balancing memory, its leaves) per layer of each
+// cut axis, and the plan cuts each axis mid-leaf so that each run of layers
+// holds about its share of them; then each reads its balanced brick
+// (keeping the even one where it is the same).
 // That reads about twice a rank's share of the file, never the whole.
 //
 // The only module that includes mpi.h; built when CMake finds MPI.
@@ -90,8 +91,12 @@ struct DistributedCast {
 // with each failing rank's message. progress: rank 0 prints each phase.
 // balance: what the bricks share evenly (distrib/brick_plan.h): the cast's
 // work (transverse cubes) or the ranks' memory (the density's leaves).
+// shape: the grid of bricks with the smallest cut faces, or slabs along one
+// axis (z for a dense file, whose slabs are whole runs of its bytes; a VDB
+// tree's longest axis).
 DistributedCast castDistributed(const MpiSession& session, const Scene& scene, bool progress,
-                                BrickBalance balance = BrickBalance::Work);
+                                BrickBalance balance = BrickBalance::Work,
+                                BrickShape shape = BrickShape::Grid);
 
 // True on every rank when all pass `ok`, else throws on every rank (with the
 // failing ranks' messages on rank 0): how an app fails together.

@@ -51,9 +51,10 @@ bool sameOutput(const fs::path& a, const fs::path& b)
 }
 
 // Renders args into dir/<tag>.png (+ depth, buffer) with one process and with
-// 1..4 ranks, and compares every file written. balance: --balance for both.
+// 1..4 ranks, and compares every file written. balance, bricks: --balance and
+// --bricks for both (4 ranks make a grid of 2x2 bricks, fewer a slab).
 void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFiles,
-                                const std::string& balance = "work")
+                                const std::string& balance = "work", const std::string& bricks = "grid")
 {
     const fs::path dir = scratchDir();
     const auto withOut = [&](const std::string& tag) {
@@ -61,7 +62,7 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
         for (const std::string& x :
              {std::string("-o"), (dir / tag / "img.png").string(), std::string("--depth"),
               (dir / tag / "depth.exr").string(), std::string("--buffer"), (dir / tag / "hits.ibuf").string(),
-              std::string("--balance"), balance})
+              std::string("--balance"), balance, std::string("--bricks"), bricks})
             a.push_back(x);
         fs::create_directories(dir / tag);
         return a;
@@ -77,6 +78,10 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
         ASSERT_EQ(r.exitCode, 0) << "N = " << n << "\n" << r.out << r.err;
         EXPECT_NE(r.out.find("bricks     " + std::to_string(n)), std::string::npos) << r.out;
         EXPECT_NE(r.out.find("by " + balance), std::string::npos) << r.out;
+        const bool slab = r.out.find("as " + std::to_string(n) + "x1x1") != std::string::npos ||
+                          r.out.find("as 1x" + std::to_string(n) + "x1") != std::string::npos ||
+                          r.out.find("as 1x1x" + std::to_string(n)) != std::string::npos;
+        EXPECT_EQ(slab, bricks == "slab" || n < 4) << r.out;
         for (const fs::path& f : files) {
             ASSERT_TRUE(fs::exists(dir / tag / f)) << "N = " << n << ": " << f;
             EXPECT_TRUE(sameOutput(dir / "one" / f, dir / tag / f))
@@ -99,6 +104,14 @@ TEST(MpiRender, GeneratedVolumeBalancedByMemory)
     expectRanksMatchOneProcess(
         {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 5,
         "memory");
+}
+
+// Slabs along one axis (z for a generated volume), as before grids.
+TEST(MpiRender, GeneratedVolumeAsSlabs)
+{
+    expectRanksMatchOneProcess(
+        {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 5,
+        "memory", "slab");
 }
 
 TEST(MpiRender, CTheadTwoSurfacesLinearFinder)

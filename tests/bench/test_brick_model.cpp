@@ -18,18 +18,22 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
     opt.quick = true;
     opt.repeats = 1;
     const std::vector<Table> tables = runBricks(opt);
-    ASSERT_EQ(tables.size(), 2u);
+    ASSERT_EQ(tables.size(), 1u);
     const Table& t = tables.front();
-    // Two volumes × (1 brick, then 2 and 3 bricks by work and by memory).
-    ASSERT_EQ(t.rows.size(), 10u);
+    // Two volumes × (1 brick; 2, 3 and 4 bricks as slabs by work and by
+    // memory; 4 as a grid by both).
+    ASSERT_EQ(t.rows.size(), 18u);
     const auto col = [&](const std::string& name) {
         const auto it = std::find(t.columns.begin(), t.columns.end(), name);
         EXPECT_NE(it, t.columns.end()) << name;
         return std::size_t(it - t.columns.begin());
     };
+    int grids = 0;
     for (const auto& row : t.rows) {
         ASSERT_EQ(row.size(), t.columns.size());
-        const std::string what = row[0].text + " " + row[1].text + " " + row[col("balance")].text;
+        const std::string shape = row[col("shape")].text;  // "nx×ny×nz"
+        const std::string what =
+            row[0].text + " " + row[1].text + " " + shape + " " + row[col("balance")].text;
         EXPECT_EQ(row[col("identical")].text, "yes") << what;
         EXPECT_GT(row[col("model ms")].value.value_or(0), 0) << what;
         EXPECT_GE(row[col("bricks' sum ms")].value.value_or(0),
@@ -45,19 +49,6 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
             EXPECT_DOUBLE_EQ(bits, 1.0) << what;
         else
             EXPECT_LT(bits, 0.95) << what;
-    }
-    EXPECT_EQ(t.rows[0][col("sent bytes/pixel")].value.value_or(-1), 0) << "one brick sends nothing";
-    EXPECT_EQ(t.rows[1][col("balance")].text, "work");
-    EXPECT_EQ(t.rows[2][col("balance")].text, "memory");
-
-    // The shapes table: per volume and count the slab, and the grid where it
-    // differs; each shape's bricks number N, and hold the whole between them.
-    const Table& shapes = tables[1];
-    EXPECT_EQ(shapes.name, "bricks_shapes");
-    int grids = 0;
-    for (const auto& row : shapes.rows) {
-        ASSERT_EQ(row.size(), shapes.columns.size());
-        const std::string shape = row[2].text;  // "nx×ny×nz"
         int dims[3] = {0, 0, 0};
         std::size_t at = 0;
         for (int a = 0; a < 3; ++a) {
@@ -65,12 +56,13 @@ TEST(BrickModel, QuickRunMergesToTheWholeBufferForEveryCount)
             dims[a] = std::stoi(shape.substr(at, next - at));
             at = next == std::string::npos ? next : next + std::string("×").size();
         }
-        EXPECT_EQ(dims[0] * dims[1] * dims[2], int(row[1].value.value_or(0))) << shape;
+        EXPECT_EQ(dims[0] * dims[1] * dims[2], int(row[1].value.value_or(0))) << what;
         if (std::count(dims, dims + 3, 1) < 2) ++grids;
-        EXPECT_GE(row[5].value.value_or(0), 0.999) << row[0].text << " " << shape;
-        EXPECT_GE(row[4].value.value_or(0), 0.999) << row[0].text << " " << shape;
     }
-    EXPECT_GE(grids, 2) << "4 bricks of each stand-in come as a grid too";
+    EXPECT_EQ(grids, 4) << "4 bricks of each stand-in come as a grid too, by work and by memory";
+    EXPECT_EQ(t.rows[0][col("sent bytes/pixel")].value.value_or(-1), 0) << "one brick sends nothing";
+    EXPECT_EQ(t.rows[1][col("balance")].text, "work");
+    EXPECT_EQ(t.rows[2][col("balance")].text, "memory");
 }
 
 TEST(DistributedBench, OutsideMpirunItSaysHowToRunIt)
@@ -98,13 +90,13 @@ TEST(MpiRender, TheDistributedSuiteRunsUnderMpirun)
     const auto r = mpirun({"distributed"});
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("mpirun -np 2: the cast over the ranks"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("bricks by work"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("bricks as a grid by work"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("| yes |"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("| NO |"), std::string::npos) << r.out;
     EXPECT_TRUE(std::filesystem::exists(dir / "results" / "distributed.csv"));
     const auto byMemory = mpirun({"distributed", "--balance", "memory"});
     ASSERT_EQ(byMemory.exitCode, 0) << byMemory.out << byMemory.err;
-    EXPECT_NE(byMemory.out.find("bricks by memory"), std::string::npos) << byMemory.out;
+    EXPECT_NE(byMemory.out.find("bricks as a grid by memory"), std::string::npos) << byMemory.out;
     EXPECT_NE(byMemory.out.find("| yes |"), std::string::npos) << byMemory.out;
     EXPECT_EQ(byMemory.out.find("| NO |"), std::string::npos) << byMemory.out;
     const auto other = mpirun({"table1"});

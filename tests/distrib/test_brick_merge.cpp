@@ -21,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <numeric>
@@ -56,6 +57,14 @@ openvdb::FloatGrid::Ptr plateauGrid(int n)
 CubeBox cubeBoxOf(const RenderVolume& v)
 {
     return v.cubeBox();
+}
+
+// Slabs along axis cut at `cuts`; the other axes whole.
+BrickPlan slabPlan(const CubeBox& cubes, int axis, std::vector<int> cuts)
+{
+    BrickPlan p = evenBricks(cubes, axis, 1);
+    p.cuts[std::size_t(axis)] = std::move(cuts);
+    return p;
 }
 
 // The brick's grid as its process holds it: only `voxels`, the rest background.
@@ -121,8 +130,8 @@ void expectMergedEqualsWhole(const openvdb::FloatGrid::Ptr& grid, const std::vec
             EXPECT_LE(brick.flatBitsBytes(), whole.flatBitsBytes()) << what << ", brick " << b;
         }
     }
-    const auto order = brickOrder(whole, cam, plan.axis, 0, cam.height);
-    const HitBuffer merged = mergeBricks(parts, order, o.maxHitsPerRay);
+    const HitBuffer merged =
+        mergeBricks(parts, raySigns(whole, cam, 0, cam.height), brickOrders(plan), o.maxHitsPerRay);
     expectSameBuffers(merged, reference, what);
     if (o.maxHitsPerRay == 0) {
         EXPECT_EQ(partHits, reference.hitCount()) << what << ": a hit reported twice";
@@ -176,7 +185,7 @@ TEST(BrickMerge, EveryFinderTraversalAndCutGivesTheWholeBuffer)
                 const std::vector<std::vector<int>> cutSets{
                     {lo, hi}, {lo, 16, hi}, {lo, 7, 13, 21, hi}, {lo, 8, 9, 24, 31, hi}};
                 for (const auto& cuts : cutSets) {
-                    BrickPlan plan{axis, cuts};
+                    const BrickPlan plan = slabPlan(cubes, axis, cuts);
                     CastOptions o;
                     o.finder = HitFinder::parse(finder);
                     o.traversal = t;
@@ -197,8 +206,8 @@ TEST(BrickMerge, TwoSurfacesCapsNormalsAndACapAfterTheMerge)
     const RenderVolume whole(grid, Ts);
     const CubeBox cubes = whole.cubeBox();
     // Five bricks, and one (a single rank: its buffer is the merge unless the cap cuts it).
-    for (const BrickPlan& plan : {BrickPlan{2, {cubes.lo[2], 5, 11, 18, 27, cubes.hi[2] + 1}},
-                                  BrickPlan{2, {cubes.lo[2], cubes.hi[2] + 1}}})
+    for (const BrickPlan& plan : {slabPlan(cubes, 2, {cubes.lo[2], 5, 11, 18, 27, cubes.hi[2] + 1}),
+                                  slabPlan(cubes, 2, {cubes.lo[2], cubes.hi[2] + 1})})
         for (int cap : {0, 1, 3}) {
             CastOptions o;
             o.finder = HitFinder::parse("linear");
@@ -221,7 +230,8 @@ TEST(BrickMerge, PlateauFieldWithHitsOnFaces)
     const CubeBox cubes = whole.cubeBox();
     for (const char* finder : {"linear", "exact"})
         for (int axis = 0; axis < 3; ++axis) {
-            BrickPlan plan{axis, {cubes.lo[std::size_t(axis)], 3, 4, 9, 16, cubes.hi[std::size_t(axis)] + 1}};
+            const BrickPlan plan = slabPlan(
+                cubes, axis, {cubes.lo[std::size_t(axis)], 3, 4, 9, 16, cubes.hi[std::size_t(axis)] + 1});
             CastOptions o;
             o.finder = HitFinder::parse(finder);
             o.caps = true;
@@ -231,6 +241,131 @@ TEST(BrickMerge, PlateauFieldWithHitsOnFaces)
                                         std::string("plateau ") + finder + " axis " + std::to_string(axis) +
                                             " camera " + std::to_string(k++));
         }
+}
+
+// Bricks cut along two and three axes: the rays cross cut planes in every
+// order, and the lattice-edge camera's rays run along the lines where four
+// bricks meet.
+TEST(BrickMerge, GridsOfBricksGiveTheWholeBuffer)
+{
+    const auto torus = indexGrid("torus:res=40");
+    const std::vector<float> torusT{float(parseGeneratorSpec("torus:res=40").threshold)};
+    const auto nested = indexGrid("nested:res=36");
+    const std::vector<float> nestedT{0.0f, 0.04f};
+    const auto plateau = plateauGrid(20);
+    const std::vector<float> plateauT{1.0f};
+    struct Case {
+        const openvdb::FloatGrid::Ptr* grid;
+        const std::vector<float>* Ts;
+        std::array<std::vector<int>, 3> inner;  // the cuts inside the box, per axis
+    };
+    const std::vector<Case> cases{
+        {&torus, &torusT, {{{16}, {13}, {}}}},             // 2x2x1, through the surface
+        {&torus, &torusT, {{{7, 21}, {20}, {9}}}},         // 3x2x2 at odd offsets
+        {&torus, &torusT, {{{16}, {16}, {16, 24}}}},       // leaf faces, 2x2x3
+        {&nested, &nestedT, {{{11}, {18, 19}, {5, 27}}}},  // two surfaces, a one-layer brick
+        {&plateau, &plateauT, {{{4}, {3, 9}, {9}}}},       // hits on faces
+    };
+    int c = 0;
+    for (const Case& k : cases) {
+        const RenderVolume whole(*k.grid, *k.Ts);
+        const CubeBox cubes = whole.cubeBox();
+        BrickPlan plan;
+        for (std::size_t a = 0; a < 3; ++a) {
+            plan.cuts[a] = {cubes.lo[a]};
+            for (int x : k.inner[a]) plan.cuts[a].push_back(x);
+            plan.cuts[a].push_back(cubes.hi[a] + 1);
+        }
+        ASSERT_EQ(plan.slabAxis(), -1);
+        for (const char* finder : {"linear", "exact"})
+            for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+                CastOptions o;
+                o.finder = HitFinder::parse(finder);
+                o.traversal = t;
+                o.caps = true;
+                o.maxHitsPerRay = c == 3 ? 2 : 0;
+                int cam = 0;
+                for (const Camera& camera : cameras(whole, 24))
+                    expectMergedEqualsWhole(*k.grid, *k.Ts, plan, camera, o,
+                                            "case " + std::to_string(c) + " " + finder + " " +
+                                                std::to_string(plan.count()) + " bricks camera " +
+                                                std::to_string(cam++));
+            }
+        ++c;
+    }
+}
+
+// The order brickOrders gives against each ray's own entries into the
+// bricks' boxes, found by the slab test in double precision: every brick a
+// ray passes through comes in the order of its entry.
+TEST(BrickPlan, OrdersFollowEveryRayThroughAGrid)
+{
+    const CubeBox cubes{{-5, 0, 3}, {40, 29, 20}};
+    BrickPlan plan;
+    plan.cuts = {std::vector<int>{-5, 4, 17, 41}, std::vector<int>{0, 12, 30},
+                 std::vector<int>{3, 8, 15, 21}};
+    ASSERT_NO_THROW(checkPlan(plan, cubes));
+    ASSERT_EQ(plan.count(), 18);
+    const auto orders = brickOrders(plan);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> pos(-20, 60), dir(-1, 1);
+    int checked = 0, crossings = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const std::array<double, 3> o{pos(rng), pos(rng), pos(rng)};
+        std::array<double, 3> d{dir(rng), dir(rng), dir(rng)};
+        if (n % 4 == 1) d[std::size_t(n % 3)] = 0;  // a ray with no component on an axis
+        std::vector<std::pair<double, int>> entries;
+        for (int b = 0; b < plan.count(); ++b) {
+            const CubeBox box = plan.owned(b, cubes);
+            double t0 = -1e30, t1 = 1e30;
+            for (std::size_t a = 0; a < 3; ++a) {
+                const double lo = box.lo[a], hi = box.hi[a] + 1.0;
+                if (d[a] == 0) {
+                    if (o[a] < lo || o[a] >= hi) t1 = -1e31;
+                    continue;
+                }
+                double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
+                if (ta > tb) std::swap(ta, tb);
+                t0 = std::max(t0, ta);
+                t1 = std::min(t1, tb);
+            }
+            if (t0 < t1) entries.push_back({t0, b});
+        }
+        std::sort(entries.begin(), entries.end());
+        const int pattern = (d[0] < 0 ? 1 : 0) | (d[1] < 0 ? 2 : 0) | (d[2] < 0 ? 4 : 0);
+        const std::vector<int>& order = orders[std::size_t(pattern)];
+        std::vector<int> rank(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) rank[std::size_t(order[i])] = int(i);
+        for (std::size_t i = 1; i < entries.size(); ++i)
+            ASSERT_LT(rank[std::size_t(entries[i - 1].second)], rank[std::size_t(entries[i].second)])
+                << "ray " << n << ": brick " << entries[i - 1].second << " then " << entries[i].second;
+        crossings += int(entries.size() > 1 ? entries.size() - 1 : 0);
+        ++checked;
+    }
+    EXPECT_GT(crossings, 5000);
+    EXPECT_EQ(checked, 20000);
+}
+
+TEST(BrickPlan, GridShapeHasTheSmallestCutFaces)
+{
+    const CubeBox head{{0, 0, 0}, {254, 254, 111}};  // CThead's cubes
+    EXPECT_EQ(gridShape(head, 8), (std::array<int, 3>{2, 4, 1}));
+    EXPECT_EQ(gridShape(head, 4), (std::array<int, 3>{2, 2, 1}));
+    EXPECT_EQ(gridShape(head, 3), (std::array<int, 3>{1, 3, 1}));  // prime: the slab across y (z, x after)
+    EXPECT_EQ(gridShape(head, 1), (std::array<int, 3>{1, 1, 1}));
+    const CubeBox cube{{0, 0, 0}, {99, 99, 99}};
+    EXPECT_EQ(gridShape(cube, 8), (std::array<int, 3>{2, 2, 2}));
+    EXPECT_EQ(gridShape(cube, 2), (std::array<int, 3>{1, 1, 2}));  // z on ties, as longestAxis
+    EXPECT_EQ(gridShape(CubeBox{{0, 0, 0}, {9, 199, 9}}, 4), (std::array<int, 3>{1, 4, 1}));
+    for (int n = 1; n <= 12; ++n) {
+        const std::array<int, 3> g = gridShape(head, n);
+        EXPECT_EQ(g[0] * g[1] * g[2], n);
+        EXPECT_EQ(evenBricks(head, g).count(), n);
+    }
+    EXPECT_EQ(parseBrickShape("grid"), BrickShape::Grid);
+    EXPECT_STREQ(brickShapeName(parseBrickShape("slab")), "slab");
+    EXPECT_THROW(parseBrickShape("cubes"), Error);
+    EXPECT_THROW(gridShape(head, 0), Error);
 }
 
 TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
@@ -265,8 +400,8 @@ TEST(BrickMerge, BrickScenesReadOnlyTheirVoxelsAndMergeToTheScene)
         EXPECT_LE(held.dim().z(), plan.voxels(b, domain).dim().z() + 7) << "brick " << b << " read too much";
         parts.push_back(castBuffer(*p.volume, p.camera, p.cast));
     }
-    const HitBuffer merged = mergeBricks(parts, brickOrder(*one.volume, one.camera, 2, 0, one.camera.height),
-                                         one.cast.maxHitsPerRay);
+    const HitBuffer merged = mergeBricks(parts, raySigns(*one.volume, one.camera, 0, one.camera.height),
+                                         brickOrders(plan), one.cast.maxHitsPerRay);
     expectSameBuffers(merged, reference, "hydrogen bricks");
 }
 
@@ -277,27 +412,27 @@ TEST(BrickPlan, BalancedCutsFallMidLeafAndShareTheWeight)
     for (int z = 40; z < 80; ++z) w[std::size_t(z)] = 10;  // all the weight in 40..79
     const BrickPlan p = balancedBricks(cubes, 2, w, 4);
     ASSERT_EQ(p.count(), 4);
-    EXPECT_EQ(p.cuts.front(), 0);
-    EXPECT_EQ(p.cuts.back(), 100);
-    for (int b = 1; b < 4; ++b) EXPECT_EQ(p.cuts[std::size_t(b)] % 8, 4) << b;
-    EXPECT_EQ(p.cuts[1], 52);  // 100 of 400 lie below 50: the nearest mid-leaf is 52 (120) vs 44 (40)
-    EXPECT_EQ(p.cuts[2], 60);  // 200 below 60 exactly
-    EXPECT_EQ(p.cuts[3], 68);  // 280 below 68 against 360 below 76
+    EXPECT_EQ(p.cuts[2].front(), 0);
+    EXPECT_EQ(p.cuts[2].back(), 100);
+    for (int b = 1; b < 4; ++b) EXPECT_EQ(p.cuts[2][std::size_t(b)] % 8, 4) << b;
+    EXPECT_EQ(p.cuts[2][1], 52);  // 100 of 400 lie below 50: the nearest mid-leaf is 52 (120) vs 44 (40)
+    EXPECT_EQ(p.cuts[2][2], 60);  // 200 below 60 exactly
+    EXPECT_EQ(p.cuts[2][3], 68);  // 280 below 68 against 360 below 76
     EXPECT_NO_THROW(checkPlan(p, cubes));
     // All the weight in one layer: still no idle rank while places to cut remain.
     std::vector<std::uint64_t> one(100, 0);
     one[50] = 1000;
     const BrickPlan q = balancedBricks(cubes, 2, one, 3);
-    for (int b = 0; b < 3; ++b) EXPECT_LT(q.cuts[std::size_t(b)], q.cuts[std::size_t(b) + 1]) << b;
+    for (int b = 0; b < 3; ++b) EXPECT_LT(q.cuts[2][std::size_t(b)], q.cuts[2][std::size_t(b) + 1]) << b;
     // More bricks than places to cut (one, at 4): the last ones stay empty.
     const BrickPlan thin =
         balancedBricks(CubeBox{{0, 0, 0}, {9, 9, 9}}, 2, std::vector<std::uint64_t>(10, 1), 4);
-    EXPECT_EQ(thin.cuts, (std::vector<int>{0, 4, 10, 10, 10}));
+    EXPECT_EQ(thin.cuts[2], (std::vector<int>{0, 4, 10, 10, 10}));
     // Negative coordinates (a level set's) cut mid-leaf too.
     const BrickPlan neg =
         balancedBricks(CubeBox{{0, 0, -20}, {9, 9, 19}}, 2, std::vector<std::uint64_t>(40, 1), 2);
-    EXPECT_EQ(neg.cuts, (std::vector<int>{-20, -4, 20}));
-    EXPECT_THROW(checkPlan(BrickPlan{2, {1, 100}}, cubes), Error);
+    EXPECT_EQ(neg.cuts[2], (std::vector<int>{-20, -4, 20}));
+    EXPECT_THROW(checkPlan(slabPlan(cubes, 2, {1, 100}), cubes), Error);
     EXPECT_THROW(balancedBricks(cubes, 2, std::vector<std::uint64_t>(3, 1), 2), Error);
     // The voxels a brick reads: one below its first cube, two above its last.
     const openvdb::CoordBBox domain(openvdb::Coord(0), openvdb::Coord(10, 10, 100));
@@ -335,6 +470,25 @@ TEST(BrickPlan, MemoryWeightsCountEachLeafVoxelOnceOverTheBricks)
         for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += part[i];
     }
     EXPECT_EQ(sum, w);
+    // Over a grid of bricks, whose ghosts and mid-leaf cuts put a leaf in
+    // several bricks across the other axes: each axis's sums, of both
+    // weights, are still the whole's.
+    BrickPlan grid = evenBricks(cubes, {2, 3, 2});
+    grid.cuts[0][1] = 20;  // mid-leaf
+    grid.cuts[1][1] = 17;
+    for (BrickBalance balance : {BrickBalance::Memory, BrickBalance::Work})
+        for (int a = 0; a < 3; ++a) {
+            const std::vector<std::uint64_t> want = layerWeights(*one.volume, cubes, a, balance);
+            std::vector<std::uint64_t> got(want.size(), 0);
+            for (int b = 0; b < grid.count(); ++b) {
+                const PreparedScene p = prepareBrickScene(scene, BrickRegion{domain, grid.owned(b, cubes)},
+                                                          grid.voxels(b, domain));
+                const std::vector<std::uint64_t> part = layerWeights(*p.volume, cubes, a, balance);
+                for (std::size_t i = 0; i < got.size(); ++i) got[i] += part[i];
+            }
+            EXPECT_EQ(got, want) << brickBalanceName(balance) << " along "
+                                 << "xyz"[a];
+        }
     EXPECT_EQ(parseBrickBalance("memory"), BrickBalance::Memory);
     EXPECT_STREQ(brickBalanceName(parseBrickBalance("work")), "work");
     EXPECT_THROW(parseBrickBalance("voxels"), Error);
@@ -366,9 +520,9 @@ TEST(BrickPlan, EachMidLeafCutHoldsOneLayerOfLeavesTwice)
     const BrickPlan mid =
         balancedBricks(cubes, 2, layerWeights(*one.volume, cubes, 2, BrickBalance::Memory), 4);
     ASSERT_EQ(mid.count(), 4);
-    for (int b = 1; b < 4; ++b) ASSERT_EQ(mid.cuts[std::size_t(b)] % 8, 4) << b;
+    for (int b = 1; b < 4; ++b) ASSERT_EQ(mid.cuts[2][std::size_t(b)] % 8, 4) << b;
     EXPECT_LE(held(mid), whole + 3 * widest);
-    const BrickPlan faces{2, {cubes.lo[2], 16, 32, 48, cubes.hi[2] + 1}};
+    const BrickPlan faces = slabPlan(cubes, 2, {cubes.lo[2], 16, 32, 48, cubes.hi[2] + 1});
     EXPECT_GT(held(faces), whole + 3 * widest);
 }
 
@@ -417,11 +571,13 @@ TEST(BrickMerge, OffsetsThatWrapPast32BitsMergeAndTravelTheSame)
     // A merge of two parts (the buffer and nothing) with wrapped offsets.
     HitBuffer empty(b.width(), b.height(), b.layout(),
                     HitChannels{std::vector<std::uint32_t>(b.pixelCount() + 1, 7u), {}, {}, {}, {}, {}});
-    const std::vector<std::int8_t> order(b.pixelCount(), 1);
+    const std::vector<std::uint8_t> signs(b.pixelCount(), 0);
+    const auto two = brickOrders(evenBricks(v.cubeBox(), 2, 2)),
+               one = brickOrders(evenBricks(v.cubeBox(), 2, 1));
     const std::vector<HitBuffer> parts{w, empty};
-    expectSameBuffers(mergeBricks(parts, order, 0), b, "merge");
-    expectSameBuffers(mergeBricks(parts, order, 2), mergeBricks(std::vector<HitBuffer>{b}, order, 2),
-                      "capped");
+    expectSameBuffers(mergeBricks(parts, signs, two, 0), b, "merge");
+    expectSameBuffers(mergeBricks(parts, signs, two, 2),
+                      mergeBricks(std::vector<HitBuffer>{b}, signs, one, 2), "capped");
 }
 
 }  // namespace
