@@ -192,7 +192,12 @@ void RenderVolume::finish(const openvdb::CoordBBox& domain)
     indexToWorld_ = indexToWorldMatrix(*density_);
     worldToIndex_ = glm::inverse(indexToWorld_);
     gradientToWorld_ = glm::transpose(glm::dmat3(worldToIndex_));
-    autoTraversal_ = chooseTraversal(*this);
+}
+
+TraversalKind RenderVolume::autoTraversal(RayHits w) const
+{
+    std::call_once(autoTraversal_->once, [&] { autoTraversal_->choice = chooseTraversal(*this); });
+    return autoTraversal_->choice(w);
 }
 
 CubeBox RenderVolume::flatBox() const

@@ -153,8 +153,10 @@ class RenderVolume {
 
     // What TraversalKind::Auto means for this volume (render/auto_traversal.h)
     // for a cast that wants each ray's first hits or all of them, decided
-    // once when the volume is built.
-    TraversalKind autoTraversal(RayHits w = RayHits::First) const { return autoTraversal_(w); }
+    // once, on first use (thread-safe): the probe builds the flat bits, which
+    // a volume cast only with the hierarchical traversal never needs (under
+    // mpirun they were a third of a level-set brick's memory).
+    TraversalKind autoTraversal(RayHits w = RayHits::First) const;
 
     // The world box of the voxel domain (for framing a default view).
     WorldBox worldBox() const;
@@ -198,7 +200,11 @@ class RenderVolume {
     std::shared_ptr<const HierarchicalDda> hierarchical_;
     glm::dmat4 worldToIndex_{1.0}, indexToWorld_{1.0};
     glm::dmat3 gradientToWorld_{1.0};
-    TraversalChoice autoTraversal_;
+    struct LazyChoice {
+        std::once_flag once;
+        TraversalChoice choice;
+    };
+    std::shared_ptr<LazyChoice> autoTraversal_ = std::make_shared<LazyChoice>();
     struct LazyRange {
         std::once_flag once;
         ValueRange range;

@@ -164,6 +164,27 @@ TEST(RenderVolume, FlatBitsOverTheirBudgetAreRefusedAndAutoAvoidsThem)
     EXPECT_EQ(small.memory().flatBits, 0u);
 }
 
+// The auto choice probes both traversals, so it builds the flat bits; a
+// volume cast only with the hierarchical traversal (a brick under mpirun
+// with --traversal hdda) must never hold them.
+TEST(RenderVolume, OnlyAnAutoCastProbesAndBuildsTheFlatBits)
+{
+    const auto grid = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=48")));
+    const RenderVolume vol(grid, {0.5f});
+    ASSERT_LE(vol.flatBitsBytes(), std::size_t(grid->memUsage()) / 2) << "auto would weigh the flat DDA";
+    EXPECT_EQ(vol.memory().flatBits, 0u);
+    const Camera cam = framed(vol, 24);
+    CastOptions o;
+    o.traversal = TraversalKind::Hierarchical;
+    const HitBuffer hdda = castBuffer(vol, cam, o);
+    (void)castImage(vol, cam, o);
+    EXPECT_GT(hdda.hitCount(), 0u);
+    EXPECT_EQ(vol.memory().flatBits, 0u) << "an hdda cast built the flat bits";
+    const TraversalKind first = vol.autoTraversal();
+    EXPECT_EQ(vol.memory().flatBits, vol.flatBitsBytes()) << "the probe ran on the flat bits";
+    EXPECT_EQ(vol.autoTraversal(), first) << "decided once";
+}
+
 TEST(RenderVolume, RefusesMoreSurfacesThanIdsCanName)
 {
     const auto grid = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=8")));
