@@ -217,18 +217,35 @@ def bricks(results, out):
         if r["dataset"] not in names:
             names.append(r["dataset"])
     balance = lambda r: r.get("balance") or "work"  # CSVs before the balance column: work
+    # A shape "nx×ny×nz" cut along at most one axis is a slab (CSVs before the
+    # shape column: slabs).
+    slab = lambda r: sum(int(x) > 1 for x in (r.get("shape") or "1×1×1").split("×")) <= 1
+
+    def series(rs, want, shape):
+        # Per brick count, the row of that balance and shape; where the grid
+        # is the slab (a prime count) the slab's row stands for it.
+        out = []
+        for n in sorted({num(r, "bricks") for r in rs}):
+            at = [r for r in rs if num(r, "bricks") == n and (balance(r) == want or n == 1)]
+            pick = [r for r in at if slab(r) == (shape == "slab")] or [r for r in at if slab(r)]
+            if pick:
+                out.append(pick[0])
+        return out
+
+    have_grids = any(not slab(r) for r in rows)
     for i, name in enumerate(names):
         colour = f"C{i}"
         rs = [r for r in rows if r["dataset"] == name]
-        work = [r for r in rs if balance(r) == "work"]
-        # The one-brick row is the whole volume under either balance.
-        memory = [r for r in rs if balance(r) == "memory" or num(r, "bricks") == 1]
+        work = series(rs, "work", "grid" if have_grids else "slab")
         axes[0].plot([num(r, "bricks") for r in work], [num(r, "model speed-up") for r in work], marker="o",
                      color=colour, label=name)
         if "largest / (1/N)" in rs[0]:
-            for part, style, what in ((work, "--", "work"), (memory, "-", "memory")):
+            for shape, style in (("slab", "--"), ("grid", "-")):
+                if shape == "grid" and not have_grids:
+                    continue
+                part = series(rs, "memory", shape)
                 axes[1].plot([num(r, "bricks") for r in part], [num(r, "largest / (1/N)") for r in part],
-                             marker="o", linestyle=style, color=colour, label=f"{name}, by {what}")
+                             marker="o", linestyle=style, color=colour, label=f"{name}, {shape}s")
     top = max(num(r, "bricks") for r in rows)
     axes[0].plot([1, top], [1, top], color="grey", linestyle=":", label="ideal")
     axes[0].set_xlabel("bricks (nodes)")
@@ -237,7 +254,7 @@ def bricks(results, out):
     axes[1].axhline(1.5, color="grey", linestyle=":", label="target (1.5)")
     axes[1].set_xlabel("bricks")
     axes[1].set_ylabel("largest brick's memory / (whole / N)")
-    axes[1].set_title("the largest brick against an even share")
+    axes[1].set_title("the largest brick against an even share (by memory)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
     axes[0].legend(fontsize=8)
