@@ -28,15 +28,6 @@ std::array<int, 3> BrickPlan::place(int b) const
     return {b % n[0], (b / n[0]) % n[1], b / (n[0] * n[1])};
 }
 
-int BrickPlan::slabAxis() const
-{
-    const std::array<int, 3> n = shape();
-    int axis = -1;
-    for (int a = 0; a < 3; ++a)
-        if (n[std::size_t(a)] > 1) axis = axis == -1 ? a : -2;
-    return axis == -1 ? 2 : std::max(axis, -1);
-}
-
 CubeBox BrickPlan::owned(int b, const CubeBox& cubes) const
 {
     const std::array<int, 3> at = place(b);

@@ -54,9 +54,6 @@ struct BrickPlan {
     int count() const;
     // Brick b's place in the grid (x fastest): b = i + nx (j + ny k).
     std::array<int, 3> place(int b) const;
-    // The one axis a slab is cut along; -1 for a grid cut along several (or
-    // none, one brick: then 2).
-    int slabAxis() const;
     // Brick b's cubes within the volume's cube box.
     CubeBox owned(int b, const CubeBox& cubes) const;
     // The voxels brick b reads (its cubes, normals and ghost cubes) within the

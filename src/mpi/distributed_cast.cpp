@@ -244,7 +244,15 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             }
         });
     };
-    BrickPlan plan = evenBricks(cubes, grid);
+    // The first read's bricks: even, but cut mid-leaf as the balanced ones
+    // are (uniform weights), so that this read holds no more ghost leaves
+    // than the second: cut on leaf faces it held two layers a cut, and was
+    // the open's peak.
+    std::array<std::vector<std::uint64_t>, 3> uniform;
+    for (int a = 0; a < 3; ++a)
+        uniform[std::size_t(a)].assign(std::size_t(cubes.hi[std::size_t(a)] - cubes.lo[std::size_t(a)] + 1),
+                                       1);
+    BrickPlan plan = balancedBricks(cubes, uniform, grid);
     PreparedScene prepared = open(plan, PreparedScene{});
     if (N > 1) {
         // Each cut axis's weights over every brick: the whole volume's.

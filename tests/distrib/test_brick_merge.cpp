@@ -276,7 +276,8 @@ TEST(BrickMerge, GridsOfBricksGiveTheWholeBuffer)
             for (int x : k.inner[a]) plan.cuts[a].push_back(x);
             plan.cuts[a].push_back(cubes.hi[a] + 1);
         }
-        ASSERT_EQ(plan.slabAxis(), -1);
+        ASSERT_GE(
+            std::count_if(plan.cuts.begin(), plan.cuts.end(), [](const auto& c) { return c.size() > 2; }), 2);
         for (const char* finder : {"linear", "exact"})
             for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
                 CastOptions o;
