@@ -166,17 +166,17 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
     const double tAll = secondsSince(t0);
     if (mpi.rank() != 0) return 0;
     if (!quiet) {
-        std::printf("ranks      %-4s %-27s %11s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes",
-                    "voxels", "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent",
+        std::printf("ranks      %-4s %-27s %11s %9s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes",
+                    "voxels", "held", "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent",
                     "peak RSS");
         for (const RankReport& r : d.reports) {
             char box[64];
             std::snprintf(box, sizeof box, "%d,%d,%d..%d,%d,%d", r.owned.lo[0], r.owned.lo[1], r.owned.lo[2],
                           r.owned.hi[0], r.owned.hi[1], r.owned.hi[2]);
-            std::printf("ranks      %-4d %-27s %11s %8.3f %8.3f %9.3f %8.3f %8.3f %11s %10s %9s\n", r.rank,
-                        box, withCommas(r.voxelsHeld).c_str(), r.open, r.cast, r.exchange, r.merge, r.gather,
-                        withCommas(r.hits).c_str(), megabytes(r.bytesSent).c_str(),
-                        megabytes(r.peakRssBytes).c_str());
+            std::printf("ranks      %-4d %-27s %11s %9s %8.3f %8.3f %9.3f %8.3f %8.3f %11s %10s %9s\n",
+                        r.rank, box, withCommas(r.voxelsHeld).c_str(), megabytes(r.heldBytes).c_str(), r.open,
+                        r.cast, r.exchange, r.merge, r.gather, withCommas(r.hits).c_str(),
+                        megabytes(r.bytesSent).c_str(), megabytes(r.peakRssBytes).c_str());
         }
     }
     double tOpen = 0;

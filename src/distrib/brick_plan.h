@@ -24,8 +24,8 @@
 // tests cut through the surface and at odd offsets), because nothing of the
 // result depends on where the cuts are. A grid has more cut faces than a
 // slab but smaller ones, and the smallest in all (gridShape) holds the
-// fewest ghosts: at 8 bricks the largest CThead brick held 1.59 of an even
-// share as 2x4x1 against 1.82 as a slab (BENCHMARKS.md).
+// fewest ghosts: at 8 bricks by memory the largest CThead brick holds 1.43
+// of an even share as 2x4x1 against 1.66 as a slab (BENCHMARKS.md).
 #pragma once
 
 #include "traverse/cube_box.h"

@@ -397,6 +397,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     });
     rep.gather = since(t);
     rep.peakRssBytes = peakRss();
+    rep.heldBytes = prepared.volume->bytes();  // after the cast: the bits a flat cast built
 
     out.reports.resize(me == 0 ? std::size_t(N) : 0);
     MPI_Gather(&rep, int(sizeof rep), MPI_BYTE, out.reports.data(), int(sizeof rep), MPI_BYTE, 0,

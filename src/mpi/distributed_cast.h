@@ -69,6 +69,7 @@ struct RankReport {
     int rank = 0;
     CubeBox owned;                   // its brick's cubes
     std::uint64_t voxelsHeld = 0;    // active voxels of its brick's grid
+    std::uint64_t heldBytes = 0;     // its brick's grid, masks and flat bits (RenderMemory)
     double open = 0;                 // reading and classifying (both passes)
     double cast = 0;                 // its partial buffer
     double exchange = 0;             // sending every band to its rank (all-to-all)

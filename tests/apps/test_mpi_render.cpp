@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -77,6 +78,15 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
         const auto r = runMpi(n, withOut(tag));
         ASSERT_EQ(r.exitCode, 0) << "N = " << n << "\n" << r.out << r.err;
         EXPECT_NE(r.out.find("bricks     " + std::to_string(n)), std::string::npos) << r.out;
+        // A line a rank, each with the bytes its brick holds.
+        int rankLines = 0;
+        std::istringstream lines(r.out);
+        for (std::string line; std::getline(lines, line);)
+            if (line.rfind("ranks      ", 0) == 0 && std::isdigit(static_cast<unsigned char>(line[11]))) {
+                ++rankLines;
+                EXPECT_NE(line.find(" MB "), std::string::npos) << line;
+            }
+        EXPECT_EQ(rankLines, n) << r.out;
         EXPECT_NE(r.out.find("by " + balance), std::string::npos) << r.out;
         const bool slab = r.out.find("as " + std::to_string(n) + "x1x1") != std::string::npos ||
                           r.out.find("as 1x" + std::to_string(n) + "x1") != std::string::npos ||
