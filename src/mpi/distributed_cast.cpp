@@ -14,12 +14,16 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <optional>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace isocut {
 
@@ -191,11 +195,31 @@ void agree(const MpiSession& s, bool ok, const std::string& message)
                 MPI_COMM_WORLD);
     if (s.rank() != 0)
         throw Error("rank " + std::to_string(s.rank()) + ": " + (ok ? "stopped with the others" : message));
+    // Each distinct message once, after the ranks that gave it: a refusal
+    // every rank reaches (a flag that needs one process) reads as one line.
+    std::vector<std::pair<std::string, std::vector<int>>> said;
+    for (int r = 0; r < s.size(); ++r) {
+        if (!lens[std::size_t(r)]) continue;
+        const std::string m =
+            all_.substr(std::size_t(displs[std::size_t(r)]), std::size_t(lens[std::size_t(r)]));
+        auto it = std::find_if(said.begin(), said.end(), [&](const auto& x) { return x.first == m; });
+        if (it == said.end())
+            said.push_back({m, {r}});
+        else
+            it->second.push_back(r);
+    }
     std::string out;
-    for (int r = 0; r < s.size(); ++r)
-        if (lens[std::size_t(r)])
-            out += (out.empty() ? "" : "; ") + std::string("rank ") + std::to_string(r) + ": " +
-                   all_.substr(std::size_t(displs[std::size_t(r)]), std::size_t(lens[std::size_t(r)]));
+    for (const auto& [m, ranks] : said) {
+        std::string who = ranks.size() == 1 ? "rank " : "ranks ";
+        for (std::size_t i = 0; i < ranks.size(); ++i) {
+            // Runs of consecutive ranks as first-last.
+            std::size_t j = i;
+            while (j + 1 < ranks.size() && ranks[j + 1] == ranks[j] + 1) ++j;
+            who += (i ? "," : "") + std::to_string(ranks[i]) + (j > i ? "-" + std::to_string(ranks[j]) : "");
+            i = j;
+        }
+        out += (out.empty() ? "" : "; ") + who + ": " + m;
+    }
     throw Error(out);
 }
 

@@ -181,9 +181,12 @@ TEST(MpiRender, ARankThatCannotReadItsBrickStopsAll)
     EXPECT_NE(r.err.find("short_64x64x64_uint8.raw"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out.png"));
     // What needs one process is refused by name.
-    const auto hits = runMpi(2, {"-g", "sphere:res=12", "--hits", (dir / "h.exr").string()});
+    const auto hits = runMpi(3, {"-g", "sphere:res=12", "--hits", (dir / "h.exr").string()});
     EXPECT_NE(hits.exitCode, 0);
     EXPECT_NE(hits.err.find("--hits"), std::string::npos) << hits.err;
+    // Said by every rank, it is said once, after the ranks that said it.
+    EXPECT_NE(hits.err.find("ranks 0-2: "), std::string::npos) << hits.err;
+    EXPECT_EQ(hits.err.find("--hits"), hits.err.rfind("--hits")) << hits.err;
     fs::remove_all(dir);
 }
 
