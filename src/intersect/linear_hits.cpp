@@ -72,8 +72,8 @@ Side LinearFinder::refinedSide(End& e, double g, double T)
 {
     // The tolerance grows with the range (it is 64 ulps of its larger
     // distance from T, and rounding is monotone), so a value beyond the
-    // whole cube's tolerance is beyond the end's own: only a value within
-    // it reads the end's own corners.
+    // wider range's tolerance (the cube's, or the volume's bounds) is beyond
+    // the end's own: only a value within it reads the end's own corners.
     e.range = endRange(corners_[e.slot], e.point);
     e.exact = true;
     return sideOf(g, e.range.tolerance(T));
@@ -87,7 +87,7 @@ CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
         const bool carry = have_ && r.tIn == tOut_ && valid_;
         valid_ = spanSegment(r, in_, out_);
         if (valid_) {
-            const EndRange range = cubeRange(c);
+            const EndRange range = haveBounds_ ? bounds_ : cubeRange(c);
             int slot = 0;
             if (carry) {
                 entry_ = exit_;

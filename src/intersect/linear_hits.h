@@ -47,12 +47,24 @@ CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T);
 // when the spans meet (as described above).
 //
 // The corner range of an end only matters for a value within 64 ulps of T
-// (EndRange::tolerance), so find() first tries the whole cube's range, a
-// superset whose tolerance is at least as large: a value outside that decides
-// the side the same way, and only a value inside it reads the end's own range.
+// (EndRange::tolerance), so find() first tries a superset whose tolerance is
+// at least as large — the volume's value bounds when given, else the whole
+// cube's range: a value outside that decides the side the same way, and only
+// a value inside it reads the end's own range.
 class LinearFinder {
   public:
     void beginRay() { have_ = false; }
+    // Bounds on every corner value the finder will be given (the volume's
+    // values: RenderVolume::valueBounds). They stand in for the cube's range
+    // as the first, wider, guess: a value beyond their tolerance is beyond
+    // any cube's, so only a value within it reads the end's own corners, and
+    // the cube's eight corners need not be scanned per cube. Without them
+    // (the default) the finder scans each cube's corners as before.
+    void setValueBounds(double lo, double hi)
+    {
+        bounds_ = {lo, hi};
+        haveBounds_ = lo <= hi;
+    }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T);
 
     // How many face interpolations the carry saved on this finder so far
@@ -82,7 +94,8 @@ class LinearFinder {
         return refinedSide(e, g, T);
     }
     Side refinedSide(End& e, double g, double T);
-    bool have_ = false, valid_ = false;
+    bool have_ = false, valid_ = false, haveBounds_ = false;
+    EndRange bounds_;
     double tIn_ = 0, tOut_ = 0;
     openvdb::math::Vec3d in_{0.0}, out_{0.0};
     End entry_, exit_;

@@ -44,6 +44,10 @@ template <class Finder> class RayTracer {
             flat_.emplace(volume.flatTraversal());
         if (volume.surfaceCount() > 1 && !volume.masksFollowCorners())
             for (const auto& s : volume.surfaces()) masks_.emplace_back(s.mask->tree());
+        if constexpr (requires(Finder f) { f.setValueBounds(0.0, 0.0); }) {
+            const auto [lo, hi] = volume.valueBounds();
+            for (auto& f : finders_) f.setValueBounds(double(lo), double(hi));
+        }
     }
 
     // The tracer's reader of the density (for normals at the hits it found).

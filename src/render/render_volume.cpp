@@ -13,6 +13,8 @@
 #include <glm/gtc/matrix_inverse.hpp>
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <limits>
@@ -257,6 +259,51 @@ WorldBox RenderVolume::worldBox() const
     b.lo = lo;
     b.hi = hi;
     return b;
+}
+
+std::pair<float, float> RenderVolume::valueBounds() const
+{
+    std::call_once(valueBounds_->once, [&] {
+        using Bounds = std::pair<float, float>;
+        const auto join = [](Bounds a, Bounds b) {
+            return Bounds{std::min(a.first, b.first), std::max(a.second, b.second)};
+        };
+        const openvdb::FloatTree& tree = density_->tree();
+        const float bg = tree.background();
+        const openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(tree);
+        // Isolated: the first caller may be a tracer built inside a parallel
+        // cast, and a thread waiting in this loop must not pick up another
+        // tile, whose tracer would ask again inside this call_once.
+        Bounds b = tbb::this_task_arena::isolate([&] {
+            return tbb::parallel_reduce(
+                tbb::blocked_range<std::size_t>(0, leaves.leafCount(), 64), Bounds{bg, bg},
+                [&](const tbb::blocked_range<std::size_t>& r, Bounds acc) {
+                    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const float* v = leaves.leaf(i).buffer().data();
+                        // Eight lanes of selects, folded at the end: a
+                        // float min or max reduction does not vectorise
+                        // without fast-math, eight independent ones do.
+                        float lo[8], hi[8];
+                        for (int k = 0; k < 8; ++k) lo[k] = acc.first, hi[k] = acc.second;
+                        for (openvdb::Index n = 0; n < openvdb::FloatTree::LeafNodeType::SIZE; n += 8)
+                            for (int k = 0; k < 8; ++k) {
+                                lo[k] = v[n + k] < lo[k] ? v[n + k] : lo[k];
+                                hi[k] = v[n + k] > hi[k] ? v[n + k] : hi[k];
+                            }
+                        for (int k = 0; k < 8; ++k)
+                            acc = {std::min(acc.first, lo[k]), std::max(acc.second, hi[k])};
+                    }
+                    return acc;
+                },
+                join);
+        });
+        // The tiles (active or not): the iterator stops above the leaf level.
+        auto it = tree.cbeginValueAll();
+        it.setMaxDepth(openvdb::FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
+        for (; it; ++it) b = join(b, Bounds{*it, *it});
+        valueBounds_->bounds = b;
+    });
+    return valueBounds_->bounds;
 }
 
 ValueRange RenderVolume::densityCapRange() const

@@ -28,6 +28,7 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 namespace isocut {
@@ -169,6 +170,12 @@ class RenderVolume {
     // extraction (a frame of a dragged cut) never pays it. Thread-safe.
     ValueRange densityCapRange() const;
 
+    // The least and greatest value the density holds (every leaf voxel,
+    // active or not, every tile and the background): bounds on any corner a
+    // finder reads (LinearFinder::setValueBounds). Found by one pass over
+    // the leaves on first use and kept. Thread-safe.
+    std::pair<float, float> valueBounds() const;
+
     // Bytes held, by part; bytes() is their total.
     RenderMemory memory() const;
     std::size_t bytes() const { return memory().total(); }
@@ -209,6 +216,11 @@ class RenderVolume {
         std::once_flag once;
         ValueRange range;
     };
+    struct LazyBounds {
+        std::once_flag once;
+        std::pair<float, float> bounds;
+    };
+    std::shared_ptr<LazyBounds> valueBounds_ = std::make_shared<LazyBounds>();
     std::shared_ptr<LazyRange> capRange_ = std::make_shared<LazyRange>();
 };
 

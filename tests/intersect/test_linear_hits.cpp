@@ -200,7 +200,7 @@ class EagerFinder {
     LinearSpan last_;
 };
 
-TEST(LinearFinder, LazyCornerRangesGiveTheEagerFindersHitsBitForBit)
+TEST(LinearFinder, LazyCornerRangesAndValueBoundsGiveTheEagerFindersHitsBitForBit)
 {
     // Integer CT-like values with T on them (faces, edges and corners at T,
     // where an end's own range decides its side), and values an ulp or two
@@ -211,7 +211,7 @@ TEST(LinearFinder, LazyCornerRangesGiveTheEagerFindersHitsBitForBit)
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> u(0, 1);
     constexpr int N = 5;
-    long hits = 0, endsAtT = 0, carried = 0;
+    long hits = 0, endsAtT = 0, carried = 0, wideRefined = 0;
     for (int trial = 0; trial < 2000; ++trial) {
         const double T = trial % 2 ? 2.0 : 1.0;
         const float nearT[4] = {float(T), std::nextafter(float(T), 0.0f), std::nextafter(float(T), 9.0f),
@@ -252,8 +252,18 @@ TEST(LinearFinder, LazyCornerRangesGiveTheEagerFindersHitsBitForBit)
         std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.tIn < b.tIn; });
         LinearFinder lazy;
         EagerFinder eager;
+        // The same finder given bounds on the values (a volume's): the
+        // field's own, and far wider ones, under whose tolerance (64 ulps of
+        // 1e9, 1.4e-5) the ends a float ulp from T fall too, and read their
+        // own corners.
+        LinearFinder bounded, wide;
+        const auto [lo, hi] = std::minmax_element(field.begin(), field.end());
+        bounded.setValueBounds(*lo, *hi);
+        wide.setValueBounds(-1e9, 1e9);
         lazy.beginRay();
         eager.beginRay();
+        bounded.beginRay();
+        wide.beginRay();
         for (const Span& s : spans) {
             if (rng() % 6 == 0) continue;  // a gap: the traversal skipped this cube
             CubeCorners c;
@@ -262,7 +272,20 @@ TEST(LinearFinder, LazyCornerRangesGiveTheEagerFindersHitsBitForBit)
             const CubeRay r{o - V3(s.x, s.y, s.z), d, s.tIn, s.tOut};
             for (const double t : {T, rng() % 3 == 0 ? T + 1 : T}) {
                 const CubeHits a = lazy.find(c, r, t), b = eager.find(c, r, t);
+                for (LinearFinder* f : {&bounded, &wide}) {
+                    const CubeHits h = f->find(c, r, t);
+                    ASSERT_EQ(h.size(), b.size()) << "trial " << trial << " (bounds)";
+                    for (int i = 0; i < h.size(); ++i) {
+                        ASSERT_EQ(h[i].t, b[i].t) << "trial " << trial << " (bounds)";
+                        ASSERT_EQ(h[i].kind, b[i].kind) << "trial " << trial << " (bounds)";
+                        for (int k = 0; k < 3; ++k)
+                            ASSERT_EQ(h[i].point[k], b[i].point[k]) << "trial " << trial;
+                    }
+                }
                 const LinearSpan& e = eager.last();
+                if (e.valid)
+                    for (const double f : {e.fIn, e.fOut})
+                        wideRefined += f != t && std::abs(f - t) <= EndRange{-1e9, 1e9}.tolerance(t);
                 if (e.valid) {
                     endsAtT += sideOf(e.fIn - t, e.rangeIn.tolerance(t)) == Side::AtT;
                     endsAtT += sideOf(e.fOut - t, e.rangeOut.tolerance(t)) == Side::AtT;
@@ -281,6 +304,7 @@ TEST(LinearFinder, LazyCornerRangesGiveTheEagerFindersHitsBitForBit)
     EXPECT_GT(hits, 1000);
     EXPECT_GT(endsAtT, 1000);  // the lazy path's own-range reads were exercised
     EXPECT_GT(carried, 1000);
+    EXPECT_GT(wideRefined, 1000);  // the wide bounds' own-range reads were exercised
 }
 
 }  // namespace
