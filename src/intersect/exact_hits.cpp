@@ -78,12 +78,12 @@ double refineCrossing(const RayCubic& g, double lo, double glo, double hi, doubl
 
 }  // namespace
 
-CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T)
+CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T, const EndRange* bounds)
 {
     CubeHits out;
     openvdb::math::Vec3d P, Q;
     if (!spanSegment(r, P, Q)) return out;
-    const RayCubic g = rayCubic(c, P, Q, T);
+    const RayCubic g = rayCubic(c, P, Q, T, bounds);
     const openvdb::math::Vec3d D = Q - P;
     const double span = r.tOut - r.tIn;
     auto emit = [&](double uh, HitKind kind) {

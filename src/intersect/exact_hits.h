@@ -37,16 +37,31 @@
 #include "intersect/cube_corners.h"
 #include "intersect/cube_ray.h"
 #include "intersect/hit.h"
+#include "intersect/ray_cubic.h"
 
 namespace isocut {
 
-CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T);
+// bounds: optional bounds on every corner value (rayCubic): the same hits,
+// fewer corners read.
+CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T, const EndRange* bounds = nullptr);
 
 // The finder interface shared with LinearFinder and SampledFinder (see
-// hit_finder.h); the exact finder keeps no state between cubes.
+// hit_finder.h); the exact finder keeps no state between cubes but the
+// volume's value bounds (LinearFinder::setValueBounds).
 struct ExactFinder {
     void beginRay() {}
-    CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const { return exactHits(c, r, T); }
+    void setValueBounds(double lo, double hi)
+    {
+        bounds = {lo, hi};
+        haveBounds = lo <= hi;
+    }
+    CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const
+    {
+        return exactHits(c, r, T, haveBounds ? &bounds : nullptr);
+    }
+
+    EndRange bounds;
+    bool haveBounds = false;
 };
 
 }  // namespace isocut

@@ -44,7 +44,8 @@ double endTolerance(const CubeCorners& c, openvdb::math::Vec3d p, double T)
     return endRange(c, p).tolerance(T);
 }
 
-RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T)
+RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T,
+                  const EndRange* bounds)
 {
     // Each corner's trilinear weight is a product of three factors linear in u
     // (x or 1 - x along the segment, and so on); expanding the products gives
@@ -72,6 +73,12 @@ RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::m
         g.c[3] += v * (a1 * b1 * c1);
         g.atExit += v * ((bx ? Q.x() : 1 - Q.x()) * (by ? Q.y() : 1 - Q.y()) * (bz ? Q.z() : 1 - Q.z()));
         g.scale = std::max(g.scale, std::abs(v));
+    }
+    if (bounds) {
+        const double wide = bounds->tolerance(T);
+        g.tolIn = sideOf(g.c[0], wide) == Side::AtT ? endTolerance(corners, P, T) : wide;
+        g.tolOut = sideOf(g.atExit, wide) == Side::AtT ? endTolerance(corners, Q, T) : wide;
+        return g;
     }
     g.tolIn = endTolerance(corners, P, T);
     g.tolOut = endTolerance(corners, Q, T);

@@ -33,6 +33,8 @@ struct RayCubic {
     double scale = 0;
     // The tolerances of c[0] and atExit (endTolerance): what makes an end's
     // value "at T", decided alike by the cubes that share the end point.
+    // Given value bounds, an end whose side they decide keeps their wider
+    // tolerance, which puts it on the same side (rayCubic).
     double tolIn = 0, tolOut = 0;
 
     double operator()(double u) const { return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]; }
@@ -79,7 +81,13 @@ struct EndRange {
 EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p);
 
 // g along the segment from entry point P to exit point Q (cube-local).
-RayCubic rayCubic(const CubeCorners& c, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T);
+// bounds: where given, bounds on every corner value (the volume's,
+// RenderVolume::valueBounds), whose tolerance is a first guess at each end's
+// that decides its side as the end's own would (tolerances grow with the
+// range, rounding is monotone); only an end at T within it reads its own
+// corners (endTolerance). Without, both ends read theirs.
+RayCubic rayCubic(const CubeCorners& c, openvdb::math::Vec3d P, openvdb::math::Vec3d Q, double T,
+                  const EndRange* bounds = nullptr);
 
 // The span's segment: entry and exit points clamped into the cube, and
 // coordinates within 1e-12 of a face (more for far-off origins: the rounding

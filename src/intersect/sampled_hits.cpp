@@ -39,12 +39,12 @@ double refine(const RayCubic& g, double a, double ga, double b, double gb)
 
 }  // namespace
 
-CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int samples)
+CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int samples, const EndRange* bounds)
 {
     CubeHits out;
     openvdb::math::Vec3d P, Q;
     if (samples < 1 || !spanSegment(r, P, Q)) return out;
-    const RayCubic g = rayCubic(c, P, Q, T);
+    const RayCubic g = rayCubic(c, P, Q, T, bounds);
     const openvdb::math::Vec3d D = Q - P;
     const double span = r.tOut - r.tIn;
     const double h = 1.0 / samples;

@@ -14,19 +14,30 @@
 #include "intersect/cube_corners.h"
 #include "intersect/cube_ray.h"
 #include "intersect/hit.h"
+#include "intersect/ray_cubic.h"
 
 namespace isocut {
 
-CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int samples);
+// bounds: optional bounds on every corner value (rayCubic): the same hits.
+CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int samples,
+                     const EndRange* bounds = nullptr);
 
 struct SampledFinder {
     int samples = 8;
 
     void beginRay() {}
+    void setValueBounds(double lo, double hi)
+    {
+        bounds = {lo, hi};
+        haveBounds = lo <= hi;
+    }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const
     {
-        return sampledHits(c, r, T, samples);
+        return sampledHits(c, r, T, samples, haveBounds ? &bounds : nullptr);
     }
+
+    EndRange bounds;
+    bool haveBounds = false;
 };
 
 }  // namespace isocut

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace isocut {
@@ -60,6 +61,44 @@ TEST(HitProperties, AllFindersOnAllFields)
             }
         }
     }
+}
+
+// Given bounds on the corner values (a volume's, RenderVolume::valueBounds),
+// a finder reads an end's own corners only when the bounds' tolerance puts
+// it at T; its hits are the unbounded finder's bit for bit, with the cube's
+// own range as bounds and with bounds so wide (64 ulps of 1e9) that ends
+// well clear of T fall within them.
+TEST(HitProperties, ValueBoundsGiveEveryFindersHitsBitForBit)
+{
+    std::mt19937_64 rng(779);
+    long compared = 0, hits = 0;
+    for (testing::Field field : testing::kAllFields)
+        for (int i = 0; i < 3000; ++i) {
+            const testing::Case k = testing::randomCase(rng, field);
+            const double lo = std::min(double(k.c.min()), k.T - 1), hi = std::max(double(k.c.max()), k.T + 1);
+            for (const EndRange bounds : {EndRange{lo, hi}, EndRange{-1e9, 1e9}}) {
+                const auto same = [&](const CubeHits& a, const CubeHits& b, const char* what) {
+                    ASSERT_EQ(a.size(), b.size()) << what << " " << testing::describe(k);
+                    for (int n = 0; n < a.size(); ++n) {
+                        ASSERT_EQ(a[n].t, b[n].t) << what << " " << testing::describe(k);
+                        ASSERT_EQ(a[n].kind, b[n].kind) << what;
+                        for (int c = 0; c < 3; ++c) ASSERT_EQ(a[n].point[c], b[n].point[c]) << what;
+                    }
+                    hits += a.size();
+                };
+                same(exactHits(k.c, k.r, k.T, &bounds), exactHits(k.c, k.r, k.T), "exact");
+                for (int samples : {1, 5})
+                    same(sampledHits(k.c, k.r, k.T, samples, &bounds), sampledHits(k.c, k.r, k.T, samples),
+                         "sampled");
+                LinearFinder bounded, plain;
+                bounded.setValueBounds(bounds.lo, bounds.hi);
+                same(bounded.find(k.c, k.r, k.T), plain.find(k.c, k.r, k.T), "linear");
+                if (HasFatalFailure()) return;
+                ++compared;
+            }
+        }
+    EXPECT_GT(hits, 10000);
+    EXPECT_GT(compared, 10000);
 }
 
 TEST(HitProperties, NoHitsFromEmptyOrNonFiniteSpans)
