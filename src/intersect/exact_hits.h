@@ -50,18 +50,13 @@ CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T, const EndRa
 // volume's value bounds (LinearFinder::setValueBounds).
 struct ExactFinder {
     void beginRay() {}
-    void setValueBounds(double lo, double hi)
-    {
-        bounds = {lo, hi};
-        haveBounds = lo <= hi;
-    }
+    void setValueBounds(double lo, double hi) { bounds.set(lo, hi); }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const
     {
-        return exactHits(c, r, T, haveBounds ? &bounds : nullptr);
+        return exactHits(c, r, T, bounds.get());
     }
 
-    EndRange bounds;
-    bool haveBounds = false;
+    CornerBounds bounds;
 };
 
 }  // namespace isocut

@@ -87,7 +87,7 @@ CubeHits LinearFinder::find(const CubeCorners& c, const CubeRay& r, double T)
         const bool carry = have_ && r.tIn == tOut_ && valid_;
         valid_ = spanSegment(r, in_, out_);
         if (valid_) {
-            const EndRange range = haveBounds_ ? bounds_ : cubeRange(c);
+            const EndRange range = bounds_.known ? bounds_.range : cubeRange(c);
             int slot = 0;
             if (carry) {
                 entry_ = exit_;

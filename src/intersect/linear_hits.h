@@ -60,11 +60,7 @@ class LinearFinder {
     // any cube's, so only a value within it reads the end's own corners, and
     // the cube's eight corners need not be scanned per cube. Without them
     // (the default) the finder scans each cube's corners as before.
-    void setValueBounds(double lo, double hi)
-    {
-        bounds_ = {lo, hi};
-        haveBounds_ = lo <= hi;
-    }
+    void setValueBounds(double lo, double hi) { bounds_.set(lo, hi); }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T);
 
     // How many face interpolations the carry saved on this finder so far
@@ -94,8 +90,8 @@ class LinearFinder {
         return refinedSide(e, g, T);
     }
     Side refinedSide(End& e, double g, double T);
-    bool have_ = false, valid_ = false, haveBounds_ = false;
-    EndRange bounds_;
+    bool have_ = false, valid_ = false;
+    CornerBounds bounds_;
     double tIn_ = 0, tOut_ = 0;
     openvdb::math::Vec3d in_{0.0}, out_{0.0};
     End entry_, exit_;

@@ -80,6 +80,21 @@ struct EndRange {
 };
 EndRange endRange(const CubeCorners& c, openvdb::math::Vec3d p);
 
+// Bounds on every corner value a finder will be given (the volume's values,
+// RenderVolume::valueBounds), unknown until set: what the finders'
+// setValueBounds keep.
+struct CornerBounds {
+    EndRange range;
+    bool known = false;
+
+    void set(double lo, double hi)
+    {
+        range = {lo, hi};
+        known = lo <= hi;
+    }
+    const EndRange* get() const { return known ? &range : nullptr; }
+};
+
 // g along the segment from entry point P to exit point Q (cube-local).
 // bounds: where given, bounds on every corner value (the volume's,
 // RenderVolume::valueBounds), whose tolerance is a first guess at each end's

@@ -26,18 +26,13 @@ struct SampledFinder {
     int samples = 8;
 
     void beginRay() {}
-    void setValueBounds(double lo, double hi)
-    {
-        bounds = {lo, hi};
-        haveBounds = lo <= hi;
-    }
+    void setValueBounds(double lo, double hi) { bounds.set(lo, hi); }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const
     {
-        return sampledHits(c, r, T, samples, haveBounds ? &bounds : nullptr);
+        return sampledHits(c, r, T, samples, bounds.get());
     }
 
-    EndRange bounds;
-    bool haveBounds = false;
+    CornerBounds bounds;
 };
 
 }  // namespace isocut
