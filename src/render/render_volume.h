@@ -172,7 +172,7 @@ class RenderVolume {
 
     // The least and greatest value the density holds (every leaf voxel,
     // active or not, every tile and the background): bounds on any corner a
-    // finder reads (LinearFinder::setValueBounds). Found by one pass over
+    // finder reads (the finders' setValueBounds). Found by one pass over
     // the leaves on first use and kept. Thread-safe.
     std::pair<float, float> valueBounds() const;
 
