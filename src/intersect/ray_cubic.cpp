@@ -61,6 +61,10 @@ RayCubic rayCubic(const CubeCorners& corners, openvdb::math::Vec3d P, openvdb::m
         w1[a][1] = D[a];
     }
     RayCubic g;
+    // Unrolled, each corner's factors are registers rather than loads indexed
+    // by its bits; the operations and their order are the loop's, so the
+    // coefficients are bitwise the same.
+#pragma GCC unroll 8
     for (int b = 0; b < 8; ++b) {
         const int bx = b & 1, by = (b >> 1) & 1, bz = (b >> 2) & 1;
         const double v = double(corners.v[b]) - T;
