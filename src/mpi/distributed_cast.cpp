@@ -215,10 +215,18 @@ void agree(const MpiSession& s, bool ok, const std::string& message)
             // Runs of consecutive ranks as first-last.
             std::size_t j = i;
             while (j + 1 < ranks.size() && ranks[j + 1] == ranks[j] + 1) ++j;
-            who += (i ? "," : "") + std::to_string(ranks[i]) + (j > i ? "-" + std::to_string(ranks[j]) : "");
+            if (i) who += ',';
+            who += std::to_string(ranks[i]);
+            if (j > i) {
+                who += '-';
+                who += std::to_string(ranks[j]);
+            }
             i = j;
         }
-        out += (out.empty() ? "" : "; ") + who + ": " + m;
+        if (!out.empty()) out += "; ";
+        out += who;
+        out += ": ";
+        out += m;
     }
     throw Error(out);
 }
