@@ -280,18 +280,9 @@ std::pair<float, float> RenderVolume::valueBounds() const
                 [&](const tbb::blocked_range<std::size_t>& r, Bounds acc) {
                     for (std::size_t i = r.begin(); i != r.end(); ++i) {
                         const float* v = leaves.leaf(i).buffer().data();
-                        // Eight lanes of selects, folded at the end: a
-                        // float min or max reduction does not vectorise
-                        // without fast-math, eight independent ones do.
-                        float lo[8], hi[8];
-                        for (int k = 0; k < 8; ++k) lo[k] = acc.first, hi[k] = acc.second;
-                        for (openvdb::Index n = 0; n < openvdb::FloatTree::LeafNodeType::SIZE; n += 8)
-                            for (int k = 0; k < 8; ++k) {
-                                lo[k] = v[n + k] < lo[k] ? v[n + k] : lo[k];
-                                hi[k] = v[n + k] > hi[k] ? v[n + k] : hi[k];
-                            }
-                        for (int k = 0; k < 8; ++k)
-                            acc = {std::min(acc.first, lo[k]), std::max(acc.second, hi[k])};
+                        const auto [lo, hi] =
+                            std::minmax_element(v, v + openvdb::FloatTree::LeafNodeType::SIZE);
+                        acc = join(acc, Bounds{*lo, *hi});
                     }
                     return acc;
                 },
