@@ -14,6 +14,7 @@
 #include "bench/paper_cuts.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
+#include "render/ray_bounds.h"
 #include "render/render_volume.h"
 
 #include "shade/shade_table.h"
@@ -148,6 +149,19 @@ void BM_ExtractFloorCThead(benchmark::State& state, bool copyOnly)
     }
 }
 
+// The ray bounds alone (render/ray_bounds.h): what every cast of the view
+// pays before its first ray.
+void BM_RayBoundsCThead(benchmark::State& state, bool skinAndBone)
+{
+    const BenchDataset& d = cthead();
+    const RenderVolume& volume = skinAndBone ? ctheadSkinAndBone() : *d.volume;
+    const Camera cam = d.camera(int(state.range(0)));
+    for (auto _ : state) {
+        const RayBounds b(volume, cam);
+        benchmark::DoNotOptimize(&b);
+    }
+}
+
 #define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()
 BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
@@ -161,6 +175,8 @@ BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone, TraversalKind::Auto, 0, false, t
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_single_thread, TraversalKind::Flat, 1, false, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_single_thread, TraversalKind::Flat, 1, true, true)
 SIZES;
+BENCHMARK_CAPTURE(BM_RayBoundsCThead, skin, false) SIZES;
+BENCHMARK_CAPTURE(BM_RayBoundsCThead, skin_and_bone, true) SIZES;
 #define EXTRACT_SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK_CAPTURE(BM_ExtractCThead, uncut, 0, 0) EXTRACT_SIZES;
 BENCHMARK_CAPTURE(BM_ExtractCThead, cut1, 1, 0) EXTRACT_SIZES;

@@ -172,9 +172,9 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
         for (std::size_t i = 0; i < boxes.size(); ++i) splatEntry(i, cells_.data());
         return;
     }
-    // Many leaves (a large level set): per-thread grids, merged by min / max.
+    // Per-thread grids, merged by min / max.
     tbb::combinable<std::vector<DepthRange>> local([&] { return cells_; });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, boxes.size(), 2048), [&](const auto& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, boxes.size(), 512), [&](const auto& r) {
         DepthRange* cells = local.local().data();
         for (std::size_t i = r.begin(); i != r.end(); ++i) splatEntry(i, cells);
     });

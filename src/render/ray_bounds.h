@@ -46,7 +46,10 @@ class RayBounds {
     static constexpr int kCell = 4;  // pixels per cell edge
     // From this many occupied boxes on, threads splat into their own grids,
     // merged by min / max (the same cells as one thread's, in any order).
-    static constexpr std::size_t kParallelBoxes = 8192;
+    // Every cast of a view pays the splat before its first ray: CThead's skin
+    // and bone at 1024² took 2.7–3.9 ms on one thread, 1.9–2.3 ms on two (the
+    // copies and the merge included; bench_cast BM_RayBoundsCThead).
+    static constexpr std::size_t kParallelBoxes = 1024;
 
     // No bounds: every ray walks the whole box (listed rays, the baseline).
     RayBounds() = default;
