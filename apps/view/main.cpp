@@ -73,6 +73,11 @@ int main(int argc, char** argv)
     app.add_option("--ui-scale", uiScale,
                    "Text and panel size, 1 to 4 (default: the monitor's content scale; the image stays 1:1)")
         ->check(CLI::Range(1.0, 4.0));
+    double previewBudgetMs = 100.0;
+    app.add_option("--preview-budget", previewBudgetMs,
+                   "Skip a view's quarter-size preview when the view before reached its full image "
+                   "within this many ms (0: always preview; default 100)")
+        ->check(CLI::Range(0.0, 60000.0));
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -105,6 +110,7 @@ int main(int argc, char** argv)
         o.outDir = outDir;
         o.saveFile = saveFile;
         o.uiScale = uiScale;
+        o.previewBudget = previewBudgetMs / 1000.0;
         if (!scriptFile.empty()) {
             o.script = loadScript(scriptFile);
             o.scripted = true;

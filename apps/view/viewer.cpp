@@ -80,7 +80,10 @@ enum class Drag { None, Orbit, Pan, Zoom, MoveCut, TurnCut, Light };
 
 class Viewer {
   public:
-    explicit Viewer(ViewerOptions o) : opt_(std::move(o)), scene_(opt_.scene) {}
+    explicit Viewer(ViewerOptions o) : opt_(std::move(o)), scene_(opt_.scene)
+    {
+        worker_.setPreviewBudget(opt_.previewBudget);
+    }
     int run();
 
     // Input, from GLFW callbacks or the script alike.
@@ -763,6 +766,7 @@ void Viewer::benchOrbit(int count)
     waitBuffer();
     if (!cast_) return;
     std::vector<double> total, preview, image, cast, shown, viaBuffer, bufferCast;
+    int previewed = 0;
     auto show = [&] {
         extractNow();
         quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
@@ -773,9 +777,13 @@ void Viewer::benchOrbit(int count)
         auto t0 = Clock::now();
         setHold(kDragHold, true);
         camera_ = orbit(camera_, 2.0, 0.0);
+        const std::uint64_t skipped = worker_.previewsSkipped();
         recast(false);
-        worker_.waitPass(kPreviewPass);
-        preview.push_back(msSince(t0));
+        if (worker_.previewsSkipped() == skipped) {
+            worker_.waitPass(kPreviewPass);
+            preview.push_back(msSince(t0));
+            ++previewed;
+        }
         worker_.waitPass(kImagePass);
         image.push_back(msSince(t0));
         takeCast();
@@ -795,23 +803,26 @@ void Viewer::benchOrbit(int count)
         bufferCast.push_back(castSeconds_ * 1e3);
     }
     auto median = [](std::vector<double> v) {
+        if (v.empty()) return std::nan("");
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
     };
     std::vector<double> sorted = total;
     std::sort(sorted.begin(), sorted.end());
     const double m = median(total), mb = median(viaBuffer);
-    std::printf("bench-orbit %dx%d, %d steps, %s\n"
-                "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
-                "  of it: preview done  median %7.1f ms, image pass done %7.1f, then shown in %.1f\n"
-                "  full image cast      median %7.1f ms\n"
-                "  baseline, interleaved: each step waits for the hit buffer and extracts\n"
-                "  event-to-buffer-frame median %7.1f ms  (%.2f frames/s; buffer cast %.1f ms)\n"
-                "  image pass / buffer   %.3f\n",
-                camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), m,
-                sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
-                median(preview), median(image), median(shown), median(cast), mb, 1e3 / mb, median(bufferCast),
-                m / mb);
+    std::printf(
+        "bench-orbit %dx%d, %d steps, %s\n"
+        "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
+        "  of it: preview done  median %7.1f ms (%d of %d steps previewed), image pass done %7.1f, then "
+        "shown in %.1f\n"
+        "  full image cast      median %7.1f ms\n"
+        "  baseline, interleaved: each step waits for the hit buffer and extracts\n"
+        "  event-to-buffer-frame median %7.1f ms  (%.2f frames/s; buffer cast %.1f ms)\n"
+        "  image pass / buffer   %.3f\n",
+        camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), m,
+        sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
+        median(preview), previewed, count, median(image), median(shown), median(cast), mb, 1e3 / mb,
+        median(bufferCast), m / mb);
 }
 
 // Issue 17's budget for a linked slice: the selected cut (a facing one through
@@ -920,6 +931,9 @@ bool Viewer::stepScript()
             break;
         case K::HoldBuffer:
             setHold(kScriptHold, e.count != 0);  // off: a held buffer pass goes on (unless dragging)
+            break;
+        case K::PreviewBudget:
+            worker_.setPreviewBudget(e.count / 1000.0);
             break;
         case K::Screenshot:
             // The image the scene gives, at full resolution: wait for it.

@@ -24,6 +24,9 @@ struct ViewerOptions {
     // Text and panel size (viewer/layout.h, HiDPI): 0 = the monitor's content
     // scale as GLFW reports it (X11: Xft.dpi / 96).
     double uiScale = 0.0;
+    // A view's preview is skipped when the view before it reached its full
+    // image within this many seconds (viewer/cast_worker.h); 0: always preview.
+    double previewBudget = 0.1;
 };
 
 // Opens the window, runs until closed (or the script ends) and returns the

@@ -8,6 +8,14 @@
 // polled per tile), whatever an outdated cast returns is discarded, and an
 // outdated pass never starts.
 //
+// Previews only where someone sees them (setPreviewBudget): a view skips its
+// previews when the view before it reached its full-size image (nothing
+// superseded it first: the person waited for full frames, as a turn by
+// steps does) and that image took no more than the budget, scaled to this
+// view's pixels. Its full image then comes a preview sooner. A view that
+// follows one superseded early (a drag faster than the full cast) keeps its
+// preview, so a drag still shows an image at every move.
+//
 // Result is whatever the cast function returns (a CastImage, a HitBuffer):
 // the worker only orders and hands over. The frame loop calls take() each
 // frame; a script calls waitIdle() (or waitPass()) at its "wait-cast" points,
@@ -75,6 +83,7 @@ template <class Result> class CastWorker {
     {
         if (divisors_.empty()) divisors_.push_back(1);
         for (int& d : divisors_) d = std::max(1, d);
+        firstFull_ = int(std::find(divisors_.begin(), divisors_.end(), 1) - divisors_.begin());
         thread_ = std::thread([this] { run(); });
     }
     // A preview (previewDivisor > 1), then the full size.
@@ -96,13 +105,31 @@ template <class Result> class CastWorker {
 
     int passCount() const { return int(divisors_.size()); }
 
+    // The full-size image time under which a view's previews may be skipped
+    // (see above); 0, the default, always casts them.
+    void setPreviewBudget(double seconds)
+    {
+        std::lock_guard lock(mutex_);
+        previewBudget_ = seconds;
+    }
+    // Views whose previews were skipped, since the worker started.
+    std::uint64_t previewsSkipped() const
+    {
+        std::lock_guard lock(mutex_);
+        return previewsSkipped_;
+    }
+
     // A new view: supersedes everything submitted before. Returns its generation.
     std::uint64_t submit(const Camera& camera, Cast cast)
     {
         std::lock_guard lock(mutex_);
+        // Before finishedPass_ is reset: whether the view this one replaces
+        // reached its full image.
+        const bool skip = skipPreviews(camera);
         ++generation_;
         cancel_ = true;  // whatever runs now is outdated
-        job_ = Job{generation_, camera, std::move(cast), nextPass(camera, 0)};
+        job_ = Job{generation_, camera, std::move(cast), nextPass(camera, skip ? firstFull_ : 0)};
+        if (skip && nextPass(camera, 0) < firstFull_) ++previewsSkipped_;
         ready_.reset();
         finishedPass_ = -1;
         wake_.notify_all();
@@ -158,6 +185,15 @@ template <class Result> class CastWorker {
         Cast cast;
         int pass;  // the next pass to cast
     };
+
+    // Under the lock, before submit() replaces the newest view.
+    bool skipPreviews(const Camera& camera) const
+    {
+        if (!(previewBudget_ > 0.0) || fullPixels_ == 0 || generation_ == 0) return false;
+        if (finishedPass_ < firstFull_) return false;  // superseded before its full image
+        const double pixels = double(camera.width) * double(camera.height);
+        return fullSeconds_ * pixels / double(fullPixels_) <= previewBudget_;
+    }
 
     // The first pass from `from` on that this view casts (passCount() = none).
     int nextPass(const Camera& camera, int from) const
@@ -217,6 +253,10 @@ template <class Result> class CastWorker {
                     f.last = true;
                     job_.reset();  // a failed pass would fail in the later ones too
                 }
+                if (!failed && pass == firstFull_) {
+                    fullSeconds_ = f.seconds;
+                    fullPixels_ = std::uint64_t(camera.width) * std::uint64_t(camera.height);
+                }
                 // An earlier pass never replaces a later one of the same view.
                 if (!(ready_ && ready_->generation == generation && ready_->pass > pass))
                     ready_ = std::move(f);
@@ -227,6 +267,12 @@ template <class Result> class CastWorker {
     }
 
     std::vector<int> divisors_;
+    int firstFull_ = 0;  // the first pass at full size
+    double previewBudget_ = 0.0;
+    // The newest first full-size pass that finished uncancelled: its time and pixels.
+    double fullSeconds_ = 0.0;
+    std::uint64_t fullPixels_ = 0;
+    std::uint64_t previewsSkipped_ = 0;
     mutable std::mutex mutex_;
     std::condition_variable wake_, done_;
     std::optional<Job> job_;

@@ -195,6 +195,10 @@ std::vector<ScriptEvent> parseScript(std::string_view text, const std::string& n
             if (words[1] != "on" && words[1] != "off") line.fail("hold-buffer takes on or off");
             e.count = words[1] == "on" ? 1 : 0;
             push(ScriptEvent::Kind::HoldBuffer);
+        } else if (cmd == "preview-budget") {
+            line.expectCount(2, 2, "preview-budget MS");
+            e.count = line.count(1);
+            push(ScriptEvent::Kind::PreviewBudget);
         } else if (cmd == "ui-click") {
             line.expectCount(2, 4, "ui-click WIDGET [X Y]");
             e.name = lower(words[1]);

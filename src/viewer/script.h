@@ -20,6 +20,8 @@
 //                                 the view, its full image)
 //   hold-buffer on|off            on: the view's hit buffer is not cast (a moving view's
 //                                 image pass stays shown, as when the next event comes first)
+//   preview-budget MS             as isocut-view --preview-budget: skip a view's preview when
+//                                 the view before reached its full image within MS (0: never)
 //   screenshot NAME               NAME.png (the image region) + NAME.json (the scene shown)
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
@@ -70,6 +72,7 @@ struct ScriptEvent {
         Wait,
         WaitCast,
         HoldBuffer,
+        PreviewBudget,
         Screenshot,
         WindowShot,
         SaveScene,
@@ -93,7 +96,8 @@ struct ScriptEvent {
     MouseButton button = MouseButton::Left;
     int mods = 0;
     int key = 0;       // GLFW key code; BenchSlice: the slice size
-    int count = 0;     // Wait: frames; BenchDrag/BenchOrbit: steps; BigShot: scale; Turntable: frames
+    int count = 0;     // Wait: frames; BenchDrag/BenchOrbit: steps; BigShot: scale; Turntable: frames;
+                       // PreviewBudget: milliseconds
     std::string name;  // Screenshot / WindowShot / SaveScene / SliceShot / BigShot / Turntable: file stem;
                        // UiClick: the widget (count 1: at x, y in it)
     int line = 0;      // 1-based line in the script, for messages

@@ -232,3 +232,100 @@ TEST(CastWorker, PreviewCameraKeepsTheView)
     EXPECT_EQ(p.eye, c.eye);
     EXPECT_EQ(previewCamera(cameraOf(3, 2), 4).width, 1);
 }
+
+namespace {
+
+// The passes a worker ran, in order, each as (generation's index, pass).
+struct PassLog {
+    std::mutex m;
+    std::vector<std::pair<int, int>> seen;
+    void add(int view, int pass)
+    {
+        const std::lock_guard lock(m);
+        seen.emplace_back(view, pass);
+    }
+    std::vector<int> passesOf(int view)
+    {
+        const std::lock_guard lock(m);
+        std::vector<int> out;
+        for (const auto& [v, p] : seen)
+            if (v == view) out.push_back(p);
+        return out;
+    }
+};
+
+}  // namespace
+
+// With a budget, a view after one that reached its full image in time casts
+// no preview; after one superseded before its full image, or one whose full
+// image took longer than the budget (scaled to the pixels), it does; with no
+// budget it always does.
+TEST(CastWorker, PreviewsOnlyWhereTheFullImageIsSlowOrOvertaken)
+{
+    using std::chrono::milliseconds;
+    PassLog log;
+    std::atomic<int> fullMs{1};
+    CastWorker<int> worker(std::vector<int>{4, 1});
+    const auto cast = [&](int view) {
+        return [&, view](const Camera& c, int pass, const CastControl& control) {
+            log.add(view, pass);
+            if (pass == 1) {
+                const auto end = std::chrono::steady_clock::now() + milliseconds(fullMs.load());
+                while (std::chrono::steady_clock::now() < end && !control.cancel->load())
+                    std::this_thread::sleep_for(milliseconds(1));
+            }
+            return sizeCast(c);
+        };
+    };
+    const Camera view = cameraOf(256, 128);
+
+    // No budget: previews every time.
+    worker.submit(view, cast(0));
+    worker.waitIdle();
+    worker.submit(view, cast(1));
+    worker.waitIdle();
+    EXPECT_EQ(log.passesOf(1), (std::vector<int>{0, 1}));
+
+    // A budget far above the full image's time: the next view skips its preview.
+    worker.setPreviewBudget(10.0);
+    worker.submit(view, cast(2));
+    worker.waitIdle();
+    EXPECT_EQ(log.passesOf(2), (std::vector<int>{1}));
+    EXPECT_EQ(worker.previewsSkipped(), 1u);
+    auto f = worker.take();
+    ASSERT_TRUE(f);
+    EXPECT_FALSE(f->preview);
+
+    // Overtaken: a view replaced while its full image is cast; the one after
+    // it previews again.
+    fullMs = 2000;
+    worker.submit(view, cast(3));  // skips (view 2 reached its full image)
+    for (int i = 0; i < 2000 && log.passesOf(3).empty(); ++i) std::this_thread::sleep_for(milliseconds(1));
+    worker.submit(view, cast(4));  // view 3 never finished: preview
+    fullMs = 1;
+    worker.waitIdle();
+    EXPECT_EQ(log.passesOf(3), (std::vector<int>{1}));
+    EXPECT_EQ(log.passesOf(4), (std::vector<int>{0, 1}));
+
+    // A full image slower than the budget: previews stay.
+    worker.setPreviewBudget(0.05);
+    fullMs = 120;
+    worker.submit(view, cast(5));  // view 4's full image was fast: skips
+    worker.waitIdle();
+    worker.submit(view, cast(6));  // view 5's took 120 ms > 50: preview
+    worker.waitIdle();
+    EXPECT_EQ(log.passesOf(5), (std::vector<int>{1}));
+    EXPECT_EQ(log.passesOf(6), (std::vector<int>{0, 1}));
+
+    // Scaled by the pixels: 30 ms at this size is within 50 ms, at twice the
+    // pixels each way (120 ms) it is not.
+    fullMs = 30;
+    worker.submit(view, cast(7));
+    worker.waitIdle();
+    worker.submit(cameraOf(512, 256), cast(8));
+    worker.waitIdle();
+    EXPECT_EQ(log.passesOf(8), (std::vector<int>{0, 1}));
+    worker.submit(view, cast(9));  // view 8's 30 ms at 4x the pixels: ~8 ms here
+    worker.waitIdle();
+    EXPECT_EQ(log.passesOf(9), (std::vector<int>{1}));
+}

@@ -46,9 +46,10 @@ TEST(Script, ParsesEveryCommand)
                                 "big-shot big 3\n"
                                 "turntable spin 24\n"
                                 "bench-slice 40 512\n"
+                                "preview-budget 100\n"
                                 "quit\n",
                                 "s.txt");
-    ASSERT_EQ(ev.size(), 20u);
+    ASSERT_EQ(ev.size(), 21u);
     EXPECT_EQ(ev[0].kind, Kind::Move);
     EXPECT_EQ(ev[0].x, 10);
     EXPECT_EQ(ev[0].y, 20.5);
@@ -95,7 +96,9 @@ TEST(Script, ParsesEveryCommand)
     EXPECT_EQ(ev[18].kind, Kind::BenchSlice);
     EXPECT_EQ(ev[18].count, 40);
     EXPECT_EQ(ev[18].key, 512);
-    EXPECT_EQ(ev[19].kind, Kind::Quit);
+    EXPECT_EQ(ev[19].kind, Kind::PreviewBudget);
+    EXPECT_EQ(ev[19].count, 100);
+    EXPECT_EQ(ev[20].kind, Kind::Quit);
 }
 
 TEST(Script, DragExpandsIntoPressMovesAndRelease)
