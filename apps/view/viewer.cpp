@@ -758,42 +758,56 @@ void Viewer::benchDrag(int count)
 // path during a drag of the view: the background worker's preview, then the
 // full image cast with the cut, its upload, draw and swap, the buffer pass
 // held as a drag holds it), so the median is the orbit's frame time at full
-// resolution. Interleaved with these, as the baseline of the same run,
-// steps that wait for the full hit buffer and extract the frame from it
-// (what every view change cost before the image pass).
+// resolution. Each round has three steps: one with a preview whatever the
+// budget (as a drag faster than the full cast gets), one under the viewer's
+// preview budget (the step before reached its full image, so it skips its
+// preview when that image came within the budget), and, as the baseline of
+// the same run, one that waits for the full hit buffer and extracts the frame
+// from it (what every view change cost before the image pass).
 void Viewer::benchOrbit(int count)
 {
     waitBuffer();
     if (!cast_) return;
-    std::vector<double> total, preview, image, cast, shown, viaBuffer, bufferCast;
-    int previewed = 0;
+    // The image-pass steps of one mode: with a preview at every step (as a
+    // drag faster than the full cast gets them), or under the viewer's budget.
+    struct Steps {
+        std::vector<double> total, preview, image, cast, shown;
+        int previewed = 0;
+    };
+    Steps always, budgeted;
+    std::vector<double> viaBuffer, bufferCast;
     auto show = [&] {
         extractNow();
         quad_->draw(0, winH_ - camera_.height, camera_.width, camera_.height);
         glfwSwapBuffers(window_);
         glFinish();
     };
-    for (int i = 0; i < count; ++i) {
-        auto t0 = Clock::now();
+    const double budget = opt_.previewBudget;
+    auto imageStep = [&](Steps& st, double previewBudget) {
+        worker_.setPreviewBudget(previewBudget);
+        const auto t0 = Clock::now();
         setHold(kDragHold, true);
         camera_ = orbit(camera_, 2.0, 0.0);
         const std::uint64_t skipped = worker_.previewsSkipped();
         recast(false);
         if (worker_.previewsSkipped() == skipped) {
             worker_.waitPass(kPreviewPass);
-            preview.push_back(msSince(t0));
-            ++previewed;
+            st.preview.push_back(msSince(t0));
+            ++st.previewed;
         }
         worker_.waitPass(kImagePass);
-        image.push_back(msSince(t0));
+        st.image.push_back(msSince(t0));
         takeCast();
         show();
-        total.push_back(msSince(t0));
-        shown.push_back(total.back() - image.back());
-        cast.push_back(castSeconds_ * 1e3);
+        st.total.push_back(msSince(t0));
+        st.shown.push_back(st.total.back() - st.image.back());
+        st.cast.push_back(castSeconds_ * 1e3);
         setHold(kDragHold, false);
-
-        t0 = Clock::now();
+    };
+    for (int i = 0; i < count; ++i) {
+        imageStep(always, 0.0);
+        imageStep(budgeted, budget);
+        const auto t0 = Clock::now();
         camera_ = orbit(camera_, 2.0, 0.0);
         recast(false);
         worker_.waitIdle();
@@ -802,27 +816,36 @@ void Viewer::benchOrbit(int count)
         viaBuffer.push_back(msSince(t0));
         bufferCast.push_back(castSeconds_ * 1e3);
     }
+    worker_.setPreviewBudget(budget);
     auto median = [](std::vector<double> v) {
         if (v.empty()) return std::nan("");
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
     };
-    std::vector<double> sorted = total;
-    std::sort(sorted.begin(), sorted.end());
-    const double m = median(total), mb = median(viaBuffer);
-    std::printf(
-        "bench-orbit %dx%d, %d steps, %s\n"
-        "  event-to-full-frame  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
-        "  of it: preview done  median %7.1f ms (%d of %d steps previewed), image pass done %7.1f, then "
-        "shown in %.1f\n"
-        "  full image cast      median %7.1f ms\n"
-        "  baseline, interleaved: each step waits for the hit buffer and extracts\n"
-        "  event-to-buffer-frame median %7.1f ms  (%.2f frames/s; buffer cast %.1f ms)\n"
-        "  image pass / buffer   %.3f\n",
-        camera_.width, camera_.height, count, (const char*)glGetString(GL_RENDERER), m,
-        sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
-        median(preview), previewed, count, median(image), median(shown), median(cast), mb, 1e3 / mb,
-        median(bufferCast), m / mb);
+    auto line = [&](const char* what, const Steps& st) {
+        std::vector<double> sorted = st.total;
+        std::sort(sorted.begin(), sorted.end());
+        const double m = median(st.total);
+        std::printf(
+            "  event-to-full-frame, %s  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
+            "    of it: preview done  median %7.1f ms (%d of %d steps previewed), image pass done %7.1f, "
+            "then shown in %.1f; full image cast median %.1f ms\n",
+            what, m, sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
+            median(st.preview), st.previewed, count, median(st.image), median(st.shown), median(st.cast));
+        return m;
+    };
+    std::printf("bench-orbit %dx%d, %d steps a mode, %s\n", camera_.width, camera_.height, count,
+                (const char*)glGetString(GL_RENDERER));
+    const double ma = line("a preview every step", always);
+    char what[64];
+    std::snprintf(what, sizeof what, "preview budget %.0f ms", budget * 1e3);
+    const double mp = line(what, budgeted);
+    const double mb = median(viaBuffer);
+    std::printf("  budget / every step   %.3f\n"
+                "  baseline, interleaved: each step waits for the hit buffer and extracts\n"
+                "  event-to-buffer-frame median %7.1f ms  (%.2f frames/s; buffer cast %.1f ms)\n"
+                "  image pass / buffer   %.3f\n",
+                mp / ma, mb, 1e3 / mb, median(bufferCast), mp / mb);
 }
 
 // Issue 17's budget for a linked slice: the selected cut (a facing one through
@@ -933,7 +956,8 @@ bool Viewer::stepScript()
             setHold(kScriptHold, e.count != 0);  // off: a held buffer pass goes on (unless dragging)
             break;
         case K::PreviewBudget:
-            worker_.setPreviewBudget(e.count / 1000.0);
+            opt_.previewBudget = e.count / 1000.0;
+            worker_.setPreviewBudget(opt_.previewBudget);
             break;
         case K::Screenshot:
             // The image the scene gives, at full resolution: wait for it.

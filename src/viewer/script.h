@@ -26,9 +26,10 @@
 //   save-scene NAME               NAME.json only
 //   window-shot NAME              NAME.png of the whole window, panel included
 //   bench-drag N                  N cut drags, each timed from event to frame on screen
-//   bench-orbit N                 N orbit steps of 2 degrees, each timed from the event to the
-//                                 full-resolution frame on screen (preview and full image,
-//                                 the buffer held as during a drag)
+//   bench-orbit N                 N rounds of orbit steps of 2 degrees, each timed from the
+//                                 event to the full-resolution frame on screen (preview and
+//                                 full image, the buffer held as during a drag): a step with
+//                                 a preview, one under the preview budget, one via the buffer
 //   bench-slice N S               N linked slices of S x S along a dragged cut, each timed
 //   pick X Y                      mouse to (X, Y) and print what is picked there (viewer/pick.h)
 //   slice-pick X Y                click pixel (X, Y) of the linked slice ('l') and print its point

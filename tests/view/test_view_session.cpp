@@ -538,18 +538,21 @@ TEST(ViewSession, BenchOrbitTurnsTheViewAndTimesEachFullFrame)
 {
     const fs::path dir = scratchDir();
     const fs::path script = dir / "orbit.txt";
-    // Each step waits for its full frame, so with a budget no machine can
-    // exceed (ten minutes) no step casts a preview; with none, every step does.
-    std::ofstream(script) << "wait-cast\nscreenshot before\npreview-budget 0\nbench-orbit 3\n"
-                             "preview-budget 600000\nbench-orbit 3\nscreenshot after\nquit\n";
+    // Each step waits for its full frame, so under a budget no machine can
+    // exceed (ten minutes) no step casts a preview; the steps that always
+    // preview do.
+    std::ofstream(script) << "wait-cast\nscreenshot before\npreview-budget 600000\nbench-orbit 3\n"
+                             "screenshot after\nquit\n";
     const Session s = runViewer(
         {"-g", "torus:res=48", "--size", "120x90", "--script", script.string(), "--out", dir.string()}, dir);
     ASSERT_EQ(s.exitCode, 0) << s.out << s.err;
-    EXPECT_NE(s.out.find("bench-orbit 120x90, 3 steps"), std::string::npos) << s.out;
-    EXPECT_NE(s.out.find("event-to-full-frame  median"), std::string::npos) << s.out;
-    const std::size_t always = s.out.find("(3 of 3 steps previewed)");
-    EXPECT_NE(always, std::string::npos) << s.out;
-    EXPECT_NE(s.out.find("(0 of 3 steps previewed)", always), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("bench-orbit 120x90, 3 steps a mode"), std::string::npos) << s.out;
+    const std::size_t always = s.out.find("event-to-full-frame, a preview every step  median");
+    ASSERT_NE(always, std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("(3 of 3 steps previewed)", always), std::string::npos) << s.out;
+    const std::size_t budgeted = s.out.find("event-to-full-frame, preview budget 600000 ms  median");
+    ASSERT_NE(budgeted, std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("(0 of 3 steps previewed)", budgeted), std::string::npos) << s.out;
     // Three steps of 2 degrees: the view has turned, and the frame shown is the full one.
     EXPECT_NE(readRgb8(dir / "before.png"), readRgb8(dir / "after.png"));
     EXPECT_EQ(s.out.find("(preview)"), std::string::npos) << s.out;
