@@ -826,12 +826,14 @@ void Viewer::benchOrbit(int count)
         std::vector<double> sorted = st.total;
         std::sort(sorted.begin(), sorted.end());
         const double m = median(st.total);
-        std::printf(
-            "  event-to-full-frame, %s  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
-            "    of it: preview done  median %7.1f ms (%d of %d steps previewed), image pass done %7.1f, "
-            "then shown in %.1f; full image cast median %.1f ms\n",
-            what, m, sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(), 1e3 / m,
-            median(st.preview), st.previewed, count, median(st.image), median(st.shown), median(st.cast));
+        char preview[32] = "   none";
+        if (!st.preview.empty()) std::snprintf(preview, sizeof preview, "%7.1f ms", median(st.preview));
+        std::printf("  event-to-full-frame, %s  median %7.1f ms  p95 %7.1f  max %7.1f  (%.2f frames/s)\n"
+                    "    of it: preview done  median %s (%d of %d steps previewed), image pass done %7.1f, "
+                    "then shown in %.1f; full image cast median %.1f ms\n",
+                    what, m, sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], sorted.back(),
+                    1e3 / m, preview, st.previewed, count, median(st.image), median(st.shown),
+                    median(st.cast));
         return m;
     };
     std::printf("bench-orbit %dx%d, %d steps a mode, %s\n", camera_.width, camera_.height, count,
