@@ -53,7 +53,7 @@ template <class Fn> decltype(auto) withFinder(const HitFinder& f, Fn&& fn)
         return fn(finder);
     }
     case HitMethod::Sampled: {
-        SampledFinder finder{f.samples};
+        SampledFinder finder(f.samples);
         return fn(finder);
     }
     case HitMethod::Exact:

@@ -23,6 +23,9 @@ CubeHits sampledHits(const CubeCorners& c, const CubeRay& r, double T, int sampl
                      const EndRange* bounds = nullptr);
 
 struct SampledFinder {
+    SampledFinder() = default;
+    explicit SampledFinder(int n) : samples(n) {}
+
     int samples = 8;
 
     void beginRay() {}

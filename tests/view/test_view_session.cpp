@@ -49,9 +49,10 @@ Session runViewer(const std::vector<std::string>& args, const fs::path& dir)
 {
     std::string cmd = "ISOCUT_NO_PROGRESS=1 xvfb-run -a -s '-screen 0 1280x1024x24' " +
                       quote((binDir() / "isocut-view").string());
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote((dir / "view.out").string()) + " 2>" + quote((dir / "view.err").string()) +
-           " </dev/null";
+    // Appends, not a chain of +, which draws GCC 12's -Wrestrict false positive.
+    for (const auto& a : args) cmd.append(" ").append(quote(a));
+    cmd.append(" >").append(quote((dir / "view.out").string()));
+    cmd.append(" 2>").append(quote((dir / "view.err").string())).append(" </dev/null");
     const int status = std::system(cmd.c_str());
     Session s;
     s.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
