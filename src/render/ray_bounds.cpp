@@ -27,15 +27,20 @@ namespace {
 // even at 512²; from five on, 300² is as fast as never splitting, and 512²
 // and 1024² as fast as splitting from two.
 constexpr int kSplitCells = 5;
+// ... cells of this many pixels (the cell size it was measured with; cells
+// are finer at small sizes now, but a split pays by the pixels a leaf covers).
+constexpr int kSplitPixels = 4;
 
 }  // namespace
 
-RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
+RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera, int cell)
 {
     const RayGenerator gen(camera);
     const int W = camera.width, H = camera.height;
-    cellsX_ = (W + kCell - 1) / kCell;
-    cellsY_ = (H + kCell - 1) / kCell;
+    cell_ = std::max(1, cell);
+    const int cellPx = cell_;
+    cellsX_ = (W + cellPx - 1) / cellPx;
+    cellsY_ = (H + cellPx - 1) / cellPx;
     constexpr double inf = std::numeric_limits<double>::infinity();
     cells_.assign(std::size_t(cellsX_) * std::size_t(cellsY_), DepthRange{inf, -inf});
     const glm::dvec3 eye = camera.eye, forward = gen.basis().forward;
@@ -149,15 +154,16 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera)
             y0 = int(std::max(0.0, first(pxLo[1])));
             y1 = int(std::min(double(H - 1), last(pxHi[1])));
         }
-        if (octants && (x1 / kCell - x0 / kCell >= kSplitCells || y1 / kCell - y0 / kCell >= kSplitCells)) {
+        if (octants && (x1 / kSplitPixels - x0 / kSplitPixels >= kSplitCells ||
+                        y1 / kSplitPixels - y0 / kSplitPixels >= kSplitCells)) {
             const std::array<int, 3> origin{b.lo[0] & ~7, b.lo[1] & ~7, b.lo[2] & ~7};
             for (int o = 0; o < LeafOctants::kCount; ++o)
                 if (!octants->empty(o)) self(self, octants->box(o, origin), nullptr, cells);
             return;
         }
-        for (int cy = y0 / kCell; cy <= y1 / kCell; ++cy) {
+        for (int cy = y0 / cellPx; cy <= y1 / cellPx; ++cy) {
             DepthRange* row = cells + std::size_t(cy) * std::size_t(cellsX_);
-            for (int cx = x0 / kCell; cx <= x1 / kCell; ++cx) {
+            for (int cx = x0 / cellPx; cx <= x1 / cellPx; ++cx) {
                 row[cx].near = std::min(row[cx].near, near);
                 row[cx].far = std::max(row[cx].far, far);
             }

@@ -1,6 +1,7 @@
 // Where each pixel's ray can meet a transverse cube at all, found before any
 // ray is traced: the boxes of the union mask's occupied leaves (and active
-// tiles) are splatted onto a coarse grid over the image, cells of 4x4 pixels,
+// tiles) are splatted onto a coarse grid over the image, cells of 4x4 pixels
+// (2x2 in images under 640 pixels across: cellFor),
 // each keeping the least depth at which a box covering it begins and the
 // greatest at which one ends. A ray then walks only [near, far] instead of the
 // whole volume's box — the empty space in front of the surface and behind the
@@ -25,6 +26,7 @@
 
 #include "camera/camera.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -43,7 +45,15 @@ struct DepthRange {
 
 class RayBounds {
   public:
-    static constexpr int kCell = 4;  // pixels per cell edge
+    // Pixels per cell edge for an image this many pixels across: 2 below
+    // 640, 4 from there on. Coarser cells at a small size leave a ray more
+    // empty cubes before its surface, finer ones cost more splatting than
+    // they save. CThead's skin and bone at 300², one thread (callgrind):
+    // castImage 409 M instructions with cells of 4 pixels, 402 M with 1,
+    // 401 M with 2 (12.3, 9.5 and about 10.4 steps a ray); at 1024², cells of
+    // 2 cut the steps from 6.6 to 6.1 a ray and the time not at all.
+    static int cellFor(int width) { return width < 640 ? 2 : 4; }
+    int cell() const { return cell_; }
     // From this many occupied boxes on, threads splat into their own grids,
     // merged by min / max (the same cells as one thread's, in any order).
     // Every cast of a view pays the splat before its first ray: CThead's skin
@@ -53,13 +63,18 @@ class RayBounds {
 
     // No bounds: every ray walks the whole box (listed rays, the baseline).
     RayBounds() = default;
-    RayBounds(const RenderVolume& volume, const Camera& camera);
+    RayBounds(const RenderVolume& volume, const Camera& camera)
+        : RayBounds(volume, camera, cellFor(camera.width))
+    {
+    }
+    // With cells of `cell` pixels (>= 1; tests hold every size to the bounds).
+    RayBounds(const RenderVolume& volume, const Camera& camera, int cell);
 
     // Where pixel (x, y)'s ray can meet transverse cubes.
     DepthRange at(int x, int y) const
     {
         if (cells_.empty()) return DepthRange{};
-        return cells_[std::size_t(y / kCell) * std::size_t(cellsX_) + std::size_t(x / kCell)];
+        return cells_[std::size_t(y / cell_) * std::size_t(cellsX_) + std::size_t(x / cell_)];
     }
 
     // Cells no box covers (their rays are never traced), of all cells.
@@ -67,7 +82,7 @@ class RayBounds {
     std::uint64_t cellCount() const { return cells_.size(); }
 
   private:
-    int cellsX_ = 0, cellsY_ = 0;
+    int cell_ = 1, cellsX_ = 0, cellsY_ = 0;
     std::vector<DepthRange> cells_;
 };
 

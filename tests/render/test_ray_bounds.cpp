@@ -77,9 +77,10 @@ std::vector<Case> cameras(const RenderVolume& v, int size)
     return out;
 }
 
-void expectBoundsHoldEveryCube(const RenderVolume& v, const Camera& cam, const char* name)
+void expectBoundsHoldEveryCube(const RenderVolume& v, const Camera& cam, const char* name, int cell)
 {
-    const RayBounds bounds(v, cam);
+    const RayBounds bounds(v, cam, cell);
+    ASSERT_EQ(bounds.cell(), cell);
     const RayGenerator gen(cam);
     HierarchicalDda dda = v.hierarchical();
     int culled = 0, traced = 0;
@@ -138,7 +139,9 @@ TEST(RayBounds, EveryPixelsRangeHoldsEveryTransverseCubeOnItsRay)
 {
     for (const char* spec : {"torus:res=48", "noise:seed=3,res=40"}) {
         const RenderVolume v(generated(spec), {spec[0] == 't' ? 0.0f : 0.5f});
-        for (const Case& c : cameras(v, 72)) expectBoundsHoldEveryCube(v, c.camera, c.name);
+        // Every cell size from 1 to 4 (cellFor gives 2 and 4), whatever the image's size.
+        for (int cell = 1; cell <= 4; ++cell)
+            for (const Case& c : cameras(v, 72)) expectBoundsHoldEveryCube(v, c.camera, c.name, cell);
     }
 }
 
@@ -147,7 +150,8 @@ TEST(RayBounds, HoldOnAnObliqueShearedGrid)
     auto grid = generated("torus:res=40");
     makeOblique(*grid);
     const RenderVolume v(grid, {0.0f});
-    for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name);
+    for (int cell : {1, 4})
+        for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name, cell);
 }
 
 // Axis-aligned but scaled unequally and mirrored in y: the exact nearest
@@ -163,7 +167,8 @@ TEST(RayBounds, HoldOnAScaledMirroredGrid)
     m.setTranslation(openvdb::math::Vec3d(0.3, 0.5, -0.1));
     grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
     const RenderVolume v(grid, {0.0f});
-    for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name);
+    for (int cell : {1, 4})
+        for (const Case& c : cameras(v, 64)) expectBoundsHoldEveryCube(v, c.camera, c.name, cell);
     expectSameCasts(v, cameras(v, 48)[2].camera, "eye inside, mirrored", CastOptions{});
 }
 
@@ -222,7 +227,7 @@ TEST(RayBounds, HoldForRaysLyingInTheDomainsFaces)
                 return false;
             });
         EXPECT_GT(met, 0);
-        expectBoundsHoldEveryCube(v, cam, "in the faces");
+        for (int cell : {1, 4}) expectBoundsHoldEveryCube(v, cam, "in the faces", cell);
         expectSameCasts(v, cam, "in the faces", CastOptions{});
     }
 }
@@ -237,8 +242,19 @@ TEST(RayBounds, HoldOnALevelSetOfManyLeavesSplattedInParallel)
     Camera cam = frameBox(Camera{}, v.worldBox(), {0.3, 0.2, 1.0});
     cam.width = 64;
     cam.height = 48;
-    expectBoundsHoldEveryCube(v, cam, "level set");
+    for (int cell : {1, 4}) expectBoundsHoldEveryCube(v, cam, "level set", cell);
     expectSameCasts(v, cam, "level set", CastOptions{});
+}
+
+// The cell size follows the image's width: finer at small sizes.
+TEST(RayBounds, CellsAreFinerAtSmallSizes)
+{
+    EXPECT_EQ(RayBounds::cellFor(64), 2);
+    EXPECT_EQ(RayBounds::cellFor(300), 2);
+    EXPECT_EQ(RayBounds::cellFor(639), 2);
+    EXPECT_EQ(RayBounds::cellFor(640), 4);
+    EXPECT_EQ(RayBounds::cellFor(1024), 4);
+    EXPECT_EQ(RayBounds::cellFor(4096), 4);
 }
 
 TEST(RayBounds, AnEmptyVolumeCullsEveryRay)
