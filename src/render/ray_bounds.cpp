@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 namespace isocut {
@@ -37,10 +38,10 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera, int cell)
 {
     const RayGenerator gen(camera);
     const int W = camera.width, H = camera.height;
-    cell_ = std::max(1, cell);
-    const int cellPx = cell_;
-    cellsX_ = (W + cellPx - 1) / cellPx;
-    cellsY_ = (H + cellPx - 1) / cellPx;
+    shift_ = std::bit_width(unsigned(std::max(1, cell))) - 1;
+    const int shift = shift_, cellPx = 1 << shift;
+    cellsX_ = (W + cellPx - 1) >> shift;
+    cellsY_ = (H + cellPx - 1) >> shift;
     constexpr double inf = std::numeric_limits<double>::infinity();
     cells_.assign(std::size_t(cellsX_) * std::size_t(cellsY_), DepthRange{inf, -inf});
     const glm::dvec3 eye = camera.eye, forward = gen.basis().forward;
@@ -161,9 +162,9 @@ RayBounds::RayBounds(const RenderVolume& volume, const Camera& camera, int cell)
                 if (!octants->empty(o)) self(self, octants->box(o, origin), nullptr, cells);
             return;
         }
-        for (int cy = y0 / cellPx; cy <= y1 / cellPx; ++cy) {
+        for (int cy = y0 >> shift; cy <= y1 >> shift; ++cy) {
             DepthRange* row = cells + std::size_t(cy) * std::size_t(cellsX_);
-            for (int cx = x0 / cellPx; cx <= x1 / cellPx; ++cx) {
+            for (int cx = x0 >> shift; cx <= x1 >> shift; ++cx) {
                 row[cx].near = std::min(row[cx].near, near);
                 row[cx].far = std::max(row[cx].far, far);
             }

@@ -26,7 +26,7 @@
 
 #include "camera/camera.h"
 
-#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -53,7 +53,7 @@ class RayBounds {
     // 401 M with 2 (12.3, 9.5 and about 10.4 steps a ray); at 1024², cells of
     // 2 cut the steps from 6.6 to 6.1 a ray and the time not at all.
     static int cellFor(int width) { return width < 640 ? 2 : 4; }
-    int cell() const { return cell_; }
+    int cell() const { return 1 << shift_; }
     // From this many occupied boxes on, threads splat into their own grids,
     // merged by min / max (the same cells as one thread's, in any order).
     // Every cast of a view pays the splat before its first ray: CThead's skin
@@ -67,14 +67,16 @@ class RayBounds {
         : RayBounds(volume, camera, cellFor(camera.width))
     {
     }
-    // With cells of `cell` pixels (>= 1; tests hold every size to the bounds).
+    // With cells of `cell` pixels, a power of two (rounded down to one; the
+    // tests hold each size to the bounds). A shift, not a division, maps a
+    // pixel to its cell: at() runs once a pixel.
     RayBounds(const RenderVolume& volume, const Camera& camera, int cell);
 
     // Where pixel (x, y)'s ray can meet transverse cubes.
     DepthRange at(int x, int y) const
     {
         if (cells_.empty()) return DepthRange{};
-        return cells_[std::size_t(y / cell_) * std::size_t(cellsX_) + std::size_t(x / cell_)];
+        return cells_[std::size_t(y >> shift_) * std::size_t(cellsX_) + std::size_t(x >> shift_)];
     }
 
     // Cells no box covers (their rays are never traced), of all cells.
@@ -82,7 +84,7 @@ class RayBounds {
     std::uint64_t cellCount() const { return cells_.size(); }
 
   private:
-    int cell_ = 1, cellsX_ = 0, cellsY_ = 0;
+    int shift_ = 0, cellsX_ = 0, cellsY_ = 0;  // cells of 2^shift_ pixels
     std::vector<DepthRange> cells_;
 };
 

@@ -139,8 +139,8 @@ TEST(RayBounds, EveryPixelsRangeHoldsEveryTransverseCubeOnItsRay)
 {
     for (const char* spec : {"torus:res=48", "noise:seed=3,res=40"}) {
         const RenderVolume v(generated(spec), {spec[0] == 't' ? 0.0f : 0.5f});
-        // Every cell size from 1 to 4 (cellFor gives 2 and 4), whatever the image's size.
-        for (int cell = 1; cell <= 4; ++cell)
+        // Every cell size, whatever the image's size (cellFor gives 2 and 4).
+        for (int cell : {1, 2, 4})
             for (const Case& c : cameras(v, 72)) expectBoundsHoldEveryCube(v, c.camera, c.name, cell);
     }
 }
@@ -249,6 +249,12 @@ TEST(RayBounds, HoldOnALevelSetOfManyLeavesSplattedInParallel)
 // The cell size follows the image's width: finer at small sizes.
 TEST(RayBounds, CellsAreFinerAtSmallSizes)
 {
+    const RenderVolume v(generated("torus:res=16"), {0.0f});
+    Camera cam = frameBox(Camera{}, v.worldBox(), {0.3, 0.2, 1.0});
+    cam.width = cam.height = 16;
+    EXPECT_EQ(RayBounds(v, cam).cell(), 2);
+    EXPECT_EQ(RayBounds(v, cam, 3).cell(), 2);  // a power of two
+    EXPECT_EQ(RayBounds(v, cam, 4).cell(), 4);
     EXPECT_EQ(RayBounds::cellFor(64), 2);
     EXPECT_EQ(RayBounds::cellFor(300), 2);
     EXPECT_EQ(RayBounds::cellFor(639), 2);
