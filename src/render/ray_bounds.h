@@ -26,7 +26,6 @@
 
 #include "camera/camera.h"
 
-#include <bit>
 #include <cstdint>
 #include <limits>
 #include <vector>

@@ -261,12 +261,12 @@ WorldBox RenderVolume::worldBox() const
     return b;
 }
 
-std::pair<float, float> RenderVolume::valueBounds() const
+ValueRange RenderVolume::valueBounds() const
 {
     std::call_once(valueBounds_->once, [&] {
-        using Bounds = std::pair<float, float>;
+        using Bounds = ValueRange;
         const auto join = [](Bounds a, Bounds b) {
-            return Bounds{std::min(a.first, b.first), std::max(a.second, b.second)};
+            return Bounds{std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
         };
         const openvdb::FloatTree& tree = density_->tree();
         const float bg = tree.background();
@@ -292,9 +292,9 @@ std::pair<float, float> RenderVolume::valueBounds() const
         auto it = tree.cbeginValueAll();
         it.setMaxDepth(openvdb::FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
         for (; it; ++it) b = join(b, Bounds{*it, *it});
-        valueBounds_->bounds = b;
+        valueBounds_->range = b;
     });
-    return valueBounds_->bounds;
+    return valueBounds_->range;
 }
 
 ValueRange RenderVolume::densityCapRange() const

@@ -28,7 +28,6 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
-#include <utility>
 #include <vector>
 
 namespace isocut {
@@ -170,11 +169,11 @@ class RenderVolume {
     // extraction (a frame of a dragged cut) never pays it. Thread-safe.
     ValueRange densityCapRange() const;
 
-    // The least and greatest value the density holds (every leaf voxel,
+    // The least (lo) and greatest (hi) value the density holds (every leaf voxel,
     // active or not, every tile and the background): bounds on any corner a
     // finder reads (the finders' setValueBounds). Found by one pass over
     // the leaves on first use and kept. Thread-safe.
-    std::pair<float, float> valueBounds() const;
+    ValueRange valueBounds() const;
 
     // Bytes held, by part; bytes() is their total.
     RenderMemory memory() const;
@@ -216,11 +215,7 @@ class RenderVolume {
         std::once_flag once;
         ValueRange range;
     };
-    struct LazyBounds {
-        std::once_flag once;
-        std::pair<float, float> bounds;
-    };
-    std::shared_ptr<LazyBounds> valueBounds_ = std::make_shared<LazyBounds>();
+    std::shared_ptr<LazyRange> valueBounds_ = std::make_shared<LazyRange>();
     std::shared_ptr<LazyRange> capRange_ = std::make_shared<LazyRange>();
 };
 
