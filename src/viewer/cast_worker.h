@@ -189,8 +189,8 @@ template <class Result> class CastWorker {
     // Under the lock, before submit() replaces the newest view.
     bool skipPreviews(const Camera& camera) const
     {
-        if (!(previewBudget_ > 0.0) || fullPixels_ == 0 || generation_ == 0) return false;
-        if (finishedPass_ < firstFull_) return false;  // superseded before its full image
+        if (!(previewBudget_ > 0.0) || fullPixels_ == 0) return false;  // no full image yet
+        if (finishedPass_ < firstFull_) return false;                   // superseded before its full image
         const double pixels = double(camera.width) * double(camera.height);
         return fullSeconds_ * pixels / double(fullPixels_) <= previewBudget_;
     }
