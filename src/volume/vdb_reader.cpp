@@ -3,6 +3,7 @@
 #include "util/error.h"
 #include "util/memory_reserve.h"
 #include "volume/density_grid.h"
+#include "volume/vdb_box_read.h"
 
 #include <openvdb/io/GridDescriptor.h>
 #include <openvdb/tree/LeafManager.h>
@@ -174,13 +175,12 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
     requireFile(path);
     initOpenVDB();
     openvdb::GridBase::Ptr base = guarded(path, [&] {
-        // With a clip the file is opened for delayed loading: the tree's
-        // topology is read, each leaf's values stay in the file until touched,
-        // and clipping drops the leaves outside without reading them — so a
-        // brick costs its own leaves, not the grid's. (readGrid with a world
-        // box reads every leaf's buffer before it clips.)
+        // With a clip only the nodes of the box are built (volume/
+        // vdb_box_read.h), so a brick costs its own part of the tree, not the
+        // grid's topology. Layouts that reader leaves to OpenVDB are opened
+        // for delayed loading and clipped before any leaf's values are read.
         openvdb::io::File file(path.string());
-        file.open(clip != nullptr);
+        file.open(false);
         const std::vector<VdbGridInfo> grids = gridsOf(file);
         const VdbGridInfo* pick = &pickGrid(path, grids, gridName);
         checkGridExtents(path);
@@ -189,12 +189,22 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
         // allocation fails (util/memory_reserve.h): refuse first when they
         // cannot fit.
         const std::size_t valueBytes = pick->type == openvdb::DoubleGrid::gridType() ? 8 : 4;
-        if (clip) {
-            g = file.readGrid(pick->name);
-            g->clip(*clip);
-            requireAddressSpace(g->baseTree().leafCount() * (512 * valueBytes + 128),
+        const auto requireLeaves = [&](std::size_t leaves) {
+            requireAddressSpace(leaves * (512 * valueBytes + 128),
                                 path.string() + " (its leaves in this brick)");
-            g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
+        };
+        if (clip) {
+            file.close();
+            g = readVdbBox(path, pick->name, *clip, requireLeaves);
+            if (!g) {
+                openvdb::io::File delayed(path.string());
+                delayed.open(true);
+                g = delayed.readGrid(pick->name);
+                g->clip(*clip);
+                requireLeaves(g->baseTree().leafCount());
+                g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
+            }
+            return g;
         } else {
             if (pick->memBytes >= 0)
                 requireAddressSpace(std::size_t(pick->memBytes),

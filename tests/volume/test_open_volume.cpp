@@ -1,3 +1,4 @@
+#include "same_tree.h"
 #include "support/test_support.h"
 #include "test_reader_files.h"
 #include "volume/density_grid.h"
@@ -6,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -76,27 +76,6 @@ TEST(OpenVolume, RawBecomesDensityGridWithSpacing)
 
     req.spacing = std::array<double, 3>{0.5, 0.5, 0.5};  // the request's spacing wins
     EXPECT_EQ(spacingOf(*openVolume(req)), (std::array<double, 3>{0.5, 0.5, 0.5}));
-}
-
-// Every value and node of two grids, in the trees' own order: coordinates,
-// levels, active states and value bits (the background too).
-void expectSameTree(const openvdb::FloatGrid& a, const openvdb::FloatGrid& b)
-{
-    EXPECT_EQ(std::bit_cast<std::uint32_t>(a.background()), std::bit_cast<std::uint32_t>(b.background()));
-    EXPECT_EQ(a.tree().leafCount(), b.tree().leafCount());
-    EXPECT_EQ(a.tree().activeTileCount(), b.tree().activeTileCount());
-    EXPECT_EQ(a.memUsage(), b.memUsage());
-    EXPECT_EQ(a.transform(), b.transform());
-    auto i = a.cbeginValueAll();
-    auto j = b.cbeginValueAll();
-    std::size_t n = 0, differ = 0;
-    for (; i && j; ++i, ++j, ++n)
-        differ += i.getCoord() != j.getCoord() || i.getDepth() != j.getDepth() ||
-                  i.isValueOn() != j.isValueOn() ||
-                  std::bit_cast<std::uint32_t>(*i) != std::bit_cast<std::uint32_t>(*j);
-    EXPECT_FALSE(i) << "the first tree has more values";
-    EXPECT_FALSE(j) << "the second tree has more values";
-    EXPECT_EQ(differ, 0u) << "of " << n;
 }
 
 // 136 x 130 x 264 floats (partial leaves along every axis): a constant
