@@ -6,10 +6,14 @@
 #include <openvdb/io/Compression.h>
 #include <openvdb/io/GridDescriptor.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cstdint>
-#include <fstream>
+#include <istream>
 #include <memory>
 #include <optional>
+#include <streambuf>
 #include <vector>
 
 namespace isocut {
@@ -171,15 +175,79 @@ template <class TreeT> class BoxReadTree final : public TreeT {
     std::size_t keptLeaves_ = 0;
 };
 
+// A file's bytes through a buffer that seeks within itself. The leaves of
+// dropped nodes are skipped by seeks of a few hundred bytes each, 100,000 of
+// them in a large level set; a std::ifstream turns every seek into a system
+// call and a refill (libstdc++'s filebuf does not seek within its buffer),
+// which made each rank's open 20-40% slower than the delayed-loading read.
+class FileReadBuffer final : public std::streambuf {
+  public:
+    explicit FileReadBuffer(const std::filesystem::path& path)
+        : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)), bytes_(std::size_t(1) << 20)
+    {
+        setg(bytes_.data(), bytes_.data(), bytes_.data());
+    }
+    ~FileReadBuffer() override
+    {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    FileReadBuffer(const FileReadBuffer&) = delete;
+    FileReadBuffer& operator=(const FileReadBuffer&) = delete;
+    bool isOpen() const { return fd_ >= 0; }
+
+  protected:
+    int_type underflow() override
+    {
+        if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+        base_ += egptr() - eback();
+        const ssize_t n = ::pread(fd_, bytes_.data(), bytes_.size(), base_);
+        if (n <= 0) {
+            setg(bytes_.data(), bytes_.data(), bytes_.data());
+            return traits_type::eof();
+        }
+        setg(bytes_.data(), bytes_.data(), bytes_.data() + n);
+        return traits_type::to_int_type(*gptr());
+    }
+
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override
+    {
+        if (dir == std::ios_base::cur) return seekTo(base_ + (gptr() - eback()) + off);
+        if (dir == std::ios_base::beg) return seekTo(off);
+        const off_t end = ::lseek(fd_, 0, SEEK_END);
+        return end < 0 ? pos_type(off_type(-1)) : seekTo(end + off);
+    }
+
+    pos_type seekpos(pos_type pos, std::ios_base::openmode) override { return seekTo(off_type(pos)); }
+
+  private:
+    pos_type seekTo(off_type target)
+    {
+        if (target < 0) return pos_type(off_type(-1));
+        if (target >= base_ && target <= base_ + (egptr() - eback())) {
+            setg(eback(), eback() + (target - base_), egptr());
+        } else {
+            base_ = target;  // the next underflow reads from here
+            setg(bytes_.data(), bytes_.data(), bytes_.data());
+        }
+        return pos_type(target);
+    }
+
+    int fd_;
+    std::vector<char> bytes_;
+    off_type base_ = 0;  // the file offset of eback()
+};
+
 // The file through OpenVDB's Archive, as File::open and File::readGrid read
-// it, with the stream isocut's own (no memory mapping: nothing is loaded late).
+// it, with the stream isocut's own (no memory mapping: nothing is loaded late,
+// and no page of the file counts in the process's memory).
 class BoxArchive final : public vio::Archive {
   public:
     openvdb::GridBase::Ptr read(const std::filesystem::path& path, const std::string& gridName,
                                 const openvdb::CoordBBox& box, const BeforeLeafValues& before)
     {
-        std::ifstream is(path, std::ios::binary);
-        if (!is) throw Error(path.string() + ": cannot open");
+        FileReadBuffer bytes(path);
+        if (!bytes.isOpen()) throw Error(path.string() + ": cannot open");
+        std::istream is(&bytes);
         readHeader(is);
         if (fileVersion() < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION || !inputHasGridOffsets())
             return nullptr;
