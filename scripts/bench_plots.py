@@ -262,13 +262,37 @@ def bricks(results, out):
     save(fig, out, "bricks")
 
 
+def rank_memory(results, out):
+    rows = read(results, "rank_memory")
+    if not rows:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    shape = lambda r: "slabs" if sum(int(x) > 1 for x in r["bricks"].split("x")) <= 1 and num(r, "ranks") > 2 \
+        else "grid"
+    for how, colour in (("box read", "C0"), ("OpenVDB clip", "C3")):
+        for kind, style in (("grid", "-"), ("slabs", "--")):
+            rs = [r for r in rows if r["read"] == how and (shape(r) == kind or num(r, "ranks") == 2)]
+            if len(rs) < 2:
+                continue
+            ax.plot([num(r, "ranks") for r in rs], [num(r, "largest / bound") for r in rs], marker="o",
+                    linestyle=style, color=colour, label=f"{how}, {kind}")
+    ax.axhline(1.0, color="grey", linestyle=":", label="bound")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("ranks")
+    ax.set_ylabel("largest rank's peak RSS above baseline / bound")
+    ax.set_title("memory per rank, level-set sphere R = 500 (.vdb)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out, "rank_memory")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--results", default="bench/results")
     p.add_argument("--out", default="docs/figures")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse, bricks):
+    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse, bricks, rank_memory):
         fn(a.results, a.out)
 
 

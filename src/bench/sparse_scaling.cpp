@@ -9,6 +9,7 @@
 // process, so each sphere's peak is its own). Memory must grow with the
 // surface (active voxels, ~R²), not the box (~R³): the fitted exponents say.
 #include "bench/cast_timing.h"
+#include "bench/child_process.h"
 #include "bench/suite.h"
 #include "camera/framing.h"
 #include "render/render_volume.h"
@@ -19,15 +20,10 @@
 #include <openvdb/io/File.h>
 #include <openvdb/tools/LevelSetSphere.h>
 
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-
-extern char** environ;
 
 namespace isocut {
 
@@ -38,34 +34,6 @@ double secondsOf(const std::function<void()>& fn)
     const auto t0 = std::chrono::steady_clock::now();
     fn();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Peak RSS in bytes of `exe args...` run as a child; throws when it cannot
-// run or fails (the table must not show a number that measured nothing).
-std::size_t childPeakRss(const std::filesystem::path& exe, const std::vector<std::string>& args)
-{
-    std::vector<std::string> all{exe.string()};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-        throw Error("cannot run " + exe.string());
-    int status = 0;
-    rusage use{};
-    if (wait4(pid, &status, 0, &use) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw Error(exe.string() + " failed (status " + std::to_string(status) + ") on " + args.front());
-    return std::size_t(use.ru_maxrss) * 1024;  // Linux: kilobytes
-}
-
-std::filesystem::path siblingApp(const char* name)
-{
-    std::error_code ec;
-    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (ec) return {};
-    const auto p = self.parent_path() / name;
-    return std::filesystem::exists(p) ? p : std::filesystem::path{};
 }
 
 double mb(double bytes)

@@ -18,6 +18,9 @@
 //              sent, and the model of N nodes built from them
 //   distributed (under mpirun -np N) the cast over N ranks against one
 //              process's cast on rank 0 with the node's cores, per phase
+//   rank-memory each rank's peak RSS under mpirun -np N isocut-render on a
+//              level set read from a .vdb, isocut's box read beside
+//              OpenVDB's clip on read, against issue 18's bound
 #pragma once
 
 #include "bench/table.h"
@@ -72,5 +75,8 @@ std::vector<Table> runBricks(const BenchOptions& options);
 // Under mpirun: the distributed cast against one process's cast of the same
 // scene, side by side in one run (src/bench/distributed.cpp).
 std::vector<Table> runDistributed(const BenchOptions& options);
+// mpirun -np N isocut-render (a child process) on a level set from a .vdb:
+// the ranks' peak RSS against the memory bound (src/bench/rank_memory.cpp).
+std::vector<Table> runRankMemory(const BenchOptions& options);
 
 }  // namespace isocut

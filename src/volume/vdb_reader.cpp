@@ -11,9 +11,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
 namespace isocut {
 
@@ -195,7 +197,11 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
         };
         if (clip) {
             file.close();
-            g = readVdbBox(path, pick->name, *clip, requireLeaves);
+            // ISOCUT_VDB_CLIP=openvdb: OpenVDB's own clip on read, for
+            // isocut-bench rank-memory to measure beside the box read.
+            const char* how = std::getenv("ISOCUT_VDB_CLIP");
+            if (!how || std::string_view(how) != "openvdb")
+                g = readVdbBox(path, pick->name, *clip, requireLeaves);
             if (!g) {
                 openvdb::io::File delayed(path.string());
                 delayed.open(true);

@@ -36,8 +36,12 @@ std::vector<VdbGridInfo> listVdbGrids(const std::filesystem::path& path);
 openvdb::FloatGrid::Ptr readVdb(const std::filesystem::path& path, const std::string& gridName = "",
                                 std::optional<float> replaceNonFinite = std::nullopt,
                                 const openvdb::CoordBBox* clip = nullptr);
-// With clip: only the voxels of that index box are read (OpenVDB's clip on
-// read: the leaves outside it are skipped in the file), the rest is background.
+// With clip: only the voxels of that index box are read, the rest is
+// background, and only the tree's nodes that meet the box are built
+// (volume/vdb_box_read.h): a brick of a large grid costs its own part of the
+// grid, topology included. With ISOCUT_VDB_CLIP=openvdb in the environment,
+// OpenVDB's clip on read instead (delayed loading, then Grid::clip: the whole
+// topology first), the reference isocut-bench rank-memory measures beside it.
 
 // The active voxels' bounding box of the grid readVdb would read, from the
 // file's grid statistics (file_bbox_min/max) without reading the tree; nullopt

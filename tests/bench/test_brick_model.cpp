@@ -105,5 +105,21 @@ TEST(MpiRender, TheDistributedSuiteRunsUnderMpirun)
     std::filesystem::remove_all(dir);
 }
 
+// rank-memory runs mpirun -np N isocut-render itself: both reads of the
+// level set give one process's buffer, and each row says what it measured.
+TEST(MpiRender, TheRankMemorySuiteMeasuresBothReads)
+{
+    const std::filesystem::path dir = testing::scratchDir();
+    const auto r =
+        testing::runApp("isocut-bench", {"--quick", "--results", (dir / "results").string(), "rank-memory"});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("| 2 | 1x1x2 | box read |"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("| 2 | 1x1x2 | OpenVDB clip |"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("| 2 of 2 |"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("| NO |"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(dir / "results" / "rank_memory.csv"));
+    std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace isocut
