@@ -58,6 +58,7 @@ template <class TreeT> class BoxReadTree final : public TreeT {
             is.read(reinterpret_cast<char*>(xyz), sizeof xyz);
             is.read(reinterpret_cast<char*>(&value), sizeof value);
             is.read(reinterpret_cast<char*>(&active), sizeof active);
+            if (!is) throw openvdb::IoError("the tree's root tiles end early");
             root.addTile(openvdb::Coord(xyz), value, active);  // the clip at the end trims them
         }
         for (openvdb::Index n = 0; n < children; ++n) {
@@ -65,7 +66,7 @@ template <class TreeT> class BoxReadTree final : public TreeT {
             is.read(reinterpret_cast<char*>(xyz), sizeof xyz);
             std::unique_ptr<UpperT> upper = readUpper(is, openvdb::Coord(xyz), background, fromHalf);
             if (upper) root.addChild(upper.release());
-            if (!is) throw Error("the tree's topology ends early");
+            if (!is) throw openvdb::IoError("the tree's topology ends early");
         }
     }
 
@@ -90,14 +91,14 @@ template <class TreeT> class BoxReadTree final : public TreeT {
                 if (meta) meta->setLeaf(meta->leaf() + 1);
             }
         }
-        if (!is) throw Error("the leaves' values end early");
+        if (!is) throw openvdb::IoError("the leaves' values end early");
         runs_.clear();
         this->clip(box_);
     }
 
     void readBuffers(std::istream&, const openvdb::CoordBBox&, bool) override
     {
-        throw Error("BoxReadTree reads its own box");
+        throw openvdb::NotImplementedError("BoxReadTree reads its own box");
     }
 
     // Moves the nodes and tiles into `out`, a tree of the same background.

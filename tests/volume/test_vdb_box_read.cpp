@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -168,6 +170,28 @@ TEST(VdbBoxRead, LeavesOldLayoutsToOpenVDBAndNamesAnAbsentGrid)
     f.close();
     EXPECT_FALSE(readVdbBox(file, "b", CoordBBox(Coord(0), Coord(7))));
     EXPECT_TRUE(readVdbBox(file, "a", CoordBBox(Coord(0), Coord(7))));
+}
+
+// A file cut short in its leaves' values (readVdb checks the grid table
+// first; this is the reader alone): an OpenVDB exception, never a grid.
+TEST(VdbBoxRead, AFileCutShortThrows)
+{
+    initOpenVDB();
+    const fs::path dir = scratchDir();
+    writeWith(dir / "whole.vdb", {makeTestGrid<openvdb::FloatGrid>("a")},
+              openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK);
+    const std::string bytes = [&] {
+        std::ifstream in(dir / "whole.vdb", std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    for (double keep : {0.9, 0.5}) {
+        {
+            std::ofstream out(dir / "cut.vdb", std::ios::binary);
+            out.write(bytes.data(), std::streamsize(double(bytes.size()) * keep));
+        }
+        EXPECT_THROW(readVdbBox(dir / "cut.vdb", "a", CoordBBox(Coord(-50), Coord(50))), openvdb::Exception)
+            << keep;
+    }
 }
 
 // The datasets' own files: a half-float level set and Houdini's density.
