@@ -340,8 +340,8 @@ CutShader::Pixel CutShader::shade(std::span<const HitSample> hits, const RayCut&
 // group every solid counts at the near face and no hit before it is
 // visible, so a pixel shows the cap of the solid entered last if the crossings
 // before the face leave the ray inside one, and otherwise its first kept hit.
-void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
-                        const ShadeTable& shade) const
+void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, int viewY, std::uint8_t* rgb,
+                        float* z, const ShadeTable& shade) const
 {
     const int width = buf.width();
     // Hits indexed from the row's first (hit_buffer.h: offsets are mod 2^32).
@@ -364,8 +364,8 @@ void CutShader::capsRow(const HitBuffer& buf, const CutView::Row& row, int y, st
             inside.aroundEye(BufferHits{buf, base + h, e - h});
             for (; h < e && depth[h] < n; ++h) inside.cross(crossingOf(kind[h]), surfaceOf(kind[h]));
             if (inside.n > 0) {
-                write(rgb, z, x, capColour(planes, n, inside.s[std::size_t(inside.n - 1)], length[x], x, y),
-                      n);
+                write(rgb, z, x,
+                      capColour(planes, n, inside.s[std::size_t(inside.n - 1)], length[x], x, viewY), n);
                 continue;
             }
         }
@@ -460,12 +460,24 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
         throw Error("extract: buffer is " + std::to_string(buffer.width()) + "x" +
                     std::to_string(buffer.height()) + " but the view " + std::to_string(view.width()) + "x" +
                     std::to_string(view.height()));
+    extractRows(buffer, 0, view, style, out);
+}
+
+void extractRows(const HitBuffer& buffer, int firstRow, const CutView& view, const ExtractStyle& style,
+                 CutImage& out)
+{
+    if (buffer.width() != view.width() || firstRow < 0 || firstRow + buffer.height() > view.height())
+        throw Error("extract: a band of " + std::to_string(buffer.width()) + "x" +
+                    std::to_string(buffer.height()) + " from row " + std::to_string(firstRow) +
+                    " does not lie in the view's " + std::to_string(view.width()) + "x" +
+                    std::to_string(view.height()));
     HitLayout layout = buffer.layout();
     // An empty buffer needs no intensities.
     if (buffer.hitCount() == 0) layout.channels |= std::uint32_t(Channel::Intensity);
     const CutShader shader(view, style, layout);
 
-    const int w = view.width(), h = view.height();
+    // The band's rows: y in the buffer and the image, firstRow + y in the view.
+    const int w = view.width(), h = buffer.height();
     if (out.colour.width != w || out.colour.height != h) out.colour = Rgb8Image(w, h);
     if (style.depth) {
         if (out.depth.width != w || out.depth.height != h || out.depth.channels != 1)
@@ -493,7 +505,8 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
         thread_local CutView::Row row;
         thread_local std::vector<std::uint32_t> shown;
         for (int y = rows.begin(); y < rows.end(); ++y) {
-            view.evaluateRow(y, row);
+            const int viewY = firstRow + y;
+            view.evaluateRow(viewY, row);
             std::uint8_t* rgb = out.colour.pixel(0, y);
             float* z = style.depth ? &out.depth.at(0, y) : nullptr;
             if (oneGroup) {
@@ -501,7 +514,7 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
                 continue;
             }
             if (capsOneGroup) {
-                shader.capsRow(buffer, row, y, rgb, z, *shade);
+                shader.capsRow(buffer, row, y, viewY, rgb, z, *shade);
                 continue;
             }
             const std::uint32_t* off = buffer.offsets().data() + std::size_t(y) * std::size_t(w);
@@ -510,7 +523,7 @@ void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& s
             for (int x = 0; x < w; ++x) {
                 if (x + 32 < w) prefetchHits(buffer, base + std::uint32_t(off[x + 32] - o0));
                 const BufferHits hits{buffer, base + std::uint32_t(off[x] - o0), off[x + 1] - off[x]};
-                const CutShader::Pixel p = shader.shadeHits(hits, row.at(x), x, y);
+                const CutShader::Pixel p = shader.shadeHits(hits, row.at(x), x, viewY);
                 write(rgb, z, x, p.colour, p.depth);
             }
         }

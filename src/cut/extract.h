@@ -116,7 +116,7 @@ class CutShader {
     const ExtractStyle& style() const { return style_; }
 
   private:
-    friend void extract(const HitBuffer&, const CutView&, const ExtractStyle&, CutImage&);
+    friend void extractRows(const HitBuffer&, int, const CutView&, const ExtractStyle&, CutImage&);
     template <class Hits> Pixel shadeHits(const Hits& hits, const RayCut& cut, int x, int y) const;
     template <class Hits> Pixel firstKept(const Hits& hits, const RayCut& cut, int x, int y) const;
     template <bool kTranslucent, class Hits>
@@ -124,8 +124,8 @@ class CutShader {
     // The cap of `surface` on a cut face at depth t made by one of `planes`.
     Rgb8 capColour(const std::vector<int>& planes, float t, int surface, float rayLength, int x, int y) const;
     // A row of caps for one surface group, keep planes only, opaque surfaces.
-    void capsRow(const HitBuffer& buffer, const CutView::Row& row, int y, std::uint8_t* rgb, float* z,
-                 const ShadeTable& shade) const;
+    void capsRow(const HitBuffer& buffer, const CutView::Row& row, int y, int viewY, std::uint8_t* rgb,
+                 float* z, const ShadeTable& shade) const;
     template <class Hits> Rgb8 colourOf(const Hits& hits, int i, int x, int y) const;
     template <class Hits> [[gnu::noinline]] Rgb8 effectColourOf(const Hits& hits, int i, int x, int y) const;
 
@@ -144,5 +144,14 @@ class CutShader {
 // intensities). The out overload reuses out's memory (a viewer's frame loop).
 CutImage extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& style);
 void extract(const HitBuffer& buffer, const CutView& view, const ExtractStyle& style, CutImage& out);
+
+// Rows firstRow .. firstRow + buffer.height() - 1 of the view's image from a
+// buffer that holds just those rows (a band of the distributed merge,
+// distrib/brick_merge.h): out is buffer.height() rows tall, and each row is
+// the whole image's row from extract(), bit for bit, since every pixel is
+// decided by its own hits and ray. Throws as extract() does, and when the
+// band does not lie in the view.
+void extractRows(const HitBuffer& buffer, int firstRow, const CutView& view, const ExtractStyle& style,
+                 CutImage& out);
 
 }  // namespace isocut

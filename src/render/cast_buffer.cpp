@@ -111,4 +111,11 @@ void extractImage(const HitBuffer& buffer, const Camera& camera, const CutSet& c
     extract(buffer, view, settings.style(), out);
 }
 
+void extractImageRows(const HitBuffer& band, int firstRow, const Camera& camera, const CutSet& cuts,
+                      const ExtractSettings& settings, CutImage& out)
+{
+    const CutView view(camera, cuts);
+    extractRows(band, firstRow, view, settings.style(), out);
+}
+
 }  // namespace isocut

@@ -63,5 +63,9 @@ void extractImage(const RenderVolume& volume, const HitBuffer& buffer, const Cam
 // The same with settings built beforehand.
 void extractImage(const HitBuffer& buffer, const Camera& camera, const CutSet& cuts,
                   const ExtractSettings& settings, CutImage& out);
+// Rows firstRow .. firstRow + band.height() - 1 of that image from a buffer of
+// just those rows (a rank's band under mpirun; cut/extract.h extractRows).
+void extractImageRows(const HitBuffer& band, int firstRow, const Camera& camera, const CutSet& cuts,
+                      const ExtractSettings& settings, CutImage& out);
 
 }  // namespace isocut

@@ -10,6 +10,7 @@
 // both traversals, one and two surfaces, an integer-plateau field whose hits
 // meet at cube faces.
 #include "camera/camera.h"
+#include "camera/framing.h"
 #include "distrib/brick_merge.h"
 #include "distrib/brick_plan.h"
 #include "render/cast_buffer.h"
@@ -541,6 +542,65 @@ TEST(BrickMerge, PackAndRowsRoundTrip)
     std::vector<std::uint8_t> bytes = packBuffer(b);
     bytes.pop_back();
     EXPECT_THROW(unpackBuffer(bytes), Error);
+}
+
+// A rank extracts its band of rows from its merged band alone: each band's
+// image is those rows of the whole image, colour and depth bit for bit, on
+// every path of the extraction (the plain rows, caps on one group of keep
+// planes, per-surface groups with a carved region, translucency, relighting).
+TEST(BrickMerge, BandsExtractTheWholeImagesRows)
+{
+    const auto grid = indexGrid("nested:res=36");
+    const std::vector<float> Ts{0.0f, 0.04f};
+    const RenderVolume v(grid, Ts);
+    const glm::dvec3 c = (v.worldBox().lo + v.worldBox().hi) * 0.5;
+    CutPlane carve{c + glm::dvec3(0.1, 0.2, 0), glm::dvec3(-1, 0.3, 0.2), CutMode::Carve, 1};
+    CutPlane carve2{c, glm::dvec3(0.2, -1, 0.1), CutMode::Carve, 1};
+    CutPlane outerOnly{c, glm::dvec3(0.3, 0.1, 1), CutMode::Keep, 0, SurfaceMask(1)};
+    const std::vector<std::pair<const char*, CutSet>> cutSets{
+        {"uncut", CutSet()},
+        {"a wedge of two keep planes",
+         CutSet({CutPlane{c, glm::dvec3(1, 0.2, -0.4)}, CutPlane{c, glm::dvec3(-0.3, 1, 0.2)}})},
+        {"groups and a carved region", CutSet({outerOnly, carve, carve2})}};
+    // Plain colours; caps alone (their own row path with one keep plane);
+    // caps and translucency; caps and relighting.
+    for (int effects = 0; effects < 4; ++effects) {
+        CastOptions o;
+        o.caps = effects >= 1;
+        o.translucency = effects == 2;
+        o.relight = effects == 3;
+        o.depth = true;
+        const ExtractSettings settings(v, o);
+        for (const Camera& cam : cameras(v, 23)) {
+            const HitBuffer whole = castBuffer(v, cam, o);
+            for (const auto& [what, cuts] : cutSets) {
+                SCOPED_TRACE(::testing::Message() << what << ", effects " << effects);
+                CutImage full;
+                extractImage(whole, cam, cuts, settings, full);
+                for (const auto& [y0, y1] :
+                     {std::pair{0, 5}, std::pair{5, 5}, std::pair{5, 17}, std::pair{17, 23}}) {
+                    CutImage band;
+                    extractImageRows(bufferRows(whole, y0, y1), y0, cam, cuts, settings, band);
+                    ASSERT_EQ(band.colour.height, y1 - y0);
+                    const std::size_t w = std::size_t(cam.width);
+                    EXPECT_EQ(std::memcmp(band.colour.pixel(0, 0), full.colour.pixel(0, y0),
+                                          w * 3 * std::size_t(y1 - y0)),
+                              0)
+                        << "rows " << y0 << ".." << y1;
+                    EXPECT_EQ(std::memcmp(&band.depth.at(0, 0), &full.depth.at(0, y0),
+                                          w * sizeof(float) * std::size_t(y1 - y0)),
+                              0)
+                        << "rows " << y0 << ".." << y1;
+                }
+            }
+        }
+    }
+    // A band that runs past the view's last row.
+    const Camera cam = cameras(v, 23).front();
+    const CastOptions plain;
+    const HitBuffer tail = bufferRows(castBuffer(v, cam, plain), 10, 23);
+    CutImage out;
+    EXPECT_THROW(extractImageRows(tail, 11, cam, CutSet(), ExtractSettings(v, plain), out), Error);
 }
 
 // Buffers past 2^32 hits keep 32-bit offsets that wrap (hit_buffer.h). The
