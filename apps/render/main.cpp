@@ -7,6 +7,7 @@
 #include "image/image_file.h"
 #include "measure/measurement.h"
 #include "mpi/distributed_cast.h"
+#include "mpi/gather_image.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/probe.h"
@@ -26,6 +27,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 namespace fs = std::filesystem;
@@ -51,6 +53,17 @@ void printMemory(const RenderVolume& vol)
                 m.denseSamples ? (", dense copy " + megabytes(m.denseSamples)).c_str() : "");
 }
 
+// The volume's source, its surfaces and what the renderer holds of it.
+void printVolume(const PreparedScene& prepared)
+{
+    const RenderVolume& vol = *prepared.volume;
+    std::printf("volume     %s, %zu surface%s (T =", prepared.source.c_str(), vol.surfaceCount(),
+                vol.surfaceCount() > 1 ? "s" : "");
+    for (float T : prepared.thresholds) std::printf(" %g", T);
+    std::printf(")\n");
+    printMemory(vol);
+}
+
 // --samples dense: the same scene read through a dense copy (measurements).
 PreparedScene withSamples(PreparedScene prepared, const std::string& samples)
 {
@@ -60,14 +73,44 @@ PreparedScene withSamples(PreparedScene prepared, const std::string& samples)
     return prepared;
 }
 
+// The images a buffer gives: the scene's own cuts (unnamed), then each cut
+// set, named by its name or its place.
+struct ImageJob {
+    std::string name;
+    CutSet cuts;
+};
+
+std::vector<ImageJob> imageJobs(const Scene& scene, const CutSet& cuts)
+{
+    std::vector<ImageJob> jobs{{"", cuts}};
+    for (std::size_t i = 0; i < scene.cutSets.size(); ++i) {
+        const std::string name =
+            scene.cutSets[i].name.empty() ? "cut" + std::to_string(i + 1) : scene.cutSets[i].name;
+        jobs.push_back({name, sceneCuts(scene.cutSets[i].cuts)});
+    }
+    return jobs;
+}
+
+// out.png for the scene's cuts, out-<name>.png for a cut set's.
+fs::path jobPath(const fs::path& p, const std::string& name)
+{
+    if (name.empty()) return p;
+    return p.parent_path() / (p.stem().string() + "-" + name + p.extension().string());
+}
+
+void printExtract(const ImageJob& job, double seconds, const fs::path& out, const char* note = "")
+{
+    std::printf("extract    %-14s %3zu plane%s %8.3f ms%s  -> %s\n",
+                job.name.empty() ? "(scene cuts)" : job.name.c_str(), job.cuts.planes().size(),
+                job.cuts.planes().size() == 1 ? " " : "s", seconds * 1e3, note, out.string().c_str());
+}
+
 // With cut sets (or a buffer to save or reopen): one cast into the
 // intersection buffer, then every image — the scene's own cuts, then each cut
 // set — extracted from it by comparisons alone.
-// precast: a buffer cast already (by the ranks of an MPI run) instead of
-// casting or loading one here.
 int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const std::string& output,
                      const std::string& depth, const std::string& saveBuffer, const std::string& loadBuffer,
-                     double tLoad, bool quiet, const HitBuffer* precast = nullptr, double tPrecast = 0)
+                     double tLoad, bool quiet)
 {
     const RenderVolume& vol = *prepared.volume;
     const std::uint64_t fp = bufferFingerprint(scene, prepared.camera);
@@ -77,47 +120,21 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
     auto t0 = Clock::now();
     HitBuffer buffer;
     BufferStats stats;
-    if (precast) {
-        buffer = *precast;
-    } else if (!loadBuffer.empty()) {
+    if (!loadBuffer.empty()) {
         buffer = loadHitBuffer(loadBuffer, fp);
     } else {
         buffer = castBuffer(vol, prepared.camera, opts, &stats);
     }
-    const double tBuffer = precast ? tPrecast : secondsSince(t0);
+    const double tBuffer = secondsSince(t0);
     if (!saveBuffer.empty()) saveHitBuffer(saveBuffer, buffer, fp);
 
     const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
     const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
-    auto named = [](const fs::path& p, const std::string& name) {
-        return p.parent_path() / (p.stem().string() + "-" + name + p.extension().string());
-    };
-    struct Job {
-        std::string name;
-        CutSet cuts;
-    };
-    std::vector<Job> jobs{{"", opts.cuts}};
-    for (std::size_t i = 0; i < scene.cutSets.size(); ++i) {
-        const std::string name =
-            scene.cutSets[i].name.empty() ? "cut" + std::to_string(i + 1) : scene.cutSets[i].name;
-        jobs.push_back({name, sceneCuts(scene.cutSets[i].cuts)});
-    }
 
     if (!quiet) {
-        std::printf("volume     %s, %zu surface%s (T =", prepared.source.c_str(), vol.surfaceCount(),
-                    vol.surfaceCount() > 1 ? "s" : "");
-        for (float T : prepared.thresholds) std::printf(" %g", T);
-        std::printf(")\n");
-        printMemory(vol);
+        printVolume(prepared);
         const double pixels = double(buffer.pixelCount());
-        if (precast)
-            std::printf(
-                "buffer     merged %dx%d from the bricks in %.4f s: %s hits, %.2f hits/pixel, %s (%d "
-                "bytes/hit)%s\n",
-                buffer.width(), buffer.height(), tBuffer, withCommas(buffer.hitCount()).c_str(),
-                double(buffer.hitCount()) / pixels, megabytes(buffer.size()).c_str(), buffer.bytesPerHit(),
-                buffer.droppedHits() ? (", " + withCommas(buffer.droppedHits()) + " dropped").c_str() : "");
-        else if (loadBuffer.empty())
+        if (loadBuffer.empty())
             std::printf(
                 "buffer     cast %dx%d in %.4f s (finder %s, traversal %s): %s hits, %.2f hits/pixel, "
                 "%s (%d bytes/hit)%s\n",
@@ -133,27 +150,26 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
     // One style for every image: only the cuts differ between them.
     const ExtractSettings settings(vol, opts);
     CutImage img;
-    for (const Job& job : jobs) {
+    for (const ImageJob& job : imageJobs(scene, opts.cuts)) {
         t0 = Clock::now();
         extractImage(buffer, prepared.camera, job.cuts, settings, img);
         const double tExtract = secondsSince(t0);
-        const fs::path out = job.name.empty() ? imagePath : named(imagePath, job.name);
+        const fs::path out = jobPath(imagePath, job.name);
         drawMeasurements(img.colour, prepared.camera, scene.measurements);
         writePng(out, img.colour);
-        if (opts.depth) writeExr(job.name.empty() ? depthPath : named(depthPath, job.name), img.depth);
-        if (!quiet)
-            std::printf("extract    %-14s %3zu plane%s %8.3f ms  -> %s\n",
-                        job.name.empty() ? "(scene cuts)" : job.name.c_str(), job.cuts.planes().size(),
-                        job.cuts.planes().size() == 1 ? " " : "s", tExtract * 1e3, out.string().c_str());
+        if (opts.depth) writeExr(jobPath(depthPath, job.name), img.depth);
+        if (!quiet) printExtract(job, tExtract, out);
     }
     if (!quiet) std::printf("times      load+classify %.3f s, buffer %.4f s\n", tLoad, tBuffer);
     return 0;
 }
 
-// Under mpirun: each rank casts its brick, the ranks merge by bands, and rank
-// 0 extracts and writes every image from the merged buffer as one process
-// would (mpi/distributed_cast.h). What needs the whole volume in one process
-// is refused before anything is read.
+// Under mpirun: each rank casts its brick and the ranks merge by bands of rows
+// (mpi/distributed_cast.h); then each rank extracts its rows of every image
+// from its band and rank 0 stacks them and writes the files
+// (mpi/gather_image.h): byte for byte what one process writes. Rank 0
+// gathers the whole buffer only to save it (--buffer). What needs the whole
+// volume in one process is refused before anything is read.
 int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::string& output,
                       const std::string& depth, const std::string& saveBuffer, bool quiet,
                       BrickBalance balance, BrickShape shape)
@@ -162,10 +178,14 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
     agree(mpi, scene.effects.capColor != EffectsSpec::CapColor::Density,
           "density-coloured caps read the whole volume at each cap; under mpirun caps take the surface "
           "colour (effects.capColor \"surface\"), or render in one process");
-    const DistributedCast d = castDistributed(mpi, scene, !quiet, balance, shape);
+    const DistributedCast d = castDistributed(mpi, scene, !quiet, balance, shape, !saveBuffer.empty());
     const double tAll = secondsSince(t0);
-    if (mpi.rank() != 0) return 0;
-    if (!quiet) {
+    const bool speaks = mpi.rank() == 0 && !quiet;
+    const PreparedScene& prepared = d.prepared;
+    const int W = prepared.camera.width, H = prepared.camera.height;
+    double tOpen = 0;
+    for (const RankReport& r : d.reports) tOpen = std::max(tOpen, r.open);
+    if (speaks) {
         std::printf("ranks      %-4s %-27s %11s %9s %8s %8s %9s %8s %8s %11s %10s %9s\n", "rank", "cubes",
                     "voxels", "held", "open s", "cast s", "exchange", "merge s", "gather", "hits", "sent",
                     "peak RSS");
@@ -178,11 +198,68 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
                         r.cast, r.exchange, r.merge, r.gather, withCommas(r.hits).c_str(),
                         megabytes(r.bytesSent).c_str(), megabytes(r.peakRssBytes).c_str());
         }
+        printVolume(prepared);
+        std::uint64_t hits = 0, dropped = 0, bytes = 0;
+        for (const RankReport& r : d.reports) {
+            hits += r.bandHits;
+            dropped += r.bandDropped;
+            bytes += r.bandBytes;
+        }
+        std::printf("buffer     merged %dx%d from the bricks in %.4f s: %s hits, %.2f hits/pixel, %s (%d "
+                    "bytes/hit) in %d bands%s\n",
+                    W, H, tAll - tOpen, withCommas(hits).c_str(), double(hits) / (double(W) * double(H)),
+                    megabytes(bytes).c_str(), d.band.bytesPerHit(), mpi.size(),
+                    dropped ? (", " + withCommas(dropped) + " dropped").c_str() : "");
     }
-    double tOpen = 0;
-    for (const RankReport& r : d.reports) tOpen = std::max(tOpen, r.open);
-    return renderFromBuffer(scene, d.prepared, output, depth, saveBuffer, "", tOpen, quiet, &d.buffer,
-                            tAll - tOpen);
+    // Rank 0 alone writes; a failure there (an unwritable path) must reach
+    // the ranks waiting for the next image, not leave them in a collective.
+    const auto onRank0 = [&](const std::function<void()>& write) {
+        std::string error;
+        if (mpi.rank() == 0) try {
+                write();
+            } catch (const std::exception& e) {
+                error = e.what();
+            }
+        agree(mpi, error.empty(), error);
+    };
+    if (!saveBuffer.empty()) {
+        onRank0([&] { saveHitBuffer(saveBuffer, d.buffer, bufferFingerprint(scene, prepared.camera)); });
+        if (speaks) std::printf("saved      %s\n", saveBuffer.c_str());
+    }
+
+    CastOptions opts = prepared.cast;
+    opts.depth = !depth.empty() || !scene.output.depth.empty();
+    const ExtractSettings settings(*prepared.volume, opts);
+    const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
+    const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
+    CutImage band;
+    for (const ImageJob& job : imageJobs(scene, opts.cuts)) {
+        auto t = Clock::now();
+        std::string error;
+        try {
+            extractImageRows(d.band, d.bandFirstRow, prepared.camera, job.cuts, settings, band);
+        } catch (const std::exception& e) {
+            error = e.what();
+        }
+        agree(mpi, error.empty(), error);
+        const double tExtract = maxOverRanks(mpi, secondsSince(t));
+        t = Clock::now();
+        CutImage img = gatherImage(mpi, band, W, H);
+        const double tGather = secondsSince(t);
+        const fs::path out = jobPath(imagePath, job.name);
+        onRank0([&] {
+            drawMeasurements(img.colour, prepared.camera, scene.measurements);
+            writePng(out, img.colour);
+            if (opts.depth) writeExr(jobPath(depthPath, job.name), img.depth);
+        });
+        if (speaks) {
+            char note[64];
+            std::snprintf(note, sizeof note, " (slowest band; rows to rank 0 %.3f ms)", tGather * 1e3);
+            printExtract(job, tExtract, out, note);
+        }
+    }
+    if (speaks) std::printf("times      load+classify %.3f s, buffer %.4f s\n", tOpen, tAll - tOpen);
+    return 0;
 }
 
 std::string shellQuote(const std::string& s)
@@ -438,11 +515,7 @@ int main(int argc, char** argv)
         if (!quiet) {
             const CastStats& s = img.stats;
             const double rays = double(s.rays);
-            std::printf("volume     %s, %zu surface%s (T =", prepared.source.c_str(), vol.surfaceCount(),
-                        vol.surfaceCount() > 1 ? "s" : "");
-            for (float T : prepared.thresholds) std::printf(" %g", T);
-            std::printf(")\n");
-            printMemory(vol);
+            printVolume(prepared);
             std::printf("render     %dx%d, finder %s, traversal %s, normals %s%s\n", prepared.camera.width,
                         prepared.camera.height, opts.finder.name().c_str(),
                         traversalName(s.traversalUsed).c_str(), normalMethodName(opts.normals).c_str(),

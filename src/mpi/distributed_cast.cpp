@@ -123,6 +123,8 @@ int splitAxis(const Scene& scene, const CubeBox& cubes)
     return 2;
 }
 
+void gatherBands(const MpiSession& s, const HitBuffer& band, HitBuffer& whole);
+
 }  // namespace
 
 bool launchedByMpi()
@@ -232,7 +234,7 @@ void agree(const MpiSession& s, bool ok, const std::string& message)
 }
 
 DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool progress, BrickBalance balance,
-                                BrickShape shape)
+                                BrickShape shape, bool gatherBuffer)
 {
     const int N = s.size(), me = s.rank();
     const auto say = [&](const char* fmt, auto... args) {
@@ -379,7 +381,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
 
     // Merge this rank's band (brick b's part came from rank b).
     t = Clock::now();
-    const HitBuffer band = together(s, [&] {
+    HitBuffer band = together(s, [&] {
         std::vector<HitBuffer> parts;
         for (int r = 0; r < N; ++r)
             parts.push_back(unpackBuffer(std::span<const std::uint8_t>(
@@ -390,9 +392,35 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     });
     recvBuf = {};
     rep.merge = since(t);
+    rep.bandHits = band.hitCount();
+    rep.bandDropped = band.droppedHits();
+    rep.bandBytes = band.size();
 
-    // The merged bands to rank 0.
+    // The merged bands to rank 0, when it is to hold the whole buffer.
     t = Clock::now();
+    if (gatherBuffer) gatherBands(s, band, out.buffer);
+    rep.gather = since(t);
+    rep.peakRssBytes = peakRss();
+    rep.heldBytes = prepared.volume->bytes();  // after the cast: the bits a flat cast built
+
+    out.reports.resize(me == 0 ? std::size_t(N) : 0);
+    MPI_Gather(&rep, int(sizeof rep), MPI_BYTE, out.reports.data(), int(sizeof rep), MPI_BYTE, 0,
+               MPI_COMM_WORLD);
+    out.band = std::move(band);
+    out.bandFirstRow = bandStart(me);
+    out.prepared = std::move(prepared);
+    out.plan = std::move(plan);
+    return out;
+}
+
+namespace {
+
+// Every rank's merged band into rank 0's whole buffer, stacked in rank order.
+void gatherBands(const MpiSession& s, const HitBuffer& band, HitBuffer& whole)
+{
+    const int N = s.size(), me = s.rank();
+    const std::size_t ranks = std::size_t(N);
+    const BlockType block;
     std::vector<std::uint8_t> mine, gathered;
     int myCount = 0;  // blocks
     std::uint64_t myBytes = 0;
@@ -425,17 +453,16 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             bands.push_back(unpackBuffer(
                 std::span<const std::uint8_t>(gathered.data() + std::size_t(displs[std::size_t(r)]) * kBlock,
                                               std::size_t(bytes[std::size_t(r)]))));
-        out.buffer = stackRows(bands);
+        whole = stackRows(bands);
     });
-    rep.gather = since(t);
-    rep.peakRssBytes = peakRss();
-    rep.heldBytes = prepared.volume->bytes();  // after the cast: the bits a flat cast built
+}
 
-    out.reports.resize(me == 0 ? std::size_t(N) : 0);
-    MPI_Gather(&rep, int(sizeof rep), MPI_BYTE, out.reports.data(), int(sizeof rep), MPI_BYTE, 0,
-               MPI_COMM_WORLD);
-    out.prepared = std::move(prepared);
-    out.plan = std::move(plan);
+}  // namespace
+
+double maxOverRanks(const MpiSession&, double value)
+{
+    double out = value;
+    MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
     return out;
 }
 

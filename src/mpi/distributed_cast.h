@@ -3,9 +3,10 @@
 // every pixel's ray through the cubes it owns into a partial intersection
 // buffer, and the ranks merge those by bands of rows — rank r merges band r
 // from every brick (distrib/brick_merge.h) — so that neither the merge nor its
-// memory is serial. Rank 0 gathers the merged bands into the buffer one
-// process would have cast, bit for bit; every cut, cap and relighting is then
-// an extraction from it, as in one process.
+// memory is serial. Each rank keeps its merged band, the rows of the buffer
+// one process would have cast, bit for bit, and every cut, cap and
+// relighting is an extraction from those rows (cut/extract.h extractRows);
+// rank 0 gathers the whole buffer only when asked (to save it).
 //
 // Opening: with more than one rank, each first reads an even brick, counts
 // its transverse cubes (or, balancing memory, its leaves) per layer of each
@@ -76,6 +77,9 @@ struct RankReport {
     double merge = 0;                // merging its band
     double gather = 0;               // its merged band to rank 0
     std::uint64_t hits = 0;          // in its partial buffer
+    std::uint64_t bandHits = 0;      // in its merged band (after the per-ray cap)
+    std::uint64_t bandDropped = 0;   // hits the cap dropped from its band
+    std::uint64_t bandBytes = 0;     // its merged band's size
     std::uint64_t bytesSent = 0;     // of its partial buffer, to the other ranks
     std::uint64_t peakRssBytes = 0;  // getrusage's maximum resident set
 };
@@ -83,7 +87,9 @@ struct RankReport {
 struct DistributedCast {
     PreparedScene prepared;  // this rank's brick; the camera and options are every rank's
     BrickPlan plan;
-    HitBuffer buffer;                 // rank 0: the merged buffer (empty elsewhere)
+    HitBuffer band;                   // every rank: its rows of the merged buffer
+    int bandFirstRow = 0;             // the image row band's first row is
+    HitBuffer buffer;                 // rank 0, when gathered: the merged buffer (empty elsewhere)
     std::vector<RankReport> reports;  // rank 0: every rank's, by rank
 };
 
@@ -94,13 +100,18 @@ struct DistributedCast {
 // work (transverse cubes) or the ranks' memory (the density's leaves).
 // shape: the grid of bricks with the smallest cut faces, or slabs along one
 // axis (z for a dense file, whose slabs are whole runs of its bytes; a VDB
-// tree's longest axis).
+// tree's longest axis). gatherBuffer: rank 0 also gathers the whole merged
+// buffer (to save it); without it no rank holds more than its band, and the
+// images are extracted band by band (mpi/gather_image.h).
 DistributedCast castDistributed(const MpiSession& session, const Scene& scene, bool progress,
                                 BrickBalance balance = BrickBalance::Work,
-                                BrickShape shape = BrickShape::Grid);
+                                BrickShape shape = BrickShape::Grid, bool gatherBuffer = true);
 
 // True on every rank when all pass `ok`, else throws on every rank (with the
 // failing ranks' messages on rank 0): how an app fails together.
 void agree(const MpiSession& session, bool ok, const std::string& message);
+
+// Collective: the largest of every rank's value (a phase's slowest rank).
+double maxOverRanks(const MpiSession& session, double value);
 
 }  // namespace isocut

@@ -55,16 +55,19 @@ bool sameOutput(const fs::path& a, const fs::path& b)
 // 1..4 ranks, and compares every file written. balance, bricks: --balance and
 // --bricks for both (4 ranks make a grid of 2x2 bricks, fewer a slab).
 void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFiles,
-                                const std::string& balance = "work", const std::string& bricks = "grid")
+                                const std::string& balance = "work", const std::string& bricks = "grid",
+                                bool saveBuffer = true)
 {
     const fs::path dir = scratchDir();
     const auto withOut = [&](const std::string& tag) {
         std::vector<std::string> a = args;
-        for (const std::string& x :
-             {std::string("-o"), (dir / tag / "img.png").string(), std::string("--depth"),
-              (dir / tag / "depth.exr").string(), std::string("--buffer"), (dir / tag / "hits.ibuf").string(),
-              std::string("--balance"), balance, std::string("--bricks"), bricks})
+        for (const std::string& x : {std::string("-o"), (dir / tag / "img.png").string(),
+                                     std::string("--depth"), (dir / tag / "depth.exr").string(),
+                                     std::string("--balance"), balance, std::string("--bricks"), bricks})
             a.push_back(x);
+        if (saveBuffer)
+            for (const std::string& x : {std::string("--buffer"), (dir / tag / "hits.ibuf").string()})
+                a.push_back(x);
         fs::create_directories(dir / tag);
         return a;
     };
@@ -105,6 +108,16 @@ TEST(MpiRender, GeneratedVolumeWithCapsAndCutSets)
 {
     expectRanksMatchOneProcess(
         {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 5);
+}
+
+// Without a buffer to save, rank 0 never gathers the merged buffer: every
+// image (the scene's cuts with caps, three cut sets, their depths) is
+// extracted band by band on the ranks and stacked on rank 0.
+TEST(MpiRender, WithoutABufferToSaveTheRanksExtractTheirOwnRows)
+{
+    expectRanksMatchOneProcess(
+        {(isocut::testing::sourceDir() / "volumes/scenes/nested.json").string(), "--size", "120x100"}, 8,
+        "work", "grid", false);
 }
 
 // Bricks that share the leaves instead of the cubes: other cuts, the same
