@@ -258,7 +258,13 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
             printExtract(job, tExtract, out, note);
         }
     }
-    if (speaks) std::printf("times      load+classify %.3f s, buffer %.4f s\n", tOpen, tAll - tOpen);
+    const std::vector<std::uint64_t> peaks = peakRssByRank(mpi);
+    if (speaks) {
+        std::printf("peak RSS   at the end, by rank:");
+        for (std::uint64_t p : peaks) std::printf(" %s", megabytes(p).c_str());
+        std::printf("\n");
+        std::printf("times      load+classify %.3f s, buffer %.4f s\n", tOpen, tAll - tOpen);
+    }
     return 0;
 }
 

@@ -58,7 +58,8 @@ double number(std::string s)
 
 // The lines isocut-render prints: "bricks     8 as 2x2x2 by memory ...",
 // "ranks      0  <cubes> <voxels> 31.18 MB  <open s> ... 105.56 MB" (peak
-// RSS last), "memory     249.05 MB: ...", "buffer ... 1.58 MB (5 bytes/hit)".
+// RSS last), "memory     249.05 MB: ...", "buffer ... 1.58 MB (5 bytes/hit)",
+// "peak RSS   at the end, by rank: 105.9 MB 106.2 MB ...".
 Run parse(const std::string& output)
 {
     Run r;
@@ -69,7 +70,12 @@ Run parse(const std::string& output)
         if (w.size() > 14 && w[0] == "ranks" && std::isdigit(static_cast<unsigned char>(w[1][0])))
             r.ranks.push_back({number(w[4]), number(w[6]), number(w[w.size() - 2])});
         if (w.size() > 2 && w[0] == "memory") r.heldMB = number(w[1]);
-        if (w[0] == "buffer" && line.find(" MB (") != std::string::npos) {
+        // The peaks at the end of the run (the images extracted and written)
+        // replace the table's, taken after the merge.
+        if (line.rfind("peak RSS   at the end, by rank:", 0) == 0)
+            for (std::size_t i = 7, k = 0; i + 1 < w.size() && k < r.ranks.size(); i += 2, ++k)
+                r.ranks[k].peakMB = std::max(r.ranks[k].peakMB, number(w[i]));
+        if (!w.empty() && w[0] == "buffer" && line.find(" MB (") != std::string::npos) {
             const std::size_t at = line.rfind(" MB (");
             r.bufferMB = number(words(line.substr(0, at)).back());
         }

@@ -459,6 +459,14 @@ void gatherBands(const MpiSession& s, const HitBuffer& band, HitBuffer& whole)
 
 }  // namespace
 
+std::vector<std::uint64_t> peakRssByRank(const MpiSession& s)
+{
+    const std::uint64_t mine = peakRss();
+    std::vector<std::uint64_t> all(s.rank() == 0 ? std::size_t(s.size()) : 0);
+    MPI_Gather(&mine, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    return all;
+}
+
 double maxOverRanks(const MpiSession&, double value)
 {
     double out = value;

@@ -114,4 +114,9 @@ void agree(const MpiSession& session, bool ok, const std::string& message);
 // Collective: the largest of every rank's value (a phase's slowest rank).
 double maxOverRanks(const MpiSession& session, double value);
 
+// Collective: every rank's peak RSS so far (getrusage), by rank, on rank 0
+// (empty elsewhere). The rank table's column is taken after the merge; this
+// is for the end of a run, when the images have been extracted and written.
+std::vector<std::uint64_t> peakRssByRank(const MpiSession& session);
+
 }  // namespace isocut
