@@ -582,6 +582,7 @@ TEST(BrickMerge, BandsExtractTheWholeImagesRows)
                     CutImage band;
                     extractImageRows(bufferRows(whole, y0, y1), y0, cam, cuts, settings, band);
                     ASSERT_EQ(band.colour.height, y1 - y0);
+                    if (y1 == y0) continue;  // an empty band: nothing to compare (and no pixel to point at)
                     const std::size_t w = std::size_t(cam.width);
                     EXPECT_EQ(std::memcmp(band.colour.pixel(0, 0), full.colour.pixel(0, y0),
                                           w * 3 * std::size_t(y1 - y0)),
