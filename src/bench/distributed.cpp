@@ -9,6 +9,7 @@
 #include "bench/suite.h"
 #include "bench/timing.h"
 #include "mpi/distributed_cast.h"
+#include "mpi/gather_image.h"
 #include "render/cast_buffer.h"
 #include "render/render_volume.h"
 #include "scene/scene_file.h"
@@ -62,19 +63,33 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
               ": the cast over the ranks against one process on rank 0 (" + std::to_string(size) +
               "², every hit, bricks as a " + brickShapeName(shape) + " by " + brickBalanceName(balance) +
               "; median of " + std::to_string(repeats) + " interleaved rounds)";
-    t.columns = {"scene",       "ranks",    "threads a rank", "one process ms",
-                 "ranks ms",    "speed-up", "open ms",        "cast ms",
-                 "exchange ms", "merge ms", "gather ms",      "sent bytes/pixel",
-                 "peak RSS MB", "identical"};
+    t.columns = {"scene",
+                 "ranks",
+                 "threads a rank",
+                 "one process ms",
+                 "ranks ms",
+                 "speed-up",
+                 "open ms",
+                 "cast ms",
+                 "exchange ms",
+                 "merge ms",
+                 "gather ms",
+                 "sent bytes/pixel",
+                 "peak RSS MB",
+                 "identical",
+                 "extract, one process ms",
+                 "extract, slowest band ms",
+                 "image rows to rank 0 ms",
+                 "image identical"};
     for (auto& [name, scene] : scenes) {
         scene.camera.width = scene.camera.height = size;
         opt.say("distributed: " + name);
         // Rank 0's whole volume, for the reference cast (prepared once).
         std::shared_ptr<const PreparedScene> whole;
         if (mpi.rank() == 0) whole = std::make_shared<const PreparedScene>(prepareScene(scene));
-        std::vector<double> one, ranks, open, cast, exchange, merge, gather;
+        std::vector<double> one, ranks, open, cast, exchange, merge, gather, oneExtract, bandExtract, rows;
         double sent = 0, rss = 0;
-        bool identical = true;
+        bool identical = true, sameImage = true;
         for (int round = 0; round <= repeats; ++round) {  // round 0 warms up
             mpi.idleBarrier();
             const DistributedCast d = castDistributed(mpi, scene, false, balance, shape);
@@ -88,9 +103,35 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
                 tOne = secondsSince(t0);
                 mpi.setThreads(0);
             }
+            // The scene's cut image: each rank extracts its band, rank 0 stacks
+            // the rows; then rank 0 alone, with its cores, the whole image
+            // from the whole buffer.
+            const ExtractSettings settings(*d.prepared.volume, d.prepared.cast);
+            CutImage band;
+            mpi.idleBarrier();
+            auto t1 = Clock::now();
+            extractImageRows(d.band, d.bandFirstRow, d.prepared.camera, d.prepared.cast.cuts, settings, band);
+            const double tBand = maxOverRanks(mpi, secondsSince(t1));
+            t1 = Clock::now();
+            const CutImage stacked = gatherImage(mpi, band, size, size);
+            const double tRows = secondsSince(t1);
+            double tOneExtract = 0;
+            CutImage reference2;
+            if (mpi.rank() == 0) {
+                const ExtractSettings wholeSettings(*whole->volume, whole->cast);
+                mpi.setThreads(mpi.boundCores());
+                t1 = Clock::now();
+                extractImage(reference, whole->camera, whole->cast.cuts, wholeSettings, reference2);
+                tOneExtract = secondsSince(t1);
+                mpi.setThreads(0);
+            }
             mpi.idleBarrier();
             if (mpi.rank() != 0 || round == 0) continue;
             identical = identical && bitwiseEqual(d.buffer, reference);
+            sameImage = sameImage && stacked.colour.rgb == reference2.colour.rgb;
+            oneExtract.push_back(tOneExtract);
+            bandExtract.push_back(tBand);
+            rows.push_back(tRows);
             double o = 0, c = 0, e = 0, m = 0, g = 0, work = 0;
             for (const RankReport& r : d.reports) {
                 o = std::max(o, r.open);
@@ -116,12 +157,18 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
                Cell::number(median(open) * 1e3), Cell::number(median(cast) * 1e3),
                Cell::number(median(exchange) * 1e3), Cell::number(median(merge) * 1e3),
                Cell::number(median(gather) * 1e3), Cell::number(sent), Cell::number(rss),
-               identical ? "yes" : "NO"});
+               identical ? "yes" : "NO", Cell::number(median(oneExtract) * 1e3),
+               Cell::number(median(bandExtract) * 1e3), Cell::number(median(rows) * 1e3),
+               sameImage ? "yes" : "NO"});
     }
     t.notes = {"one process: rank 0 casts the whole scene with every core it is bound to while the other "
                "ranks sleep; ranks: the slowest rank's cast + exchange + merge + gather (the brick's open "
                "is apart, in open ms), each rank with its share of the node's cores. Phase columns: the "
-               "slowest rank's, medians over rounds. identical: the merged buffer equals the one process's."};
+               "slowest rank's, medians over rounds. identical: the merged buffer equals the one process's.",
+               "extract: the scene's cut image, by the ranks each from its band (the slowest band) and by "
+               "rank 0 alone with its cores from the whole buffer; image rows to rank 0: the bands' rows "
+               "stacked on rank 0 (mpi/gather_image.h); image identical: the stacked image equals the one "
+               "process's, byte for byte."};
     return {t};
 }
 
