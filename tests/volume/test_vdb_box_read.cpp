@@ -3,6 +3,7 @@
 #include "test_reader_files.h"
 #include "volume/density_grid.h"
 #include "volume/vdb_box_read.h"
+#include "volume/vdb_reader.h"
 
 #include <openvdb/io/File.h>
 #include <openvdb/tools/LevelSetSphere.h>
@@ -170,6 +171,14 @@ TEST(VdbBoxRead, LeavesOldLayoutsToOpenVDBAndNamesAnAbsentGrid)
     f.close();
     EXPECT_FALSE(readVdbBox(file, "b", CoordBBox(Coord(0), Coord(7))));
     EXPECT_TRUE(readVdbBox(file, "a", CoordBBox(Coord(0), Coord(7))));
+    // readVdb with a clip: the box read for "a", OpenVDB's delayed read and
+    // clip for the instance "b"; both the whole grid clipped.
+    const CoordBBox box(Coord(-24, -40, 0), Coord(47, 15, 31));
+    for (const char* name : {"a", "b"}) {
+        SCOPED_TRACE(name);
+        expectSameTree(*readVdb(file, name, std::nullopt, &box),
+                       *clippedWhole<openvdb::FloatGrid>(file, name, box));
+    }
 }
 
 // A file cut short in its leaves' values (readVdb checks the grid table
