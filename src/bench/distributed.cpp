@@ -116,19 +116,19 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
             const CutImage stacked = gatherImage(mpi, band, size, size);
             const double tRows = secondsSince(t1);
             double tOneExtract = 0;
-            CutImage reference2;
+            CutImage wholeImage;
             if (mpi.rank() == 0) {
                 const ExtractSettings wholeSettings(*whole->volume, whole->cast);
                 mpi.setThreads(mpi.boundCores());
                 t1 = Clock::now();
-                extractImage(reference, whole->camera, whole->cast.cuts, wholeSettings, reference2);
+                extractImage(reference, whole->camera, whole->cast.cuts, wholeSettings, wholeImage);
                 tOneExtract = secondsSince(t1);
                 mpi.setThreads(0);
             }
             mpi.idleBarrier();
             if (mpi.rank() != 0 || round == 0) continue;
             identical = identical && bitwiseEqual(d.buffer, reference);
-            sameImage = sameImage && stacked.colour.rgb == reference2.colour.rgb;
+            sameImage = sameImage && stacked.colour.rgb == wholeImage.colour.rgb;
             oneExtract.push_back(tOneExtract);
             bandExtract.push_back(tBand);
             rows.push_back(tRows);

@@ -24,26 +24,25 @@ CutImage gatherImage(const MpiSession& session, const CutImage& band, int width,
     // Every rank extracts with the same style, so all have depth or none.
     const bool depth = band.depth.channels == 1;
 
-    CutImage out;
-    std::vector<int> counts(static_cast<std::size_t>(n)), displs(static_cast<std::size_t>(n));
-    const auto layout = [&](int perPixel) {
-        int at = 0;
-        for (int r = 0; r < n; ++r) {
-            counts[std::size_t(r)] = allRows[std::size_t(r)] * width * perPixel;
-            displs[std::size_t(r)] = at;
-            at += counts[std::size_t(r)];
-        }
+    // Counts in rows (a datatype of one row each), so no count or
+    // displacement passes MPI's int however large the image.
+    std::vector<int> displs(static_cast<std::size_t>(n), 0);
+    for (int r = 1; r < n; ++r)
+        displs[std::size_t(r)] = displs[std::size_t(r - 1)] + allRows[std::size_t(r - 1)];
+    const auto gatherRows = [&](const void* send, void* recv, MPI_Datatype item, int perPixel) {
+        MPI_Datatype row;
+        MPI_Type_contiguous(width * perPixel, item, &row);
+        MPI_Type_commit(&row);
+        MPI_Gatherv(send, rows, row, recv, allRows.data(), displs.data(), row, 0, MPI_COMM_WORLD);
+        MPI_Type_free(&row);
     };
+    CutImage out;
     if (me == 0) out.colour = Rgb8Image(width, height);
-    layout(3);
-    MPI_Gatherv(band.colour.rgb.data(), rows * width * 3, MPI_BYTE, me == 0 ? out.colour.rgb.data() : nullptr,
-                counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+    gatherRows(band.colour.rgb.data(), me == 0 ? out.colour.rgb.data() : nullptr, MPI_BYTE, 3);
     if (depth) {
         if (me == 0) out.depth = FloatImage::depth(width, height);
-        layout(1);
-        MPI_Gatherv(rows ? band.depth.data.data() : nullptr, rows * width, MPI_FLOAT,
-                    me == 0 ? out.depth.data.data() : nullptr, counts.data(), displs.data(), MPI_FLOAT, 0,
-                    MPI_COMM_WORLD);
+        gatherRows(rows ? band.depth.data.data() : nullptr, me == 0 ? out.depth.data.data() : nullptr,
+                   MPI_FLOAT, 1);
     }
     return out;
 }

@@ -148,9 +148,10 @@ template <class TreeT> class BoxReadTree final : public TreeT {
         valueMask.load(is);
         std::vector<ValueT> values(UpperT::NUM_VALUES);
         vio::readCompressedValues(is, values.data(), UpperT::NUM_VALUES, valueMask, fromHalf);
-        for (openvdb::Index i = 0; i < UpperT::NUM_VALUES; ++i)
-            if (!childMask.isOn(i)) upper->addTile(i, values[i], valueMask.isOn(i));
         const bool keep = overlaps(origin, UpperT::DIM);
+        if (keep)
+            for (openvdb::Index i = 0; i < UpperT::NUM_VALUES; ++i)
+                if (!childMask.isOn(i)) upper->addTile(i, values[i], valueMask.isOn(i));
         for (auto it = childMask.beginOn(); it; ++it) {
             const openvdb::Coord c = upper->offsetToGlobalCoord(it.pos());
             auto lower = std::make_unique<LowerT>(openvdb::PartialCreate(), c, background);

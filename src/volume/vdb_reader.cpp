@@ -211,12 +211,10 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
                 g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
             }
             return g;
-        } else {
-            if (pick->memBytes >= 0)
-                requireAddressSpace(std::size_t(pick->memBytes),
-                                    path.string() + " (grid '" + pick->name + "')");
-            g = file.readGrid(pick->name);
         }
+        if (pick->memBytes >= 0)
+            requireAddressSpace(std::size_t(pick->memBytes), path.string() + " (grid '" + pick->name + "')");
+        g = file.readGrid(pick->name);
         file.close();
         return g;
     });
