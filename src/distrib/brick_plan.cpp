@@ -99,6 +99,19 @@ BrickPlan evenBricks(const CubeBox& cubes, int axis, int n)
     return evenBricks(cubes, shape);
 }
 
+std::vector<int> cutPlaces(const CubeBox& cubes, int axis, int align)
+{
+    if (align < 1) throw Error("brick plan: alignment " + std::to_string(align));
+    std::vector<int> places;
+    if (cubes.empty()) return places;
+    const auto a = std::size_t(axis);
+    const int lo = cubes.lo[a], hi = cubes.hi[a];
+    const auto floorDiv = [](int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+    for (int c = floorDiv(lo, align) * align + align / 2; c <= hi; c += align)
+        if (c > lo) places.push_back(c);
+    return places;
+}
+
 std::vector<int> balancedCuts(const CubeBox& cubes, int axis, std::span<const std::uint64_t> weights, int n,
                               int align)
 {
@@ -112,12 +125,8 @@ std::vector<int> balancedCuts(const CubeBox& cubes, int axis, std::span<const st
     const std::uint64_t total = std::accumulate(weights.begin(), weights.end(), std::uint64_t(0));
     if (total == 0 || cubes.empty()) return evenCuts(cubes, axis, n);
     std::vector<int> cuts{lo};
-    // Candidate cuts: the places inside (lo, hi]; each run ends
-    // at the candidate whose prefix weight is nearest its share.
-    std::vector<int> candidates;
-    const auto floorDiv = [](int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
-    for (int c = floorDiv(lo, align) * align + align / 2; c <= hi; c += align)
-        if (c > lo) candidates.push_back(c);
+    // Each run ends at the place whose prefix weight is nearest its share.
+    const std::vector<int> candidates = cutPlaces(cubes, axis, align);
     std::vector<std::uint64_t> prefix(weights.size() + 1, 0);
     for (std::size_t i = 0; i < weights.size(); ++i) prefix[i + 1] = prefix[i] + weights[i];
     const auto before = [&](int c) { return prefix[std::size_t(c - lo)]; };

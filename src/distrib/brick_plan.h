@@ -69,6 +69,10 @@ void checkPlan(const BrickPlan& plan, const CubeBox& cubes);
 BrickPlan evenBricks(const CubeBox& cubes, std::array<int, 3> shape);
 BrickPlan evenBricks(const CubeBox& cubes, int axis, int n);
 
+// The places a balanced plan may cut along axis: k * align + align / 2
+// (absolute index) inside (lo, hi] of the cube box, in order.
+std::vector<int> cutPlaces(const CubeBox& cubes, int axis, int align = 8);
+
 // n runs of layers along one axis, cut at k * align + align / 2 (absolute
 // index; 8, the tree's leaves, puts the cuts mid-leaf) so that each holds
 // about 1/n of the total weight; weights[i] is the weight of layer

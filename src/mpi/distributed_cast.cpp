@@ -1,5 +1,6 @@
 #include "mpi/distributed_cast.h"
 
+#include "distrib/brick_memory.h"
 #include "distrib/brick_merge.h"
 #include "render/cast_buffer.h"
 #include "render/render_volume.h"
@@ -124,6 +125,26 @@ int splitAxis(const Scene& scene, const CubeBox& cubes)
 }
 
 void gatherBands(const MpiSession& s, const HitBuffer& band, HitBuffer& whole);
+
+// The whole volume's node rows along axis from every rank's census: the
+// leaves' bytes summed, the internal nodes' keys gathered (each rank's are
+// its own, a node above several bricks' leaves comes from each of them).
+NodeRows gatherNodeRows(const MpiSession& s, const RenderVolume& volume, const CubeBox& cubes, int axis)
+{
+    const NodeCensus mine = together(s, [&] { return nodeCensus(volume, cubes, axis); });
+    std::vector<std::uint64_t> leafRows(mine.leafRows.size(), 0);
+    MPI_Allreduce(mine.leafRows.data(), leafRows.data(), int(leafRows.size()), MPI_UINT64_T, MPI_SUM,
+                  MPI_COMM_WORLD);
+    static_assert(sizeof(NodeKey) == 5 * sizeof(std::int32_t));
+    const int count = int(mine.internal.size()) * 5;
+    std::vector<int> counts(std::size_t(s.size())), displs(std::size_t(s.size()), 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (std::size_t r = 1; r < counts.size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    std::vector<NodeKey> all(std::size_t(displs.back() + counts.back()) / 5);
+    MPI_Allgatherv(mine.internal.data(), count, MPI_INT32_T, all.data(), counts.data(), displs.data(),
+                   MPI_INT32_T, MPI_COMM_WORLD);
+    return together(s, [&] { return nodeRows(cubes, axis, leafRows, all); });
+}
 
 }  // namespace
 
@@ -298,7 +319,16 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             MPI_Allreduce(w.data(), all[std::size_t(a)].data(), int(w.size()), MPI_UINT64_T, MPI_SUM,
                           MPI_COMM_WORLD);
         }
-        const BrickPlan balanced = balancedBricks(cubes, all, grid);
+        BrickPlan balanced = balancedBricks(cubes, all, grid);
+        // Slabs by memory: by the nodes each slab would hold whole
+        // (distrib/brick_memory.h), not the leaves alone.
+        const int cutAxes = int(std::count_if(grid.begin(), grid.end(), [](int n) { return n > 1; }));
+        if (balance == BrickBalance::Memory && cutAxes == 1) {
+            const int a =
+                int(std::find_if(grid.begin(), grid.end(), [](int n) { return n > 1; }) - grid.begin());
+            const NodeRows rows = gatherNodeRows(s, *prepared.volume, cubes, a);
+            balanced.cuts[std::size_t(a)] = memoryCuts(cubes, rows, N);
+        }
         const bool same = balanced.owned(me, cubes).lo == plan.owned(me, cubes).lo &&
                           balanced.owned(me, cubes).hi == plan.owned(me, cubes).hi;
         plan = balanced;
