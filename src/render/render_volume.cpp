@@ -4,6 +4,7 @@
 
 #include "camera/framing.h"
 #include "render/auto_traversal.h"
+#include "render/density_cap_range.h"
 #include "transverse/classify.h"
 #include "transverse/converted_file.h"
 #include "traverse/hierarchical_dda.h"
@@ -299,46 +300,29 @@ ValueRange RenderVolume::valueBounds() const
 
 ValueRange RenderVolume::densityCapRange() const
 {
+    // Refused before call_once, never from inside it (flatBits says why).
+    if (brick_)
+        throw Error("a brick cannot find the density caps' range alone: it is the whole volume's, gathered "
+                    "from every brick (mpi/density_caps.h)");
     std::call_once(capRange_->once, [&] {
-        // Values above surface 0's threshold, from the tree: leaf voxels
-        // (active or not: the values a cut face can show) and tiles, each
-        // tile weighted by its voxel count. Never a pass over the domain.
-        const float lo = surfaces_.front().threshold;
-        const openvdb::FloatTree& tree = density_->tree();
-        const std::uint64_t leafVoxels = tree.leafCount() * openvdb::FloatTree::LeafNodeType::SIZE;
-        const std::uint64_t stride = std::max<std::uint64_t>(1, leafVoxels / 1000000);
-        std::vector<std::pair<float, std::uint64_t>> above;  // value, voxels it stands for
-        // Every stride-th leaf voxel in leaf order (i counts them all), stepped
-        // to directly rather than tested one by one.
-        constexpr std::uint64_t kLeafSize = openvdb::FloatTree::LeafNodeType::SIZE;
-        std::uint64_t i = 0;
-        for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf, i += kLeafSize) {
-            const float* v = leaf->buffer().data();
-            for (std::uint64_t n = (stride - i % stride) % stride; n < kLeafSize; n += stride)
-                if (v[n] > lo) above.emplace_back(v[n], stride);
-        }
-        // The tiles alone: the iterator stops above the leaf level.
-        auto it = tree.cbeginValueAll();
-        it.setMaxDepth(openvdb::FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
-        for (; it; ++it)
-            if (*it > lo) above.emplace_back(*it, it.getVoxelCount());
-        float hi = lo + 1;
-        if (!above.empty()) {
-            std::sort(above.begin(), above.end());
-            std::uint64_t total = 0, run = 0;
-            for (const auto& a : above) total += a.second;
-            const std::uint64_t want = total * 99 / 100;
-            for (const auto& a : above) {
-                run += a.second;
-                if (run > want) {
-                    hi = std::max(hi, a.first);
-                    break;
-                }
-            }
-        }
-        capRange_->range = ValueRange{lo, hi};
+        const auto& o = samples_->origin();
+        const auto& d = samples_->dims();
+        const VoxelBounds domain{{o[0], o[1], o[2]}, {o[0] + d[0] - 1, o[1] + d[1] - 1, o[2] + d[2] - 1}};
+        capRange_->range = densityCapRangeOf(densityCapValues(*this, domain), surfaces_.front().threshold);
     });
     return capRange_->range;
+}
+
+float RenderVolume::densityAt(const glm::dvec3& p) const
+{
+    const glm::dvec3 q(worldToIndex_ * glm::dvec4(p, 1.0));
+    return samples_->trilinear(q.x, q.y, q.z);
+}
+
+std::array<int, 3> RenderVolume::densityCellAt(const glm::dvec3& p) const
+{
+    const glm::dvec3 q(worldToIndex_ * glm::dvec4(p, 1.0));
+    return samples_->trilinearCell(q.x, q.y, q.z);
 }
 
 RenderMemory RenderVolume::memory() const

@@ -25,6 +25,7 @@
 #include <glm/vec3.hpp>
 #include <openvdb/openvdb.h>
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -162,12 +163,22 @@ class RenderVolume {
     WorldBox worldBox() const;
 
     // What density-coloured caps map to the ends of the colour map: surface
-    // 0's threshold up to the 99th percentile of the values above it (so a
-    // few bright outliers do not darken the whole face). A property of the
-    // volume, found by one pass over the tree's leaves and tiles on first use
-    // (never over the whole domain) and kept: an
-    // extraction (a frame of a dragged cut) never pays it. Thread-safe.
+    // 0's threshold up to the 99th percentile of the values above it over a
+    // lattice of the domain (render/density_cap_range.h: the values at
+    // positions, whatever the tree's layout). A property of the volume, found
+    // by one pass over the tree's leaves and tiles on first use (never over
+    // the domain voxel by voxel) and kept: an extraction (a frame of a
+    // dragged cut) never pays it. Thread-safe. A brick throws isocut::Error:
+    // the range is the whole volume's, which the ranks find together
+    // (mpi/density_caps.h).
     ValueRange densityCapRange() const;
+
+    // The density at a world point as density-coloured caps read it:
+    // trilinear in the samples, clamped to the domain (thread-safe; any
+    // thread). densityCellAt: the cube whose corners that lookup reads
+    // (TreeSamples::trilinearCell), which a brick can answer when it owns it.
+    float densityAt(const glm::dvec3& world) const;
+    std::array<int, 3> densityCellAt(const glm::dvec3& world) const;
 
     // The least (lo) and greatest (hi) value the density holds (every leaf voxel,
     // active or not, every tile and the background): bounds on any corner a

@@ -137,6 +137,42 @@ float TreeSamples::trilinear(double x, double y, double z) const
     return threadReader().trilinear(x, y, z);
 }
 
+namespace {
+
+// The cell a trilinear lookup at p reads, and the fractions within it, per
+// axis: p clamped to the domain (a non-finite coordinate to its low end),
+// floored, and the domain's last layer given to the cell below it. The one
+// rule for trilinear() and trilinearCell().
+struct TrilinearCell {
+    std::array<int, 3> i;
+    std::array<double, 3> f;
+};
+
+TrilinearCell trilinearCellOf(const TreeSamples& s, double x, double y, double z)
+{
+    const auto& origin = s.origin();
+    const auto& dims = s.dims();
+    const double p[3] = {x, y, z};
+    TrilinearCell c;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = origin[a], hi = origin[a] + dims[a] - 1;
+        const double q = std::isfinite(p[a]) ? std::clamp(p[a], lo, hi) : lo;
+        int i = int(std::floor(q));
+        if (i >= origin[a] + dims[a] - 1) i = std::max(origin[a], origin[a] + dims[a] - 2);
+        c.i[std::size_t(a)] = i;
+        c.f[std::size_t(a)] = dims[a] > 1 ? q - i : 0.0;
+    }
+    return c;
+}
+
+}  // namespace
+
+std::array<int, 3> TreeSamples::trilinearCell(double x, double y, double z) const
+{
+    if (empty()) return origin_;
+    return trilinearCellOf(*this, x, y, z).i;
+}
+
 SampleReader::SampleReader(const TreeSamples& samples)
     : samples_(&samples), acc_(samples.grid().tree()),
       entries_(std::make_unique<std::array<Entry, kEntries>>()), cache_(*entries_), last_(&cache_[0])
@@ -278,17 +314,9 @@ float SampleReader::trilinear(double x, double y, double z)
     if (s.empty()) return 0.f;
     const auto& origin = s.origin();
     const auto& dims = s.dims();
-    const double p[3] = {x, y, z};
-    int i0[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-        const double lo = origin[a], hi = origin[a] + dims[a] - 1;
-        const double q = std::isfinite(p[a]) ? std::clamp(p[a], lo, hi) : lo;
-        int i = int(std::floor(q));
-        if (i >= origin[a] + dims[a] - 1) i = std::max(origin[a], origin[a] + dims[a] - 2);
-        i0[a] = i;
-        f[a] = dims[a] > 1 ? q - i : 0.0;
-    }
+    const TrilinearCell cell = trilinearCellOf(s, x, y, z);
+    const std::array<int, 3>& i0 = cell.i;
+    const std::array<double, 3>& f = cell.f;
     // Corner b of the cell at i0, clamped to the domain. With every axis
     // longer than one voxel i0 + 1 lies in the domain: the corners of cube
     // i0, read through a block of leaf views.

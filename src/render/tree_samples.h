@@ -70,6 +70,12 @@ class TreeSamples {
     // this thread's reader (for callbacks such as a cap colour that run on any
     // thread without a reader of their own).
     float trilinear(double x, double y, double z) const;
+    // The cube whose eight corners trilinear(x, y, z) reads: the point
+    // clamped to the domain, its floor, the last layer's points given to the
+    // cube below. Under mpirun the brick that owns that cube holds all eight
+    // (its ghost layer), so it can answer the lookup for any rank
+    // (mpi/density_caps.h). {origin} for a domain with no cubes.
+    std::array<int, 3> trilinearCell(double x, double y, double z) const;
 
   private:
     friend class SampleReader;
