@@ -94,6 +94,11 @@ ExtractSettings::ExtractSettings(const RenderVolume& volume, const CastOptions& 
 {
 }
 
+ExtractSettings::ExtractSettings(const RenderVolume& volume, const CastOptions& options, CapDensity caps)
+    : setup_(std::make_shared<const ShadingSetup>(volume, options, &caps))
+{
+}
+
 const ExtractStyle& ExtractSettings::style() const
 {
     return setup_->style;

@@ -8,6 +8,9 @@
 
 #include "hitbuffer/hit_buffer.h"
 #include "render/cast_image.h"
+#include "shade/colour_map.h"
+
+#include <glm/vec3.hpp>
 
 #include <atomic>
 #include <functional>
@@ -36,6 +39,17 @@ std::vector<HitSample> castPixel(const RenderVolume& volume, const Camera& camer
 
 struct ShadingSetup;
 
+// Where density-coloured caps take the density at a cap's world point and
+// the range they map it over, instead of the volume (its samples and
+// RenderVolume::densityCapRange). Under mpirun a brick holds neither the
+// whole range nor the voxels around every cap point of its rows: the ranks
+// find both together (mpi/density_caps.h). `at` is called from extraction's
+// threads at once, so it must be thread-safe and start no parallel work.
+struct CapDensity {
+    ValueRange range;
+    std::function<float(const glm::dvec3& world)> at;
+};
+
 // Everything an extraction needs besides the buffer, the camera and the cuts:
 // the prepared lights and the style (looks, effects, the density caps' colour
 // map). A caller extracting many cuts with the same settings (a dragged cut,
@@ -44,6 +58,9 @@ struct ShadingSetup;
 class ExtractSettings {
   public:
     ExtractSettings(const RenderVolume& volume, const CastOptions& options);
+    // Density-coloured caps (options.caps, CapColour::Density) read through
+    // caps; anything else as above.
+    ExtractSettings(const RenderVolume& volume, const CastOptions& options, CapDensity caps);
     const ExtractStyle& style() const;
     HitLayout layout() const;  // the channels a buffer cast with these options has
 

@@ -16,7 +16,7 @@ HitLayout layoutFor(const CastOptions& o, std::size_t surfaceCount)
     return l;
 }
 
-ShadingSetup::ShadingSetup(const RenderVolume& volume, const CastOptions& o)
+ShadingSetup::ShadingSetup(const RenderVolume& volume, const CastOptions& o, const CapDensity* caps)
     : phong(o.lighting, o.material), layout(layoutFor(o, volume.surfaceCount()))
 {
     style.surfaces = o.looks;
@@ -28,16 +28,21 @@ ShadingSetup::ShadingSetup(const RenderVolume& volume, const CastOptions& o)
     if (o.texture) style.texture = o.texture->map;
     style.depth = o.depth;
     if (o.caps && o.capColour == CapColour::Density) {
-        // The cut face coloured by the density there: one trilinear lookup.
-        const TreeSamples* samples = &volume.samples();
-        const glm::dmat4 toIndex = volume.worldToIndex();
-        // The range is the volume's, found once (RenderVolume::densityCapRange).
-        const ValueRange range = volume.densityCapRange();
         const ColourMapId map = o.texture ? o.texture->map : ColourMapId::Gray;
-        style.capColour = [samples, toIndex, range, map](const glm::dvec3& p, int) {
-            const glm::dvec3 q(toIndex * glm::dvec4(p, 1.0));
-            return colourMap(map, range, samples->trilinear(q.x, q.y, q.z));
-        };
+        if (caps) {
+            style.capColour = [range = caps->range, at = caps->at, map](const glm::dvec3& p, int) {
+                return colourMap(map, range, at(p));
+            };
+        } else {
+            // The cut face coloured by the density there: one trilinear
+            // lookup. The range is the volume's, found once
+            // (RenderVolume::densityCapRange).
+            const RenderVolume* v = &volume;
+            const ValueRange range = volume.densityCapRange();
+            style.capColour = [v, range, map](const glm::dvec3& p, int) {
+                return colourMap(map, range, v->densityAt(p));
+            };
+        }
     }
 }
 

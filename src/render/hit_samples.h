@@ -7,6 +7,7 @@
 
 #include "cut/extract.h"
 #include "hitbuffer/hit_layout.h"
+#include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/hit_normal.h"
 #include "render/render_volume.h"
@@ -26,7 +27,9 @@ HitLayout layoutFor(const CastOptions& o, std::size_t surfaceCount);
 // Shading state shared by every pixel of one image or buffer: the prepared
 // lights and the extraction style built from the options.
 struct ShadingSetup {
-    ShadingSetup(const RenderVolume& volume, const CastOptions& o);
+    // caps: where density-coloured caps read the density and its range
+    // (cast_buffer.h); null: from the volume.
+    ShadingSetup(const RenderVolume& volume, const CastOptions& o, const CapDensity* caps = nullptr);
     BlinnPhong phong;
     ExtractStyle style;
     HitLayout layout;
