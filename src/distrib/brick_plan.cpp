@@ -55,6 +55,33 @@ openvdb::CoordBBox BrickPlan::voxels(int b, const openvdb::CoordBBox& domain) co
     return box;
 }
 
+openvdb::CoordBBox BrickPlan::ownedVoxels(int b, const openvdb::CoordBBox& domain) const
+{
+    const CubeBox cubes{{domain.min().x(), domain.min().y(), domain.min().z()},
+                        {domain.max().x() - 1, domain.max().y() - 1, domain.max().z() - 1}};
+    const CubeBox own = owned(b, cubes);
+    if (domain.empty() || own.empty()) return openvdb::CoordBBox();
+    openvdb::CoordBBox box;
+    for (std::size_t a = 0; a < 3; ++a) {
+        box.min()[int(a)] = own.lo[a];
+        box.max()[int(a)] = own.hi[a] == cubes.hi[a] ? domain.max()[int(a)] : own.hi[a];
+    }
+    return box;
+}
+
+int BrickPlan::brickOf(const std::array<int, 3>& cube) const
+{
+    const std::array<int, 3> n = shape();
+    std::array<int, 3> at{};
+    for (std::size_t a = 0; a < 3; ++a) {
+        // The last run whose first cut is at or below the cube: runs left
+        // empty by equal cuts own nothing, so the run that holds it is that.
+        const auto it = std::upper_bound(cuts[a].begin(), cuts[a].end(), cube[a]);
+        at[a] = std::clamp(int(it - cuts[a].begin()) - 1, 0, n[a] - 1);
+    }
+    return at[0] + n[0] * (at[1] + n[1] * at[2]);
+}
+
 void checkPlan(const BrickPlan& plan, const CubeBox& cubes)
 {
     for (std::size_t a = 0; a < 3; ++a) {

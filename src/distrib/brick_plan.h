@@ -59,6 +59,16 @@ struct BrickPlan {
     // The voxels brick b reads (its cubes, normals and ghost cubes) within the
     // voxel domain; empty for an empty brick.
     openvdb::CoordBBox voxels(int b, const openvdb::CoordBBox& domain) const;
+    // The voxels brick b answers for, so that the bricks of a plan covering
+    // the domain's cubes partition its voxels: each owned cube's low corner,
+    // and the domain's top layer on an axis (no cube's low corner) to the
+    // bricks whose cubes reach it. What a rank counts towards the density
+    // caps' range (render/density_cap_range.h); within voxels(b). Empty for
+    // an empty brick.
+    openvdb::CoordBBox ownedVoxels(int b, const openvdb::CoordBBox& domain) const;
+    // The brick that owns a cube of the plan's cube box (each axis's run
+    // whose cuts hold it).
+    int brickOf(const std::array<int, 3>& cube) const;
 };
 
 // Throws isocut::Error unless the plan covers the cube box along every axis.

@@ -14,6 +14,7 @@
 #include "distrib/brick_merge.h"
 #include "distrib/brick_plan.h"
 #include "render/cast_buffer.h"
+#include "render/density_cap_range.h"
 #include "render/render_volume.h"
 #include "render/scene_setup.h"
 #include "scene/scene_file.h"
@@ -23,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <map>
 #include <numeric>
@@ -494,6 +496,86 @@ TEST(BrickPlan, MemoryWeightsCountEachLeafVoxelOnceOverTheBricks)
     EXPECT_EQ(parseBrickBalance("memory"), BrickBalance::Memory);
     EXPECT_STREQ(brickBalanceName(parseBrickBalance("work")), "work");
     EXPECT_THROW(parseBrickBalance("voxels"), Error);
+}
+
+// The voxels the bricks answer for partition the domain, the top faces
+// included, whatever the plan: a grid, more slabs than layers (empty runs
+// between), an empty last run (whose clipped box ends at the top cube); each
+// lies within what its brick reads, and brickOf names the brick owning each
+// cube.
+TEST(BrickPlan, OwnedVoxelsPartitionTheDomain)
+{
+    const openvdb::CoordBBox domain(openvdb::Coord(-3, 2, 5), openvdb::Coord(20, 17, 30));
+    const openvdb::CoordBBox c = cubesOf(domain);
+    const CubeBox cubes{{c.min().x(), c.min().y(), c.min().z()}, {c.max().x(), c.max().y(), c.max().z()}};
+    BrickPlan odd = evenBricks(cubes, {3, 2, 1});
+    odd.cuts[0] = {-3, 5, 20, 20};  // the last run empty
+    odd.cuts[1] = {2, 3, 17};       // a run of one layer
+    for (const BrickPlan& plan : {evenBricks(cubes, {2, 3, 2}), evenBricks(cubes, 0, 30), odd}) {
+        checkPlan(plan, cubes);
+        std::map<std::array<int, 3>, int> owners;
+        for (int b = 0; b < plan.count(); ++b) {
+            const openvdb::CoordBBox own = plan.ownedVoxels(b, domain);
+            if (own.empty()) {
+                EXPECT_TRUE(plan.owned(b, cubes).empty()) << "brick " << b;
+                continue;
+            }
+            EXPECT_TRUE(plan.voxels(b, domain).isInside(own)) << "brick " << b;
+            for (int x = own.min().x(); x <= own.max().x(); ++x)
+                for (int y = own.min().y(); y <= own.max().y(); ++y)
+                    for (int z = own.min().z(); z <= own.max().z(); ++z) ++owners[{x, y, z}];
+        }
+        EXPECT_EQ(owners.size(), std::size_t(domain.volume()));
+        for (const auto& [v, n] : owners) {
+            EXPECT_TRUE(domain.isInside(openvdb::Coord(v[0], v[1], v[2])));
+            EXPECT_EQ(n, 1) << v[0] << "," << v[1] << "," << v[2];
+        }
+        for (int x = cubes.lo[0]; x <= cubes.hi[0]; ++x)
+            for (int y = cubes.lo[1]; y <= cubes.hi[1]; ++y)
+                for (int z = cubes.lo[2]; z <= cubes.hi[2]; ++z)
+                    EXPECT_TRUE(plan.owned(plan.brickOf({x, y, z}), cubes).contains({x, y, z}));
+    }
+}
+
+// What the ranks of mpirun do for the density caps' range, without MPI:
+// each brick, built as its rank builds it (only its voxels read), counts its
+// owned voxels; merged, the counts are the whole volume's multiset and give
+// its range (a lattice of stride 2 here, cuts mid-leaf and at odd offsets).
+TEST(BrickPlan, BricksCountTheWholeVolumesDensityCapRange)
+{
+    Scene scene;
+    scene.volume.generate = "nested:res=112,centre=0.013,-0.021,0.007";
+    scene.surfaces.assign(1, SurfaceSpec{});
+    scene.surfaces[0].threshold = 0.02;
+    const PreparedScene one = prepareScene(scene);
+    ASSERT_EQ(one.volume->surfaces().front().threshold, 0.02f);
+    const CubeBox& cubes = one.volume->cubeBox();
+    const openvdb::CoordBBox domain = sceneVolumeDomain(scene);
+    const VoxelBounds whole{{domain.min().x(), domain.min().y(), domain.min().z()},
+                            {domain.max().x(), domain.max().y(), domain.max().z()}};
+    ASSERT_EQ(capLattice(whole).stride, 2);
+    const std::vector<WeightedValue> want = densityCapValues(*one.volume, whole);
+    ASSERT_GT(want.size(), 1000u);
+    BrickPlan grid = evenBricks(cubes, {2, 2, 3});
+    grid.cuts[0][1] = 52;  // mid-leaf
+    grid.cuts[2][1] = 37;  // odd
+    std::vector<WeightedValue> parts;
+    for (int b = 0; b < grid.count(); ++b) {
+        const PreparedScene p =
+            prepareBrickScene(scene, BrickRegion{domain, grid.owned(b, cubes)}, grid.voxels(b, domain));
+        const openvdb::CoordBBox own = grid.ownedVoxels(b, domain);
+        const std::vector<WeightedValue> part =
+            densityCapValues(*p.volume, VoxelBounds{{own.min().x(), own.min().y(), own.min().z()},
+                                                    {own.max().x(), own.max().y(), own.max().z()}});
+        parts.insert(parts.end(), part.begin(), part.end());
+    }
+    const std::vector<WeightedValue> merged = mergeCapValues(parts);
+    ASSERT_EQ(merged.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i) {
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(merged[i].value), std::bit_cast<std::uint32_t>(want[i].value));
+        EXPECT_EQ(merged[i].weight, want[i].weight);
+    }
+    EXPECT_EQ(densityCapRangeOf(merged, 0.02f), one.volume->densityCapRange());
 }
 
 // A cut mid-leaf makes the bricks on its two sides hold one layer of leaves
