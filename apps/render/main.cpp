@@ -6,6 +6,7 @@
 #include "hitbuffer/ibuf_file.h"
 #include "image/image_file.h"
 #include "measure/measurement.h"
+#include "mpi/density_caps.h"
 #include "mpi/distributed_cast.h"
 #include "mpi/gather_image.h"
 #include "render/cast_buffer.h"
@@ -29,6 +30,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 
 namespace fs = std::filesystem;
 using namespace isocut;
@@ -167,17 +169,16 @@ int renderFromBuffer(const Scene& scene, const PreparedScene& prepared, const st
 // Under mpirun: each rank casts its brick and the ranks merge by bands of rows
 // (mpi/distributed_cast.h); then each rank extracts its rows of every image
 // from its band and rank 0 stacks them and writes the files
-// (mpi/gather_image.h): byte for byte what one process writes. Rank 0
-// gathers the whole buffer only to save it (--buffer). What needs the whole
-// volume in one process is refused before anything is read.
+// (mpi/gather_image.h): byte for byte what one process writes. Density-coloured
+// caps take the whole volume's range and each cap point's density from the
+// rank that owns it (mpi/density_caps.h). Rank 0 gathers the whole buffer
+// only to save it (--buffer). What needs the whole volume in one process is
+// refused before anything is read.
 int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::string& output,
                       const std::string& depth, const std::string& saveBuffer, bool quiet,
                       BrickBalance balance, BrickShape shape)
 {
     const auto t0 = Clock::now();
-    agree(mpi, scene.effects.capColor != EffectsSpec::CapColor::Density,
-          "density-coloured caps read the whole volume at each cap; under mpirun caps take the surface "
-          "colour (effects.capColor \"surface\"), or render in one process");
     const DistributedCast d = castDistributed(mpi, scene, !quiet, balance, shape, !saveBuffer.empty());
     const double tAll = secondsSince(t0);
     const bool speaks = mpi.rank() == 0 && !quiet;
@@ -229,20 +230,46 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
 
     CastOptions opts = prepared.cast;
     opts.depth = !depth.empty() || !scene.output.depth.empty();
-    const ExtractSettings settings(*prepared.volume, opts);
+    const bool densityCaps = opts.caps && opts.capColour == CapColour::Density;
+    // A brick's settings cannot colour caps by density (its range is not the
+    // whole volume's): then every image goes through the cap exchange.
+    std::optional<ExtractSettings> settings;
+    DistributedCapRange capRange;
+    if (densityCaps) {
+        capRange = distributedCapRange(mpi, d);
+        if (speaks)
+            std::printf("caps       by density, range %g..%g: lattice stride %d, %s (value, weight) pairs "
+                        "gathered, %.3f s\n",
+                        double(capRange.range.lo), double(capRange.range.hi), capRange.stride,
+                        withCommas(capRange.gathered).c_str(), capRange.seconds);
+    } else {
+        settings.emplace(*prepared.volume, opts);
+    }
     const fs::path imagePath = !output.empty() ? fs::path(output) : scene.output.image;
     const fs::path depthPath = !depth.empty() ? fs::path(depth) : scene.output.depth;
     CutImage band;
     for (const ImageJob& job : imageJobs(scene, opts.cuts)) {
         auto t = Clock::now();
-        std::string error;
-        try {
-            extractImageRows(d.band, d.bandFirstRow, prepared.camera, job.cuts, settings, band);
-        } catch (const std::exception& e) {
-            error = e.what();
+        double tExtract = 0;
+        std::string capNote;
+        if (densityCaps) {
+            const CapExchange x = extractRowsWithDensityCaps(mpi, d, job.cuts, opts, capRange.range, band);
+            tExtract = x.extract;
+            char note[160];
+            std::snprintf(note, sizeof note, "; cap exchange %.3f ms, %s points (%s remote), %s sent",
+                          x.seconds * 1e3, withCommas(x.points).c_str(), withCommas(x.remote).c_str(),
+                          megabytes(x.bytesSent).c_str());
+            capNote = note;
+        } else {
+            std::string error;
+            try {
+                extractImageRows(d.band, d.bandFirstRow, prepared.camera, job.cuts, *settings, band);
+            } catch (const std::exception& e) {
+                error = e.what();
+            }
+            agree(mpi, error.empty(), error);
+            tExtract = maxOverRanks(mpi, secondsSince(t));
         }
-        agree(mpi, error.empty(), error);
-        const double tExtract = maxOverRanks(mpi, secondsSince(t));
         t = Clock::now();
         CutImage img = gatherImage(mpi, band, W, H);
         const double tGather = secondsSince(t);
@@ -253,8 +280,9 @@ int renderDistributed(const MpiSession& mpi, const Scene& scene, const std::stri
             if (opts.depth) writeExr(jobPath(depthPath, job.name), img.depth);
         });
         if (speaks) {
-            char note[64];
-            std::snprintf(note, sizeof note, " (slowest band; rows to rank 0 %.3f ms)", tGather * 1e3);
+            char note[256];
+            std::snprintf(note, sizeof note, " (slowest band; rows to rank 0 %.3f ms%s)", tGather * 1e3,
+                          capNote.c_str());
             printExtract(job, tExtract, out, note);
         }
     }
@@ -326,6 +354,10 @@ int main(int argc, char** argv)
         "isocut-render: render the isosurfaces of a volume directly from its transverse cubes.\n\n"
         "Give a scene file (docs/SCENE.md) or flags; flags override the scene. With neither,\n"
         "the embedded default volume (nested spheres) is rendered.\n\n"
+        "Under mpirun -np N the cast runs over N bricks and writes the same files as one process,\n"
+        "caps coloured by density included (each cap point's density from the rank that owns it);\n"
+        "--rays, --load-buffer, --turntable, --camera-path, --hits, --direct, --samples dense and\n"
+        "textures need one process and are refused.\n\n"
         "Examples:\n"
         "  isocut-render volumes/scenes/torus.json -o torus.png\n"
         "  isocut-render -g torus:res=128 --size 512x512 -o torus.png --depth torus-depth.exr\n"

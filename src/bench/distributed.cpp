@@ -8,6 +8,7 @@
 // process's bit for bit.
 #include "bench/suite.h"
 #include "bench/timing.h"
+#include "mpi/density_caps.h"
 #include "mpi/distributed_cast.h"
 #include "mpi/gather_image.h"
 #include "render/cast_buffer.h"
@@ -105,12 +106,21 @@ std::vector<Table> runDistributed(const BenchOptions& opt)
             }
             // The scene's cut image: each rank extracts its band, rank 0 stacks
             // the rows; then rank 0 alone, with its cores, the whole image
-            // from the whole buffer.
-            const ExtractSettings settings(*d.prepared.volume, d.prepared.cast);
+            // from the whole buffer. Caps coloured by density take the whole
+            // volume's range and each cap point's density from its owner
+            // (mpi/density_caps.h): the band's time then holds that exchange.
+            const CastOptions& opts = d.prepared.cast;
+            const bool densityCaps = opts.caps && opts.capColour == CapColour::Density;
+            const ValueRange capRange = densityCaps ? distributedCapRange(mpi, d).range : ValueRange{};
             CutImage band;
             mpi.idleBarrier();
             auto t1 = Clock::now();
-            extractImageRows(d.band, d.bandFirstRow, d.prepared.camera, d.prepared.cast.cuts, settings, band);
+            if (densityCaps) {
+                (void)extractRowsWithDensityCaps(mpi, d, opts.cuts, opts, capRange, band);
+            } else {
+                const ExtractSettings settings(*d.prepared.volume, opts);
+                extractImageRows(d.band, d.bandFirstRow, d.prepared.camera, opts.cuts, settings, band);
+            }
             const double tBand = maxOverRanks(mpi, secondsSince(t1));
             t1 = Clock::now();
             const CutImage stacked = gatherImage(mpi, band, size, size);

@@ -84,33 +84,6 @@ CubeBox toCubeBox(const openvdb::CoordBBox& b)
     return CubeBox{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
 }
 
-// Runs f on every rank; an exception on any becomes one on all (agree).
-template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
-{
-    using R = decltype(f());
-    std::string message;
-    bool ok = true;
-    if constexpr (std::is_void_v<R>) {
-        try {
-            f();
-        } catch (const std::exception& e) {
-            ok = false;
-            message = failureMessage(e);
-        }
-        agree(s, ok, message);
-    } else {
-        std::optional<R> r;
-        try {
-            r.emplace(f());
-        } catch (const std::exception& e) {
-            ok = false;
-            message = failureMessage(e);
-        }
-        agree(s, ok, message);
-        return std::move(*r);
-    }
-}
-
 // Dense files keep z slowest, so a z-slab is whole rows of the file; a VDB
 // tree is cut across its longest axis (the smallest faces, the fewest ghosts).
 int splitAxis(const Scene& scene, const CubeBox& cubes)

@@ -21,9 +21,14 @@
 #include "distrib/brick_plan.h"
 #include "hitbuffer/hit_buffer.h"
 #include "render/scene_setup.h"
+#include "util/failure.h"
 
 #include <cstdint>
+#include <exception>
 #include <memory>
+#include <optional>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 namespace isocut {
@@ -110,6 +115,36 @@ DistributedCast castDistributed(const MpiSession& session, const Scene& scene, b
 // True on every rank when all pass `ok`, else throws on every rank (with the
 // failing ranks' messages on rank 0): how an app fails together.
 void agree(const MpiSession& session, bool ok, const std::string& message);
+
+// Collective: runs f on every rank and returns its result; an exception on
+// any rank becomes one on all (agree, with each failing rank's message on
+// rank 0). Every step that can fail on one rank runs through it, so that the
+// others never wait in a collective it will not reach.
+template <class F> auto together(const MpiSession& s, F&& f) -> decltype(f())
+{
+    using R = decltype(f());
+    std::string message;
+    bool ok = true;
+    if constexpr (std::is_void_v<R>) {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            ok = false;
+            message = failureMessage(e);
+        }
+        agree(s, ok, message);
+    } else {
+        std::optional<R> r;
+        try {
+            r.emplace(f());
+        } catch (const std::exception& e) {
+            ok = false;
+            message = failureMessage(e);
+        }
+        agree(s, ok, message);
+        return std::move(*r);
+    }
+}
 
 // Collective: the largest of every rank's value (a phase's slowest rank).
 double maxOverRanks(const MpiSession& session, double value);

@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -54,9 +55,11 @@ bool sameOutput(const fs::path& a, const fs::path& b)
 // Renders args into dir/<tag>.png (+ depth, buffer) with one process and with
 // 1..4 ranks, and compares every file written. balance, bricks: --balance and
 // --bricks for both (4 ranks make a grid of 2x2 bricks, fewer a slab).
+// check: called with each mpirun's N and output, for what a test expects it to say.
 void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFiles,
                                 const std::string& balance = "work", const std::string& bricks = "grid",
-                                bool saveBuffer = true)
+                                bool saveBuffer = true,
+                                const std::function<void(int, const std::string&)>& check = {})
 {
     const fs::path dir = scratchDir();
     const auto withOut = [&](const std::string& tag) {
@@ -95,6 +98,7 @@ void expectRanksMatchOneProcess(const std::vector<std::string>& args, int minFil
                           r.out.find("as 1x" + std::to_string(n) + "x1") != std::string::npos ||
                           r.out.find("as 1x1x" + std::to_string(n)) != std::string::npos;
         EXPECT_EQ(slab, bricks == "slab" || n < 4) << r.out;
+        if (check) check(n, r.out);
         for (const fs::path& f : files) {
             ASSERT_TRUE(fs::exists(dir / tag / f)) << "N = " << n << ": " << f;
             EXPECT_TRUE(sameOutput(dir / "one" / f, dir / tag / f))
@@ -143,6 +147,96 @@ TEST(MpiRender, CTheadTwoSurfacesLinearFinder)
     (void)vols;
     expectRanksMatchOneProcess(
         {(isocut::testing::sourceDir() / "volumes/scenes/cthead.json").string(), "--size", "160x160"}, 5);
+}
+
+// A shipped scene with caps coloured by density (and replacements in its
+// text), written to dir.
+fs::path densityCapScene(const fs::path& dir, const std::string& name,
+                         const std::vector<std::pair<std::string, std::string>>& replace)
+{
+    std::string text = readBytes(isocut::testing::sourceDir() / "volumes/scenes" / (name + ".json"));
+    const std::string caps = "\"effects\": { \"caps\": true }";
+    EXPECT_NE(text.find(caps), std::string::npos) << name;
+    text.replace(text.find(caps), caps.size(), "\"effects\": { \"caps\": true, \"cap_color\": \"density\" }");
+    for (const auto& [from, to] : replace) {
+        EXPECT_NE(text.find(from), std::string::npos) << from;
+        text.replace(text.find(from), from.size(), to);
+    }
+    const fs::path out = dir / (name + "-density-" + std::to_string(replace.size()) + ".json");
+    std::ofstream(out) << text;
+    return out;
+}
+
+// Each image's caps are coloured through the cap exchange, and with several
+// ranks some cap points lie in another rank's brick.
+void expectCapExchange(int n, const std::string& out)
+{
+    EXPECT_NE(out.find("caps       by density, range "), std::string::npos) << out;
+    std::uint64_t remote = 0;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+        const std::size_t at = line.find(" remote)");
+        if (line.rfind("extract    ", 0) != 0 || at == std::string::npos) continue;
+        std::size_t from = line.rfind('(', at);
+        std::string digits;
+        for (char c : line.substr(from + 1, at - from - 1))
+            if (std::isdigit(static_cast<unsigned char>(c))) digits += c;
+        remote += std::stoull(digits);
+    }
+    if (n > 1) EXPECT_GT(remote, 0u) << "N = " << n << ": no cap point crossed a brick\n" << out;
+}
+
+// Caps coloured by density (issue 18's last refusal): the range is the whole
+// volume's, counted by the ranks over the voxels each owns, and every cap
+// point's density comes from the rank owning the cube it lies in; the
+// scene's cut sets (a half, a carved corner, an oblique plane) all pass
+// through the centre, where the bricks meet. The nested spheres' distances
+// stay below 1, so their range is the threshold's T..T + 1 whatever the
+// count; scaled ten times (radii 3, 6, 8 in a box of 20) the 99th
+// percentile decides it (0..1.516), and a range one rank found alone
+// would show.
+TEST(MpiRender, DensityCapsOnAGeneratedVolume)
+{
+    const fs::path dir = scratchDir();
+    const fs::path scene = densityCapScene(dir, "nested", {});
+    expectRanksMatchOneProcess({scene.string(), "--size", "120x100"}, 9, "work", "grid", true,
+                               expectCapExchange);
+    // Without a buffer to gather, and balanced by memory (other cuts).
+    const fs::path scaled =
+        densityCapScene(dir, "nested",
+                        {{"\"nested:res=128\"", "\"nested:res=128,bounds=-10,10,inner=3,shell=6,outer=8\""},
+                         {"\"eye\": [2.2, -2.6, 1.8]", "\"eye\": [22, -26, 18]"}});
+    expectRanksMatchOneProcess({scaled.string(), "--size", "96x80"}, 8, "memory", "grid", false,
+                               [](int n, const std::string& out) {
+                                   expectCapExchange(n, out);
+                                   EXPECT_NE(out.find("range 0..1.516"), std::string::npos) << out;
+                               });
+    fs::remove_all(dir);
+}
+
+// CThead (two surfaces, CT values, a lattice of stride 2) with cut sets whose
+// caps cross the bricks' cuts: a plane through the middle of the head, a
+// corner carved out of the skin alone, and an oblique cut seen from the eye.
+TEST(MpiRender, DensityCapsOnCThead)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
+    const fs::path dir = scratchDir();
+    const std::string sets = "\"cut_sets\": [\n"
+                             "    { \"name\": \"middle\", \"cuts\": [ { \"point\": [128, 128, 112], "
+                             "\"normal\": [0.2, 1, 0.3], \"mode\": "
+                             "\"keep\" } ] },\n"
+                             "    { \"name\": \"corner\", \"cuts\": [ { \"point\": [120, 135, 100], "
+                             "\"normal\": [-1, 0, 0], \"mode\": "
+                             "\"carve\", \"region\": 0 }, { \"point\": [120, 135, 100], \"normal\": [0, 1, "
+                             "0], \"mode\": \"carve\", "
+                             "\"region\": 0 } ] },\n";
+    const fs::path scene =
+        densityCapScene(dir, "cthead",
+                        {{"../../../shared/volumes/CThead/CThead", (vols / "CThead" / "CThead").string()},
+                         {"\"cut_sets\": [", sets}});
+    expectRanksMatchOneProcess({scene.string(), "--size", "160x160"}, 13, "work", "grid", true,
+                               expectCapExchange);
+    fs::remove_all(dir);
 }
 
 TEST(MpiRender, NrrdReadRowByRow)
