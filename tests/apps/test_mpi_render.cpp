@@ -183,7 +183,9 @@ void expectCapExchange(int n, const std::string& out)
             if (std::isdigit(static_cast<unsigned char>(c))) digits += c;
         remote += std::stoull(digits);
     }
-    if (n > 1) EXPECT_GT(remote, 0u) << "N = " << n << ": no cap point crossed a brick\n" << out;
+    if (n > 1) {
+        EXPECT_GT(remote, 0u) << "N = " << n << ": no cap point crossed a brick\n" << out;
+    }
 }
 
 // Caps coloured by density (issue 18's last refusal): the range is the whole

@@ -193,7 +193,7 @@ TEST(DensityCapRange, LatticePointsInABoxAreCountedInClosedForm)
 TEST(DensityCapRange, MatchesABruteForceCountOfEveryLatticePoint)
 {
     // Background above lo (the points no node covers count) and below it.
-    for (const auto [bg, lo] : std::vector<std::pair<float, float>>{{5.f, 2.f}, {-50.f, 2.f}, {5.f, -1.f}}) {
+    for (const auto& [bg, lo] : std::vector<std::pair<float, float>>{{5.f, 2.f}, {-50.f, 2.f}, {5.f, -1.f}}) {
         const auto grid = mixedTree(bg);
         const RenderVolume vol(grid, {lo});
         ASSERT_EQ(vol.density().evalActiveVoxelBoundingBox(), openvdb::CoordBBox(kLo, kHi));
