@@ -8,6 +8,7 @@
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -75,6 +76,7 @@ NodeRows::NodeRows(const CubeBox& cubes, int axis) : axis_(axis)
     for (int level = 0; level < kLevels; ++level)
         bytes_[std::size_t(level)].assign(
             std::size_t(floorDiv(hi, size(level)) - floorDiv(lo, size(level)) + 1), 0);
+    tiles_.assign(bytes_[1].size(), 0);
 }
 
 std::size_t NodeRows::row(int level, int v) const
@@ -109,6 +111,20 @@ std::uint64_t NodeRows::meeting(int v0, int v1) const
     return t;
 }
 
+std::uint64_t NodeRows::splitTiles(int v0, int v1) const
+{
+    v0 = std::max(v0, lo_);
+    v1 = std::min(v1, hi_);
+    if (v0 > v1) return 0;
+    // Widened to the leaves' faces; a multiple of 8 never leaves its row of 128.
+    const int lower = v0 & ~7, upper = v1 | 7;
+    std::uint64_t t = 0;
+    const std::size_t rl = row(1, v0), ru = row(1, v1);
+    if (lower & 127) t += tiles_[rl];
+    if (((upper + 1) & 127) && !(ru == rl && (lower & 127))) t += tiles_[ru];
+    return t;
+}
+
 NodeCensus nodeCensus(const RenderVolume& v, const CubeBox& cubes, int axis)
 {
     const NodeRows shape(cubes, axis);
@@ -129,13 +145,44 @@ NodeCensus nodeCensus(const RenderVolume& v, const CubeBox& cubes, int axis)
         census(masks[m]->tree(), int(m) + 1, v, cubes, axis, extra, shape, out, keys);
     }
     out.internal.assign(keys.begin(), keys.end());
+
+    // The density's 128³ tiles other than the background, and the 128³
+    // nodes that hold no leaf (such a tile a clip has already split: the
+    // first read's bricks), each counted by the brick owning its origin.
+    using Lower = openvdb::FloatTree::RootNodeType::ChildNodeType::ChildNodeType;
+    const openvdb::FloatTree& tree = v.density().tree();
+    const CubeBox& own = v.ownedCubes();
+    out.tileRows.assign(shape.rows(1), 0);
+    const auto count = [&](const openvdb::Coord& o) {
+        for (std::size_t b = 0; b < 3; ++b) {
+            const int c = std::clamp(o[int(b)], cubes.lo[b], cubes.hi[b]);
+            if (c < own.lo[b] || c > own.hi[b]) return;
+        }
+        const auto [vlo, vhi] = voxelSpan(cubes, axis);
+        if (o[axis] + int(Lower::DIM) - 1 < vlo || o[axis] > vhi) return;
+        out.tileRows[shape.row(1, std::clamp(o[axis], vlo, vhi))] += sizeof(Lower);
+    };
+    for (auto it = tree.cbeginValueAll(); it; ++it)
+        if (it.getLevel() == 2 && !openvdb::math::isExactlyEqual(*it, tree.background())) {
+            openvdb::CoordBBox b;
+            it.getBoundingBox(b);
+            if (b.dim()[0] == int(Lower::DIM)) count(b.min());
+        }
+    std::vector<const Lower*> lowers;
+    tree.getNodes(lowers);
+    for (const Lower* n : lowers)
+        if (n->getChildMask().isOff()) count(n->origin());
     return out;
 }
 
 NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t> leafRows,
-                  std::span<const NodeKey> internal)
+                  std::span<const NodeKey> internal, std::span<const std::uint64_t> tileRows)
 {
     NodeRows rows(cubes, axis);
+    if (!tileRows.empty() && tileRows.size() != rows.rows(1))
+        throw Error("node rows: " + std::to_string(tileRows.size()) + " rows of tiles for " +
+                    std::to_string(rows.rows(1)));
+    for (std::size_t r = 0; r < tileRows.size(); ++r) rows.addTiles(r, tileRows[r]);
     if (leafRows.size() != rows.rows(0))
         throw Error("node rows: " + std::to_string(leafRows.size()) + " rows of leaves for " +
                     std::to_string(rows.rows(0)));
@@ -159,7 +206,7 @@ NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t>
 std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1)
 {
     if (c1 < c0) return 0;
-    return rows.meeting(c0 - 1, c1 + 2);
+    return rows.meeting(c0 - 1, c1 + 2) + rows.splitTiles(c0 - 1, c1 + 2);
 }
 
 std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, int align)
@@ -169,51 +216,44 @@ std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, i
     if (cubes.empty()) return evenBricks(cubes, rows.axis(), n).cuts[a];
     const int lo = cubes.lo[a], hi = cubes.hi[a];
     const std::vector<int> places = cutPlaces(cubes, rows.axis(), align);
-    // The cuts the greedy makes under a bound on every slab: each slab as
-    // long as the bound allows, leaving a place for each slab after it while
-    // places last. A slab's bytes grow with its extent, so a bound the
-    // greedy cannot meet no cuts meet.
-    const auto greedy = [&](std::uint64_t bound, std::vector<int>& cuts) {
-        cuts.assign(1, lo);
-        std::size_t next = 0;
-        for (int b = 1; b < n; ++b) {
-            if (next >= places.size()) {
-                cuts.push_back(hi + 1);  // out of places to cut: the rest stay empty
-                continue;
-            }
-            const std::size_t avail = places.size() - next;
-            const std::size_t end = places.size() - std::min(std::size_t(n - 1 - b), avail - 1);
-            std::size_t k = next;
-            while (k + 1 < end && slabBytes(rows, cuts.back(), places[k + 1] - 1) <= bound) ++k;
-            cuts.push_back(places[k]);
-            next = k + 1;
-        }
+    if (places.size() + 1 < std::size_t(n)) {
+        // Fewer places than cuts: every place is a cut, the last slabs stay empty.
+        std::vector<int> cuts{lo};
+        cuts.insert(cuts.end(), places.begin(), places.end());
+        cuts.resize(std::size_t(n), hi + 1);
         cuts.push_back(hi + 1);
-        std::uint64_t worst = 0;
-        for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
-            worst = std::max(worst, slabBytes(rows, cuts[i], cuts[i + 1] - 1));
-        return worst;
-    };
-    // The least bound the greedy meets: at most the whole's bytes.
-    std::vector<int> cuts, best;
-    std::uint64_t low = 0, high = slabBytes(rows, lo, hi);
-    std::uint64_t bestWorst = greedy(high, best);
-    high = bestWorst;
-    while (low < high) {
-        const std::uint64_t mid = low + (high - low) / 2;
-        const std::uint64_t worst = greedy(mid, cuts);
-        if (worst <= mid) {
-            high = mid;
-            if (worst < bestWorst || (worst == bestWorst && cuts < best)) {
-                best = cuts;
-                bestWorst = worst;
-            }
-        } else {
-            low = mid + 1;
-        }
+        return cuts;
     }
-    if (greedy(high, cuts) <= bestWorst) best = cuts;
-    return best;
+    // The least largest slab by dynamic programming over the places: a
+    // slab's bytes do not grow with its extent alone (a face on a multiple
+    // of 128 splits no tile, one a layer further splits a row of them), so a
+    // greedy under a bound can miss cuts that meet it. points: lo, the
+    // places, hi + 1; worst[i][j] the least largest of i slabs over
+    // [lo, points[j]), from[i][j] where the last of them starts.
+    std::vector<int> points{lo};
+    points.insert(points.end(), places.begin(), places.end());
+    points.push_back(hi + 1);
+    const std::size_t P = points.size();
+    constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+    std::vector<std::vector<std::uint64_t>> worst(std::size_t(n) + 1, std::vector<std::uint64_t>(P, kNone));
+    std::vector<std::vector<std::size_t>> from(std::size_t(n) + 1, std::vector<std::size_t>(P, 0));
+    worst[0][0] = 0;
+    for (std::size_t i = 1; i <= std::size_t(n); ++i)
+        for (std::size_t j = i; j < P; ++j) {
+            if (i == std::size_t(n) && j != P - 1) continue;  // the last slab ends at hi
+            for (std::size_t k = i - 1; k < j; ++k) {
+                if (worst[i - 1][k] == kNone) continue;
+                const std::uint64_t w = std::max(worst[i - 1][k], slabBytes(rows, points[k], points[j] - 1));
+                if (w < worst[i][j]) {
+                    worst[i][j] = w;
+                    from[i][j] = k;
+                }
+            }
+        }
+    std::vector<int> cuts(std::size_t(n) + 1);
+    for (std::size_t i = std::size_t(n), j = P - 1; i > 0; j = from[i][j], --i) cuts[i] = points[j];
+    cuts[0] = lo;
+    return cuts;
 }
 
 }  // namespace isocut

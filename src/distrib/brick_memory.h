@@ -47,11 +47,15 @@ struct NodeKey {
 };
 
 // One brick's count: its leaves' bytes by row of 8 along the axis (rows
-// from the cube box's first voxel row, as NodeRows has them), and the
-// internal nodes above its leaves (each once).
+// from the cube box's first voxel row, as NodeRows has them), the internal
+// nodes above its leaves (each once), and by row of 128 the bytes of a 128³
+// node for each of the density's 128³ tiles of a value other than the
+// background (what a clip through such a tile makes of it: a level set's
+// interior, the 128³ node a face of its brick cuts through).
 struct NodeCensus {
     std::vector<std::uint64_t> leafRows;
     std::vector<NodeKey> internal;
+    std::vector<std::uint64_t> tileRows;
 };
 
 // The bytes of the trees' nodes by row along an axis, over the voxels
@@ -84,9 +88,19 @@ class NodeRows {
     // (clamped to [lo, hi]; 0 when empty).
     std::uint64_t meeting(int v0, int v1) const;
 
+    // The 128³ tiles of a row of 128, as the bytes of the nodes a clip
+    // through them makes (NodeCensus::tileRows).
+    void addTiles(std::size_t row, std::uint64_t bytes) { tiles_.at(row) += bytes; }
+    // What a brick whose voxels along the axis are [v0, v1] holds besides
+    // the nodes it meets: its grid is clipped to that span widened to the
+    // leaves' faces (openVolume), and each face that lies inside a row of
+    // 128 turns that row's tiles into nodes.
+    std::uint64_t splitTiles(int v0, int v1) const;
+
   private:
     int axis_ = 2, lo_ = 0, hi_ = -1;
     std::array<std::vector<std::uint64_t>, kLevels> bytes_;
+    std::vector<std::uint64_t> tiles_;  // by row of 128
     // Prefix sums of bytes_ per level, made by meeting() after an add().
     mutable std::array<std::vector<std::uint64_t>, kLevels> sums_;
     mutable bool summed_ = false;
@@ -95,19 +109,21 @@ class NodeRows {
 // This brick's census along axis (the whole volume's when it is not a brick).
 NodeCensus nodeCensus(const RenderVolume& volume, const CubeBox& cubes, int axis);
 
-// The rows from the leaves' bytes summed over the bricks and the internal
-// nodes they gathered (keys may repeat: each node counts once).
+// The rows from the leaves' and tiles' bytes summed over the bricks and the
+// internal nodes they gathered (keys may repeat: each node counts once).
 NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t> leafRows,
-                  std::span<const NodeKey> internal);
+                  std::span<const NodeKey> internal, std::span<const std::uint64_t> tileRows = {});
 
 // What a slab of cubes [c0, c1] along the rows' axis holds: the nodes its
-// voxels [c0 - 1, c1 + 2] meet (0 for an empty slab).
+// voxels [c0 - 1, c1 + 2] meet and the tiles its faces split (0 for an
+// empty slab).
 std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1);
 
 // n slabs along the rows' axis whose largest slabBytes is the least any
-// cuts at balancedCuts' places (k * align + align / 2) give, every slab
-// taking at least one place while they last, as balancedCuts does. Returns
-// the n + 1 cuts.
+// cuts at cutPlaces' places give, every slab non-empty while places last
+// (past that the last stay empty, as balancedCuts has it). Returns the
+// n + 1 cuts. Its time is n times the places squared (16 slabs of 1,000
+// layers at align 4: 1 M slab sums).
 std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, int align = 8);
 
 }  // namespace isocut

@@ -116,7 +116,10 @@ NodeRows gatherNodeRows(const MpiSession& s, const RenderVolume& volume, const C
     std::vector<NodeKey> all(std::size_t(displs.back() + counts.back()) / 5);
     MPI_Allgatherv(mine.internal.data(), count, MPI_INT32_T, all.data(), counts.data(), displs.data(),
                    MPI_INT32_T, MPI_COMM_WORLD);
-    return together(s, [&] { return nodeRows(cubes, axis, leafRows, all); });
+    std::vector<std::uint64_t> tileRows(mine.tileRows.size(), 0);
+    MPI_Allreduce(mine.tileRows.data(), tileRows.data(), int(tileRows.size()), MPI_UINT64_T, MPI_SUM,
+                  MPI_COMM_WORLD);
+    return together(s, [&] { return nodeRows(cubes, axis, leafRows, all, tileRows); });
 }
 
 }  // namespace
@@ -300,7 +303,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             const int a =
                 int(std::find_if(grid.begin(), grid.end(), [](int n) { return n > 1; }) - grid.begin());
             const NodeRows rows = gatherNodeRows(s, *prepared.volume, cubes, a);
-            balanced.cuts[std::size_t(a)] = memoryCuts(cubes, rows, N);
+            balanced.cuts[std::size_t(a)] = memoryCuts(cubes, rows, N, 4);
         }
         const bool same = balanced.owned(me, cubes).lo == plan.owned(me, cubes).lo &&
                           balanced.owned(me, cubes).hi == plan.owned(me, cubes).hi;

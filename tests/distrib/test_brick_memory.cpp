@@ -64,9 +64,13 @@ TEST(BrickMemory, CutsGiveTheLeastLargestSlabOfAnyCuts)
         for (int level = 0; level < NodeRows::kLevels; ++level)
             for (std::size_t r = 0; r < rows.rows(level); ++r)
                 if (rng() % 4) rows.add(level, r, rng() % (level == 0 ? 5000 : 20000));
-        const std::vector<int> places = cutPlaces(cubes, axis);
+        // Tiles, which make a slab's bytes fall as a face moves on to a row's end.
+        for (std::size_t r = 0; r < rows.rows(1); ++r)
+            if (rng() % 2) rows.addTiles(r, rng() % 40000);
+        const int align = trial % 2 ? 8 : 4;
+        const std::vector<int> places = cutPlaces(cubes, axis, align);
         for (int n = 1; n <= 4 && n <= int(places.size()) + 1; ++n) {
-            const std::vector<int> cuts = memoryCuts(cubes, rows, n);
+            const std::vector<int> cuts = memoryCuts(cubes, rows, n, align);
             ASSERT_EQ(cuts.size(), std::size_t(n + 1));
             EXPECT_EQ(cuts.front(), cubes.lo[std::size_t(axis)]);
             EXPECT_EQ(cuts.back(), cubes.hi[std::size_t(axis)] + 1);
