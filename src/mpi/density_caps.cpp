@@ -1,5 +1,6 @@
 #include "mpi/density_caps.h"
 
+#include "mpi/contiguous_type.h"
 #include "mpi/distributed_cast.h"
 #include "render/cast_buffer.h"
 #include "render/density_cap_range.h"
@@ -34,23 +35,6 @@ int checkedCount(std::size_t n, const char* what)
         throw Error(std::string(what) + ": " + std::to_string(n) + " items pass MPI's int counts");
     return int(n);
 }
-
-// A contiguous MPI type of `bytes` bytes, committed while it lives.
-class ByteType {
-  public:
-    explicit ByteType(int bytes)
-    {
-        MPI_Type_contiguous(bytes, MPI_BYTE, &type_);
-        MPI_Type_commit(&type_);
-    }
-    ~ByteType() { MPI_Type_free(&type_); }
-    ByteType(const ByteType&) = delete;
-    ByteType& operator=(const ByteType&) = delete;
-    MPI_Datatype get() const { return type_; }
-
-  private:
-    MPI_Datatype type_;
-};
 
 std::uint64_t sumOverRanks(std::uint64_t v)
 {
@@ -178,7 +162,7 @@ DistributedCapRange distributedCapRange(const MpiSession& s, const DistributedCa
         checkedCount(total, "density caps' range");
         all.resize(total);
     });
-    const ByteType type(int(sizeof(PackedValue)));
+    const ContiguousType type(int(sizeof(PackedValue)), MPI_BYTE);
     MPI_Allgatherv(mine.data(), count, type.get(), all.data(), counts.data(), displs.data(), type.get(),
                    MPI_COMM_WORLD);
     std::vector<WeightedValue> values;
@@ -259,7 +243,7 @@ CapExchange extractRowsWithDensityCaps(const MpiSession& s, const DistributedCas
         checkedCount(total, "density caps' exchange");
         recvPoints.resize(total);
     });
-    const ByteType pointType(int(sizeof(PointBits)));
+    const ContiguousType pointType(int(sizeof(PointBits)), MPI_BYTE);
     MPI_Alltoallv(sendPoints.data(), sendCounts.data(), sendDispls.data(), pointType.get(), recvPoints.data(),
                   recvCounts.data(), recvDispls.data(), pointType.get(), MPI_COMM_WORLD);
 

@@ -2,6 +2,7 @@
 
 #include "distrib/brick_memory.h"
 #include "distrib/brick_merge.h"
+#include "mpi/contiguous_type.h"
 #include "render/cast_buffer.h"
 #include "render/render_volume.h"
 #include "scene/scene.h"
@@ -61,23 +62,6 @@ int checkedBlocks(std::size_t blocks, const char* what)
                     std::to_string(kBlock) + " bytes pass MPI's int counts; cast a smaller image per run");
     return int(blocks);
 }
-
-// MPI_Datatype of kBlock bytes, committed while it lives.
-class BlockType {
-  public:
-    BlockType()
-    {
-        MPI_Type_contiguous(int(kBlock), MPI_BYTE, &type_);
-        MPI_Type_commit(&type_);
-    }
-    ~BlockType() { MPI_Type_free(&type_); }
-    BlockType(const BlockType&) = delete;
-    BlockType& operator=(const BlockType&) = delete;
-    MPI_Datatype get() const { return type_; }
-
-  private:
-    MPI_Datatype type_;
-};
 
 CubeBox toCubeBox(const openvdb::CoordBBox& b)
 {
@@ -349,7 +333,7 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
     const int H = prepared.camera.height;
     const auto bandStart = [&](int r) { return int(std::int64_t(H) * r / N); };
     const std::size_t ranks = std::size_t(N);
-    const BlockType block;
+    const ContiguousType block(int(kBlock), MPI_BYTE);
     // Counts and displacements in blocks; sendBytes/recvBytes the true lengths.
     std::vector<int> sendCounts(ranks), sendDispls(ranks), recvCounts(ranks), recvDispls(ranks);
     std::vector<std::uint64_t> sendBytes(ranks), recvBytes(ranks);
@@ -426,7 +410,7 @@ void gatherBands(const MpiSession& s, const HitBuffer& band, HitBuffer& whole)
 {
     const int N = s.size(), me = s.rank();
     const std::size_t ranks = std::size_t(N);
-    const BlockType block;
+    const ContiguousType block(int(kBlock), MPI_BYTE);
     std::vector<std::uint8_t> mine, gathered;
     int myCount = 0;  // blocks
     std::uint64_t myBytes = 0;

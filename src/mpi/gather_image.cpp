@@ -1,5 +1,7 @@
 #include "mpi/gather_image.h"
 
+#include "mpi/contiguous_type.h"
+
 #include "mpi/distributed_cast.h"
 #include "util/error.h"
 
@@ -30,11 +32,8 @@ CutImage gatherImage(const MpiSession& session, const CutImage& band, int width,
     for (int r = 1; r < n; ++r)
         displs[std::size_t(r)] = displs[std::size_t(r - 1)] + allRows[std::size_t(r - 1)];
     const auto gatherRows = [&](const void* send, void* recv, MPI_Datatype item, int perPixel) {
-        MPI_Datatype row;
-        MPI_Type_contiguous(width * perPixel, item, &row);
-        MPI_Type_commit(&row);
-        MPI_Gatherv(send, rows, row, recv, allRows.data(), displs.data(), row, 0, MPI_COMM_WORLD);
-        MPI_Type_free(&row);
+        const ContiguousType row(width * perPixel, item);
+        MPI_Gatherv(send, rows, row.get(), recv, allRows.data(), displs.data(), row.get(), 0, MPI_COMM_WORLD);
     };
     CutImage out;
     if (me == 0) out.colour = Rgb8Image(width, height);
