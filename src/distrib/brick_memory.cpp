@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
-#include <set>
 
 namespace isocut {
 
@@ -43,8 +42,11 @@ template <class TreeT> std::array<std::uint64_t, 3> internalBytes()
 // census; extra: bytes a volume keeps per leaf of this tree besides the leaf.
 template <class TreeT>
 void census(const TreeT& tree, int index, const RenderVolume& v, const CubeBox& cubes, int axis,
-            std::uint64_t extra, const NodeRows& shape, NodeCensus& out, std::set<NodeKey>& keys)
+            std::uint64_t extra, const NodeRows& shape, NodeCensus& out)
 {
+    // Leaves come in their nodes' order, so a node's key repeats in a run:
+    // one key a run, sorted and made unique by the caller.
+    NodeKey last[2] = {{-1, 0, 0, 0, 0}, {-1, 0, 0, 0, 0}};
     const CubeBox& own = v.ownedCubes();
     const auto [vlo, vhi] = voxelSpan(cubes, axis);
     for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
@@ -59,7 +61,8 @@ void census(const TreeT& tree, int index, const RenderVolume& v, const CubeBox& 
         out.leafRows[shape.row(0, std::clamp(o[axis], vlo, vhi))] += leaf->memUsage() + extra;
         for (int level = 1; level <= 2; ++level) {
             const int mask = ~(NodeRows::size(level) - 1);
-            keys.insert(NodeKey{index, level, o.x() & mask, o.y() & mask, o.z() & mask});
+            const NodeKey k{index, level, o.x() & mask, o.y() & mask, o.z() & mask};
+            if (k != last[level - 1]) out.internal.push_back(last[level - 1] = k);
         }
     }
 }
@@ -131,8 +134,7 @@ NodeCensus nodeCensus(const RenderVolume& v, const CubeBox& cubes, int axis)
     NodeCensus out;
     out.leafRows.assign(shape.rows(0), 0);
     if (cubes.empty()) return out;
-    std::set<NodeKey> keys;
-    census(v.density().tree(), 0, v, cubes, axis, 0, shape, out, keys);
+    census(v.density().tree(), 0, v, cubes, axis, 0, shape, out);
     // The masks a volume holds (one per surface where it keeps them, and
     // their union, which for one surface is that surface's), each leaf of
     // the union with its box and octants (RenderVolume::memory).
@@ -142,9 +144,10 @@ NodeCensus nodeCensus(const RenderVolume& v, const CubeBox& cubes, int axis)
     if (std::find(masks.begin(), masks.end(), &v.unionMask()) == masks.end()) masks.push_back(&v.unionMask());
     for (std::size_t m = 0; m < masks.size(); ++m) {
         const std::uint64_t extra = masks[m] == &v.unionMask() ? sizeof(CubeBox) + sizeof(LeafOctants) : 0;
-        census(masks[m]->tree(), int(m) + 1, v, cubes, axis, extra, shape, out, keys);
+        census(masks[m]->tree(), int(m) + 1, v, cubes, axis, extra, shape, out);
     }
-    out.internal.assign(keys.begin(), keys.end());
+    std::sort(out.internal.begin(), out.internal.end());
+    out.internal.erase(std::unique(out.internal.begin(), out.internal.end()), out.internal.end());
 
     // The density's 128³ tiles other than the background, and the 128³
     // nodes that hold no leaf (such a tile a clip has already split: the
@@ -215,7 +218,13 @@ std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, i
     const auto a = std::size_t(rows.axis());
     if (cubes.empty()) return evenBricks(cubes, rows.axis(), n).cuts[a];
     const int lo = cubes.lo[a], hi = cubes.hi[a];
-    const std::vector<int> places = cutPlaces(cubes, rows.axis(), align);
+    // Coarser places where the programme would pass about 50 M slab sums
+    // (a second or so): 64 slabs of 4,096 layers cut every 8.
+    std::vector<int> places = cutPlaces(cubes, rows.axis(), align);
+    while (double(places.size()) * double(places.size()) * n > 5e7) {
+        align *= 2;
+        places = cutPlaces(cubes, rows.axis(), align);
+    }
     if (places.size() + 1 < std::size_t(n)) {
         // Fewer places than cuts: every place is a cut, the last slabs stay empty.
         std::vector<int> cuts{lo};

@@ -123,7 +123,8 @@ std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1);
 // cuts at cutPlaces' places give, every slab non-empty while places last
 // (past that the last stay empty, as balancedCuts has it). Returns the
 // n + 1 cuts. Its time is n times the places squared (16 slabs of 1,000
-// layers at align 4: 1 M slab sums).
+// layers at align 4: 1 M slab sums); past 50 M the places are coarsened
+// (align doubled) until it is not.
 std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, int align = 8);
 
 }  // namespace isocut
