@@ -431,7 +431,8 @@ int main(int argc, char** argv)
     std::string balance = "work";
     app.add_option("--balance", balance,
                    "Under mpirun: what the bricks share evenly, 'work' (the transverse cubes a cast walks) "
-                   "or 'memory' (the density's leaves a rank holds)")
+                   "or 'memory' (the density's leaves a rank holds; slabs: every node of the trees a rank "
+                   "would hold, the largest slab the least)")
         ->check(CLI::IsMember({"work", "memory"}));
     std::string bricks = "grid";
     app.add_option("--bricks", bricks,
