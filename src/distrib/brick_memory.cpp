@@ -79,7 +79,6 @@ NodeRows::NodeRows(const CubeBox& cubes, int axis) : axis_(axis)
     for (int level = 0; level < kLevels; ++level)
         bytes_[std::size_t(level)].assign(
             std::size_t(floorDiv(hi, size(level)) - floorDiv(lo, size(level)) + 1), 0);
-    tiles_.assign(bytes_[1].size(), 0);
 }
 
 std::size_t NodeRows::row(int level, int v) const
@@ -114,20 +113,6 @@ std::uint64_t NodeRows::meeting(int v0, int v1) const
     return t;
 }
 
-std::uint64_t NodeRows::splitTiles(int v0, int v1) const
-{
-    v0 = std::max(v0, lo_);
-    v1 = std::min(v1, hi_);
-    if (v0 > v1) return 0;
-    // Widened to the leaves' faces; a multiple of 8 never leaves its row of 128.
-    const int lower = v0 & ~7, upper = v1 | 7;
-    std::uint64_t t = 0;
-    const std::size_t rl = row(1, v0), ru = row(1, v1);
-    if (lower & 127) t += tiles_[rl];
-    if (((upper + 1) & 127) && !(ru == rl && (lower & 127))) t += tiles_[ru];
-    return t;
-}
-
 NodeCensus nodeCensus(const RenderVolume& v, const CubeBox& cubes, int axis)
 {
     const NodeRows shape(cubes, axis);
@@ -149,43 +134,13 @@ NodeCensus nodeCensus(const RenderVolume& v, const CubeBox& cubes, int axis)
     std::sort(out.internal.begin(), out.internal.end());
     out.internal.erase(std::unique(out.internal.begin(), out.internal.end()), out.internal.end());
 
-    // The density's 128³ tiles other than the background, and the 128³
-    // nodes that hold no leaf (such a tile a clip has already split: the
-    // first read's bricks), each counted by the brick owning its origin.
-    using Lower = openvdb::FloatTree::RootNodeType::ChildNodeType::ChildNodeType;
-    const openvdb::FloatTree& tree = v.density().tree();
-    const CubeBox& own = v.ownedCubes();
-    out.tileRows.assign(shape.rows(1), 0);
-    const auto count = [&](const openvdb::Coord& o) {
-        for (std::size_t b = 0; b < 3; ++b) {
-            const int c = std::clamp(o[int(b)], cubes.lo[b], cubes.hi[b]);
-            if (c < own.lo[b] || c > own.hi[b]) return;
-        }
-        const auto [vlo, vhi] = voxelSpan(cubes, axis);
-        if (o[axis] + int(Lower::DIM) - 1 < vlo || o[axis] > vhi) return;
-        out.tileRows[shape.row(1, std::clamp(o[axis], vlo, vhi))] += sizeof(Lower);
-    };
-    for (auto it = tree.cbeginValueAll(); it; ++it)
-        if (it.getLevel() == 2 && !openvdb::math::isExactlyEqual(*it, tree.background())) {
-            openvdb::CoordBBox b;
-            it.getBoundingBox(b);
-            if (b.dim()[0] == int(Lower::DIM)) count(b.min());
-        }
-    std::vector<const Lower*> lowers;
-    tree.getNodes(lowers);
-    for (const Lower* n : lowers)
-        if (n->getChildMask().isOff()) count(n->origin());
     return out;
 }
 
 NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t> leafRows,
-                  std::span<const NodeKey> internal, std::span<const std::uint64_t> tileRows)
+                  std::span<const NodeKey> internal)
 {
     NodeRows rows(cubes, axis);
-    if (!tileRows.empty() && tileRows.size() != rows.rows(1))
-        throw Error("node rows: " + std::to_string(tileRows.size()) + " rows of tiles for " +
-                    std::to_string(rows.rows(1)));
-    for (std::size_t r = 0; r < tileRows.size(); ++r) rows.addTiles(r, tileRows[r]);
     if (leafRows.size() != rows.rows(0))
         throw Error("node rows: " + std::to_string(leafRows.size()) + " rows of leaves for " +
                     std::to_string(rows.rows(0)));
@@ -209,7 +164,7 @@ NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t>
 std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1)
 {
     if (c1 < c0) return 0;
-    return rows.meeting(c0 - 1, c1 + 2) + rows.splitTiles(c0 - 1, c1 + 2);
+    return rows.meeting(c0 - 1, c1 + 2);
 }
 
 std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, int align)
@@ -233,10 +188,10 @@ std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, i
         cuts.push_back(hi + 1);
         return cuts;
     }
-    // The least largest slab by dynamic programming over the places: a
-    // slab's bytes do not grow with its extent alone (a face on a multiple
-    // of 128 splits no tile, one a layer further splits a row of them), so a
-    // greedy under a bound can miss cuts that meet it. points: lo, the
+    // The least largest slab by dynamic programming over the places (a
+    // greedy under a bound is as good only while a slab's bytes grow with
+    // its extent, which a later model, counting more than nodes met, need
+    // not keep). points: lo, the
     // places, hi + 1; worst[i][j] the least largest of i slabs over
     // [lo, points[j]), from[i][j] where the last of them starts.
     std::vector<int> points{lo};

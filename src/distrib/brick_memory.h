@@ -8,9 +8,11 @@
 // thinner than 128 voxels pays a whole row of 128³ nodes around its part of
 // the surface, and one that crosses a multiple of 128 pays two rows; one
 // that crosses a multiple of 4096 (z = 0 of a volume centred on the origin)
-// holds twice the top nodes. Measured on the R = 500 level-set sphere in 16
-// slabs balanced by leaves: leaf voxels within ±12% of each other, held
-// memory 17.7–27.2 MB against an even 15.6 (BENCHMARKS.md).
+// holds twice the top nodes. (The tiles its faces cut stay tiles:
+// volume/tile_keeping_clip.h; with OpenVDB's clip each became a node.)
+// Measured on the R = 500 level-set sphere in 16 slabs balanced by leaves:
+// leaf voxels within ±12% of each other, held memory 17.7–27.2 MB against
+// an even 15.6 (BENCHMARKS.md).
 //
 // The model: along the cut axis, the bytes of each tree's nodes by row of
 // each level (leaves, 128³, 4096³ nodes; a row is that level's node size
@@ -47,15 +49,11 @@ struct NodeKey {
 };
 
 // One brick's count: its leaves' bytes by row of 8 along the axis (rows
-// from the cube box's first voxel row, as NodeRows has them), the internal
-// nodes above its leaves (each once), and by row of 128 the bytes of a 128³
-// node for each of the density's 128³ tiles of a value other than the
-// background (what a clip through such a tile makes of it: a level set's
-// interior, the 128³ node a face of its brick cuts through).
+// from the cube box's first voxel row, as NodeRows has them), and the
+// internal nodes above its leaves (each once).
 struct NodeCensus {
     std::vector<std::uint64_t> leafRows;
     std::vector<NodeKey> internal;
-    std::vector<std::uint64_t> tileRows;
 };
 
 // The bytes of the trees' nodes by row along an axis, over the voxels
@@ -88,19 +86,9 @@ class NodeRows {
     // (clamped to [lo, hi]; 0 when empty).
     std::uint64_t meeting(int v0, int v1) const;
 
-    // The 128³ tiles of a row of 128, as the bytes of the nodes a clip
-    // through them makes (NodeCensus::tileRows).
-    void addTiles(std::size_t row, std::uint64_t bytes) { tiles_.at(row) += bytes; }
-    // What a brick whose voxels along the axis are [v0, v1] holds besides
-    // the nodes it meets: its grid is clipped to that span widened to the
-    // leaves' faces (openVolume), and each face that lies inside a row of
-    // 128 turns that row's tiles into nodes.
-    std::uint64_t splitTiles(int v0, int v1) const;
-
   private:
     int axis_ = 2, lo_ = 0, hi_ = -1;
     std::array<std::vector<std::uint64_t>, kLevels> bytes_;
-    std::vector<std::uint64_t> tiles_;  // by row of 128
     // Prefix sums of bytes_ per level, made by meeting() after an add().
     mutable std::array<std::vector<std::uint64_t>, kLevels> sums_;
     mutable bool summed_ = false;
@@ -109,14 +97,13 @@ class NodeRows {
 // This brick's census along axis (the whole volume's when it is not a brick).
 NodeCensus nodeCensus(const RenderVolume& volume, const CubeBox& cubes, int axis);
 
-// The rows from the leaves' and tiles' bytes summed over the bricks and the
-// internal nodes they gathered (keys may repeat: each node counts once).
+// The rows from the leaves' bytes summed over the bricks and the internal
+// nodes they gathered (keys may repeat: each node counts once).
 NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t> leafRows,
-                  std::span<const NodeKey> internal, std::span<const std::uint64_t> tileRows = {});
+                  std::span<const NodeKey> internal);
 
 // What a slab of cubes [c0, c1] along the rows' axis holds: the nodes its
-// voxels [c0 - 1, c1 + 2] meet and the tiles its faces split (0 for an
-// empty slab).
+// voxels [c0 - 1, c1 + 2] meet (0 for an empty slab).
 std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1);
 
 // n slabs along the rows' axis whose largest slabBytes is the least any

@@ -100,10 +100,7 @@ NodeRows gatherNodeRows(const MpiSession& s, const RenderVolume& volume, const C
     std::vector<NodeKey> all(std::size_t(displs.back() + counts.back()) / 5);
     MPI_Allgatherv(mine.internal.data(), count, MPI_INT32_T, all.data(), counts.data(), displs.data(),
                    MPI_INT32_T, MPI_COMM_WORLD);
-    std::vector<std::uint64_t> tileRows(mine.tileRows.size(), 0);
-    MPI_Allreduce(mine.tileRows.data(), tileRows.data(), int(tileRows.size()), MPI_UINT64_T, MPI_SUM,
-                  MPI_COMM_WORLD);
-    return together(s, [&] { return nodeRows(cubes, axis, leafRows, all, tileRows); });
+    return together(s, [&] { return nodeRows(cubes, axis, leafRows, all); });
 }
 
 }  // namespace

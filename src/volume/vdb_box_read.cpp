@@ -1,6 +1,7 @@
 #include "volume/vdb_box_read.h"
 
 #include "util/error.h"
+#include "volume/tile_keeping_clip.h"
 
 #include <openvdb/io/Archive.h>
 #include <openvdb/io/Compression.h>
@@ -93,7 +94,7 @@ template <class TreeT> class BoxReadTree final : public TreeT {
         }
         if (!is) throw openvdb::IoError("the leaves' values end early");
         runs_.clear();
-        this->clip(box_);
+        clipKeepingTiles(static_cast<TreeT&>(*this), box_);
     }
 
     void readBuffers(std::istream&, const openvdb::CoordBBox&, bool) override

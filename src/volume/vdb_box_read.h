@@ -11,11 +11,11 @@
 // outside the box is read into a scratch node, counted and dropped, and its
 // leaves' values are skipped in the second pass by seeking, as OpenVDB's own
 // leaves skip theirs. What is kept is then read by OpenVDB's node readers and
-// clipped by OpenVDB's clip, so the grid is the one a whole read and
-// Grid::clip(box) give, node for node and bit for bit (tests/volume/
-// test_vdb_box_read.cpp holds that for float, double and half-float grids,
-// every compression, tiles at every level, and boxes through and outside
-// the tree).
+// clipped by clipKeepingTiles (volume/tile_keeping_clip.h: a tile the box
+// cuts stays a tile), so the grid is the one a whole read and that clip
+// give, node for node and bit for bit (tests/volume/test_vdb_box_read.cpp
+// holds that for float, double and half-float grids, every compression,
+// tiles at every level, and boxes through and outside the tree).
 //
 // The file's header, grid table and grid metadata are read by OpenVDB's
 // Archive (through its protected members), and only the root's and the upper

@@ -3,6 +3,7 @@
 #include "util/error.h"
 #include "util/memory_reserve.h"
 #include "volume/density_grid.h"
+#include "volume/tile_keeping_clip.h"
 #include "volume/vdb_box_read.h"
 
 #include <openvdb/io/GridDescriptor.h>
@@ -200,13 +201,17 @@ openvdb::FloatGrid::Ptr readVdb(const fs::path& path, const std::string& gridNam
             // ISOCUT_VDB_CLIP=openvdb: OpenVDB's own clip on read, for
             // isocut-bench rank-memory to measure beside the box read.
             const char* how = std::getenv("ISOCUT_VDB_CLIP");
-            if (!how || std::string_view(how) != "openvdb")
-                g = readVdbBox(path, pick->name, *clip, requireLeaves);
+            const bool openvdbClip = how && std::string_view(how) == "openvdb";
+            if (!openvdbClip) g = readVdbBox(path, pick->name, *clip, requireLeaves);
             if (!g) {
                 openvdb::io::File delayed(path.string());
                 delayed.open(true);
                 g = delayed.readGrid(pick->name);
-                g->clip(*clip);
+                // The box read's clip, but where measured against OpenVDB's own.
+                if (openvdbClip)
+                    g->clip(*clip);
+                else
+                    clipKeepingTiles(*g, *clip);
                 requireLeaves(g->baseTree().leafCount());
                 g->readNonresidentBuffers();  // the kept leaves, now, while the file is open
             }

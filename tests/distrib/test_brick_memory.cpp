@@ -6,6 +6,7 @@
 #include "distrib/brick_plan.h"
 #include "render/render_volume.h"
 #include "volume/density_grid.h"
+#include "volume/tile_keeping_clip.h"
 
 #include <openvdb/tools/LevelSetSphere.h>
 
@@ -64,9 +65,6 @@ TEST(BrickMemory, CutsGiveTheLeastLargestSlabOfAnyCuts)
         for (int level = 0; level < NodeRows::kLevels; ++level)
             for (std::size_t r = 0; r < rows.rows(level); ++r)
                 if (rng() % 4) rows.add(level, r, rng() % (level == 0 ? 5000 : 20000));
-        // Tiles, which make a slab's bytes fall as a face moves on to a row's end.
-        for (std::size_t r = 0; r < rows.rows(1); ++r)
-            if (rng() % 2) rows.addTiles(r, rng() % 40000);
         const int align = trial % 2 ? 8 : 4;
         const std::vector<int> places = cutPlaces(cubes, axis, align);
         for (int n = 1; n <= 4 && n <= int(places.size()) + 1; ++n) {
@@ -157,11 +155,12 @@ TEST(BrickMemory, TheCensusIsTheTreesMemoryOverEveryBrick)
     std::vector<std::uint64_t> leafRows(c.leafRows.size(), 0);
     std::vector<NodeKey> internal;
     for (int b = 0; b < plan.count(); ++b) {
-        // Clipped as openVolume clips a .vdb: out to the leaves' faces, so
-        // that the interior's tiles stay tiles.
+        // Clipped as openVolume clips a .vdb: out to the leaves' faces,
+        // keeping the tiles the faces cut.
         const openvdb::CoordBBox v = plan.voxels(b, domain);
         openvdb::FloatGrid::Ptr g = grid->deepCopy();
-        g->clip(openvdb::CoordBBox(openvdb::Coord(v.min().x() & ~7, v.min().y() & ~7, v.min().z() & ~7),
+        clipKeepingTiles(
+            *g, openvdb::CoordBBox(openvdb::Coord(v.min().x() & ~7, v.min().y() & ~7, v.min().z() & ~7),
                                    openvdb::Coord(v.max().x() | 7, v.max().y() | 7, v.max().z() | 7)));
         const RenderVolume brick(g, {0.0f}, BrickRegion{domain, plan.owned(b, cubes)});
         const NodeCensus part = nodeCensus(brick, cubes, 2);

@@ -2,6 +2,7 @@
 #include "support/test_support.h"
 #include "test_reader_files.h"
 #include "volume/density_grid.h"
+#include "volume/tile_keeping_clip.h"
 #include "volume/vdb_box_read.h"
 #include "volume/vdb_reader.h"
 
@@ -65,7 +66,7 @@ typename GridT::Ptr clippedWhole(const fs::path& file, const std::string& name, 
     f.open(false);
     auto g = openvdb::gridPtrCast<GridT>(f.readGrid(name));
     f.close();
-    g->clip(box);
+    clipKeepingTiles(*g, box);
     return g;
 }
 
@@ -105,7 +106,7 @@ void writeWith(const fs::path& path, const openvdb::GridPtrVec& grids, std::uint
     f.close();
 }
 
-// The box read is OpenVDB's whole read clipped to the box, for every
+// The box read is OpenVDB's whole read clipped to the box (keeping tiles), for every
 // compression the library writes, half floats and a double grid.
 TEST(VdbBoxRead, EqualsTheWholeGridClippedForEveryCompression)
 {
