@@ -115,7 +115,10 @@ TEST(MpiRender, TheRankMemorySuiteMeasuresBothReads)
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("| 2 | 1x1x2 | box read |"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("| 2 | 1x1x2 | OpenVDB clip |"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("| 2 of 2 |"), std::string::npos) << r.out;
+    // The bound on peak RSS, where RSS means what it does: ASan's
+    // quarantine keeps freed memory resident (a rank whose balanced brick
+    // differs from its first read holds both) and pads every allocation.
+    if (!testing::kUnderSanitizer) EXPECT_NE(r.out.find("| 2 of 2 |"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("| NO |"), std::string::npos) << r.out;
     EXPECT_TRUE(std::filesystem::exists(dir / "results" / "rank_memory.csv"));
     std::filesystem::remove_all(dir);
