@@ -167,6 +167,14 @@ std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1)
     return rows.meeting(c0 - 1, c1 + 2);
 }
 
+std::uint64_t largestSlab(const NodeRows& rows, std::span<const int> cuts)
+{
+    std::uint64_t worst = 0;
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+        worst = std::max(worst, slabBytes(rows, cuts[i], cuts[i + 1] - 1));
+    return worst;
+}
+
 std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, int align)
 {
     if (n < 1) throw Error("brick plan: " + std::to_string(n) + " bricks");

@@ -106,6 +106,9 @@ NodeRows nodeRows(const CubeBox& cubes, int axis, std::span<const std::uint64_t>
 // voxels [c0 - 1, c1 + 2] meet (0 for an empty slab).
 std::uint64_t slabBytes(const NodeRows& rows, int c0, int c1);
 
+// The largest slabBytes of the slabs between consecutive cuts.
+std::uint64_t largestSlab(const NodeRows& rows, std::span<const int> cuts);
+
 // n slabs along the rows' axis whose largest slabBytes is the least any
 // cuts at cutPlaces' places give, every slab non-empty while places last
 // (past that the last stay empty, as balancedCuts has it). Returns the

@@ -284,7 +284,11 @@ DistributedCast castDistributed(const MpiSession& s, const Scene& scene, bool pr
             const int a =
                 int(std::find_if(grid.begin(), grid.end(), [](int n) { return n > 1; }) - grid.begin());
             const NodeRows rows = gatherNodeRows(s, *prepared.volume, cubes, a);
-            balanced.cuts[std::size_t(a)] = memoryCuts(cubes, rows, N, 4);
+            const std::vector<int> cuts = memoryCuts(cubes, rows, N, 4);
+            // No second read for cuts that hold no less than the first's
+            // (a small level set: the top nodes decide, wherever the cut).
+            const std::vector<int>& first = plan.cuts[std::size_t(a)];
+            balanced.cuts[std::size_t(a)] = largestSlab(rows, cuts) < largestSlab(rows, first) ? cuts : first;
         }
         const bool same = balanced.owned(me, cubes).lo == plan.owned(me, cubes).lo &&
                           balanced.owned(me, cubes).hi == plan.owned(me, cubes).hi;

@@ -44,14 +44,6 @@ std::uint64_t leastLargest(const NodeRows& rows, const CubeBox& cubes, int n, co
     return best;
 }
 
-std::uint64_t largest(const NodeRows& rows, const std::vector<int>& cuts)
-{
-    std::uint64_t worst = 0;
-    for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
-        worst = std::max(worst, slabBytes(rows, cuts[i], cuts[i + 1] - 1));
-    return worst;
-}
-
 TEST(BrickMemory, CutsGiveTheLeastLargestSlabOfAnyCuts)
 {
     std::mt19937 rng(11);
@@ -76,7 +68,7 @@ TEST(BrickMemory, CutsGiveTheLeastLargestSlabOfAnyCuts)
                 EXPECT_GT(cuts[i], cuts[i - 1]) << "every slab takes a place";
                 EXPECT_TRUE(std::binary_search(places.begin(), places.end(), cuts[i])) << cuts[i];
             }
-            EXPECT_EQ(largest(rows, cuts), leastLargest(rows, cubes, n, places))
+            EXPECT_EQ(largestSlab(rows, cuts), leastLargest(rows, cubes, n, places))
                 << "trial " << trial << ", " << n << " slabs";
         }
     }
