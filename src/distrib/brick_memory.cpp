@@ -196,10 +196,8 @@ std::vector<int> memoryCuts(const CubeBox& cubes, const NodeRows& rows, int n, i
         cuts.push_back(hi + 1);
         return cuts;
     }
-    // The least largest slab by dynamic programming over the places (a
-    // greedy under a bound is as good only while a slab's bytes grow with
-    // its extent, which a later model, counting more than nodes met, need
-    // not keep). points: lo, the
+    // The least largest slab by dynamic programming over the places: exact
+    // whatever the rows hold, and simpler than a search over bounds. points: lo, the
     // places, hi + 1; worst[i][j] the least largest of i slabs over
     // [lo, points[j]), from[i][j] where the last of them starts.
     std::vector<int> points{lo};

@@ -79,7 +79,6 @@ class NodeRows {
         bytes_[std::size_t(level)].at(row) += bytes;
         summed_ = false;
     }
-    std::uint64_t bytes(int level, std::size_t row) const { return bytes_[std::size_t(level)][row]; }
     std::uint64_t total() const;
 
     // The bytes of every node that voxels [v0, v1] along the axis meet

@@ -2,6 +2,7 @@
 
 #include "mpi/contiguous_type.h"
 #include "mpi/distributed_cast.h"
+#include "mpi/int_counts.h"
 #include "render/cast_buffer.h"
 #include "render/density_cap_range.h"
 #include "render/render_volume.h"
@@ -15,7 +16,6 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
-#include <limits>
 #include <span>
 #include <vector>
 
@@ -27,13 +27,6 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t)
 {
     return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-int checkedCount(std::size_t n, const char* what)
-{
-    if (n > std::size_t(std::numeric_limits<int>::max()))
-        throw Error(std::string(what) + ": " + std::to_string(n) + " items pass MPI's int counts");
-    return int(n);
 }
 
 std::uint64_t sumOverRanks(std::uint64_t v)
@@ -153,15 +146,7 @@ DistributedCapRange distributedCapRange(const MpiSession& s, const DistributedCa
     std::vector<int> counts(ranks), displs(ranks);
     MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
     std::vector<PackedValue> all;
-    together(s, [&] {
-        std::size_t total = 0;
-        for (std::size_t r = 0; r < ranks; ++r) {
-            displs[r] = checkedCount(total, "density caps' range");
-            total += std::size_t(counts[r]);
-        }
-        checkedCount(total, "density caps' range");
-        all.resize(total);
-    });
+    together(s, [&] { all.resize(displacementsOf(counts, displs, "density caps' range")); });
     const ContiguousType type(int(sizeof(PackedValue)), MPI_BYTE);
     MPI_Allgatherv(mine.data(), count, type.get(), all.data(), counts.data(), displs.data(), type.get(),
                    MPI_COMM_WORLD);
@@ -219,11 +204,7 @@ CapExchange extractRowsWithDensityCaps(const MpiSession& s, const DistributedCas
                             " of " + std::to_string(N));
             ++sendCounts[std::size_t(owner[i])];
         }
-        std::size_t total = 0;
-        for (std::size_t r = 0; r < ranks; ++r) {
-            sendDispls[r] = checkedCount(total, "density caps' exchange");
-            total += std::size_t(sendCounts[r]);
-        }
+        displacementsOf(sendCounts, sendDispls, "density caps' exchange");
         // Grouped by owner: the answers come back in sendPoints' order.
         sendPoints.resize(asked.size());
         std::vector<int> at(sendDispls);
@@ -234,15 +215,8 @@ CapExchange extractRowsWithDensityCaps(const MpiSession& s, const DistributedCas
         rep.remote = asked.size() - std::size_t(sendCounts[std::size_t(me)]);
     });
     MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    together(s, [&] {
-        std::size_t total = 0;
-        for (std::size_t r = 0; r < ranks; ++r) {
-            recvDispls[r] = checkedCount(total, "density caps' exchange");
-            total += std::size_t(recvCounts[r]);
-        }
-        checkedCount(total, "density caps' exchange");
-        recvPoints.resize(total);
-    });
+    together(s,
+             [&] { recvPoints.resize(displacementsOf(recvCounts, recvDispls, "density caps' exchange")); });
     const ContiguousType pointType(int(sizeof(PointBits)), MPI_BYTE);
     MPI_Alltoallv(sendPoints.data(), sendCounts.data(), sendDispls.data(), pointType.get(), recvPoints.data(),
                   recvCounts.data(), recvDispls.data(), pointType.get(), MPI_COMM_WORLD);

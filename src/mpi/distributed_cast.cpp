@@ -3,6 +3,7 @@
 #include "distrib/brick_memory.h"
 #include "distrib/brick_merge.h"
 #include "mpi/contiguous_type.h"
+#include "mpi/int_counts.h"
 #include "render/cast_buffer.h"
 #include "render/render_volume.h"
 #include "scene/scene.h"
@@ -92,14 +93,15 @@ NodeRows gatherNodeRows(const MpiSession& s, const RenderVolume& volume, const C
     std::vector<std::uint64_t> leafRows(mine.leafRows.size(), 0);
     MPI_Allreduce(mine.leafRows.data(), leafRows.data(), int(leafRows.size()), MPI_UINT64_T, MPI_SUM,
                   MPI_COMM_WORLD);
-    static_assert(sizeof(NodeKey) == 5 * sizeof(std::int32_t));
-    const int count = int(mine.internal.size()) * 5;
-    std::vector<int> counts(std::size_t(s.size())), displs(std::size_t(s.size()), 0);
+    // Counted in keys (a datatype of one key each).
+    const int count = together(s, [&] { return checkedCount(mine.internal.size(), "the nodes' census"); });
+    std::vector<int> counts(std::size_t(s.size())), displs(std::size_t(s.size()));
     MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    for (std::size_t r = 1; r < counts.size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
-    std::vector<NodeKey> all(std::size_t(displs.back() + counts.back()) / 5);
-    MPI_Allgatherv(mine.internal.data(), count, MPI_INT32_T, all.data(), counts.data(), displs.data(),
-                   MPI_INT32_T, MPI_COMM_WORLD);
+    std::vector<NodeKey> all;
+    together(s, [&] { all.resize(displacementsOf(counts, displs, "the nodes' census")); });
+    const ContiguousType key(int(sizeof(NodeKey)), MPI_BYTE);
+    MPI_Allgatherv(mine.internal.data(), count, key.get(), all.data(), counts.data(), displs.data(),
+                   key.get(), MPI_COMM_WORLD);
     return together(s, [&] { return nodeRows(cubes, axis, leafRows, all); });
 }
 
