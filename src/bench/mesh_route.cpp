@@ -20,6 +20,7 @@
 #include "bench/embree_frame.h"
 #include "bench/embree_scene.h"
 #include "bench/extract_floor.h"
+#include "bench/first_cube_walk.h"
 #include "bench/frame_agreement.h"
 #include "bench/isosurface_mesh.h"
 #include "bench/mesh_clip.h"
@@ -109,6 +110,7 @@ std::string sizeLabel(int size)
 // What the targets table judges, per dataset and image size.
 struct Measured {
     double castOverShaded = 0;          // cast image / Embree shaded frame
+    double walkOverShaded = 0;          // walk to the first transverse cube / Embree shaded frame
     double rebuildOverExtract = 0;      // (clip + rebuild) / extraction
     double rebuildOverFloor = 0;        // (clip + rebuild) / floor_first_hit: the most any extraction reaches
     double extractOverFloor = 0;        // extraction / floor_first_hit
@@ -166,6 +168,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                       "unshaded ratio",
                       "cast buffer",
                       "buffer / Embree shaded",
+                      "walk to first cube",
+                      "walk / Embree shaded",
                       "coverage differs",
                       "median Δdepth, voxels",
                       "p99 Δdepth, voxels"};
@@ -216,20 +220,24 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             CastImage shadedImage, flatImage;
             MeshFrame shadedFrame, flatFrame;
             HitBuffer buffer;
+            FloatImage walkDepth;
             const auto t =
                 timeSideBySide(repeats, {[&] { shadedImage = castImage(volume, cam, shaded); },
                                          [&] { renderMeshFrame(scene, cam, meshShaded, shadedFrame); },
                                          [&] { flatImage = castImage(volume, cam, flat); },
                                          [&] { renderMeshFrame(scene, cam, meshFlat, flatFrame); },
-                                         [&] { buffer = castBuffer(volume, cam, shaded); }});
+                                         [&] { buffer = castBuffer(volume, cam, shaded); },
+                                         [&] { walkDepth = walkToFirstCube(volume, cam); }});
             const FrameAgreement agree = compareDepths(flatImage.depth, flatFrame.depth);
             const double voxel = voxelSize(volume);
             Measured& m = measured[r.label][size];
             m.castOverShaded = medianRatio(t[0], t[1]);
+            m.walkOverShaded = medianRatio(t[5], t[1]);
             frames.add({r.label, sizeLabel(size), Cell::integer((long long)mesh.triangles.size()),
                         Cell::ms(t[0]), Cell::ms(t[1]), Cell::number(m.castOverShaded, 3), Cell::ms(t[2]),
                         Cell::ms(t[3]), Cell::number(medianRatio(t[2], t[3]), 3), Cell::ms(t[4]),
-                        Cell::number(medianRatio(t[4], t[1]), 3), Cell::percent(agree.coverageMismatch, 2),
+                        Cell::number(medianRatio(t[4], t[1]), 3), Cell::ms(t[5]),
+                        Cell::number(m.walkOverShaded, 3), Cell::percent(agree.coverageMismatch, 2),
                         Cell::number(agree.medianDepthDiff / voxel, 2),
                         Cell::number(agree.p99DepthDiff / voxel, 2)});
 
@@ -400,7 +408,11 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "closes surfaces at the domain's faces where isocut's stay open); Δdepth: the absolute "
         "difference of the first-hit depths where both hit (median, 99th percentile), in voxels (the "
         "smallest voxel edge).",
-        "All five timed columns alternate in one loop (A, B, C, D, E, A, ...); each ratio is the median of "
+        "walk to first cube: every pixel's ray set up as the cast image's, walked to its first transverse "
+        "cube and that cube's corners read (first_cube_walk.h): no finder, normal or shading. The cast's "
+        "first hit lies there or beyond, so no cast image over this traversal is faster; walk / Embree "
+        "shaded is how much of a cast-to-Embree target the walk alone spends.",
+        "All six timed columns alternate in one loop (A, B, C, D, E, F, A, ...); each ratio is the median of "
         "per-round ratios.",
     };
     cuts.notes = {

@@ -113,10 +113,11 @@ class ListedRays {
 // rays(fn) calls fn(const LoopRay&) for each ray of the tile, rows then
 // columns. traversal must be resolved (not Auto). Returns false when
 // control.cancel was seen (some tiles then never ran); stats gets rays, the
-// traversal used, the tallies and the seconds either way.
-template <class Rays, class TileFn>
-bool runRayLoop(const RenderVolume& volume, TraversalKind traversal, const HitFinder& finder,
-                const Rays& source, const CastControl& control, CastStats& stats, TileFn&& tile)
+// traversal used, the tallies and the seconds either way. finder is a
+// concrete finder (hit_finder.h's calls; each thread's tracer copies it).
+template <class FinderT, class Rays, class TileFn>
+bool runRayLoopWith(const RenderVolume& volume, TraversalKind traversal, const FinderT& finder,
+                    const Rays& source, const CastControl& control, CastStats& stats, TileFn&& tile)
 {
     const auto start = std::chrono::steady_clock::now();
     const int width = source.width(), height = source.height();
@@ -127,26 +128,23 @@ bool runRayLoop(const RenderVolume& volume, TraversalKind traversal, const HitFi
     std::mutex progressMutex;  // control.progress: one call at a time, in order
     std::atomic<bool> cancelled{false};
 
-    withFinder(finder, [&](const auto& f) {
-        using FinderT = std::decay_t<decltype(f)>;
-        tbb::enumerable_thread_specific<RayTracer<FinderT>> tracers(
-            [&] { return RayTracer<FinderT>(volume, traversal, f); });
-        tbb::parallel_for(tbb::blocked_range2d<int>(0, height, th, 0, width, tw), [&](const auto& r) {
-            if (cancelled.load(std::memory_order_relaxed)) return;
-            if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
-                cancelled = true;
-                return;
-            }
-            auto rays = [&](auto&& fn) {
-                for (int y = r.rows().begin(); y != r.rows().end(); ++y)
-                    for (int x = r.cols().begin(); x != r.cols().end(); ++x) fn(source.at(x, y));
-            };
-            tile(tracers.local(), tallies.local(), rays);
-            if (control.progress) {
-                const std::lock_guard lock(progressMutex);
-                control.progress(double(++tilesDone) / double(tiles));
-            }
-        });
+    tbb::enumerable_thread_specific<RayTracer<FinderT>> tracers(
+        [&] { return RayTracer<FinderT>(volume, traversal, finder); });
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, height, th, 0, width, tw), [&](const auto& r) {
+        if (cancelled.load(std::memory_order_relaxed)) return;
+        if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+            cancelled = true;
+            return;
+        }
+        auto rays = [&](auto&& fn) {
+            for (int y = r.rows().begin(); y != r.rows().end(); ++y)
+                for (int x = r.cols().begin(); x != r.cols().end(); ++x) fn(source.at(x, y));
+        };
+        tile(tracers.local(), tallies.local(), rays);
+        if (control.progress) {
+            const std::lock_guard lock(progressMutex);
+            control.progress(double(++tilesDone) / double(tiles));
+        }
     });
 
     stats = CastStats{};
@@ -160,6 +158,16 @@ bool runRayLoop(const RenderVolume& volume, TraversalKind traversal, const HitFi
     }
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return !cancelled;
+}
+
+// The same with the finder a HitFinder names (chosen once, hit_finder.h).
+template <class Rays, class TileFn>
+bool runRayLoop(const RenderVolume& volume, TraversalKind traversal, const HitFinder& finder,
+                const Rays& source, const CastControl& control, CastStats& stats, TileFn&& tile)
+{
+    return withFinder(finder, [&](const auto& f) {
+        return runRayLoopWith(volume, traversal, f, source, control, stats, std::forward<TileFn>(tile));
+    });
 }
 
 }  // namespace isocut
