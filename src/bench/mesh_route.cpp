@@ -109,13 +109,12 @@ std::string sizeLabel(int size)
 
 // What the targets table judges, per dataset and image size.
 struct Measured {
-    double castOverShaded = 0;          // cast image / Embree shaded frame
-    double walkOverShaded = 0;          // walk to the first transverse cube / Embree shaded frame
-    double rebuildOverExtract = 0;      // (clip + rebuild) / extraction
-    double rebuildOverFloor = 0;        // (clip + rebuild) / floor_first_hit: the most any extraction reaches
-    double extractOverFloor = 0;        // extraction / floor_first_hit
-    double extractOverFloorDepths = 0;  // extraction / (floor + depths)
-    std::optional<double> firstImage;   // isocut / mesh route
+    double castOverShaded = 0;         // cast image / Embree shaded frame
+    double walkOverShaded = 0;         // walk to the first transverse cube / Embree shaded frame
+    double rebuildOverExtract = 0;     // (clip + rebuild) / extraction
+    double rebuildOverFloor = 0;       // (clip + rebuild) / floor_first_hit: the most any extraction reaches
+    double extractOverFloor = 0;       // extraction / floor_first_hit
+    std::optional<double> firstImage;  // isocut / mesh route
 };
 
 std::string judged(bool met, bool quick)
@@ -276,11 +275,10 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             for (std::size_t i = 0; i < clipR.size(); ++i) rebuildSum.push_back(clipR[i] + buildR[i]);
             m.rebuildOverFloor = Timing::of(rebuildSum).median / warm[1].median;
             m.extractOverFloor = medianRatio(warm[0], warm[1]);
-            m.extractOverFloorDepths = medianRatio(warm[0], warm[2]);
             cuts.add({r.label, sizeLabel(size), Cell::ms(warm[0]), Cell::ms(warm[1]),
                       Cell::number(m.extractOverFloor, 3),
                       Cell::number(double(buffer.hitCount()) / (double(size) * size), 3), Cell::ms(warm[2]),
-                      Cell::number(m.extractOverFloorDepths, 3), Cell::ms(cold[0]),
+                      Cell::number(medianRatio(warm[0], warm[2]), 3), Cell::ms(cold[0]),
                       Cell::ms(Timing::of(clipR)), Cell::ms(Timing::of(buildR)),
                       Cell::ms(Timing::of(timedRounds(frameS))), Cell::ms(cold[1]),
                       Cell::number(medianRatio(cold[0], cold[1]), 3), Cell::number(m.rebuildOverExtract, 4),
@@ -378,18 +376,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                          ? judged(s.rebuildOverExtract >= 300, opt.quick)
                          : "out of reach: clip + rebuild is " + Cell::number(s.rebuildOverFloor, 3).text +
                                "× floor_first_hit"});
-        // Restated in the twenty-first session (BENCHMARKS.md): the floor
-        // reads no depth, and a cut decides by the depths, so no extraction
-        // can come closer to it than the depths' traffic allows. The row
-        // stays, measured, beside its restatement against floor + depths.
-        targets.add({"new cut " + sizeLabel(large) + " within 2× of floor_first_hit (restated below)", label,
-                     Cell::number(l.extractOverFloor, 3),
-                     opt.quick ? judged(false, true)
-                               : std::string(l.extractOverFloor <= 2.0 ? "met" : "not met") +
-                                     " (the floor reads no depth)"});
-        targets.add({"new cut " + sizeLabel(large) + " within 2× of floor + depths (restated)", label,
-                     Cell::number(l.extractOverFloorDepths, 3),
-                     judged(l.extractOverFloorDepths <= 2.0, opt.quick)});
+        targets.add({"new cut " + sizeLabel(large) + " within 2× of floor_first_hit", label,
+                     Cell::number(l.extractOverFloor, 3), judged(l.extractOverFloor <= 2.0, opt.quick)});
     }
 
     frames.notes = {
@@ -436,15 +424,9 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
     };
     targets.notes = {"Ratios from the tables above: cast image / Embree shaded; first image isocut / mesh; "
                      "the new cut (clip + rebuild) / extraction after a rebuild, and the warm extraction / "
-                     "floor_first_hit and / (floor + depths). Out of reach: even floor_first_hit (warm) is "
-                     "not 300× faster than "
+                     "floor_first_hit. Out of reach: even floor_first_hit (warm) is not 300× faster than "
                      "the mesh's clip + rebuild, so no extraction can be; the 2× floor target then "
-                     "stands for it.",
-                     "Restated (twenty-first session): floor_first_hit reads each pixel's offset and first "
-                     "intensity and no depth, but a cut is decided by the depths, which any extraction "
-                     "must read; floor + depths adds only that read (each cache line of a row's depths "
-                     "once). Within 2× of it is the target now; the row against the bare floor stays, "
-                     "measured."};
+                     "stands for it."};
     if (opt.quick) targets.notes.push_back("Quick mode: 48³ stand-ins at 64² and 128²; nothing is judged.");
     return {frames, cuts, first, targets};
 }

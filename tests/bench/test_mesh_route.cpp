@@ -24,7 +24,7 @@ TEST(MeshRouteSuite, QuickRunFillsEveryTableAndWritesThePictures)
     EXPECT_EQ(tables[0].rows.size(), 6u);  // three datasets × two sizes
     EXPECT_EQ(tables[1].rows.size(), 6u);
     EXPECT_EQ(tables[2].rows.size(), 3u);
-    EXPECT_EQ(tables[3].rows.size(), 18u);  // six targets a dataset, one restated beside its original
+    EXPECT_EQ(tables[3].rows.size(), 15u);
     for (const Table& t : tables)
         for (const auto& row : t.rows) {
             ASSERT_EQ(row.size(), t.columns.size()) << t.name;
