@@ -11,6 +11,7 @@
 #include "bench/cast_timing.h"
 #include "bench/datasets.h"
 #include "bench/extract_floor.h"
+#include "bench/first_cube_walk.h"
 #include "bench/paper_cuts.h"
 #include "render/cast_buffer.h"
 #include "render/cast_image.h"
@@ -76,6 +77,35 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool b
     state.counters["steps/ray"] = double(stats.traversal.cubesStepped) / double(stats.rays);
     state.counters["tested/ray"] = double(stats.traversal.cubesVisited) / double(stats.rays);
     state.counters["skips/ray"] = double(stats.traversal.nodesSkipped) / double(stats.rays);
+    state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
+}
+
+// The cast image's parts on one thread, flat traversal (bench/first_cube_walk.h):
+// the walk to each ray's first transverse cube, on to the first hit (depth
+// only), and the cast image unshaded and shaded. Differences between
+// neighbours are what each part adds.
+enum class CastPart { FirstCube, FirstHit, Unshaded, Shaded };
+void BM_CastPartsCThead(benchmark::State& state, CastPart part)
+{
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    const BenchDataset& d = cthead();
+    const Camera cam = d.camera(int(state.range(0)));
+    CastOptions o = paperCast("linear", TraversalKind::Flat);
+    if (part == CastPart::Unshaded) {
+        o.shading = false;
+        o.depth = true;
+    }
+    for (auto _ : state) {
+        if (part == CastPart::FirstCube || part == CastPart::FirstHit) {
+            const FloatImage depth = part == CastPart::FirstCube
+                                         ? walkToFirstCube(*d.volume, cam, TraversalKind::Flat)
+                                         : walkToFirstHit(*d.volume, cam, o.finder, TraversalKind::Flat);
+            benchmark::DoNotOptimize(depth.data.data());
+        } else {
+            CastImage img = castImage(*d.volume, cam, o);
+            benchmark::DoNotOptimize(img.colour.rgb.data());
+        }
+    }
     state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
 }
 
@@ -175,6 +205,10 @@ BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone, TraversalKind::Auto, 0, false, t
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_single_thread, TraversalKind::Flat, 1, false, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_single_thread, TraversalKind::Flat, 1, true, true)
 SIZES;
+BENCHMARK_CAPTURE(BM_CastPartsCThead, first_cube, CastPart::FirstCube) SIZES;
+BENCHMARK_CAPTURE(BM_CastPartsCThead, first_hit, CastPart::FirstHit) SIZES;
+BENCHMARK_CAPTURE(BM_CastPartsCThead, unshaded, CastPart::Unshaded) SIZES;
+BENCHMARK_CAPTURE(BM_CastPartsCThead, shaded, CastPart::Shaded) SIZES;
 BENCHMARK_CAPTURE(BM_RayBoundsCThead, skin, false) SIZES;
 BENCHMARK_CAPTURE(BM_RayBoundsCThead, skin_and_bone, true) SIZES;
 #define EXTRACT_SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()

@@ -286,13 +286,42 @@ def rank_memory(results, out):
     save(fig, out, "rank_memory")
 
 
+def cast_parts(results, out):
+    """The cast image in Embree frames, part by part: each part is the difference of neighbouring columns."""
+    rows = read(results, "mesh_route_frame")
+    if not rows or "walk to first hit" not in rows[0]:
+        return
+    labels = [f"{r['dataset']} {r['image']}" for r in rows]
+    emb = [num(r, "Embree shaded") for r in rows]
+    levels = [[num(r, k) / e for k in ("walk to first cube", "walk to first hit", "cast unshaded", "cast image")]
+              for r, e in zip(rows, emb)]
+    parts = (("walk to the first transverse cube (set-up, DDA, its corners)", "C0"),
+             ("on to the first hit (finder, later cubes)", "C1"),
+             ("the cast image's own per-pixel work (cut, shader, pixel)", "C4"),
+             ("shading (normal, Blinn-Phong)", "C2"))
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(rows) + 2.0))
+    left = [0.0] * len(rows)
+    for i, (label, colour) in enumerate(parts):
+        width = [max(0.0, lv[i] - (lv[i - 1] if i else 0.0)) for lv in levels]
+        ax.barh(labels, width, left=left, color=colour, label=label)
+        left = [a + b for a, b in zip(left, width)]
+    ax.axvline(1.0, color="k", linewidth=0.8, label="Embree's shaded frame on the mesh")
+    ax.axvline(1.5, color="C3", linestyle="--", linewidth=1.0, label="issue 15's target (1.5x)")
+    ax.invert_yaxis()
+    ax.set_xlabel("time in Embree shaded frames (medians of interleaved rounds)")
+    ax.grid(True, axis="x", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2)
+    save(fig, out, "cast_parts")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--results", default="bench/results")
     p.add_argument("--out", default="docs/figures")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse, bricks, rank_memory):
+    for fn in (traversal_sparsity, traversal_size, accuracy, effects, scaling, sparse, bricks, rank_memory,
+               cast_parts):
         fn(a.results, a.out)
 
 

@@ -21,28 +21,42 @@ struct FirstCubeFinder {
     }
 };
 
-}  // namespace
-
-FloatImage walkToFirstCube(const RenderVolume& volume, const Camera& camera, TraversalKind traversal)
+// Each pixel's first hit through finder, by depth, and nothing else.
+template <class FinderT>
+FloatImage walk(const RenderVolume& volume, const Camera& camera, TraversalKind traversal,
+                const FinderT& finder)
 {
     const TraversalKind kind = resolveTraversal(volume, traversal, RayHits::First);
     FloatImage depth = FloatImage::depth(camera.width, camera.height);
     const PixelRays source(volume, camera);
     CastStats stats;
-    (void)runRayLoopWith(volume, kind, FirstCubeFinder{}, source, CastControl{}, stats,
-                         [&](auto& tracer, CastTally& tally, auto&& rays) {
-                             rays([&](const LoopRay& r) {
-                                 float t = std::numeric_limits<float>::infinity();
-                                 if (!r.culled())
-                                     tally.counters +=
-                                         tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
-                                             t = float(h.t);
-                                             return false;
-                                         });
-                                 depth.at(r.x, r.y) = t;
-                             });
-                         });
+    (void)runRayLoopWith(
+        volume, kind, finder, source, CastControl{}, stats, [&](auto& tracer, CastTally& tally, auto&& rays) {
+            rays([&](const LoopRay& r) {
+                float t = std::numeric_limits<float>::infinity();
+                if (!r.culled())
+                    tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
+                        if (h.kind == HitKind::Touch) return true;  // as castImage: no show
+                        t = float(h.t);
+                        return false;
+                    });
+                depth.at(r.x, r.y) = t;
+            });
+        });
     return depth;
+}
+
+}  // namespace
+
+FloatImage walkToFirstCube(const RenderVolume& volume, const Camera& camera, TraversalKind traversal)
+{
+    return walk(volume, camera, traversal, FirstCubeFinder{});
+}
+
+FloatImage walkToFirstHit(const RenderVolume& volume, const Camera& camera, const HitFinder& finder,
+                          TraversalKind traversal)
+{
+    return withFinder(finder, [&](const auto& f) { return walk(volume, camera, traversal, f); });
 }
 
 }  // namespace isocut

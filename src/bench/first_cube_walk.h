@@ -6,6 +6,10 @@
 // shading aside, takes at least this long. The mesh-route suite times it
 // beside Embree's frames to show how much of the budget a target such as
 // "cast ≤ 1.5× Embree" leaves for everything but the walk.
+//
+// walkToFirstHit goes on to the first hit a finder reports, with the same
+// rays and writing only its depth: against it, the cast image's own work per
+// pixel (its cut, its shader, its pixel writes) shows.
 #pragma once
 
 #include "image/float_image.h"
@@ -20,5 +24,10 @@ class RenderVolume;
 // none), through traversal (Auto: the cast image's choice, auto_traversal.h).
 FloatImage walkToFirstCube(const RenderVolume& volume, const Camera& camera,
                            TraversalKind traversal = TraversalKind::Auto);
+
+// The depth of each pixel's first hit through finder that is not a touch
+// (the hit a cast image without cuts shows; +inf where none).
+FloatImage walkToFirstHit(const RenderVolume& volume, const Camera& camera, const HitFinder& finder,
+                          TraversalKind traversal = TraversalKind::Auto);
 
 }  // namespace isocut

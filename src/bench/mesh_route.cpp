@@ -169,6 +169,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                       "buffer / Embree shaded",
                       "walk to first cube",
                       "walk / Embree shaded",
+                      "walk to first hit",
+                      "first hit / Embree shaded",
                       "coverage differs",
                       "median Δdepth, voxels",
                       "p99 Δdepth, voxels"};
@@ -219,14 +221,15 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             CastImage shadedImage, flatImage;
             MeshFrame shadedFrame, flatFrame;
             HitBuffer buffer;
-            FloatImage walkDepth;
+            FloatImage walkDepth, hitDepth;
             const auto t =
                 timeSideBySide(repeats, {[&] { shadedImage = castImage(volume, cam, shaded); },
                                          [&] { renderMeshFrame(scene, cam, meshShaded, shadedFrame); },
                                          [&] { flatImage = castImage(volume, cam, flat); },
                                          [&] { renderMeshFrame(scene, cam, meshFlat, flatFrame); },
                                          [&] { buffer = castBuffer(volume, cam, shaded); },
-                                         [&] { walkDepth = walkToFirstCube(volume, cam); }});
+                                         [&] { walkDepth = walkToFirstCube(volume, cam); },
+                                         [&] { hitDepth = walkToFirstHit(volume, cam, shaded.finder); }});
             const FrameAgreement agree = compareDepths(flatImage.depth, flatFrame.depth);
             const double voxel = voxelSize(volume);
             Measured& m = measured[r.label][size];
@@ -236,7 +239,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                         Cell::ms(t[0]), Cell::ms(t[1]), Cell::number(m.castOverShaded, 3), Cell::ms(t[2]),
                         Cell::ms(t[3]), Cell::number(medianRatio(t[2], t[3]), 3), Cell::ms(t[4]),
                         Cell::number(medianRatio(t[4], t[1]), 3), Cell::ms(t[5]),
-                        Cell::number(m.walkOverShaded, 3), Cell::percent(agree.coverageMismatch, 2),
+                        Cell::number(m.walkOverShaded, 3), Cell::ms(t[6]),
+                        Cell::number(medianRatio(t[6], t[1]), 3), Cell::percent(agree.coverageMismatch, 2),
                         Cell::number(agree.medianDepthDiff / voxel, 2),
                         Cell::number(agree.p99DepthDiff / voxel, 2)});
 
@@ -400,7 +404,11 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "cube and that cube's corners read (first_cube_walk.h): no finder, normal or shading. The cast's "
         "first hit lies there or beyond, so no cast image over this traversal is faster; walk / Embree "
         "shaded is how much of a cast-to-Embree target the walk alone spends.",
-        "All six timed columns alternate in one loop (A, B, C, D, E, F, A, ...); each ratio is the median of "
+        "walk to first hit: the same rays on to the first hit the cast's finder reports, writing its "
+        "depth only (first_cube_walk.h); the cast unshaded less this is the cast image's own work per pixel "
+        "(its cut, shader and pixel writes).",
+        "All seven timed columns alternate in one loop (A, B, C, D, E, F, G, A, ...); each ratio is the "
+        "median of "
         "per-round ratios.",
     };
     cuts.notes = {

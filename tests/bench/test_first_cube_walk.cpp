@@ -1,6 +1,7 @@
 // The walk to each ray's first transverse cube (first_cube_walk.h): against a
 // brute-force scan of every transverse cube's box, against the other
-// traversal, and below every finder's first hit.
+// traversal, and below every finder's first hit; and the walk to the first
+// hit against the cast image's depth.
 #include "bench/first_cube_walk.h"
 #include "camera/camera.h"
 #include "render/cast_image.h"
@@ -112,6 +113,33 @@ TEST(FirstCubeWalk, BothTraversalsAgreeAndNoFinderHitsBeforeIt)
             }
         EXPECT_GT(hits, 100) << finder;
     }
+}
+
+// The walk to the first hit is the cast image's depth without the cast's
+// machinery: the same hit, bit for bit, for every finder and both traversals.
+TEST(FirstCubeWalk, TheFirstHitIsTheCastImagesDepth)
+{
+    const RenderVolume volume = generatedVolume("torus:res=48");
+    const Camera cam = obliqueCamera(56);
+    for (const char* finder : {"linear", "exact", "sampled:3"})
+        for (TraversalKind traversal : {TraversalKind::Flat, TraversalKind::Hierarchical}) {
+            CastOptions o;
+            o.finder = HitFinder::parse(finder);
+            o.traversal = traversal;
+            o.shading = false;
+            o.depth = true;
+            const CastImage img = castImage(volume, cam, o);
+            const FloatImage walk = walkToFirstHit(volume, cam, o.finder, traversal);
+            int hits = 0;
+            for (int y = 0; y < cam.height; ++y)
+                for (int x = 0; x < cam.width; ++x) {
+                    const float c = img.depth.at(x, y), w = walk.at(x, y);
+                    hits += std::isfinite(c) ? 1 : 0;
+                    ASSERT_EQ(std::bit_cast<std::uint32_t>(c), std::bit_cast<std::uint32_t>(w))
+                        << finder << " at " << x << "," << y << ": cast " << c << ", walk " << w;
+                }
+            EXPECT_GT(hits, 200) << finder;
+        }
 }
 
 }  // namespace
