@@ -408,8 +408,7 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "depth only (first_cube_walk.h); the cast unshaded less this is the cast image's own work per pixel "
         "(its cut, shader and pixel writes).",
         "All seven timed columns alternate in one loop (A, B, C, D, E, F, G, A, ...); each ratio is the "
-        "median of "
-        "per-round ratios.",
+        "median of per-round ratios.",
     };
     cuts.notes = {
         "The cut: table1's first, a keep plane through the centre that removes the half towards the eye. "

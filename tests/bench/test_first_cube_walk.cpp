@@ -13,6 +13,7 @@
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
