@@ -3,7 +3,10 @@ isocut_module(util DEPS Threads::Threads)
 isocut_module(volume DEPS isocut_util OpenVDB::openvdb TIFF::TIFF ZLIB::ZLIB TBB::tbb hwy::hwy isocut_nifti isocut_gdcm)
 isocut_module(transverse PCH DEPS isocut_volume)
 isocut_module(camera DEPS isocut_util glm::glm)
-isocut_module(intersect DEPS isocut_util OpenVDB::openvdb)
+isocut_module(intersect DEPS isocut_util OpenVDB::openvdb hwy::hwy)
+# The span test's lanes give the scalar finder's bits only if no a*b + c is
+# fused: Highway's AVX2 and AVX-512 targets have FMA.
+set_source_files_properties(intersect/linear_lanes.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 isocut_module(traverse PCH DEPS isocut_transverse)
 isocut_module(scene DEPS isocut_util nlohmann_json::nlohmann_json glm::glm)
 isocut_module(render PCH DEPS isocut_traverse isocut_intersect isocut_camera isocut_shade isocut_image isocut_scene isocut_cut isocut_hitbuffer)
