@@ -51,7 +51,7 @@ const RenderVolume& ctheadSkinAndBone()
 // shaded), what the viewer casts on every change of view. skinAndBone: two
 // surfaces instead of the skin alone.
 void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool buffer = false,
-                   bool skinAndBone = false)
+                   bool skinAndBone = false, bool spanLanes = true)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
@@ -59,7 +59,8 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool b
     const BenchDataset& d = cthead();
     const RenderVolume& volume = skinAndBone ? ctheadSkinAndBone() : *d.volume;
     const Camera cam = d.camera(int(state.range(0)));
-    const CastOptions o = paperCast("linear", t);
+    CastOptions o = paperCast("linear", t);
+    o.spanLanes = spanLanes;
     CastStats stats;
     for (auto _ : state) {
         if (buffer) {
@@ -200,6 +201,15 @@ BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZ
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread, TraversalKind::Flat, 1, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_hierarchical_single_thread, TraversalKind::Hierarchical, 1, true)
+SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_auto, TraversalKind::Auto, 0, true) SIZES;
+// The buffer's spans tested one at a time as they are walked (CastOptions::spanLanes false).
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_auto_one_span, TraversalKind::Auto, 0, true, false, false) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread_one_span, TraversalKind::Flat, 1, true, false,
+                  false)
+SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_hierarchical_single_thread_one_span, TraversalKind::Hierarchical, 1,
+                  true, false, false)
 SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone, TraversalKind::Auto, 0, false, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_single_thread, TraversalKind::Flat, 1, false, true) SIZES;

@@ -7,7 +7,9 @@
 
 #include "intersect/linear_lanes.h"
 
+#include <algorithm>
 #include <cfloat>
+#include <limits>
 
 #ifndef ISOCUT_LINEAR_LANES_ARRAYS
 #define ISOCUT_LINEAR_LANES_ARRAYS
@@ -138,35 +140,31 @@ HWY_EXPORT(TestSpans);
 HWY_EXPORT(TargetName);
 }  // namespace lanes
 
-void LinearSpanBatch::clear()
+void LinearSpanBatch::grow()
 {
-    for (auto& v : c_) v.clear();
+    // Room for the padding test() adds too: sizes stay whole vectors of 8.
+    const std::size_t cap = std::max<std::size_t>(1024, 2 * tIn_.size());
+    for (auto& v : c_) v.resize(cap);
     for (int a = 0; a < 3; ++a) {
-        o_[a].clear();
-        d_[a].clear();
+        o_[a].resize(cap);
+        d_[a].resize(cap);
+        p_[a].resize(cap);
     }
-    tIn_.clear();
-    tOut_.clear();
-}
-
-void LinearSpanBatch::push(const CubeCorners& c, const CubeRay& r)
-{
-    for (int b = 0; b < 8; ++b) c_[b].push_back(c.v[b]);
-    for (int a = 0; a < 3; ++a) {
-        o_[a].push_back(r.origin[a]);
-        d_[a].push_back(r.dir[a]);
-    }
-    tIn_.push_back(r.tIn);
-    tOut_.push_back(r.tOut);
+    tIn_.resize(cap);
+    tOut_.resize(cap);
+    result_.resize(cap);
+    enter_.resize(cap);
+    t_.resize(cap);
 }
 
 void LinearSpanBatch::test(double T, double tolerance)
 {
-    const std::size_t n = size();
-    result_.resize(n);
-    enter_.resize(n);
-    t_.resize(n);
-    for (auto& v : p_) v.resize(n);
+    // Padded to whole vectors of any target (8 doubles at most) with spans
+    // whose tIn is NaN, which no lane counts (the other fields are left as
+    // they are): a short batch, one ray's, runs in lanes too.
+    std::size_t n = n_;
+    for (; n % 8 != 0; ++n) tIn_[n] = std::numeric_limits<double>::quiet_NaN();
+    if (n == 0) return;
     lanes::Arrays k{};
     for (int b = 0; b < 8; ++b) k.c[b] = c_[b].data();
     for (int a = 0; a < 3; ++a) {
@@ -187,6 +185,13 @@ Hit LinearSpanBatch::hit(std::size_t i) const
 {
     return {t_[i], openvdb::math::Vec3d(p_[0][i], p_[1][i], p_[2][i]),
             enter_[i] ? HitKind::Enter : HitKind::Exit};
+}
+
+std::pair<CubeCorners, CubeRay> LinearSpanBatch::span(std::size_t i) const
+{
+    CubeCorners c;
+    for (int b = 0; b < 8; ++b) c.v[b] = c_[b][i];
+    return {c, CubeRay{{o_[0][i], o_[1][i], o_[2][i]}, {d_[0][i], d_[1][i], d_[2][i]}, tIn_[i], tOut_[i]}};
 }
 
 const char* LinearSpanBatch::target()

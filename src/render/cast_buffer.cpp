@@ -21,9 +21,10 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
         volume, kind, o.finder, source, control, cast, [&](auto& tracer, CastTally& tally, auto&& rays) {
             SampleMaker maker(volume, o, setup, tracer.samples());
             HitBufferBuilder::Chunk chunk = builder.chunk();
+            tracer.setLanes(o.spanLanes);
             rays([&](const LoopRay& r) {
                 chunk.beginPixel(r.x, r.y);
-                tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
+                tally.counters += tracer.traceAll(r.index, r.depths, [&](const SurfaceHit& h) {
                     if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
                     chunk.add(maker.make(h, r.world.dir));
                     ++tally.hits;

@@ -68,6 +68,12 @@ struct CastOptions {
     // trace no ray that meets none (render/ray_bounds.h). The hits are the
     // same either way, bit for bit; false is the benchmarks' baseline.
     bool rayBounds = true;
+    // The buffer cast tests each ray's spans with the linear finder in SIMD
+    // lanes, all of them after the walk (RayTracer::traceAll,
+    // intersect/linear_lanes.h; one surface, not a brick). The hits are the
+    // same either way, bit for bit; false tests one span at a time as it is
+    // walked (the reference and the benchmarks' baseline).
+    bool spanLanes = true;
 };
 
 struct CastStats {

@@ -26,7 +26,7 @@ std::vector<ProbeHit> probeRays(const RenderVolume& volume, std::span<const Inde
         [&](auto& tracer, CastTally& tally, auto&& tileRays) {
             tileRays([&](const LoopRay& r) {
                 const std::size_t i = std::size_t(r.x);
-                tally.counters += tracer.trace(r.index, [&](const SurfaceHit& h) {
+                tally.counters += tracer.traceAll(r.index, r.depths, [&](const SurfaceHit& h) {
                     const openvdb::math::Vec3d g = indexGradient(tracer.samples(), options.normals, h);
                     perRay[i].push_back({i, h.t, h.indexPoint(), surfaceNormal(g, r.index.dir), h.surface});
                     ++tally.hits;

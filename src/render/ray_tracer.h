@@ -15,6 +15,7 @@
 #pragma once
 
 #include "intersect/cube_ray.h"
+#include "intersect/linear_lanes.h"
 #include "render/ray_bounds.h"
 #include "render/render_settings.h"
 #include "render/render_volume.h"
@@ -27,6 +28,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace isocut {
@@ -47,6 +49,14 @@ template <class Finder> class RayTracer {
         if constexpr (requires(Finder f) { f.setValueBounds(0.0, 0.0); }) {
             const auto [lo, hi] = volume.valueBounds();
             for (auto& f : finders_) f.setValueBounds(double(lo), double(hi));
+            if constexpr (std::is_same_v<Finder, LinearFinder>) {
+                lanesPossible_ = volume.surfaceCount() == 1 && !brick_ && double(lo) <= double(hi);
+                lanes_ = lanesPossible_;
+                if (lanesPossible_) {
+                    laneT_ = double(volume.surfaces().front().threshold);
+                    laneTolerance_ = EndRange{double(lo), double(hi)}.tolerance(laneT_);
+                }
+            }
         }
     }
 
@@ -70,6 +80,60 @@ template <class Finder> class RayTracer {
     {
         return trace(ray, std::forward<Sink>(sink), depths.near, depths.far);
     }
+
+    // trace() for a sink that takes every hit (it returns true until the
+    // ray's end: the intersection buffer, probes). Where lanesApply(), the
+    // ray is walked first and the spans of its transverse cubes are then
+    // tested together in SIMD lanes (intersect/linear_lanes.h): the same hits,
+    // bit for bit, at less cost per cube. The sink may still stop early.
+    template <class Sink>
+    TraversalCounters traceAll(const IndexRay& ray, const DepthRange& depths, Sink&& sink)
+    {
+        if (!lanes_) return trace(ray, depths, std::forward<Sink>(sink));
+        batch_.clear();
+        cubes_.clear();
+        TraversalCounters n;
+        if (depths.near < depths.far) {
+            auto visit = [&](const CubeSpan& span) {
+                batch_.push(
+                    samples_.corners(span.cube),
+                    CubeRay{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]),
+                            ray.dir, span.tIn, span.tOut});
+                cubes_.push_back(span.cube);
+                return true;
+            };
+            n = flat_ ? flat_->traverse(ray, visit, depths.near, depths.far)
+                      : hierarchical_->traverse(ray, visit, depths.near, depths.far);
+        }
+        batch_.test(laneT_, laneTolerance_);
+        for (std::size_t i = 0; i < batch_.size(); ++i) {
+            switch (batch_.result(i)) {
+            case LinearSpanBatch::Result::None:
+                break;
+            case LinearSpanBatch::Result::Hit: {
+                const Hit h = batch_.hit(i);
+                if (!sink(SurfaceHit{h.t, 0, h.kind, cubes_[i], h.point})) return n;
+                break;
+            }
+            case LinearSpanBatch::Result::Fallback: {
+                // The finder on this span alone: its carry changes no bit.
+                const auto [corners, cr] = batch_.span(i);
+                Finder& f = finders_[0];
+                f.beginRay();
+                for (const Hit& h : f.find(corners, cr, laneT_))
+                    if (!sink(SurfaceHit{h.t, 0, h.kind, cubes_[i], h.point})) return n;
+                break;
+            }
+            }
+        }
+        return n;
+    }
+
+    // Whether traceAll() tests in lanes: the linear finder, one surface,
+    // the volume's value bounds known (the lanes read ends against them),
+    // not a brick (whose ghost cubes trace() walks), and setLanes(true).
+    bool lanesApply() const { return lanes_; }
+    void setLanes(bool on) { lanes_ = on && lanesPossible_; }
 
   private:
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
@@ -146,6 +210,12 @@ template <class Finder> class RayTracer {
     std::optional<HierarchicalDda> hierarchical_;
     std::vector<Finder> finders_;
     std::vector<SurfaceHit> hits_;
+    // traceAll's lanes: whether they apply, the threshold and the finder's
+    // first tolerance, and the ray's spans and their cubes.
+    bool lanesPossible_ = false, lanes_ = false;
+    double laneT_ = 0.0, laneTolerance_ = 0.0;
+    LinearSpanBatch batch_;
+    std::vector<std::array<int, 3>> cubes_;
 };
 
 }  // namespace isocut

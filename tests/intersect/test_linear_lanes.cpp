@@ -79,7 +79,7 @@ TEST(LinearLanes, RandomCubesGiveTheFindersHits)
         spans.push_back(s);
     }
     const std::size_t fallbacks = expectSameHits(spans, 0.5, 0.0, 1.0);
-    // Only the last partial vector and ends within 64 ulps of T.
+    // Only ends within 64 ulps of T.
     EXPECT_LT(fallbacks, 20u);
 }
 
@@ -147,15 +147,28 @@ TEST(LinearLanes, FarOriginsEmptyReversedAndNonFiniteSpans)
     expectSameHits(spans, 0.0, -1.0, 1.0);
 }
 
-TEST(LinearLanes, SpansPastTheLastWholeVectorAreTheFinders)
+// A batch shorter than a vector (one ray's few spans) runs in lanes too: its
+// padding is tested and dropped, and its spans keep their results.
+TEST(LinearLanes, ABatchShorterThanAVectorIsTestedInLanes)
 {
     LinearSpanBatch batch;
     CubeCorners c{};
-    for (int b = 0; b < 8; ++b) c.v[b] = b & 1 ? 1.0f : 0.0f;
-    const CubeRay r{{0.0, 0.5, 0.5}, {1.0, 0.0, 0.0}, 0.0, 1.0};
-    batch.push(c, r);  // one span: no whole vector on any target
-    batch.test(0.5, EndRange{0.0, 1.0}.tolerance(0.5));
-    EXPECT_EQ(batch.result(0), LinearSpanBatch::Result::Fallback) << LinearSpanBatch::target();
+    for (int b = 0; b < 8; ++b) c.v[b] = b & 1 ? 1.0f : 0.0f;             // F = x
+    batch.push(c, CubeRay{{0.0, 0.5, 0.5}, {1.0, 0.0, 0.0}, 0.0, 1.0});   // crosses x = 0.25 entering
+    batch.push(c, CubeRay{{0.0, 0.5, 0.5}, {0.0, 1.0, 0.0}, 0.0, 0.5});   // along x = 0: outside
+    batch.push(c, CubeRay{{1.0, 0.2, 0.5}, {-1.0, 0.0, 0.0}, 0.0, 1.0});  // crosses leaving
+    batch.test(0.25, EndRange{0.0, 1.0}.tolerance(0.25));
+    ASSERT_EQ(batch.size(), 3u) << LinearSpanBatch::target();
+    EXPECT_EQ(batch.result(0), LinearSpanBatch::Result::Hit);
+    EXPECT_EQ(batch.hit(0).kind, HitKind::Enter);
+    EXPECT_DOUBLE_EQ(batch.hit(0).t, 0.25);
+    EXPECT_EQ(batch.result(1), LinearSpanBatch::Result::None);
+    EXPECT_EQ(batch.result(2), LinearSpanBatch::Result::Hit);
+    EXPECT_EQ(batch.hit(2).kind, HitKind::Exit);
+    EXPECT_DOUBLE_EQ(batch.hit(2).t, 0.75);
+    // Pushed again after the test, the batch goes on from its own spans.
+    batch.push(c, CubeRay{{0.0, 0.5, 0.5}, {1.0, 0.0, 0.0}, 0.0, 1.0});
+    EXPECT_EQ(batch.size(), 4u);
 }
 
 }  // namespace

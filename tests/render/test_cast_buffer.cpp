@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <functional>
 #include <random>
 #include <vector>
@@ -238,4 +239,73 @@ TEST(CastBuffer, CTheadExtractionEqualsDirectCast)
                        std::string("CThead ") + finder);
         }
     }
+}
+
+namespace {
+
+// Every channel of two buffers, bit for bit.
+void expectSameBuffers(const HitBuffer& a, const HitBuffer& b, const std::string& what)
+{
+    ASSERT_EQ(a.hitCount(), b.hitCount()) << what;
+    const auto same = [&](auto x, auto y, const char* channel) {
+        ASSERT_EQ(x.size(), y.size()) << what << " " << channel;
+        EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin(),
+                               [](auto p, auto q) { return std::memcmp(&p, &q, sizeof p) == 0; }))
+            << what << " " << channel;
+    };
+    same(a.offsets(), b.offsets(), "offsets");
+    same(a.depth(), b.depth(), "depth");
+    same(a.intensity(), b.intensity(), "intensity");
+    same(a.normal(), b.normal(), "normal");
+    same(a.surfaceKind(), b.surfaceKind(), "surface and crossing");
+}
+
+}  // namespace
+
+// The span tests in lanes (CastOptions::spanLanes, intersect/linear_lanes.h)
+// against one span at a time, as each is walked: the same buffer, every
+// channel, both traversals, with and without stored normals; several
+// surfaces take the one-span path either way.
+TEST(CastBuffer, SpanLanesGiveTheBufferOfOneSpanAtATime)
+{
+    struct Case {
+        const char* spec;
+        int surfaces;
+    };
+    for (const Case& c : {Case{"noise:res=40,seed=9", 1}, Case{"torus:res=48", 1}, Case{"sphere:res=33", 1},
+                          Case{"noise:res=32,seed=2", 2}}) {
+        const double T = parseGeneratorSpec(c.spec).threshold;
+        std::vector<float> Ts{float(T)};
+        if (c.surfaces == 2) Ts.push_back(float(T) + 0.1f);
+        const auto vol = generated(c.spec, Ts);
+        const Camera cam = view(72, 64, {1.9, -2.7, 1.3});
+        for (TraversalKind t : {TraversalKind::Flat, TraversalKind::Hierarchical})
+            for (bool relight : {false, true}) {
+                CastOptions lanes;
+                lanes.finder = HitFinder::parse("linear");
+                lanes.traversal = t;
+                lanes.relight = relight;
+                CastOptions single = lanes;
+                single.spanLanes = false;
+                const HitBuffer a = castBuffer(*vol, cam, lanes), b = castBuffer(*vol, cam, single);
+                EXPECT_GT(a.hitCount(), 500u) << c.spec;
+                expectSameBuffers(a, b, std::string(c.spec) + (relight ? " relit" : ""));
+            }
+    }
+}
+
+TEST(CastBuffer, SpanLanesOnCThead)
+{
+    ISOCUT_REQUIRE_SHARED_VOLUMES(vols);
+    VolumeRequest req;
+    req.path = vols / "CThead" / "CThead";
+    const auto vol = std::make_shared<RenderVolume>(openVolume(req), std::vector<float>{600.f});
+    const Camera cam = view(160, 160, {128, -300, 113}, {128, 128, 113}, {0, 0, -1});
+    CastOptions lanes;
+    lanes.finder = HitFinder::parse("linear");
+    CastOptions single = lanes;
+    single.spanLanes = false;
+    const HitBuffer a = castBuffer(*vol, cam, lanes);
+    EXPECT_GT(a.hitCount(), 20000u);
+    expectSameBuffers(a, castBuffer(*vol, cam, single), "CThead skin");
 }

@@ -605,6 +605,27 @@ struct RayChecker::Impl {
         return checkBruteParity(hitsA, r);
     }
 
+    // Property 8: traceAll's span tests in lanes give trace()'s hits (hitsA,
+    // the flat tracer's), bit for bit, on either traversal.
+    std::vector<SurfaceHit> laneGot;
+    std::string checkLanes(RayTracer<LinearFinder>& tracer, const HardRay& r)
+    {
+        laneGot.clear();
+        (void)tracer.traceAll(r.ray, DepthRange{r.tMin, r.tMax}, [&](const SurfaceHit& h) {
+            laneGot.push_back(h);
+            return true;
+        });
+        if (laneGot.size() != hitsA.size())
+            return "linear in lanes: " + std::to_string(laneGot.size()) + " hits, trace " +
+                   std::to_string(hitsA.size());
+        for (std::size_t i = 0; i < hitsA.size(); ++i)
+            if (!sameHit(laneGot[i], hitsA[i]))
+                return "linear in lanes: hit " + std::to_string(i) + " " + describeHit(laneGot[i]) +
+                       ", trace " + describeHit(hitsA[i]);
+        stats.laneHits += hitsA.size();
+        return "";
+    }
+
     std::string check(const HardRay& r)
     {
         ++stats.rays;
@@ -614,6 +635,10 @@ struct RayChecker::Impl {
             return fail(e, r);
         if (std::string e = traceBoth(linearFlat, linearHier, r, "linear", false, 1); !e.empty())
             return fail(e, r);
+        if (linearFlat.lanesApply()) {
+            if (std::string e = checkLanes(linearFlat, r); !e.empty()) return fail(e, r);
+            if (std::string e = checkLanes(linearHier, r); !e.empty()) return fail(e, r);
+        }
         if (std::string e = traceBoth(sampledFlat, sampledHier, r, "sampled:4", false, 2); !e.empty())
             return fail(e, r);
         return "";

@@ -36,6 +36,9 @@
 //     them. Pairs within 1e-11 (the rounding of the points) are counted, not
 //     failed, and cubes whose corners differ from T by more than 12 orders of
 //     magnitude (beyond double's resolution) are exempt.
+//  8. Lanes (linear finder, one surface): RayTracer::traceAll, which tests a
+//     ray's spans together in SIMD lanes (as the buffer cast and probes run
+//     it), gives trace()'s hits bit for bit, both traversals.
 //
 // A failure returns a description followed by the replay text (replay.h).
 #pragma once
@@ -63,6 +66,7 @@ struct PropertyStats {
     std::uint64_t bruteSamples = 0;     // clear long-double samples property 6 compared
     std::uint64_t touchPairs = 0;       // Exit and Enter at one t (touches from inside)
     std::uint64_t ulpPairs = 0;         // crossing pairs within 1e-11 cube units (rounding)
+    std::uint64_t laneHits = 0;         // linear hits property 8 compared (lanes against trace)
     std::uint64_t kinds[int(RayKind::Count)] = {};
 };
 

@@ -23,13 +23,13 @@ std::string summary(const RayChecker& c)
     std::snprintf(buf, sizeof buf,
                   "%-22s %8llu rays, %9llu cubes, hits exact/linear/sampled %llu/%llu/%llu, %llu touches, "
                   "%llu reference pairs, %llu parity rays, %llu end attributions, %llu brute samples, "
-                  "%llu touch pairs at one t, %llu a few ulps apart",
+                  "%llu touch pairs at one t, %llu a few ulps apart, %llu linear hits in lanes",
                   c.field().name.c_str(), (unsigned long long)s.rays, (unsigned long long)s.cubes,
                   (unsigned long long)s.hits[0], (unsigned long long)s.hits[1], (unsigned long long)s.hits[2],
                   (unsigned long long)s.touches, (unsigned long long)s.referencePairs,
                   (unsigned long long)s.parityRays, (unsigned long long)s.endAttributions,
                   (unsigned long long)s.bruteSamples, (unsigned long long)s.touchPairs,
-                  (unsigned long long)s.ulpPairs);
+                  (unsigned long long)s.ulpPairs, (unsigned long long)s.laneHits);
     return buf;
 }
 
@@ -67,6 +67,8 @@ TEST_P(HardFieldRays, EveryPropertyOnEveryRay)
     for (int k = 0; k < int(RayKind::Count); ++k) EXPECT_GT(s.kinds[k], 0u) << rayKindName(RayKind(k));
     EXPECT_GT(s.hits[0], 0u);
     EXPECT_GT(s.referencePairs, 0u);
+    // The lanes' batches ran and met surfaces, on every field of one surface.
+    EXPECT_EQ(s.laneHits > 0, f.thresholds.size() == 1) << f.thresholds.size() << " surfaces";
     EXPECT_EQ(s.parityRays > 0, f.closed()) << "closed: " << f.closed();
     if (f.name.find("closed") != std::string::npos) {
         EXPECT_TRUE(f.closed());
