@@ -605,7 +605,7 @@ struct RayChecker::Impl {
         return checkBruteParity(hitsA, r);
     }
 
-    // Property 8: traceAll's span tests in lanes give trace()'s hits (hitsA,
+    // Property 10: traceAll's span tests in lanes give trace()'s hits (hitsA,
     // the flat tracer's), bit for bit, on either traversal.
     std::vector<SurfaceHit> laneGot;
     std::string checkLanes(RayTracer<LinearFinder>& tracer, const HardRay& r)

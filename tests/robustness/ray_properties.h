@@ -36,7 +36,8 @@
 //     them. Pairs within 1e-11 (the rounding of the points) are counted, not
 //     failed, and cubes whose corners differ from T by more than 12 orders of
 //     magnitude (beyond double's resolution) are exempt.
-//  8. Lanes (linear finder, one surface): RayTracer::traceAll, which tests a
+// 10. Lanes (linear finder, one surface; docs/TESTING.md numbers the view
+//     properties 8 and 9): RayTracer::traceAll, which tests a
 //     ray's spans together in SIMD lanes (as the buffer cast and probes run
 //     it), gives trace()'s hits bit for bit, both traversals.
 //
@@ -66,7 +67,7 @@ struct PropertyStats {
     std::uint64_t bruteSamples = 0;     // clear long-double samples property 6 compared
     std::uint64_t touchPairs = 0;       // Exit and Enter at one t (touches from inside)
     std::uint64_t ulpPairs = 0;         // crossing pairs within 1e-11 cube units (rounding)
-    std::uint64_t laneHits = 0;         // linear hits property 8 compared (lanes against trace)
+    std::uint64_t laneHits = 0;         // linear hits property 10 compared (lanes against trace)
     std::uint64_t kinds[int(RayKind::Count)] = {};
 };
 
