@@ -110,7 +110,6 @@ std::string sizeLabel(int size)
 // What the targets table judges, per dataset and image size.
 struct Measured {
     double castOverShaded = 0;         // cast image / Embree shaded frame
-    double walkOverShaded = 0;         // walk to the first transverse cube / Embree shaded frame
     double rebuildOverExtract = 0;     // (clip + rebuild) / extraction
     double rebuildOverFloor = 0;       // (clip + rebuild) / floor_first_hit: the most any extraction reaches
     double extractOverFloor = 0;       // extraction / floor_first_hit
@@ -221,25 +220,23 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
             CastImage shadedImage, flatImage;
             MeshFrame shadedFrame, flatFrame;
             HitBuffer buffer;
-            FloatImage walkDepth, hitDepth;
             const auto t =
                 timeSideBySide(repeats, {[&] { shadedImage = castImage(volume, cam, shaded); },
                                          [&] { renderMeshFrame(scene, cam, meshShaded, shadedFrame); },
                                          [&] { flatImage = castImage(volume, cam, flat); },
                                          [&] { renderMeshFrame(scene, cam, meshFlat, flatFrame); },
                                          [&] { buffer = castBuffer(volume, cam, shaded); },
-                                         [&] { walkDepth = walkToFirstCube(volume, cam); },
-                                         [&] { hitDepth = walkToFirstHit(volume, cam, shaded.finder); }});
+                                         [&] { (void)walkToFirstCube(volume, cam); },
+                                         [&] { (void)walkToFirstHit(volume, cam, shaded.finder); }});
             const FrameAgreement agree = compareDepths(flatImage.depth, flatFrame.depth);
             const double voxel = voxelSize(volume);
             Measured& m = measured[r.label][size];
             m.castOverShaded = medianRatio(t[0], t[1]);
-            m.walkOverShaded = medianRatio(t[5], t[1]);
             frames.add({r.label, sizeLabel(size), Cell::integer((long long)mesh.triangles.size()),
                         Cell::ms(t[0]), Cell::ms(t[1]), Cell::number(m.castOverShaded, 3), Cell::ms(t[2]),
                         Cell::ms(t[3]), Cell::number(medianRatio(t[2], t[3]), 3), Cell::ms(t[4]),
                         Cell::number(medianRatio(t[4], t[1]), 3), Cell::ms(t[5]),
-                        Cell::number(m.walkOverShaded, 3), Cell::ms(t[6]),
+                        Cell::number(medianRatio(t[5], t[1]), 3), Cell::ms(t[6]),
                         Cell::number(medianRatio(t[6], t[1]), 3), Cell::percent(agree.coverageMismatch, 2),
                         Cell::number(agree.medianDepthDiff / voxel, 2),
                         Cell::number(agree.p99DepthDiff / voxel, 2)});

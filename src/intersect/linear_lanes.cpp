@@ -121,7 +121,9 @@ void TestSpans(const Arrays& k, double T, double tolerance)
             k.enter[i + j] = (enterBits[j / 8] & bit) ? 1 : 0;
         }
     }
-    for (; i < k.n; ++i) k.result[i] = 2;  // the last partial vector: the caller's scalar finder
+    // test() pads to whole vectors of 8, which every target's width divides;
+    // a wider one would leave a partial vector here, for the caller's finder.
+    for (; i < k.n; ++i) k.result[i] = 2;
 }
 
 const char* TargetName()
