@@ -51,7 +51,7 @@ const RenderVolume& ctheadSkinAndBone()
 // shaded), what the viewer casts on every change of view. skinAndBone: two
 // surfaces instead of the skin alone.
 void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool buffer = false,
-                   bool skinAndBone = false, bool spanLanes = true)
+                   bool skinAndBone = false, bool spanLanes = true, bool packets = true)
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
@@ -61,6 +61,7 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool b
     const Camera cam = d.camera(int(state.range(0)));
     CastOptions o = paperCast("linear", t);
     o.spanLanes = spanLanes;
+    o.packets = packets;
     CastStats stats;
     for (auto _ : state) {
         if (buffer) {
@@ -105,6 +106,9 @@ void BM_CastPartsCThead(benchmark::State& state, CastPart part)
         } else {
             CastImage img = castImage(*d.volume, cam, o);
             benchmark::DoNotOptimize(img.colour.rgb.data());
+            const double rays = double(img.stats.rays);
+            state.counters["visited/ray"] = double(img.stats.traversal.cubesVisited) / rays;
+            state.counters["stepped/ray"] = double(img.stats.traversal.cubesStepped) / rays;
         }
     }
     state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
@@ -198,6 +202,11 @@ BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
+// One ray at a time instead of 4x4 packets (CastOptions::packets false).
+BENCHMARK_CAPTURE(BM_CastCThead, flat_one_by_one, TraversalKind::Flat, 0, false, false, true, false) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread_one_by_one, TraversalKind::Flat, 1, false, false, true,
+                  false)
+SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical_single_thread, TraversalKind::Hierarchical, 1) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread, TraversalKind::Flat, 1, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_hierarchical_single_thread, TraversalKind::Hierarchical, 1, true)

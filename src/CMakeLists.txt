@@ -7,7 +7,12 @@ isocut_module(intersect DEPS isocut_util OpenVDB::openvdb hwy::hwy)
 # The span test's lanes give the scalar finder's bits only if no a*b + c is
 # fused: Highway's AVX2 and AVX-512 targets have FMA.
 set_source_files_properties(intersect/linear_lanes.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-isocut_module(traverse PCH DEPS isocut_transverse)
+isocut_module(traverse PCH DEPS isocut_transverse hwy::hwy)
+# The packet sweep's spans are the single-ray DDA's bits only if no a*b + c
+# is fused (as the span lanes above); Highway's re-inclusion per target
+# wants no precompiled header before it.
+set_source_files_properties(traverse/packet_sweep.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+                            SKIP_PRECOMPILE_HEADERS ON)
 isocut_module(scene DEPS isocut_util nlohmann_json::nlohmann_json glm::glm)
 isocut_module(render PCH DEPS isocut_traverse isocut_intersect isocut_camera isocut_shade isocut_image isocut_scene isocut_cut isocut_hitbuffer)
 isocut_module(shade DEPS isocut_util glm::glm)

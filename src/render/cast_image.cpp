@@ -4,6 +4,10 @@
 #include "render/hit_samples.h"
 #include "render/ray_loop.h"
 
+#include <algorithm>
+#include <array>
+#include <vector>
+
 namespace isocut {
 
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested, RayHits wanted)
@@ -33,59 +37,124 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     // cap needs a solid around the ray, known only from its crossings).
     const CutShader::Pixel none = shader.shade({}, view.ray(0, 0), 0, 0);
     const PixelRays source(volume, camera, o.rayBounds);
+    // One pixel's ray: its cut, the hits it keeps, and when it wants no more.
+    struct PixelCast {
+        RayCut cut;
+        CutShader::Trace trace{};
+        std::vector<HitSample> samples;
+        std::uint32_t count = 0;
+        std::uint64_t crossed = 0;
+        bool found = false;
+        glm::dvec3 dir{0.0};
+
+        void begin(const RayCut& c, CutShader::Trace t, const glm::dvec3& worldDir)
+        {
+            cut = c;
+            trace = t;
+            dir = worldDir;
+            samples.clear();
+            count = 0;
+            crossed = 0;
+            found = false;
+        }
+        // The tracer's sink: whether the ray should go on.
+        bool take(const SurfaceHit& h, SampleMaker& maker, bool hitCount, std::uint64_t everySurface)
+        {
+            if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
+            ++count;
+            const float t = float(h.t);
+            const bool visible = cut.visible(t, h.surface);
+            if (trace == CutShader::Trace::FirstKept) {
+                if (!found && visible) {
+                    samples.push_back(maker.make(h, dir));
+                    found = true;
+                }
+                // Past the last depth any cut keeps, nothing more can show.
+                return hitCount || (!found && !(t > cut.end()));
+            }
+            if (trace == CutShader::Trace::All) {
+                samples.push_back(visible ? maker.make(h, dir) : SampleMaker::bare(h));
+                return true;
+            }
+            // Opaque: only the first kept hit can show (a cap before it
+            // is drawn from crossings); later ones are crossings too.
+            samples.push_back(visible && !found ? maker.make(h, dir) : SampleMaker::bare(h));
+            found = found || visible;
+            crossed |= std::uint64_t(1) << h.surface;
+            return hitCount || !((found || t > cut.end()) && crossed == everySurface);
+        }
+    };
+    const auto write = [&](int x, int y, const CutShader::Pixel& px, std::uint32_t count) {
+        std::uint8_t* p = img.colour.pixel(x, y);
+        p[0] = px.colour.r;
+        p[1] = px.colour.g;
+        p[2] = px.colour.b;
+        if (o.depth) img.depth.at(x, y) = px.depth;
+        if (o.hitCount) img.hitCount.at(x, y) = float(count);
+    };
+
     const bool done = runRayLoop(
         volume, kind, o.finder, source, control, img.stats, [&](auto& tracer, CastTally& tally, auto&& rays) {
             SampleMaker maker(volume, o, setup, tracer.samples());
-            std::vector<HitSample> samples;
-            rays([&](const LoopRay& r) {
-                if (r.culled()) {  // no hit: no cut, trace or shading to compute
-                    std::uint8_t* p = img.colour.pixel(r.x, r.y);
-                    p[0] = none.colour.r;
-                    p[1] = none.colour.g;
-                    p[2] = none.colour.b;
-                    if (o.depth) img.depth.at(r.x, r.y) = none.depth;
-                    if (o.hitCount) img.hitCount.at(r.x, r.y) = 0.0f;
-                    return;
-                }
-                const RayCut cut = view.ray(r.x, r.y);
-                const CutShader::Trace trace = shader.traceFor(cut);
-                samples.clear();
-                std::uint32_t count = 0;
-                std::uint64_t crossed = 0;
-                bool found = false;
-                tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
-                    if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
-                    ++count;
-                    const float t = float(h.t);
-                    const bool visible = cut.visible(t, h.surface);
-                    if (trace == CutShader::Trace::FirstKept) {
-                        if (!found && visible) {
-                            samples.push_back(maker.make(h, r.world.dir));
-                            found = true;
-                        }
-                        // Past the last depth any cut keeps, nothing more can show.
-                        return o.hitCount || (!found && !(t > cut.end()));
+            tracer.setPackets(o.packets);
+            const auto finish = [&](const LoopRay& r, const PixelCast& pc) {
+                write(r.x, r.y, shader.shade(pc.samples, pc.cut, r.x, r.y), pc.count);
+                tally.hits += o.hitCount ? pc.count : pc.samples.size();
+            };
+            if (!tracer.packetsApply()) {
+                PixelCast pc;
+                rays([&](const LoopRay& r) {
+                    if (r.culled()) {  // no hit: no cut, trace or shading to compute
+                        write(r.x, r.y, none, 0);
+                        return;
                     }
-                    if (trace == CutShader::Trace::All) {
-                        samples.push_back(visible ? maker.make(h, r.world.dir) : SampleMaker::bare(h));
-                        return true;
-                    }
-                    // Opaque: only the first kept hit can show (a cap before it
-                    // is drawn from crossings); later ones are crossings too.
-                    samples.push_back(visible && !found ? maker.make(h, r.world.dir) : SampleMaker::bare(h));
-                    found = found || visible;
-                    crossed |= std::uint64_t(1) << h.surface;
-                    return o.hitCount || !((found || t > cut.end()) && crossed == everySurface);
+                    const RayCut cut = view.ray(r.x, r.y);
+                    pc.begin(cut, shader.traceFor(cut), r.world.dir);
+                    tally.counters += tracer.trace(r.index, r.depths, [&](const SurfaceHit& h) {
+                        return pc.take(h, maker, o.hitCount, everySurface);
+                    });
+                    finish(r, pc);
                 });
-                const CutShader::Pixel px = shader.shade(samples, cut, r.x, r.y);
-                std::uint8_t* p = img.colour.pixel(r.x, r.y);
-                p[0] = px.colour.r;
-                p[1] = px.colour.g;
-                p[2] = px.colour.b;
-                if (o.depth) img.depth.at(r.x, r.y) = px.depth;
-                if (o.hitCount) img.hitCount.at(r.x, r.y) = float(count);
-                tally.hits += o.hitCount ? count : samples.size();
-            });
+            } else {
+                // The tile's rays, then its 4x4 blocks as packets (rays come
+                // rows then columns).
+                thread_local std::vector<LoopRay> tile;
+                tile.clear();
+                rays([&](const LoopRay& r) { tile.push_back(r); });
+                if (tile.empty()) return;
+                int tw = 0;
+                while (tw < int(tile.size()) && tile[std::size_t(tw)].y == tile.front().y) ++tw;
+                const int th = int(tile.size()) / tw;
+                constexpr int kBlock = 4, kLanes = kBlock * kBlock;
+                std::array<PixelCast, kLanes> pcs;
+                std::array<IndexRay, kLanes> index;
+                std::array<DepthRange, kLanes> depths;
+                std::array<const LoopRay*, kLanes> lane;
+                for (int by = 0; by < th; by += kBlock)
+                    for (int bx = 0; bx < tw; bx += kBlock) {
+                        int n = 0;
+                        for (int y = by; y < std::min(by + kBlock, th); ++y)
+                            for (int x = bx; x < std::min(bx + kBlock, tw); ++x) {
+                                const LoopRay& r = tile[std::size_t(y * tw + x)];
+                                if (r.culled()) {
+                                    write(r.x, r.y, none, 0);
+                                    continue;
+                                }
+                                const RayCut cut = view.ray(r.x, r.y);
+                                pcs[std::size_t(n)].begin(cut, shader.traceFor(cut), r.world.dir);
+                                index[std::size_t(n)] = r.index;
+                                depths[std::size_t(n)] = r.depths;
+                                lane[std::size_t(n)] = &r;
+                                ++n;
+                            }
+                        if (n == 0) continue;
+                        tally.counters += tracer.tracePacket(
+                            index.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
+                                return pcs[std::size_t(i)].take(h, maker, o.hitCount, everySurface);
+                            });
+                        for (int i = 0; i < n; ++i) finish(*lane[std::size_t(i)], pcs[std::size_t(i)]);
+                    }
+            }
             tally.normals += maker.normals;
             tally.textureLookups += maker.textureLookups;
         });

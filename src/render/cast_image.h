@@ -74,6 +74,11 @@ struct CastOptions {
     // same either way, bit for bit; false tests one span at a time as it is
     // walked (the reference and the benchmarks' baseline).
     bool spanLanes = true;
+    // The cast image traces 4x4 pixels' rays as a packet through the flat
+    // traversal's bits (RayTracer::tracePacket, traverse/packet_sweep.h;
+    // the linear finder, one surface, not a brick), their spans tested in
+    // lanes. The same image, bit for bit; false traces one ray at a time.
+    bool packets = true;
 };
 
 struct CastStats {

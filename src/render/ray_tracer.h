@@ -22,6 +22,7 @@
 #include "render/surface_hit.h"
 #include "traverse/flat_dda.h"
 #include "traverse/hierarchical_dda.h"
+#include "traverse/packet_sweep.h"
 
 #include <algorithm>
 #include <bit>
@@ -44,6 +45,7 @@ template <class Finder> class RayTracer {
             hierarchical_.emplace(volume.hierarchical());
         else
             flat_.emplace(volume.flatTraversal());
+        if (flat_) packet_.emplace(flat_->bits(), flat_->box(), flat_->domain());
         if (volume.surfaceCount() > 1 && !volume.masksFollowCorners())
             for (const auto& s : volume.surfaces()) masks_.emplace_back(s.mask->tree());
         if constexpr (requires(Finder f) { f.setValueBounds(0.0, 0.0); }) {
@@ -129,6 +131,43 @@ template <class Finder> class RayTracer {
         return n;
     }
 
+    // trace() for the rays of a packet, a few neighbouring pixels (n <=
+    // PacketSweep::kMaxLanes), each ray with its depths; sink(i, hit) takes
+    // ray i's hits in its order and returns false when it wants no more.
+    // Where packetsApply(), the rays sweep the flat traversal's bits together
+    // (traverse/packet_sweep.h), a cube's corners are read once for the
+    // packet and its spans are tested in lanes (linear_lanes.h): each ray's
+    // hits are trace()'s, bit for bit. Otherwise, or for a ray the sweep does
+    // not take, trace() one ray at a time.
+    template <class Sink>
+    TraversalCounters tracePacket(const IndexRay* rays, const DepthRange* depths, int n, Sink&& sink)
+    {
+        TraversalCounters counters;
+        PacketSweep::LaneMask single = n >= 32 ? ~0u : (1u << n) - 1;
+        if (packetsApply()) {
+            double tMin[PacketSweep::kMaxLanes], tMax[PacketSweep::kMaxLanes];
+            for (int i = 0; i < n; ++i) {
+                tMin[i] = depths[i].near;
+                tMax[i] = depths[i].far;
+            }
+            const std::uint64_t tested = packet_->cubesTested(), visited = packet_->cubesVisited();
+            single = packet_->sweep(rays, tMin, tMax, n, [&](const LaneSpan* spans, int count) {
+                return testSlab(rays, spans, count, sink);
+            });
+            counters.cubesStepped += packet_->cubesTested() - tested;
+            counters.cubesVisited += packet_->cubesVisited() - visited;
+            counters.packetRays += std::uint64_t(std::popcount(~single & ((n >= 32 ? ~0u : (1u << n) - 1))));
+        }
+        for (int i = 0; i < n; ++i)
+            if ((single >> i) & 1u)
+                counters += trace(rays[i], depths[i], [&](const SurfaceHit& h) { return sink(i, h); });
+        return counters;
+    }
+
+    // Whether tracePacket() sweeps: where lanesApply(), with the flat traversal.
+    bool packetsApply() const { return lanes_ && packets_ && packet_.has_value(); }
+    void setPackets(bool on) { packets_ = on; }
+
     // Whether traceAll() tests in lanes: the linear finder, one surface,
     // the volume's value bounds known (the lanes read ends against them),
     // not a brick (whose ghost cubes trace() walks), and setLanes(true).
@@ -136,6 +175,72 @@ template <class Finder> class RayTracer {
     void setLanes(bool on) { lanes_ = on && lanesPossible_; }
 
   private:
+    // One slab of a packet's sweep: every visit's span tested in lanes, then
+    // each ray's hits handed to its sink in its order. Returns the rays that
+    // want no more.
+    template <class Sink>
+    PacketSweep::LaneMask testSlab(const IndexRay* rays, const LaneSpan* spans, int count, Sink& sink)
+    {
+        batch_.clear();
+        CubeCorners corners;
+        for (int k = 0; k < count; ++k) {
+            const CubeSpan& s = spans[k].span;
+            const std::array<int, 3>& prev = spans[k > 0 ? k - 1 : 0].span.cube;
+            if (k == 0 || s.cube[0] != prev[0] || s.cube[1] != prev[1] || s.cube[2] != prev[2])
+                corners = samples_.corners(s.cube);
+            const IndexRay& ray = rays[spans[k].lane];
+            batch_.push(corners, CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]),
+                                         ray.dir, s.tIn, s.tOut});
+        }
+        batch_.test(laneT_, laneTolerance_);
+        // Each ray's visits in its order: grouped by lane (counted), then
+        // by tIn within a lane (a ray's visits of one slab are few and never
+        // share a tIn).
+        std::array<int, PacketSweep::kMaxLanes + 1> start{};
+        for (int k = 0; k < count; ++k) ++start[std::size_t(spans[k].lane) + 1];
+        for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+        order_.resize(std::size_t(count));
+        std::array<int, PacketSweep::kMaxLanes> fill;
+        std::copy_n(start.begin(), fill.size(), fill.begin());
+        for (int k = 0; k < count; ++k) {
+            const std::size_t lane = std::size_t(spans[k].lane);
+            int at = fill[lane]++;
+            // Insertion into the lane's run, by tIn.
+            while (at > start[lane] && spans[order_[std::size_t(at - 1)]].span.tIn > spans[k].span.tIn) {
+                order_[std::size_t(at)] = order_[std::size_t(at - 1)];
+                --at;
+            }
+            order_[std::size_t(at)] = k;
+        }
+        PacketSweep::LaneMask done = 0;
+        for (const int k : order_) {
+            const int lane = spans[k].lane;
+            if ((done >> lane) & 1u) continue;
+            const std::array<int, 3>& cube = spans[k].span.cube;
+            switch (batch_.result(std::size_t(k))) {
+            case LinearSpanBatch::Result::None:
+                break;
+            case LinearSpanBatch::Result::Hit: {
+                const Hit h = batch_.hit(std::size_t(k));
+                if (!sink(lane, SurfaceHit{h.t, 0, h.kind, cube, h.point})) done |= 1u << lane;
+                break;
+            }
+            case LinearSpanBatch::Result::Fallback: {
+                const auto [c, cr] = batch_.span(std::size_t(k));
+                Finder& f = finders_[0];
+                f.beginRay();
+                for (const Hit& h : f.find(c, cr, laneT_))
+                    if (!sink(lane, SurfaceHit{h.t, 0, h.kind, cube, h.point})) {
+                        done |= 1u << lane;
+                        break;
+                    }
+                break;
+            }
+            }
+        }
+        return done;
+    }
+
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
     {
         const auto& surfaces = volume_->surfaces();
@@ -216,6 +321,11 @@ template <class Finder> class RayTracer {
     double laneT_ = 0.0, laneTolerance_ = 0.0;
     LinearSpanBatch batch_;
     std::vector<std::array<int, 3>> cubes_;
+    // tracePacket's sweep (with the flat traversal), whether it is used, and
+    // a slab's visits in ray order.
+    std::optional<PacketSweep> packet_;
+    bool packets_ = true;
+    std::vector<int> order_;
 };
 
 }  // namespace isocut

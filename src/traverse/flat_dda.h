@@ -38,6 +38,7 @@ class FlatDda {
 
     CubeBox box() const { return box_; }
     CubeBox domain() const { return domain_; }
+    const CubeBits& bits() const { return *bits_; }
 
     // Calls visit(CubeSpan) for each transverse cube along ray within
     // [tMin, tMax), in ray order, until visit returns false.

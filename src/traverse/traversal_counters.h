@@ -9,7 +9,8 @@ namespace isocut {
 struct TraversalCounters {
     // Cells the voxel-level DDA stepped through (flat: every cell of the
     // clipped ray, one bit test each; hierarchical: only cells inside leaves
-    // or active tiles).
+    // or active tiles; a packet's sweep: each cell once for the packet,
+    // packet_sweep.h).
     std::uint64_t cubesStepped = 0;
     // Transverse cubes handed to the visitor.
     std::uint64_t cubesVisited = 0;
@@ -18,6 +19,8 @@ struct TraversalCounters {
     // Rays stopped by the step bound. Always 0 unless there is a bug: the
     // bound is proven (see ray_cells.h), the tests assert it stays 0.
     std::uint64_t overruns = 0;
+    // Rays swept in packets (packet_sweep.h) rather than traced alone.
+    std::uint64_t packetRays = 0;
 
     TraversalCounters& operator+=(const TraversalCounters& o)
     {
@@ -25,6 +28,7 @@ struct TraversalCounters {
         cubesVisited += o.cubesVisited;
         nodesSkipped += o.nodesSkipped;
         overruns += o.overruns;
+        packetRays += o.packetRays;
         return *this;
     }
     friend TraversalCounters operator+(TraversalCounters a, const TraversalCounters& b) { return a += b; }

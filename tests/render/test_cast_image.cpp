@@ -214,3 +214,46 @@ TEST(CastImage, AnisotropicSpacingRendersUndistorted)
         EXPECT_LT(maxErr, 0.01);
     }
 }
+
+// Packets of 4x4 rays swept together (CastOptions::packets) against one ray
+// at a time: the same colours, depths and hit counts, bit for bit, from
+// cameras whose packets meet the volume's cubes from every side, in
+// perspective and parallel, with and without a cut.
+TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
+{
+    for (const char* spec :
+         {"noise:res=40,seed=4", "torus:res=48", "sphere:res=33", "noise:res=24,seed=11"}) {
+        const Generated g = generated(spec);
+        for (const glm::dvec3 eye : {glm::dvec3{0.1, -0.05, 3.0}, glm::dvec3{1.9, -2.7, 1.3},
+                                     glm::dvec3{-2.2, 0.3, -1.1}, glm::dvec3{0.0, 2.5, 0.0}})
+            for (bool parallel : {false, true})
+                for (bool cut : {false, true}) {
+                    Camera cam = lookingDownZ(67, 3.0);
+                    cam.eye = eye;
+                    cam.up = std::abs(eye.y) > 2 ? glm::dvec3{0, 0, 1} : glm::dvec3{0, 1, 0};
+                    if (parallel) {
+                        cam.projection = Projection::Orthographic;
+                        cam.viewWidth = 2.2;
+                    }
+                    CastOptions packets;
+                    packets.finder = HitFinder::parse("linear");
+                    packets.traversal = TraversalKind::Flat;
+                    packets.depth = true;
+                    packets.hitCount = cut;  // hit counts walk every ray to its end
+                    if (cut) packets.cuts = CutSet({CutPlane{{0.05, 0.1, 0.0}, {0.3, -0.2, 1.0}}});
+                    CastOptions single = packets;
+                    single.packets = false;
+                    const CastImage a = castImage(*g.volume, cam, packets),
+                                    b = castImage(*g.volume, cam, single);
+                    const std::string what = std::string(spec) + (parallel ? " parallel" : " perspective") +
+                                             (cut ? " cut" : "") + " eye " + std::to_string(eye.x);
+                    EXPECT_GT(a.stats.traversal.packetRays, a.stats.rays / 8) << what;
+                    EXPECT_EQ(b.stats.traversal.packetRays, 0u) << what;
+                    EXPECT_GT(a.stats.hits, 200u) << what;
+                    EXPECT_EQ(a.colour, b.colour) << what;
+                    EXPECT_EQ(a.depth.data, b.depth.data) << what;
+                    EXPECT_EQ(a.hitCount.data, b.hitCount.data) << what;
+                    EXPECT_EQ(a.stats.hits, b.stats.hits) << what;
+                }
+    }
+}

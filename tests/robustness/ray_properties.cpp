@@ -626,6 +626,54 @@ struct RayChecker::Impl {
         return "";
     }
 
+    // Property 11: a packet of the ray and seven neighbours of it, swept
+    // together (RayTracer::tracePacket), gives each of them trace()'s hits,
+    // bit for bit: every hit, and up to the first (a first-hit image's sink).
+    // The neighbours scale the direction's components a little (zeros stay
+    // zero, signs stay) and shift the origin, as a pixel's neighbours do.
+    std::string checkPackets(RayTracer<LinearFinder>& tracer, const HardRay& r)
+    {
+        constexpr int n = 8;
+        std::array<IndexRay, n> rays;
+        std::array<DepthRange, n> depths;
+        for (int k = 0; k < n; ++k) {
+            rays[std::size_t(k)] = r.ray;
+            for (int a = 0; a < 3; ++a) {
+                rays[std::size_t(k)].dir[a] *= 1.0 + 1e-3 * double(k) * double(a + 1 - k % 2);
+                rays[std::size_t(k)].origin[a] += 0.37 * double(k % 3) * double(a == k % 3);
+            }
+            depths[std::size_t(k)] = DepthRange{r.tMin, r.tMax};
+        }
+        for (const bool firstOnly : {false, true}) {
+            std::array<std::vector<SurfaceHit>, n> got;
+            const TraversalCounters c =
+                tracer.tracePacket(rays.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
+                    got[std::size_t(i)].push_back(h);
+                    return !firstOnly;
+                });
+            stats.packetRays += c.packetRays;
+            for (int k = 0; k < n; ++k) {
+                laneGot.clear();
+                (void)tracer.trace(rays[std::size_t(k)], depths[std::size_t(k)], [&](const SurfaceHit& h) {
+                    laneGot.push_back(h);
+                    return !firstOnly;
+                });
+                const std::vector<SurfaceHit>& g = got[std::size_t(k)];
+                const std::string what =
+                    std::string("packet ray ") + std::to_string(k) + (firstOnly ? " (to its first hit)" : "");
+                if (g.size() != laneGot.size())
+                    return what + ": " + std::to_string(g.size()) + " hits, trace " +
+                           std::to_string(laneGot.size());
+                for (std::size_t i = 0; i < g.size(); ++i)
+                    if (!sameHit(g[i], laneGot[i]))
+                        return what + ": hit " + std::to_string(i) + " " + describeHit(g[i]) + ", trace " +
+                               describeHit(laneGot[i]);
+                stats.packetHits += g.size();
+            }
+        }
+        return "";
+    }
+
     std::string check(const HardRay& r)
     {
         ++stats.rays;
@@ -638,6 +686,7 @@ struct RayChecker::Impl {
         if (linearFlat.lanesApply()) {
             if (std::string e = checkLanes(linearFlat, r); !e.empty()) return fail(e, r);
             if (std::string e = checkLanes(linearHier, r); !e.empty()) return fail(e, r);
+            if (std::string e = checkPackets(linearFlat, r); !e.empty()) return fail(e, r);
         }
         if (std::string e = traceBoth(sampledFlat, sampledHier, r, "sampled:4", false, 2); !e.empty())
             return fail(e, r);

@@ -68,6 +68,8 @@ struct PropertyStats {
     std::uint64_t touchPairs = 0;       // Exit and Enter at one t (touches from inside)
     std::uint64_t ulpPairs = 0;         // crossing pairs within 1e-11 cube units (rounding)
     std::uint64_t laneHits = 0;         // linear hits property 10 compared (lanes against trace)
+    std::uint64_t packetRays = 0;       // rays property 11 swept in packets
+    std::uint64_t packetHits = 0;       // their hits compared with trace's
     std::uint64_t kinds[int(RayKind::Count)] = {};
 };
 
