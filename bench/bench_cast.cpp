@@ -212,6 +212,9 @@ BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread, TraversalKind::Flat,
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_hierarchical_single_thread, TraversalKind::Hierarchical, 1, true)
 SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_auto, TraversalKind::Auto, 0, true) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat, TraversalKind::Flat, 0, true) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_one_by_one, TraversalKind::Flat, 0, true, false, true, false)
+SIZES;
 // The buffer's spans tested one at a time as they are walked (CastOptions::spanLanes false).
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_auto_one_span, TraversalKind::Auto, 0, true, false, false) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_flat_single_thread_one_span, TraversalKind::Flat, 1, true, false,

@@ -141,6 +141,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
     } removeScratch{scratch};
 
     const CastOptions shaded = paperCast("linear");
+    CastOptions oneByOne = shaded;
+    oneByOne.packets = false;
     CastOptions flat = shaded;
     flat.shading = false;
     flat.depth = true;
@@ -170,6 +172,8 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                       "walk / Embree shaded",
                       "walk to first hit",
                       "first hit / Embree shaded",
+                      "cast, one ray at a time",
+                      "packets / one ray at a time",
                       "coverage differs",
                       "median Δdepth, voxels",
                       "p99 Δdepth, voxels"};
@@ -227,17 +231,30 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
                                          [&] { renderMeshFrame(scene, cam, meshFlat, flatFrame); },
                                          [&] { buffer = castBuffer(volume, cam, shaded); },
                                          [&] { (void)walkToFirstCube(volume, cam); },
-                                         [&] { (void)walkToFirstHit(volume, cam, shaded.finder); }});
+                                         [&] { (void)walkToFirstHit(volume, cam, shaded.finder); },
+                                         [&] { (void)castImage(volume, cam, oneByOne); }});
             const FrameAgreement agree = compareDepths(flatImage.depth, flatFrame.depth);
             const double voxel = voxelSize(volume);
             Measured& m = measured[r.label][size];
             m.castOverShaded = medianRatio(t[0], t[1]);
-            frames.add({r.label, sizeLabel(size), Cell::integer((long long)mesh.triangles.size()),
-                        Cell::ms(t[0]), Cell::ms(t[1]), Cell::number(m.castOverShaded, 3), Cell::ms(t[2]),
-                        Cell::ms(t[3]), Cell::number(medianRatio(t[2], t[3]), 3), Cell::ms(t[4]),
-                        Cell::number(medianRatio(t[4], t[1]), 3), Cell::ms(t[5]),
-                        Cell::number(medianRatio(t[5], t[1]), 3), Cell::ms(t[6]),
-                        Cell::number(medianRatio(t[6], t[1]), 3), Cell::percent(agree.coverageMismatch, 2),
+            frames.add({r.label,
+                        sizeLabel(size),
+                        Cell::integer((long long)mesh.triangles.size()),
+                        Cell::ms(t[0]),
+                        Cell::ms(t[1]),
+                        Cell::number(m.castOverShaded, 3),
+                        Cell::ms(t[2]),
+                        Cell::ms(t[3]),
+                        Cell::number(medianRatio(t[2], t[3]), 3),
+                        Cell::ms(t[4]),
+                        Cell::number(medianRatio(t[4], t[1]), 3),
+                        Cell::ms(t[5]),
+                        Cell::number(medianRatio(t[5], t[1]), 3),
+                        Cell::ms(t[6]),
+                        Cell::number(medianRatio(t[6], t[1]), 3),
+                        Cell::ms(t[7]),
+                        Cell::number(medianRatio(t[0], t[7]), 3),
+                        Cell::percent(agree.coverageMismatch, 2),
                         Cell::number(agree.medianDepthDiff / voxel, 2),
                         Cell::number(agree.p99DepthDiff / voxel, 2)});
 
@@ -397,14 +414,17 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "closes surfaces at the domain's faces where isocut's stay open); Δdepth: the absolute "
         "difference of the first-hit depths where both hit (median, 99th percentile), in voxels (the "
         "smallest voxel edge).",
-        "walk to first cube: every pixel's ray set up as the cast image's, walked to its first transverse "
-        "cube and that cube's corners read (first_cube_walk.h): no finder, normal or shading. The cast's "
-        "first hit lies there or beyond, so no cast image over this traversal is faster; walk / Embree "
-        "shaded is how much of a cast-to-Embree target the walk alone spends.",
+        "walk to first cube: every pixel's ray set up as the cast image's, walked alone (one ray at a "
+        "time) to its first transverse cube and that cube's corners read (first_cube_walk.h): no finder, "
+        "normal or shading. No cast one ray at a time over this traversal is faster; walk / Embree "
+        "shaded is how much of a cast-to-Embree target the single ray's walk alone spends.",
         "walk to first hit: the same rays on to the first hit the cast's finder reports, writing its "
-        "depth only (first_cube_walk.h); the cast unshaded less this is the cast image's own work per pixel "
+        "depth only (first_cube_walk.h); the cast one ray at a time less this is its own work per pixel "
         "(its cut, shader and pixel writes).",
-        "All seven timed columns alternate in one loop (A, B, C, D, E, F, G, A, ...); each ratio is the "
+        "cast image: its rays go in packets of 4x4 pixels where they can (CastOptions::packets: the linear "
+        "finder on one surface, sweeping the flat traversal's bits together, traverse/packet_sweep.h); "
+        "one ray at a time: the same cast with packets off (the same image, bit for bit).",
+        "All eight timed columns alternate in one loop (A, B, C, D, E, F, G, H, A, ...); each ratio is the "
         "median of per-round ratios.",
     };
     cuts.notes = {

@@ -81,7 +81,7 @@ TraversalChoice chooseTraversal(const RenderVolume& volume)
     const std::size_t bits = volume.flatBitsBytes();
     if (volume.cubeBox().empty() || bits > volume.flatBitsBudget() ||
         bits > std::size_t(volume.density().memUsage()) / 2)
-        return {TraversalKind::Hierarchical, TraversalKind::Hierarchical};
+        return {TraversalKind::Hierarchical, TraversalKind::Hierarchical, false};
     const FlatDda flat = volume.flatTraversal();
     HierarchicalDda hdda(volume.hierarchical());
     TraversalCounters f1, h1, fAll, hAll;
@@ -109,7 +109,7 @@ TraversalChoice chooseTraversal(const RenderVolume& volume)
         const double hddaCost = 20.0 * rays + 1.15 * double(h.cubesStepped) + 10.0 * double(h.nodesSkipped);
         return hddaCost < flatCost ? TraversalKind::Hierarchical : TraversalKind::Flat;
     };
-    return {choose(f1, h1), choose(fAll, hAll)};
+    return {choose(f1, h1), choose(fAll, hAll), true};
 }
 
 }  // namespace isocut

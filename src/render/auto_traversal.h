@@ -15,7 +15,14 @@ class RenderVolume;
 // Flat or Hierarchical (never Auto), for images and for every-hit casts.
 struct TraversalChoice {
     TraversalKind firstHits = TraversalKind::Flat, allHits = TraversalKind::Flat;
-    TraversalKind operator()(RayHits w) const { return w == RayHits::First ? firstHits : allHits; }
+    // Whether the flat traversal's bits fit (its memory rule below): packets
+    // need them.
+    bool flatFits = true;
+    TraversalKind operator()(RayHits w) const
+    {
+        if (w == RayHits::InPackets) return flatFits ? TraversalKind::Flat : TraversalKind::Hierarchical;
+        return w == RayHits::First ? firstHits : allHits;
+    }
 };
 
 // View-independent; ~0.1-0.3 ms.

@@ -5,14 +5,17 @@
 #include "render/hit_samples.h"
 #include "render/ray_loop.h"
 
+#include <array>
 #include <chrono>
+#include <vector>
 
 namespace isocut {
 
 HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const CastOptions& o,
                      BufferStats* stats, const CastControl& control)
 {
-    const TraversalKind kind = resolveTraversal(volume, o.traversal, RayHits::All);
+    const TraversalKind kind =
+        resolveTraversal(volume, o.traversal, castsInPackets(volume, o) ? RayHits::InPackets : RayHits::All);
     const ShadingSetup setup(volume, o);
     HitBufferBuilder builder(camera.width, camera.height, setup.layout, o.maxHitsPerRay);
     const PixelRays source(volume, camera, o.rayBounds);
@@ -22,15 +25,52 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
             SampleMaker maker(volume, o, setup, tracer.samples());
             HitBufferBuilder::Chunk chunk = builder.chunk();
             tracer.setLanes(o.spanLanes);
-            rays([&](const LoopRay& r) {
-                chunk.beginPixel(r.x, r.y);
-                tally.counters += tracer.traceAll(r.index, r.depths, [&](const SurfaceHit& h) {
-                    if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
-                    chunk.add(maker.make(h, r.world.dir));
-                    ++tally.hits;
-                    return true;
+            tracer.setPackets(o.packets);
+            if (!tracer.packetsApply()) {
+                rays([&](const LoopRay& r) {
+                    chunk.beginPixel(r.x, r.y);
+                    tally.counters += tracer.traceAll(r.index, r.depths, [&](const SurfaceHit& h) {
+                        if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
+                        chunk.add(maker.make(h, r.world.dir));
+                        ++tally.hits;
+                        return true;
+                    });
                 });
-            });
+            } else {
+                // A packet's hits come ray by ray interleaved: each ray's are
+                // kept, in its order, until the packet ends.
+                std::array<std::vector<HitSample>, kPacket * kPacket> hits;
+                std::array<IndexRay, kPacket * kPacket> index;
+                std::array<DepthRange, kPacket * kPacket> depths;
+                std::array<const LoopRay*, kPacket * kPacket> lane;
+                forEachPacket(rays, [&](const LoopRay* const* block, int count) {
+                    int n = 0;
+                    for (int k = 0; k < count; ++k) {
+                        const LoopRay& r = *block[k];
+                        if (r.culled()) {
+                            chunk.beginPixel(r.x, r.y);
+                            continue;
+                        }
+                        hits[std::size_t(n)].clear();
+                        index[std::size_t(n)] = r.index;
+                        depths[std::size_t(n)] = r.depths;
+                        lane[std::size_t(n)] = &r;
+                        ++n;
+                    }
+                    if (n == 0) return;
+                    tally.counters +=
+                        tracer.tracePacket(index.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
+                            if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
+                            hits[std::size_t(i)].push_back(maker.make(h, lane[std::size_t(i)]->world.dir));
+                            return true;
+                        });
+                    for (int i = 0; i < n; ++i) {
+                        chunk.beginPixel(lane[std::size_t(i)]->x, lane[std::size_t(i)]->y);
+                        for (const HitSample& s : hits[std::size_t(i)]) chunk.add(s);
+                        tally.hits += hits[std::size_t(i)].size();
+                    }
+                });
+            }
             builder.submit(std::move(chunk));
             tally.normals += maker.normals;
             tally.textureLookups += maker.textureLookups;

@@ -10,6 +10,12 @@
 
 namespace isocut {
 
+bool castsInPackets(const RenderVolume& volume, const CastOptions& o)
+{
+    return o.packets && o.finder.method == HitMethod::Linear && volume.surfaceCount() == 1 &&
+           !volume.isBrick();
+}
+
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested, RayHits wanted)
 {
     return requested == TraversalKind::Auto ? volume.autoTraversal(wanted) : requested;
@@ -18,9 +24,12 @@ TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind request
 CastImage castImage(const RenderVolume& volume, const Camera& camera, const CastOptions& o,
                     const CastControl& control)
 {
-    // Hit counts and translucency walk every ray to its end.
-    const TraversalKind kind =
-        resolveTraversal(volume, o.traversal, o.hitCount || o.translucency ? RayHits::All : RayHits::First);
+    // Hit counts and translucency walk every ray to its end; packets sweep
+    // the flat traversal's bits (RayTracer::tracePacket's conditions).
+    const TraversalKind kind = resolveTraversal(volume, o.traversal,
+                                                castsInPackets(volume, o)      ? RayHits::InPackets
+                                                : o.hitCount || o.translucency ? RayHits::All
+                                                                               : RayHits::First);
     const CutView view(camera, o.cuts);
     const ShadingSetup setup(volume, o);
     const CutShader shader(view, setup.style, setup.layout);
@@ -116,44 +125,32 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
                     finish(r, pc);
                 });
             } else {
-                // The tile's rays, then its 4x4 blocks as packets (rays come
-                // rows then columns).
-                thread_local std::vector<LoopRay> tile;
-                tile.clear();
-                rays([&](const LoopRay& r) { tile.push_back(r); });
-                if (tile.empty()) return;
-                int tw = 0;
-                while (tw < int(tile.size()) && tile[std::size_t(tw)].y == tile.front().y) ++tw;
-                const int th = int(tile.size()) / tw;
-                constexpr int kBlock = 4, kLanes = kBlock * kBlock;
-                std::array<PixelCast, kLanes> pcs;
-                std::array<IndexRay, kLanes> index;
-                std::array<DepthRange, kLanes> depths;
-                std::array<const LoopRay*, kLanes> lane;
-                for (int by = 0; by < th; by += kBlock)
-                    for (int bx = 0; bx < tw; bx += kBlock) {
-                        int n = 0;
-                        for (int y = by; y < std::min(by + kBlock, th); ++y)
-                            for (int x = bx; x < std::min(bx + kBlock, tw); ++x) {
-                                const LoopRay& r = tile[std::size_t(y * tw + x)];
-                                if (r.culled()) {
-                                    write(r.x, r.y, none, 0);
-                                    continue;
-                                }
-                                const RayCut cut = view.ray(r.x, r.y);
-                                pcs[std::size_t(n)].begin(cut, shader.traceFor(cut), r.world.dir);
-                                index[std::size_t(n)] = r.index;
-                                depths[std::size_t(n)] = r.depths;
-                                lane[std::size_t(n)] = &r;
-                                ++n;
-                            }
-                        if (n == 0) continue;
-                        tally.counters += tracer.tracePacket(
-                            index.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
-                                return pcs[std::size_t(i)].take(h, maker, o.hitCount, everySurface);
-                            });
-                        for (int i = 0; i < n; ++i) finish(*lane[std::size_t(i)], pcs[std::size_t(i)]);
+                std::array<PixelCast, kPacket * kPacket> pcs;
+                std::array<IndexRay, kPacket * kPacket> index;
+                std::array<DepthRange, kPacket * kPacket> depths;
+                std::array<const LoopRay*, kPacket * kPacket> lane;
+                forEachPacket(rays, [&](const LoopRay* const* block, int count) {
+                    int n = 0;
+                    for (int k = 0; k < count; ++k) {
+                        const LoopRay& r = *block[k];
+                        if (r.culled()) {
+                            write(r.x, r.y, none, 0);
+                            continue;
+                        }
+                        const RayCut cut = view.ray(r.x, r.y);
+                        pcs[std::size_t(n)].begin(cut, shader.traceFor(cut), r.world.dir);
+                        index[std::size_t(n)] = r.index;
+                        depths[std::size_t(n)] = r.depths;
+                        lane[std::size_t(n)] = &r;
+                        ++n;
                     }
+                    if (n == 0) return;
+                    tally.counters +=
+                        tracer.tracePacket(index.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
+                            return pcs[std::size_t(i)].take(h, maker, o.hitCount, everySurface);
+                        });
+                    for (int i = 0; i < n; ++i) finish(*lane[std::size_t(i)], pcs[std::size_t(i)]);
+                });
             }
             tally.normals += maker.normals;
             tally.textureLookups += maker.textureLookups;

@@ -74,10 +74,12 @@ struct CastOptions {
     // same either way, bit for bit; false tests one span at a time as it is
     // walked (the reference and the benchmarks' baseline).
     bool spanLanes = true;
-    // The cast image traces 4x4 pixels' rays as a packet through the flat
-    // traversal's bits (RayTracer::tracePacket, traverse/packet_sweep.h;
-    // the linear finder, one surface, not a brick), their spans tested in
-    // lanes. The same image, bit for bit; false traces one ray at a time.
+    // The cast image and buffer trace 4x4 pixels' rays as a packet through
+    // the flat traversal's bits (RayTracer::tracePacket,
+    // traverse/packet_sweep.h; the linear finder, one surface, not a brick),
+    // their spans tested in lanes. The same image or buffer, bit for bit;
+    // false traces one ray at a time. The `auto` traversal is then the flat
+    // one wherever its bits fit (RayHits::InPackets).
     bool packets = true;
 };
 
@@ -110,6 +112,10 @@ struct CastControl {
 
 // Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h)
 // for a cast that wants each ray's first hits (images) or all of them.
+// Whether o's casts of volume go in packets (CastOptions::packets and
+// RayTracer::tracePacket's conditions).
+bool castsInPackets(const RenderVolume& volume, const CastOptions& o);
+
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested,
                                RayHits wanted = RayHits::First);
 

@@ -24,11 +24,14 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <span>
+#include <vector>
 
 namespace isocut {
 
@@ -158,6 +161,32 @@ bool runRayLoopWith(const RenderVolume& volume, TraversalKind traversal, const F
     }
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return !cancelled;
+}
+
+// A tile's rays as packets: rays(fn) as runRayLoop hands a tile function,
+// gathered, then block(rays, n) for each block of up to kPacket x kPacket
+// neighbouring pixels (n of them, culled ones included), for
+// RayTracer::tracePacket.
+inline constexpr int kPacket = 4;
+template <class RaysFn, class BlockFn> void forEachPacket(RaysFn&& rays, BlockFn&& block)
+{
+    thread_local std::vector<LoopRay> tile;  // reused from tile to tile
+    tile.clear();
+    rays([&](const LoopRay& r) { tile.push_back(r); });
+    if (tile.empty()) return;
+    // Rows then columns: the first row's length is the tile's width.
+    int tw = 0;
+    while (tw < int(tile.size()) && tile[std::size_t(tw)].y == tile.front().y) ++tw;
+    const int th = int(tile.size()) / tw;
+    std::array<const LoopRay*, kPacket * kPacket> packet;
+    for (int by = 0; by < th; by += kPacket)
+        for (int bx = 0; bx < tw; bx += kPacket) {
+            int n = 0;
+            for (int y = by; y < std::min(by + kPacket, th); ++y)
+                for (int x = bx; x < std::min(bx + kPacket, tw); ++x)
+                    packet[std::size_t(n++)] = &tile[std::size_t(y * tw + x)];
+            block(packet.data(), n);
+        }
 }
 
 // The same with the finder a HitFinder names (chosen once, hit_finder.h).

@@ -16,7 +16,11 @@ enum class NormalMethod { Paper, Analytic };
 // the first visible one) or all of them (the intersection buffer, probes).
 // `auto` may choose differently for the two: a walk to the end of the ray
 // crosses the empty space between surfaces that a first hit never reaches.
-enum class RayHits { First, All };
+// InPackets: first or all hits with the rays swept in packets (cast images
+// and buffers with the linear finder on one surface, render/cast_image.h),
+// which need the flat traversal's bits and are faster over them than either
+// traversal one ray at a time wherever the bits fit.
+enum class RayHits { First, All, InPackets };
 
 // "flat" | "hdda" | "auto"; throws isocut::Error listing them otherwise.
 TraversalKind parseTraversal(std::string_view s);

@@ -309,3 +309,30 @@ TEST(CastBuffer, SpanLanesOnCThead)
     EXPECT_GT(a.hitCount(), 20000u);
     expectSameBuffers(a, castBuffer(*vol, cam, single), "CThead skin");
 }
+
+// Packets of 4x4 rays swept together (CastOptions::packets) against one ray
+// at a time, every hit of every ray: the same buffers, every channel.
+TEST(CastBuffer, PacketsGiveTheBufferOfOneRayAtATime)
+{
+    for (const char* spec : {"noise:res=40,seed=9", "torus:res=48", "sphere:res=33"}) {
+        const double T = parseGeneratorSpec(spec).threshold;
+        const auto vol = generated(spec, {float(T)});
+        for (const glm::dvec3 eye : {glm::dvec3{1.9, -2.7, 1.3}, glm::dvec3{-0.4, 0.2, -3.1}})
+            for (bool relight : {false, true}) {
+                const Camera cam = view(72, 64, eye);
+                CastOptions packets;
+                packets.finder = HitFinder::parse("linear");
+                packets.traversal = TraversalKind::Flat;
+                packets.relight = relight;
+                CastOptions single = packets;
+                single.packets = false;
+                BufferStats sa, sb;
+                const HitBuffer a = castBuffer(*vol, cam, packets, &sa),
+                                b = castBuffer(*vol, cam, single, &sb);
+                EXPECT_GT(a.hitCount(), 500u) << spec;
+                EXPECT_GT(sa.cast.traversal.packetRays, sa.cast.rays / 8) << spec;
+                EXPECT_EQ(sb.cast.traversal.packetRays, 0u) << spec;
+                expectSameBuffers(a, b, std::string(spec) + (relight ? " relit" : ""));
+            }
+    }
+}

@@ -135,6 +135,7 @@ TEST(RenderVolume, FlatBitsOverTheirBudgetAreRefusedAndAutoAvoidsThem)
     EXPECT_GT(small.flatBitsBytes(), 100u);
     EXPECT_EQ(small.autoTraversal(), TraversalKind::Hierarchical);
     EXPECT_EQ(small.autoTraversal(RayHits::All), TraversalKind::Hierarchical);
+    EXPECT_EQ(small.autoTraversal(RayHits::InPackets), TraversalKind::Hierarchical);
     try {
         small.flatBits();
         ADD_FAILURE() << "flat bits over budget were built";

@@ -43,6 +43,7 @@ TEST(SparseVolume, ABoxOfMoreThan2To31VoxelsRendersWithTheTreesMemory)
     // Memory by the grid's own memUsage: the grid, its masks, no flat bits
     // (auto does not build a 350 MB bit volume for a tree of a few MB).
     EXPECT_EQ(both.autoTraversal(), TraversalKind::Hierarchical);
+    EXPECT_EQ(both.autoTraversal(RayHits::InPackets), TraversalKind::Hierarchical);
     const RenderMemory m = both.memory();
     EXPECT_EQ(m.grid, std::size_t(pair->memUsage()));
     EXPECT_EQ(m.flatBits, 0u);
