@@ -39,37 +39,24 @@ HitBuffer castBuffer(const RenderVolume& volume, const Camera& camera, const Cas
             } else {
                 // A packet's hits come ray by ray interleaved: each ray's are
                 // kept, in its order, until the packet ends.
-                std::array<std::vector<HitSample>, kPacket * kPacket> hits;
-                std::array<IndexRay, kPacket * kPacket> index;
-                std::array<DepthRange, kPacket * kPacket> depths;
-                std::array<const LoopRay*, kPacket * kPacket> lane;
-                forEachPacket(rays, [&](const LoopRay* const* block, int count) {
-                    int n = 0;
-                    for (int k = 0; k < count; ++k) {
-                        const LoopRay& r = *block[k];
-                        if (r.culled()) {
-                            chunk.beginPixel(r.x, r.y);
-                            continue;
+                std::array<std::vector<HitSample>, RayPacket::kMax> hits;
+                forEachPacket(
+                    rays, [&](const LoopRay& r) { chunk.beginPixel(r.x, r.y); },
+                    [&](const RayPacket& p) {
+                        for (int i = 0; i < p.n; ++i) hits[std::size_t(i)].clear();
+                        tally.counters += tracer.tracePacket(
+                            p.index.data(), p.depths.data(), p.n, [&](int i, const SurfaceHit& h) {
+                                if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
+                                hits[std::size_t(i)].push_back(
+                                    maker.make(h, p.rays[std::size_t(i)]->world.dir));
+                                return true;
+                            });
+                        for (int i = 0; i < p.n; ++i) {
+                            chunk.beginPixel(p.rays[std::size_t(i)]->x, p.rays[std::size_t(i)]->y);
+                            for (const HitSample& s : hits[std::size_t(i)]) chunk.add(s);
+                            tally.hits += hits[std::size_t(i)].size();
                         }
-                        hits[std::size_t(n)].clear();
-                        index[std::size_t(n)] = r.index;
-                        depths[std::size_t(n)] = r.depths;
-                        lane[std::size_t(n)] = &r;
-                        ++n;
-                    }
-                    if (n == 0) return;
-                    tally.counters +=
-                        tracer.tracePacket(index.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
-                            if (h.kind == HitKind::Touch) return true;  // a graze shows nothing
-                            hits[std::size_t(i)].push_back(maker.make(h, lane[std::size_t(i)]->world.dir));
-                            return true;
-                        });
-                    for (int i = 0; i < n; ++i) {
-                        chunk.beginPixel(lane[std::size_t(i)]->x, lane[std::size_t(i)]->y);
-                        for (const HitSample& s : hits[std::size_t(i)]) chunk.add(s);
-                        tally.hits += hits[std::size_t(i)].size();
-                    }
-                });
+                    });
             }
             builder.submit(std::move(chunk));
             tally.normals += maker.normals;

@@ -125,32 +125,21 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
                     finish(r, pc);
                 });
             } else {
-                std::array<PixelCast, kPacket * kPacket> pcs;
-                std::array<IndexRay, kPacket * kPacket> index;
-                std::array<DepthRange, kPacket * kPacket> depths;
-                std::array<const LoopRay*, kPacket * kPacket> lane;
-                forEachPacket(rays, [&](const LoopRay* const* block, int count) {
-                    int n = 0;
-                    for (int k = 0; k < count; ++k) {
-                        const LoopRay& r = *block[k];
-                        if (r.culled()) {
-                            write(r.x, r.y, none, 0);
-                            continue;
+                std::array<PixelCast, RayPacket::kMax> pcs;
+                forEachPacket(
+                    rays, [&](const LoopRay& r) { write(r.x, r.y, none, 0); },
+                    [&](const RayPacket& p) {
+                        for (int i = 0; i < p.n; ++i) {
+                            const LoopRay& r = *p.rays[std::size_t(i)];
+                            const RayCut cut = view.ray(r.x, r.y);
+                            pcs[std::size_t(i)].begin(cut, shader.traceFor(cut), r.world.dir);
                         }
-                        const RayCut cut = view.ray(r.x, r.y);
-                        pcs[std::size_t(n)].begin(cut, shader.traceFor(cut), r.world.dir);
-                        index[std::size_t(n)] = r.index;
-                        depths[std::size_t(n)] = r.depths;
-                        lane[std::size_t(n)] = &r;
-                        ++n;
-                    }
-                    if (n == 0) return;
-                    tally.counters +=
-                        tracer.tracePacket(index.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
-                            return pcs[std::size_t(i)].take(h, maker, o.hitCount, everySurface);
-                        });
-                    for (int i = 0; i < n; ++i) finish(*lane[std::size_t(i)], pcs[std::size_t(i)]);
-                });
+                        tally.counters += tracer.tracePacket(
+                            p.index.data(), p.depths.data(), p.n, [&](int i, const SurfaceHit& h) {
+                                return pcs[std::size_t(i)].take(h, maker, o.hitCount, everySurface);
+                            });
+                        for (int i = 0; i < p.n; ++i) finish(*p.rays[std::size_t(i)], pcs[std::size_t(i)]);
+                    });
             }
             tally.normals += maker.normals;
             tally.textureLookups += maker.textureLookups;

@@ -163,12 +163,22 @@ bool runRayLoopWith(const RenderVolume& volume, TraversalKind traversal, const F
     return !cancelled;
 }
 
+// The rays of a block of neighbouring pixels that are traced, in the form
+// RayTracer::tracePacket takes (index rays and depths as arrays).
+inline constexpr int kPacket = 4;  // a block is kPacket x kPacket pixels
+struct RayPacket {
+    static constexpr int kMax = kPacket * kPacket;
+    std::array<IndexRay, kMax> index;
+    std::array<DepthRange, kMax> depths;
+    std::array<const LoopRay*, kMax> rays;
+    int n = 0;
+};
+
 // A tile's rays as packets: rays(fn) as runRayLoop hands a tile function,
-// gathered, then block(rays, n) for each block of up to kPacket x kPacket
-// neighbouring pixels (n of them, culled ones included), for
-// RayTracer::tracePacket.
-inline constexpr int kPacket = 4;
-template <class RaysFn, class BlockFn> void forEachPacket(RaysFn&& rays, BlockFn&& block)
+// gathered, then per block of pixels culled(ray) for each culled ray and
+// packet(const RayPacket&) for the others, if any.
+template <class RaysFn, class CulledFn, class PacketFn>
+void forEachPacket(RaysFn&& rays, CulledFn&& culled, PacketFn&& packet)
 {
     thread_local std::vector<LoopRay> tile;  // reused from tile to tile
     tile.clear();
@@ -178,14 +188,23 @@ template <class RaysFn, class BlockFn> void forEachPacket(RaysFn&& rays, BlockFn
     int tw = 0;
     while (tw < int(tile.size()) && tile[std::size_t(tw)].y == tile.front().y) ++tw;
     const int th = int(tile.size()) / tw;
-    std::array<const LoopRay*, kPacket * kPacket> packet;
+    RayPacket p;
     for (int by = 0; by < th; by += kPacket)
         for (int bx = 0; bx < tw; bx += kPacket) {
-            int n = 0;
+            p.n = 0;
             for (int y = by; y < std::min(by + kPacket, th); ++y)
-                for (int x = bx; x < std::min(bx + kPacket, tw); ++x)
-                    packet[std::size_t(n++)] = &tile[std::size_t(y * tw + x)];
-            block(packet.data(), n);
+                for (int x = bx; x < std::min(bx + kPacket, tw); ++x) {
+                    const LoopRay& r = tile[std::size_t(y * tw + x)];
+                    if (r.culled()) {
+                        culled(r);
+                        continue;
+                    }
+                    const std::size_t i = std::size_t(p.n++);
+                    p.index[i] = r.index;
+                    p.depths[i] = r.depths;
+                    p.rays[i] = &r;
+                }
+            if (p.n > 0) packet(static_cast<const RayPacket&>(p));
         }
 }
 
