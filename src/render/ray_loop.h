@@ -173,6 +173,7 @@ struct RayPacket {
     std::array<const LoopRay*, kMax> rays;
     int n = 0;
 };
+static_assert(RayPacket::kMax <= PacketSweep::kMaxLanes);
 
 // A tile's rays as packets: rays(fn) as runRayLoop hands a tile function,
 // gathered, then per block of pixels culled(ray) for each culled ray and

@@ -2,7 +2,9 @@
 // transverse cubes with one of the two traversals, run the hit finder of each
 // surface whose cube it is, and hand the hits to a sink in depth order. The
 // sink returns false to stop (first-hit images) or true to go on (the
-// intersection buffer, hit counts, probes).
+// intersection buffer, hit counts, probes). tracePacket does the same for a
+// few neighbouring pixels' rays at once, each with its sink (traverse/
+// packet_sweep.h).
 //
 // A template over the finder type (withFinder picks it once per tile) and the
 // sink; one RayTracer per thread (finders keep per-ray state, the
@@ -26,6 +28,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -142,8 +145,10 @@ template <class Finder> class RayTracer {
     template <class Sink>
     TraversalCounters tracePacket(const IndexRay* rays, const DepthRange* depths, int n, Sink&& sink)
     {
+        assert(n >= 0 && n <= PacketSweep::kMaxLanes);
         TraversalCounters counters;
-        PacketSweep::LaneMask single = n >= 32 ? ~0u : (1u << n) - 1;
+        const PacketSweep::LaneMask all = (PacketSweep::LaneMask(1) << n) - 1;  // n <= 16
+        PacketSweep::LaneMask single = all;
         if (packetsApply()) {
             double tMin[PacketSweep::kMaxLanes], tMax[PacketSweep::kMaxLanes];
             for (int i = 0; i < n; ++i) {
@@ -156,7 +161,7 @@ template <class Finder> class RayTracer {
             });
             counters.cubesStepped += packet_->cubesTested() - tested;
             counters.cubesVisited += packet_->cubesVisited() - visited;
-            counters.packetRays += std::uint64_t(std::popcount(~single & ((n >= 32 ? ~0u : (1u << n) - 1))));
+            counters.packetRays += std::uint64_t(std::popcount(all & ~single));
         }
         for (int i = 0; i < n; ++i)
             if ((single >> i) & 1u)

@@ -19,6 +19,8 @@ using D = hn::CappedTag<double, PacketLanes::kMax>;
 using V = hn::Vec<D>;
 using M = hn::Mask<D>;
 
+static_assert(PacketLanes::kMax <= 16, "lane masks are read and written as two bytes");
+
 HWY_INLINE M bitsMask(D d, std::uint32_t bits)
 {
     const std::uint8_t b[8] = {std::uint8_t(bits), std::uint8_t(bits >> 8)};

@@ -1,10 +1,12 @@
-// The flat traversal for a packet of rays at once, slice by slice: a
-// coherent grid traversal (Wald et al. 2006) over the dense bit volume of
-// transverse cubes. The packet's rays (a few neighbouring pixels) sweep the
+// The flat traversal for a packet of rays at once, slab by slab: a coherent
+// grid traversal (Wald et al. 2006) over the dense bit volume of transverse
+// cubes. The packet's rays (a few neighbouring pixels) sweep the
 // box one slab of cubes at a time along an axis they all move along in the
 // same sense; in each slab the rectangle of cubes any of them can pass
 // through is tested once for transverse bits, and each transverse cube there
-// is given to the rays that pass through it with their spans.
+// is given to the rays that pass through it with their spans. A slab's
+// spans are computed for every ray of a vector at once (packet_sweep.cpp,
+// Highway, its target chosen at run time).
 //
 // Why: one ray at a time, each ray pays its own set-up (its start cell, three
 // exact boundary searches), every step's compares and branches, and every
@@ -17,9 +19,9 @@
 // directly, from the cube's integer faces with AxisTimes::at's expression:
 //   tIn  = max_a enter_a(c) where that is later than tEnter, else tEnter
 //          (the DDA's state time: the step's time, or the segment's start),
-//   tOut = min(leave_0, min(leave_1, leave_2)) as std::min takes it, then
-//          tOut < tExit ? tOut : tExit (FlatDda's tEnd),
-// and the ray visits c when tIn < tOut. The slabs and rectangles only choose
+//   tOut = min(leave_0, min(leave_1, leave_2)) as std::min takes it,
+//   tEnd = tOut < tExit ? tOut : tExit (FlatDda's),
+// and the ray visits c, over [tIn, tEnd), when tIn < tEnd. The slabs and rectangles only choose
 // which cubes to compute; they are widened by a margin far above the rounding
 // of the positions they come from, so no visited cube is missed. A ray's
 // cubes come slab by slab in its order (its coordinate along the sweep axis
