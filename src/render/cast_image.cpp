@@ -12,7 +12,7 @@ namespace isocut {
 
 bool castsInPackets(const RenderVolume& volume, const CastOptions& o)
 {
-    return o.packets && o.finder.method == HitMethod::Linear && volume.surfaceCount() == 1 &&
+    return o.packets && o.spanLanes && o.finder.method == HitMethod::Linear && volume.surfaceCount() == 1 &&
            !volume.isBrick();
 }
 

@@ -78,8 +78,10 @@ struct CastOptions {
     // the flat traversal's bits (RayTracer::tracePacket,
     // traverse/packet_sweep.h; the linear finder, one surface, not a brick),
     // their spans tested in lanes. The same image or buffer, bit for bit;
-    // false traces one ray at a time. The `auto` traversal is then the flat
-    // one wherever its bits fit (RayHits::InPackets).
+    // false traces one ray at a time. Packets test their spans in the lanes
+    // spanLanes names, so spanLanes false turns them off too. With packets
+    // the `auto` traversal is the flat one wherever its bits fit
+    // (RayHits::InPackets).
     bool packets = true;
 };
 

@@ -82,12 +82,7 @@ void SweepSlab(const PacketLanes& L, std::uint32_t active, int m, int s, const C
         }
     }
     if (!here) return;
-    // floor by truncation within the box (and one cell either side).
-    const auto cell = [&](double x, int a) {
-        x = std::clamp(x, double(box.lo[a]) - 1.0, double(box.hi[a]) + 1.0);
-        const int i = int(x);
-        return double(i) > x ? i - 1 : i;
-    };
+    const auto cell = [&](double x, int a) { return floorWithin(x, box.lo[a], box.hi[a]); };
     const int u0 = std::max(cell(hn::GetLane(hn::MinOfLanes(d, uLo)), u), box.lo[u]);
     const int u1 = std::min(cell(hn::GetLane(hn::MaxOfLanes(d, uHi)), u), box.hi[u]);
     const int v0 = std::max(cell(hn::GetLane(hn::MinOfLanes(d, vLo)), v), box.lo[v]);

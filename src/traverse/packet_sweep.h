@@ -70,6 +70,15 @@ struct PacketLanes {
     alignas(64) double tEnter[kMax], tExit[kMax], eps[kMax];
 };
 
+// floor(x) clamped to [lo - 1, hi + 1], by truncation: std::floor is a
+// library call on baseline x86-64. The slabs' and rectangles' cells.
+inline int floorWithin(double x, int lo, int hi)
+{
+    x = std::clamp(x, double(lo) - 1.0, double(hi) + 1.0);
+    const int i = int(x);
+    return double(i) > x ? i - 1 : i;
+}
+
 // One slab's visits (packet_sweep.cpp): for the lanes of active, every
 // transverse cube of slab s along axis m they pass through, with its span,
 // appended to out cube by cube. cubesTested counts the bits it read.
@@ -105,18 +114,11 @@ class PacketSweep {
     std::uint64_t cubesVisited() const { return visited_; }
 
   private:
-    int floorIn(double x, int a) const
-    {
-        // floor(x) within the box and one cell either side, by truncation:
-        // std::floor is a library call on baseline x86-64.
-        x = std::clamp(x, double(box_.lo[a]) - 1.0, double(box_.hi[a]) + 1.0);
-        const int i = int(x);
-        return double(i) > x ? i - 1 : i;
-    }
-
     const CubeBits* bits_;
     CubeBox box_, domain_;
-    PacketLanes lanes_;
+    // Zeroed once: the kernel loads whole vectors and masks the lanes that
+    // are not swept, which then hold finite values from an earlier packet.
+    PacketLanes lanes_{};
     std::vector<LaneSpan> spans_;  // one slab's, reused
     std::uint64_t tested_ = 0, visited_ = 0;
 };
@@ -175,17 +177,6 @@ PacketSweep::LaneMask PacketSweep::sweep(const IndexRay* rays, const double* tMi
         active |= LaneMask(1) << i;
     }
     if (!active) return rejected;
-    // Lanes not swept: a segment that can never hold a visit.
-    for (int i = 0; i < PacketLanes::kMax; ++i)
-        if (!((active >> i) & 1u)) {
-            for (int a = 0; a < 3; ++a) {
-                if (i >= n)
-                    L.o[a][i] = L.d[a][i] = L.inv[a][i] = L.up[a][i] = L.rest[a][i] = L.moves[a][i] = 0.0;
-            }
-            L.tEnter[i] = 0.0;
-            L.tExit[i] = 0.0;
-            L.eps[i] = 0.0;
-        }
 
     // The sweep axis: one every active ray moves along in the same sense,
     // the one they move along fastest (fewest slabs).
@@ -209,8 +200,8 @@ PacketSweep::LaneMask PacketSweep::sweep(const IndexRay* rays, const double* tMi
     int first = step > 0 ? box_.hi[m] : box_.lo[m], last = step > 0 ? box_.lo[m] : box_.hi[m];
     for (int i = 0; i < n; ++i) {
         if (!((active >> i) & 1u)) continue;
-        const int a = floorIn(L.o[m][i] + L.tEnter[i] * L.d[m][i], m);
-        const int b = floorIn(L.o[m][i] + L.tExit[i] * L.d[m][i], m);
+        const int a = floorWithin(L.o[m][i] + L.tEnter[i] * L.d[m][i], box_.lo[m], box_.hi[m]);
+        const int b = floorWithin(L.o[m][i] + L.tExit[i] * L.d[m][i], box_.lo[m], box_.hi[m]);
         const int lo = std::clamp(std::min(a, b) - 1, box_.lo[m], box_.hi[m]);
         const int hi = std::clamp(std::max(a, b) + 1, box_.lo[m], box_.hi[m]);
         if (step > 0) {

@@ -285,6 +285,7 @@ TEST(CastBuffer, SpanLanesGiveTheBufferOfOneSpanAtATime)
                 lanes.finder = HitFinder::parse("linear");
                 lanes.traversal = t;
                 lanes.relight = relight;
+                lanes.packets = false;  // traceAll's lanes, not the packets' (tested below)
                 CastOptions single = lanes;
                 single.spanLanes = false;
                 const HitBuffer a = castBuffer(*vol, cam, lanes), b = castBuffer(*vol, cam, single);
@@ -303,6 +304,7 @@ TEST(CastBuffer, SpanLanesOnCThead)
     const Camera cam = view(160, 160, {128, -300, 113}, {128, 128, 113}, {0, 0, -1});
     CastOptions lanes;
     lanes.finder = HitFinder::parse("linear");
+    lanes.packets = false;  // traceAll's lanes, not the packets'
     CastOptions single = lanes;
     single.spanLanes = false;
     const HitBuffer a = castBuffer(*vol, cam, lanes);
