@@ -227,6 +227,13 @@ BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone, TraversalKind::Auto, 0, false, t
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_single_thread, TraversalKind::Flat, 1, false, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_single_thread, TraversalKind::Flat, 1, true, true)
 SIZES;
+// Several surfaces in packets against one ray at a time.
+BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_one_by_one, TraversalKind::Flat, 0, false, true, true, false)
+SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone, TraversalKind::Auto, 0, true, true) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_one_by_one, TraversalKind::Flat, 0, true, true, true,
+                  false)
+SIZES;
 BENCHMARK_CAPTURE(BM_CastPartsCThead, first_cube, CastPart::FirstCube) SIZES;
 BENCHMARK_CAPTURE(BM_CastPartsCThead, first_hit, CastPart::FirstHit) SIZES;
 BENCHMARK_CAPTURE(BM_CastPartsCThead, unshaded, CastPart::Unshaded) SIZES;

@@ -12,8 +12,7 @@ namespace isocut {
 
 bool castsInPackets(const RenderVolume& volume, const CastOptions& o)
 {
-    return o.packets && o.spanLanes && o.finder.method == HitMethod::Linear && volume.surfaceCount() == 1 &&
-           !volume.isBrick();
+    return o.packets && o.spanLanes && o.finder.method == HitMethod::Linear && !volume.isBrick();
 }
 
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested, RayHits wanted)

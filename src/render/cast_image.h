@@ -70,13 +70,13 @@ struct CastOptions {
     bool rayBounds = true;
     // The buffer cast tests each ray's spans with the linear finder in SIMD
     // lanes, all of them after the walk (RayTracer::traceAll,
-    // intersect/linear_lanes.h; one surface, not a brick). The hits are the
+    // render/visit_lanes.h; any number of surfaces, not a brick). The hits are the
     // same either way, bit for bit; false tests one span at a time as it is
     // walked (the reference and the benchmarks' baseline).
     bool spanLanes = true;
     // The cast image and buffer trace 4x4 pixels' rays as a packet through
     // the flat traversal's bits (RayTracer::tracePacket,
-    // traverse/packet_sweep.h; the linear finder, one surface, not a brick),
+    // traverse/packet_sweep.h; the linear finder, not a brick),
     // their spans tested in lanes. The same image or buffer, bit for bit;
     // false traces one ray at a time. Packets test their spans in the lanes
     // spanLanes names, so spanLanes false turns them off too. With packets

@@ -22,6 +22,7 @@
 #include "render/render_settings.h"
 #include "render/render_volume.h"
 #include "render/surface_hit.h"
+#include "render/visit_lanes.h"
 #include "traverse/flat_dda.h"
 #include "traverse/hierarchical_dda.h"
 #include "traverse/packet_sweep.h"
@@ -55,11 +56,14 @@ template <class Finder> class RayTracer {
             const auto [lo, hi] = volume.valueBounds();
             for (auto& f : finders_) f.setValueBounds(double(lo), double(hi));
             if constexpr (std::is_same_v<Finder, LinearFinder>) {
-                lanesPossible_ = volume.surfaceCount() == 1 && !brick_ && double(lo) <= double(hi);
+                lanesPossible_ = !brick_ && double(lo) <= double(hi);
                 lanes_ = lanesPossible_;
                 if (lanesPossible_) {
-                    laneT_ = double(volume.surfaces().front().threshold);
-                    laneTolerance_ = EndRange{double(lo), double(hi)}.tolerance(laneT_);
+                    std::vector<VisitLanes::Surface> ts;
+                    for (const auto& s : volume.surfaces())
+                        ts.push_back({double(s.threshold),
+                                      EndRange{double(lo), double(hi)}.tolerance(double(s.threshold))});
+                    visitLanes_.emplace(std::move(ts));
                 }
             }
         }
@@ -89,48 +93,34 @@ template <class Finder> class RayTracer {
     // trace() for a sink that takes every hit (it returns true until the
     // ray's end: the intersection buffer, probes). Where lanesApply(), the
     // ray is walked first and the spans of its transverse cubes are then
-    // tested together in SIMD lanes (intersect/linear_lanes.h): the same hits,
-    // bit for bit, at less cost per cube. The sink may still stop early.
+    // tested together in SIMD lanes, each surface's against its threshold
+    // (render/visit_lanes.h): the same hits, bit for bit, at less cost per
+    // cube. The sink may still stop early.
     template <class Sink>
     TraversalCounters traceAll(const IndexRay& ray, const DepthRange& depths, Sink&& sink)
     {
         if (!lanes_) return trace(ray, depths, std::forward<Sink>(sink));
-        batch_.clear();
+        VisitLanes& lanes = *visitLanes_;
+        lanes.clear();
         cubes_.clear();
         TraversalCounters n;
         if (depths.near < depths.far) {
             auto visit = [&](const CubeSpan& span) {
-                batch_.push(
-                    samples_.corners(span.cube),
+                const CubeCorners corners = samples_.corners(span.cube);
+                lanes.push(
+                    corners,
                     CubeRay{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]),
-                            ray.dir, span.tIn, span.tOut});
+                            ray.dir, span.tIn, span.tOut},
+                    surfacesOf(span.cube, corners));
                 cubes_.push_back(span.cube);
                 return true;
             };
             n = flat_ ? flat_->traverse(ray, visit, depths.near, depths.far)
                       : hierarchical_->traverse(ray, visit, depths.near, depths.far);
         }
-        batch_.test(laneT_, laneTolerance_);
-        for (std::size_t i = 0; i < batch_.size(); ++i) {
-            switch (batch_.result(i)) {
-            case LinearSpanBatch::Result::None:
-                break;
-            case LinearSpanBatch::Result::Hit: {
-                const Hit h = batch_.hit(i);
-                if (!sink(SurfaceHit{h.t, 0, h.kind, cubes_[i], h.point})) return n;
-                break;
-            }
-            case LinearSpanBatch::Result::Fallback: {
-                // The finder on this span alone: its carry changes no bit.
-                const auto [corners, cr] = batch_.span(i);
-                Finder& f = finders_[0];
-                f.beginRay();
-                for (const Hit& h : f.find(corners, cr, laneT_))
-                    if (!sink(SurfaceHit{h.t, 0, h.kind, cubes_[i], h.point})) return n;
-                break;
-            }
-            }
-        }
+        lanes.test();
+        for (std::size_t i = 0; i < lanes.size(); ++i)
+            if (!lanes.emit(i, cubes_[i], finders_, sink)) return n;
         return n;
     }
 
@@ -173,9 +163,9 @@ template <class Finder> class RayTracer {
     bool packetsApply() const { return lanes_ && packets_ && packet_.has_value(); }
     void setPackets(bool on) { packets_ = on; }
 
-    // Whether traceAll() tests in lanes: the linear finder, one surface,
-    // the volume's value bounds known (the lanes read ends against them),
-    // not a brick (whose ghost cubes trace() walks), and setLanes(true).
+    // Whether traceAll() tests in lanes: the linear finder, the volume's
+    // value bounds known (the lanes read ends against them), not a brick
+    // (whose ghost cubes trace() walks), and setLanes(true).
     bool lanesApply() const { return lanes_; }
     void setLanes(bool on) { lanes_ = on && lanesPossible_; }
 
@@ -186,18 +176,24 @@ template <class Finder> class RayTracer {
     template <class Sink>
     PacketSweep::LaneMask testSlab(const IndexRay* rays, const LaneSpan* spans, int count, Sink& sink)
     {
-        batch_.clear();
+        VisitLanes& lanes = *visitLanes_;
+        lanes.clear();
         CubeCorners corners;
+        std::uint64_t on = 1;
         for (int k = 0; k < count; ++k) {
             const CubeSpan& s = spans[k].span;
             const std::array<int, 3>& prev = spans[k > 0 ? k - 1 : 0].span.cube;
-            if (k == 0 || s.cube[0] != prev[0] || s.cube[1] != prev[1] || s.cube[2] != prev[2])
+            if (k == 0 || s.cube[0] != prev[0] || s.cube[1] != prev[1] || s.cube[2] != prev[2]) {
                 corners = samples_.corners(s.cube);
+                on = surfacesOf(s.cube, corners);
+            }
             const IndexRay& ray = rays[spans[k].lane];
-            batch_.push(corners, CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]),
-                                         ray.dir, s.tIn, s.tOut});
+            lanes.push(corners,
+                       CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]), ray.dir,
+                               s.tIn, s.tOut},
+                       on);
         }
-        batch_.test(laneT_, laneTolerance_);
+        lanes.test();
         // Each ray's visits in its order: grouped by lane (counted), then
         // by tIn within a lane (a ray's visits of one slab are few and never
         // share a tIn).
@@ -221,29 +217,34 @@ template <class Finder> class RayTracer {
         for (const int k : order_) {
             const int lane = spans[k].lane;
             if ((done >> lane) & 1u) continue;
-            const std::array<int, 3>& cube = spans[k].span.cube;
-            switch (batch_.result(std::size_t(k))) {
-            case LinearSpanBatch::Result::None:
-                break;
-            case LinearSpanBatch::Result::Hit: {
-                const Hit h = batch_.hit(std::size_t(k));
-                if (!sink(lane, SurfaceHit{h.t, 0, h.kind, cube, h.point})) done |= 1u << lane;
-                break;
-            }
-            case LinearSpanBatch::Result::Fallback: {
-                const auto [c, cr] = batch_.span(std::size_t(k));
-                Finder& f = finders_[0];
-                f.beginRay();
-                for (const Hit& h : f.find(c, cr, laneT_))
-                    if (!sink(lane, SurfaceHit{h.t, 0, h.kind, cube, h.point})) {
-                        done |= 1u << lane;
-                        break;
-                    }
-                break;
-            }
-            }
+            if (!lanes.emit(std::size_t(k), spans[k].span.cube, finders_,
+                            [&](const SurfaceHit& h) { return sink(lane, h); }))
+                done |= PacketSweep::LaneMask(1u << lane);
         }
         return done;
+    }
+
+    // The surfaces (bit s for surface s) whose transverse cube `cube` is, of
+    // the union the traversal walks: with one surface, all of it; else where
+    // its corners straddle T where the masks follow that rule, or its mask.
+    std::uint64_t surfacesOf(const std::array<int, 3>& cube, const CubeCorners& corners)
+    {
+        const auto& surfaces = volume_->surfaces();
+        const std::size_t n = surfaces.size();
+        if (n == 1) return 1;
+        std::uint64_t on = 0;
+        if (masks_.empty()) {
+            const float lo = corners.min(), hi = corners.max();
+            for (std::size_t s = 0; s < n; ++s) {
+                const float T = surfaces[s].threshold;
+                if (hi > T && !(lo > T)) on |= std::uint64_t(1) << s;
+            }
+        } else {
+            const openvdb::Coord c(cube[0], cube[1], cube[2]);
+            for (std::size_t s = 0; s < n; ++s)
+                if (masks_[s].isValueOn(c)) on |= std::uint64_t(1) << s;
+        }
+        return on;
     }
 
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
@@ -253,26 +254,12 @@ template <class Finder> class RayTracer {
         const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
                          span.tIn, span.tOut};
         const int n = int(surfaces.size());
-        // Whether the cube is one of surface s's (several surfaces only): its
-        // corners straddle T where the masks follow that rule, else its mask.
-        float lo = 0, hi = 0;
-        if (n > 1 && masks_.empty()) {
-            lo = corners.min();
-            hi = corners.max();
-        }
-        const auto onSurface = [&](int s) {
-            if (masks_.empty()) {
-                const float T = surfaces[std::size_t(s)].threshold;
-                return hi > T && !(lo > T);
-            }
-            return masks_[std::size_t(s)].isValueOn(openvdb::Coord(span.cube[0], span.cube[1], span.cube[2]));
-        };
         if (brick_ && !volume_->ownedCubes().contains(span.cube)) {
             // A ghost cube: the finders see it (their per-ray state), the sink does not.
-            for (int s = 0; s < n; ++s)
-                if (n == 1 || onSurface(s))
-                    (void)finders_[std::size_t(s)].find(corners, cr,
-                                                        double(surfaces[std::size_t(s)].threshold));
+            for (std::uint64_t m = surfacesOf(span.cube, corners); m; m &= m - 1) {
+                const int s = std::countr_zero(m);
+                (void)finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold));
+            }
             return true;
         }
         if (n == 1) {
@@ -283,9 +270,7 @@ template <class Finder> class RayTracer {
         // Several surfaces. Most cubes are one surface's only: its finder's
         // hits are in t order already (what the sort below, stable at these
         // sizes, leaves them in), so they go straight to the sink.
-        std::uint64_t on = 0;
-        for (int s = 0; s < n; ++s)
-            if (onSurface(s)) on |= std::uint64_t(1) << s;
+        const std::uint64_t on = surfacesOf(span.cube, corners);
         if (!(on & (on - 1))) {
             if (!on) return true;
             const int s = std::countr_zero(on);
@@ -320,11 +305,10 @@ template <class Finder> class RayTracer {
     std::optional<HierarchicalDda> hierarchical_;
     std::vector<Finder> finders_;
     std::vector<SurfaceHit> hits_;
-    // traceAll's lanes: whether they apply, the threshold and the finder's
-    // first tolerance, and the ray's spans and their cubes.
+    // The lanes (the linear finder's, traceAll's and tracePacket's): whether
+    // they apply, every surface's batches, and traceAll's cubes of a ray.
     bool lanesPossible_ = false, lanes_ = false;
-    double laneT_ = 0.0, laneTolerance_ = 0.0;
-    LinearSpanBatch batch_;
+    std::optional<VisitLanes> visitLanes_;
     std::vector<std::array<int, 3>> cubes_;
     // tracePacket's sweep (with the flat traversal), whether it is used, and
     // a slab's visits in ray order.

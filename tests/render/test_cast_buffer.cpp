@@ -313,12 +313,18 @@ TEST(CastBuffer, SpanLanesOnCThead)
 }
 
 // Packets of 4x4 rays swept together (CastOptions::packets) against one ray
-// at a time, every hit of every ray: the same buffers, every channel.
+// at a time, every hit of every ray: the same buffers, every channel, on
+// one surface and on several.
 TEST(CastBuffer, PacketsGiveTheBufferOfOneRayAtATime)
 {
-    for (const char* spec : {"noise:res=40,seed=9", "torus:res=48", "sphere:res=33"}) {
-        const double T = parseGeneratorSpec(spec).threshold;
-        const auto vol = generated(spec, {float(T)});
+    for (const char* spec :
+         {"noise:res=40,seed=9", "torus:res=48", "sphere:res=33", "noise:res=40,seed=9 at 0.4, 0.5, 0.6"}) {
+        const std::string text(spec);
+        const std::size_t at = text.find(" at ");
+        const std::vector<float> Ts = at == std::string::npos
+                                          ? std::vector<float>{float(parseGeneratorSpec(spec).threshold)}
+                                          : std::vector<float>{0.4f, 0.5f, 0.6f};
+        const auto vol = generated(text.substr(0, at), Ts);
         for (const glm::dvec3 eye : {glm::dvec3{1.9, -2.7, 1.3}, glm::dvec3{-0.4, 0.2, -3.1}})
             for (bool relight : {false, true}) {
                 const Camera cam = view(72, 64, eye);

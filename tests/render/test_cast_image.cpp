@@ -1,6 +1,8 @@
 #include "render/cast_image.h"
 #include "render/probe.h"
 #include "render/render_volume.h"
+#include "transverse/classify.h"
+#include "transverse/converted_file.h"
 #include "volume/density_grid.h"
 #include "volume/generate_spec.h"
 
@@ -218,12 +220,28 @@ TEST(CastImage, AnisotropicSpacingRendersUndistorted)
 // Packets of 4x4 rays swept together (CastOptions::packets) against one ray
 // at a time: the same colours, depths and hit counts, bit for bit, from
 // cameras whose packets meet the volume's cubes from every side, in
-// perspective and parallel, with and without a cut.
+// perspective and parallel, with and without a cut; on one surface and on
+// several (their cubes shared or not, thresholds close together, masks that
+// follow the corners and masks read from a converted file).
 TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
 {
-    for (const char* spec :
-         {"noise:res=40,seed=4", "torus:res=48", "sphere:res=33", "noise:res=24,seed=11"}) {
-        const Generated g = generated(spec);
+    std::vector<std::pair<std::string, std::shared_ptr<RenderVolume>>> volumes;
+    for (const char* spec : {"noise:res=40,seed=4", "torus:res=48", "sphere:res=33", "noise:res=24,seed=11"})
+        volumes.emplace_back(spec, generated(spec).volume);
+    volumes.emplace_back("noise:res=40,seed=4 at 0.45, 0.6",
+                         generated("noise:res=40,seed=4", {0.45f, 0.6f}).volume);
+    volumes.emplace_back("noise:res=24,seed=11 at three close thresholds",
+                         generated("noise:res=24,seed=11", {0.5f, 0.5f + 0x1p-12f, 0.53f}).volume);
+    {
+        ConvertedVolume cv;
+        cv.density = makeDensityGrid(generate(parseGeneratorSpec("sphere:res=33")));
+        const std::vector<float> Ts = {-0.05f, 0.05f};  // two spheres, one inside the other
+        cv.masks = classifyTransverse(*cv.density, Ts);
+        auto fromFile = std::make_shared<RenderVolume>(cv, Ts);
+        ASSERT_FALSE(fromFile->masksFollowCorners());
+        volumes.emplace_back("sphere:res=33, masks from a converted file", fromFile);
+    }
+    for (const auto& [spec, volume] : volumes) {
         for (const glm::dvec3 eye : {glm::dvec3{0.1, -0.05, 3.0}, glm::dvec3{1.9, -2.7, 1.3},
                                      glm::dvec3{-2.2, 0.3, -1.1}, glm::dvec3{0.0, 2.5, 0.0}})
             for (bool parallel : {false, true})
@@ -243,9 +261,8 @@ TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
                     if (cut) packets.cuts = CutSet({CutPlane{{0.05, 0.1, 0.0}, {0.3, -0.2, 1.0}}});
                     CastOptions single = packets;
                     single.packets = false;
-                    const CastImage a = castImage(*g.volume, cam, packets),
-                                    b = castImage(*g.volume, cam, single);
-                    const std::string what = std::string(spec) + (parallel ? " parallel" : " perspective") +
+                    const CastImage a = castImage(*volume, cam, packets), b = castImage(*volume, cam, single);
+                    const std::string what = spec + (parallel ? " parallel" : " perspective") +
                                              (cut ? " cut" : "") + " eye " + std::to_string(eye.x);
                     EXPECT_GT(a.stats.traversal.packetRays, a.stats.rays / 8) << what;
                     EXPECT_EQ(b.stats.traversal.packetRays, 0u) << what;

@@ -623,6 +623,7 @@ struct RayChecker::Impl {
                 return "linear in lanes: hit " + std::to_string(i) + " " + describeHit(laneGot[i]) +
                        ", trace " + describeHit(hitsA[i]);
         stats.laneHits += hitsA.size();
+        for (const SurfaceHit& h : hitsA) stats.laterSurfaceHits += h.surface > 0;
         return "";
     }
 
@@ -669,6 +670,7 @@ struct RayChecker::Impl {
                         return what + ": hit " + std::to_string(i) + " " + describeHit(g[i]) + ", trace " +
                                describeHit(laneGot[i]);
                 stats.packetHits += g.size();
+                for (const SurfaceHit& h : g) stats.laterSurfaceHits += h.surface > 0;
             }
         }
         return "";
