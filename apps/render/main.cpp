@@ -428,6 +428,9 @@ int main(int argc, char** argv)
                    "For measurement: 'dense' reads the density from a dense copy of its box, as before the "
                    "renderer read the tree (the same images; the box's memory)")
         ->check(CLI::IsMember({"tree", "dense"}));
+    bool noPackets = false;
+    app.add_flag("--no-packets", noPackets,
+                 "For measurement: trace one ray at a time instead of 4x4 packets (the same images)");
     std::string balance = "work";
     app.add_option("--balance", balance,
                    "Under mpirun: what the bricks share evenly, 'work' (the transverse cubes a cast walks) "
@@ -485,7 +488,8 @@ int main(int argc, char** argv)
             return renderDistributed(*mpi, scene, output, depth, saveBuffer, quiet,
                                      parseBrickBalance(balance), parseBrickShape(bricks));
         }
-        const PreparedScene prepared = withSamples(prepareScene(scene), samples);
+        PreparedScene prepared = withSamples(prepareScene(scene), samples);
+        prepared.cast.packets = !noPackets;
         const RenderVolume& vol = *prepared.volume;
         const double tLoad = secondsSince(t0);
 
@@ -561,10 +565,10 @@ int main(int argc, char** argv)
                         opts.shading ? "" : ", no shading");
             std::printf(
                 "cast       %.4f s: %.2f M rays/s, %.1f cubes stepped/ray, %.2f transverse cubes/ray, "
-                "%.2f nodes skipped/ray, %s hits\n",
+                "%.2f nodes skipped/ray, %s hits, %.0f%% of the rays in packets\n",
                 tCast, rays / tCast / 1e6, double(s.traversal.cubesStepped) / rays,
                 double(s.traversal.cubesVisited) / rays, double(s.traversal.nodesSkipped) / rays,
-                withCommas(s.hits).c_str());
+                withCommas(s.hits).c_str(), rays > 0 ? 100.0 * double(s.traversal.packetRays) / rays : 0.0);
             std::printf("times      load+classify %.3f s, cast %.4f s, write %.3f s\n", tLoad, tCast, tWrite);
             std::printf("output     %s", imagePath.string().c_str());
             if (opts.depth) std::printf(", %s", depthPath.string().c_str());

@@ -78,6 +78,9 @@ int main(int argc, char** argv)
                    "Skip a view's quarter-size preview when the view before reached its full image "
                    "within this many ms (0: always preview; default 100)")
         ->check(CLI::Range(0.0, 60000.0));
+    bool noPackets = false;
+    app.add_flag("--no-packets", noPackets,
+                 "For measurement: trace one ray at a time instead of 4x4 packets (the same images)");
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -111,6 +114,7 @@ int main(int argc, char** argv)
         o.saveFile = saveFile;
         o.uiScale = uiScale;
         o.previewBudget = previewBudgetMs / 1000.0;
+        o.packets = !noPackets;
         if (!scriptFile.empty()) {
             o.script = loadScript(scriptFile);
             o.scripted = true;

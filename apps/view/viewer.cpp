@@ -69,10 +69,11 @@ struct Cast {
 // The cast options for the scene as it is now, over a prepared scene: the
 // looks, lights, cuts and effects the person edited, with point lights "at
 // the eye" at this camera's eye (as prepareScene resolves them).
-CastOptions optionsFor(const Scene& scene, const PreparedScene& prepared, const Camera& camera)
+CastOptions optionsFor(const Scene& scene, const PreparedScene& prepared, const Camera& camera, bool packets)
 {
     CastOptions o = prepared.cast;
     applySceneOptions(o, scene, camera);
+    o.packets = packets;
     return o;
 }
 
@@ -261,7 +262,7 @@ class Viewer {
 
 CastOptions Viewer::options() const
 {
-    CastOptions o = optionsFor(scene_, *prepared_, camera_);
+    CastOptions o = optionsFor(scene_, *prepared_, camera_, opt_.packets);
     // Effects the buffer cannot give yet (a recast with their channels is on
     // its way) are left out rather than failing the extraction.
     if (cast_) {
@@ -301,12 +302,12 @@ void Viewer::recast(bool reprepare)
     const Scene scene = sceneShown();
     submitted_ = camera_;
     submittedScene_ = scene;
-    worker_.submit(camera_, [prepared, scene, hold = holdBuffer_](const Camera& camera, int pass,
-                                                                  const CastControl& control) {
+    worker_.submit(camera_, [prepared, scene, hold = holdBuffer_, packets = opt_.packets](
+                                const Camera& camera, int pass, const CastControl& control) {
         Cast c;
         if (!*prepared) *prepared = std::make_shared<const PreparedScene>(prepareScene(scene));
         c.prepared = *prepared;
-        CastOptions o = optionsFor(scene, *c.prepared, camera);
+        CastOptions o = optionsFor(scene, *c.prepared, camera, packets);
         if (pass == kBufferPass) {
             while (hold->load() != 0 && !control.cancel->load())
                 std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -1422,7 +1423,7 @@ void Viewer::updatePick()
         if (!px || !prepared_) return;
         const auto t0 = Clock::now();
         try {
-            const CastOptions o = optionsFor(submittedScene_, *prepared_, c);
+            const CastOptions o = optionsFor(submittedScene_, *prepared_, c, opt_.packets);
             const ExtractSettings settings(*prepared_->volume, o);
             const CutView view(c, o.cuts);
             const CutShader shader(view, settings.style(), settings.layout());

@@ -27,6 +27,9 @@ struct ViewerOptions {
     // A view's preview is skipped when the view before it reached its full
     // image within this many seconds (viewer/cast_worker.h); 0: always preview.
     double previewBudget = 0.1;
+    // Cast in packets of 4x4 rays where they apply (CastOptions::packets);
+    // false (--no-packets) one ray at a time, the same images, for measurement.
+    bool packets = true;
 };
 
 // Opens the window, runs until closed (or the script ends) and returns the

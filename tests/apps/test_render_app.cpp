@@ -126,6 +126,28 @@ TEST(RenderApp, DenseSamplesRenderTheSameImageAndSaySo)
                   "--samples");
 }
 
+// --no-packets (one ray at a time, for measurement) renders the same PNG, on
+// two surfaces with the linear finder, and the cast line says how many rays
+// went in packets.
+TEST(RenderApp, NoPacketsRendersTheSameImage)
+{
+    const fs::path dir = scratchDir();
+    writeText(dir / "scene.json", smallScene(",\n  \"hit_finder\": \"linear\""));
+    const std::vector<std::string> common = {
+        (dir / "scene.json").string(), "-T", "-0.1", "-T", "0.1", "--size", "64x48", "--traversal", "flat"};
+    auto args = common;
+    args.insert(args.end(), {"-o", (dir / "packets.png").string()});
+    const auto a = runApp("isocut-render", args);
+    args = common;
+    args.insert(args.end(), {"-o", (dir / "single.png").string(), "--no-packets"});
+    const auto b = runApp("isocut-render", args);
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    EXPECT_EQ(readText(dir / "packets.png"), readText(dir / "single.png"));
+    EXPECT_NE(b.out.find(" 0% of the rays in packets"), std::string::npos) << b.out;
+    EXPECT_EQ(a.out.find(" 0% of the rays in packets"), std::string::npos) << a.out;
+}
+
 TEST(RenderApp, MissingSceneFile)
 {
     const fs::path dir = scratchDir();
