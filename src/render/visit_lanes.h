@@ -48,23 +48,15 @@ class VisitLanes {
     // The next visit (numbered from 0): its cube's corners, its span, and
     // the surfaces whose cube it is (bit s for surface s; ignored with one
     // surface, whose every visit is its cube's).
-    void push(const CubeCorners& corners, const CubeRay& span, std::uint64_t surfaces)
+    // Inline for one surface, into the traversal's visit.
+    [[gnu::always_inline]] void push(const CubeCorners& corners, const CubeRay& span, std::uint64_t surfaces)
     {
         if (batches_.size() == 1) {
             batches_[0].push(corners, span);
             ++visits_;
             return;
         }
-        const std::size_t n = batches_.size();
-        on_.resize(visits_ + 1);
-        slot_.resize((visits_ + 1) * n);
-        on_[visits_] = surfaces;
-        for (std::uint64_t m = surfaces; m; m &= m - 1) {
-            const std::size_t s = std::size_t(std::countr_zero(m));
-            slot_[visits_ * n + s] = std::uint32_t(batches_[s].size());
-            batches_[s].push(corners, span);
-        }
-        ++visits_;
+        pushSeveral(corners, span, surfaces);
     }
     std::size_t size() const { return visits_; }
 
@@ -107,8 +99,27 @@ class VisitLanes {
     }
 
   private:
+    [[gnu::noinline]] void pushSeveral(const CubeCorners& corners, const CubeRay& span,
+                                       std::uint64_t surfaces)
+    {
+        const std::size_t n = batches_.size();
+        if (visits_ >= on_.size()) {  // grown by doubling, reused from ray to ray
+            on_.resize(2 * visits_ + 16);
+            slot_.resize(on_.size() * n);
+        }
+        on_[visits_] = surfaces;
+        std::uint32_t* slot = slot_.data() + visits_ * n;
+        for (std::uint64_t m = surfaces; m; m &= m - 1) {
+            const std::size_t s = std::size_t(std::countr_zero(m));
+            slot[s] = std::uint32_t(batches_[s].size());
+            batches_[s].push(corners, span);
+        }
+        ++visits_;
+    }
+
     template <class Finder, class Sink>
-    bool emitSurface(int s, std::size_t i, const std::array<int, 3>& cube, Finder& finder, Sink&& sink)
+    [[gnu::always_inline]] bool emitSurface(int s, std::size_t i, const std::array<int, 3>& cube,
+                                            Finder& finder, Sink&& sink)
     {
         const LinearSpanBatch& b = batches_[std::size_t(s)];
         switch (b.result(i)) {
