@@ -51,7 +51,8 @@ const RenderVolume& ctheadSkinAndBone()
 // shaded), what the viewer casts on every change of view. skinAndBone: two
 // surfaces instead of the skin alone.
 void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool buffer = false,
-                   bool skinAndBone = false, bool spanLanes = true, bool packets = true)
+                   bool skinAndBone = false, bool spanLanes = true, bool packets = true,
+                   const char* finder = "linear")
 {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     threads > 0 ? std::size_t(threads)
@@ -59,7 +60,7 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool b
     const BenchDataset& d = cthead();
     const RenderVolume& volume = skinAndBone ? ctheadSkinAndBone() : *d.volume;
     const Camera cam = d.camera(int(state.range(0)));
-    CastOptions o = paperCast("linear", t);
+    CastOptions o = paperCast(finder, t);
     o.spanLanes = spanLanes;
     o.packets = packets;
     CastStats stats;
@@ -226,6 +227,16 @@ SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone, TraversalKind::Auto, 0, false, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_single_thread, TraversalKind::Flat, 1, false, true) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_single_thread, TraversalKind::Flat, 1, true, true)
+SIZES;
+// The exact finder (the scenes' default) in packets against one ray at a
+// time, each with the traversal `auto` picks for it.
+BENCHMARK_CAPTURE(BM_CastCThead, exact, TraversalKind::Auto, 0, false, false, true, true, "exact") SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, exact_one_by_one, TraversalKind::Auto, 0, false, false, true, false, "exact")
+SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_exact, TraversalKind::Auto, 0, true, false, true, true, "exact")
+SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, buffer_exact_one_by_one, TraversalKind::Auto, 0, true, false, true, false,
+                  "exact")
 SIZES;
 // Several surfaces in packets against one ray at a time.
 BENCHMARK_CAPTURE(BM_CastCThead, skin_and_bone_one_by_one, TraversalKind::Flat, 0, false, true, true, false)

@@ -49,6 +49,7 @@ CubeHits exactHits(const CubeCorners& c, const CubeRay& r, double T, const EndRa
 // hit_finder.h); the exact finder keeps no state between cubes but the
 // volume's value bounds (LinearFinder::setValueBounds).
 struct ExactFinder {
+    static constexpr bool kRayState = false;
     void beginRay() {}
     void setValueBounds(double lo, double hi) { bounds.set(lo, hi); }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const

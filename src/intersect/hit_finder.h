@@ -17,6 +17,10 @@
 //
 // A finder may hold per-ray state (LinearFinder's carried F(exit)), so give
 // each thread its own, i.e. call withFinder inside the per-thread work.
+// Finder::kRayState says whether it does: one that keeps none (exact,
+// sampled) gives a cube the same hits whichever cubes it was given before,
+// so the cubes of several rays may be handed to it interleaved (packets,
+// render/ray_tracer.h).
 #pragma once
 
 #include "intersect/exact_hits.h"

@@ -53,6 +53,8 @@ CubeHits linearHits(const LinearSpan& s, const CubeRay& r, double T);
 // a value inside it reads the end's own range.
 class LinearFinder {
   public:
+    // It carries F(exit) from cube to cube of one ray (hit_finder.h).
+    static constexpr bool kRayState = true;
     void beginRay() { have_ = false; }
     // Bounds on every corner value the finder will be given (the volume's
     // values: RenderVolume::valueBounds). They stand in for the cube's range

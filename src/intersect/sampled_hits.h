@@ -28,6 +28,7 @@ struct SampledFinder {
 
     int samples = 8;
 
+    static constexpr bool kRayState = false;
     void beginRay() {}
     void setValueBounds(double lo, double hi) { bounds.set(lo, hi); }
     CubeHits find(const CubeCorners& c, const CubeRay& r, double T) const

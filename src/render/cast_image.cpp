@@ -12,7 +12,8 @@ namespace isocut {
 
 bool castsInPackets(const RenderVolume& volume, const CastOptions& o)
 {
-    return o.packets && o.spanLanes && o.finder.method == HitMethod::Linear && !volume.isBrick();
+    // The linear finder's packets test their spans in the lanes spanLanes names.
+    return o.packets && (o.spanLanes || o.finder.method != HitMethod::Linear) && !volume.isBrick();
 }
 
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested, RayHits wanted)

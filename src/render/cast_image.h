@@ -76,11 +76,11 @@ struct CastOptions {
     bool spanLanes = true;
     // The cast image and buffer trace 4x4 pixels' rays as a packet through
     // the flat traversal's bits (RayTracer::tracePacket,
-    // traverse/packet_sweep.h; the linear finder, not a brick),
-    // their spans tested in lanes. The same image or buffer, bit for bit;
-    // false traces one ray at a time. Packets test their spans in the lanes
-    // spanLanes names, so spanLanes false turns them off too. With packets
-    // the `auto` traversal is the flat one wherever its bits fit
+    // traverse/packet_sweep.h; any finder, any number of surfaces, not a
+    // brick). The same image or buffer, bit for bit; false traces one ray
+    // at a time. The linear finder's packets test their spans in the lanes
+    // spanLanes names, so there spanLanes false turns them off too. With
+    // packets the `auto` traversal is the flat one wherever its bits fit
     // (RayHits::InPackets).
     bool packets = true;
 };

@@ -128,10 +128,11 @@ template <class Finder> class RayTracer {
     // PacketSweep::kMaxLanes), each ray with its depths; sink(i, hit) takes
     // ray i's hits in its order and returns false when it wants no more.
     // Where packetsApply(), the rays sweep the flat traversal's bits together
-    // (traverse/packet_sweep.h), a cube's corners are read once for the
-    // packet and its spans are tested in lanes (linear_lanes.h): each ray's
-    // hits are trace()'s, bit for bit. Otherwise, or for a ray the sweep does
-    // not take, trace() one ray at a time.
+    // (traverse/packet_sweep.h) and a cube's corners are read once for the
+    // packet; the linear finder's spans are tested in lanes (visit_lanes.h),
+    // a stateless finder's (exact, sampled) one visit at a time as trace()
+    // tests them: each ray's hits are trace()'s, bit for bit. Otherwise, or
+    // for a ray the sweep does not take, trace() one ray at a time.
     template <class Sink>
     TraversalCounters tracePacket(const IndexRay* rays, const DepthRange* depths, int n, Sink&& sink)
     {
@@ -159,8 +160,13 @@ template <class Finder> class RayTracer {
         return counters;
     }
 
-    // Whether tracePacket() sweeps: where lanesApply(), with the flat traversal.
-    bool packetsApply() const { return lanes_ && packets_ && packet_.has_value(); }
+    // Whether tracePacket() sweeps: with the flat traversal, not in a brick,
+    // and for the linear finder (whose per-ray carry the lanes replace) where
+    // lanesApply().
+    bool packetsApply() const
+    {
+        return packets_ && packet_.has_value() && !brick_ && (Finder::kRayState ? lanes_ : true);
+    }
     void setPackets(bool on) { packets_ = on; }
 
     // Whether traceAll() tests in lanes: the linear finder, the volume's
@@ -176,8 +182,11 @@ template <class Finder> class RayTracer {
     template <class Sink>
     PacketSweep::LaneMask testSlab(const IndexRay* rays, const LaneSpan* spans, int count, Sink& sink)
     {
-        VisitLanes& lanes = *visitLanes_;
-        lanes.clear();
+        // The linear finder: every visit's span into the lanes, tested at
+        // once. A stateless finder: each visit's corners, for visitCube below.
+        const bool inLanes = lanes_;
+        if (inLanes) visitLanes_->clear();
+        if (!inLanes) slabCorners_.resize(std::size_t(count));
         CubeCorners corners;
         std::uint64_t on = 1;
         for (int k = 0; k < count; ++k) {
@@ -185,15 +194,19 @@ template <class Finder> class RayTracer {
             const std::array<int, 3>& prev = spans[k > 0 ? k - 1 : 0].span.cube;
             if (k == 0 || s.cube[0] != prev[0] || s.cube[1] != prev[1] || s.cube[2] != prev[2]) {
                 corners = samples_.corners(s.cube);
-                on = surfacesOf(s.cube, corners);
+                if (inLanes) on = surfacesOf(s.cube, corners);
+            }
+            if (!inLanes) {
+                slabCorners_[std::size_t(k)] = corners;
+                continue;
             }
             const IndexRay& ray = rays[spans[k].lane];
-            lanes.push(corners,
-                       CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]), ray.dir,
-                               s.tIn, s.tOut},
-                       on);
+            visitLanes_->push(corners,
+                              CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]),
+                                      ray.dir, s.tIn, s.tOut},
+                              on);
         }
-        lanes.test();
+        if (inLanes) visitLanes_->test();
         // Each ray's visits in its order: grouped by lane (counted), then
         // by tIn within a lane (a ray's visits of one slab are few and never
         // share a tIn).
@@ -217,9 +230,11 @@ template <class Finder> class RayTracer {
         for (const int k : order_) {
             const int lane = spans[k].lane;
             if ((done >> lane) & 1u) continue;
-            if (!lanes.emit(std::size_t(k), spans[k].span.cube, finders_,
-                            [&](const SurfaceHit& h) { return sink(lane, h); }))
-                done |= PacketSweep::LaneMask(1u << lane);
+            auto laneSink = [&](const SurfaceHit& h) { return sink(lane, h); };
+            const bool more =
+                inLanes ? visitLanes_->emit(std::size_t(k), spans[k].span.cube, finders_, laneSink)
+                        : visitCube(rays[lane], spans[k].span, slabCorners_[std::size_t(k)], laneSink);
+            if (!more) done |= PacketSweep::LaneMask(1u << lane);
         }
         return done;
     }
@@ -249,8 +264,12 @@ template <class Finder> class RayTracer {
 
     template <class Sink> bool visitCube(const IndexRay& ray, const CubeSpan& span, Sink& sink)
     {
+        return visitCube(ray, span, samples_.corners(span.cube), sink);
+    }
+    template <class Sink>
+    bool visitCube(const IndexRay& ray, const CubeSpan& span, const CubeCorners& corners, Sink& sink)
+    {
         const auto& surfaces = volume_->surfaces();
-        const CubeCorners corners = samples_.corners(span.cube);
         const CubeRay cr{ray.origin - openvdb::math::Vec3d(span.cube[0], span.cube[1], span.cube[2]), ray.dir,
                          span.tIn, span.tOut};
         const int n = int(surfaces.size());
@@ -315,6 +334,7 @@ template <class Finder> class RayTracer {
     std::optional<PacketSweep> packet_;
     bool packets_ = true;
     std::vector<int> order_;
+    std::vector<CubeCorners> slabCorners_;  // a stateless finder's: each visit's cube's
 };
 
 }  // namespace isocut

@@ -17,7 +17,7 @@ enum class NormalMethod { Paper, Analytic };
 // `auto` may choose differently for the two: a walk to the end of the ray
 // crosses the empty space between surfaces that a first hit never reaches.
 // InPackets: first or all hits with the rays swept in packets (cast images
-// and buffers with the linear finder, render/cast_image.h),
+// and buffers, render/cast_image.h),
 // which need the flat traversal's bits and are faster over them than either
 // traversal one ray at a time wherever the bits fit.
 enum class RayHits { First, All, InPackets };

@@ -314,7 +314,7 @@ TEST(CastBuffer, SpanLanesOnCThead)
 
 // Packets of 4x4 rays swept together (CastOptions::packets) against one ray
 // at a time, every hit of every ray: the same buffers, every channel, on
-// one surface and on several.
+// one surface and on several, with each finder.
 TEST(CastBuffer, PacketsGiveTheBufferOfOneRayAtATime)
 {
     for (const char* spec :
@@ -325,22 +325,24 @@ TEST(CastBuffer, PacketsGiveTheBufferOfOneRayAtATime)
                                           ? std::vector<float>{float(parseGeneratorSpec(spec).threshold)}
                                           : std::vector<float>{0.4f, 0.5f, 0.6f};
         const auto vol = generated(text.substr(0, at), Ts);
-        for (const glm::dvec3 eye : {glm::dvec3{1.9, -2.7, 1.3}, glm::dvec3{-0.4, 0.2, -3.1}})
-            for (bool relight : {false, true}) {
-                const Camera cam = view(72, 64, eye);
-                CastOptions packets;
-                packets.finder = HitFinder::parse("linear");
-                packets.traversal = TraversalKind::Flat;
-                packets.relight = relight;
-                CastOptions single = packets;
-                single.packets = false;
-                BufferStats sa, sb;
-                const HitBuffer a = castBuffer(*vol, cam, packets, &sa),
-                                b = castBuffer(*vol, cam, single, &sb);
-                EXPECT_GT(a.hitCount(), 500u) << spec;
-                EXPECT_GT(sa.cast.traversal.packetRays, sa.cast.rays / 8) << spec;
-                EXPECT_EQ(sb.cast.traversal.packetRays, 0u) << spec;
-                expectSameBuffers(a, b, std::string(spec) + (relight ? " relit" : ""));
-            }
+        for (const char* finder : {"linear", "exact", "sampled:4"})
+            for (const glm::dvec3 eye : {glm::dvec3{1.9, -2.7, 1.3}, glm::dvec3{-0.4, 0.2, -3.1}})
+                for (bool relight : {false, true}) {
+                    const Camera cam = view(72, 64, eye);
+                    CastOptions packets;
+                    packets.finder = HitFinder::parse(finder);
+                    packets.traversal = TraversalKind::Flat;
+                    packets.relight = relight;
+                    CastOptions single = packets;
+                    single.packets = false;
+                    BufferStats sa, sb;
+                    const HitBuffer a = castBuffer(*vol, cam, packets, &sa),
+                                    b = castBuffer(*vol, cam, single, &sb);
+                    const std::string what = std::string(spec) + " " + finder + (relight ? " relit" : "");
+                    EXPECT_GT(a.hitCount(), 500u) << what;
+                    EXPECT_GT(sa.cast.traversal.packetRays, sa.cast.rays / 8) << what;
+                    EXPECT_EQ(sb.cast.traversal.packetRays, 0u) << what;
+                    expectSameBuffers(a, b, what);
+                }
     }
 }

@@ -222,7 +222,8 @@ TEST(CastImage, AnisotropicSpacingRendersUndistorted)
 // cameras whose packets meet the volume's cubes from every side, in
 // perspective and parallel, with and without a cut; on one surface and on
 // several (their cubes shared or not, thresholds close together, masks that
-// follow the corners and masks read from a converted file).
+// follow the corners and masks read from a converted file); with each
+// finder, the volumes taking the slower finders in turn.
 TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
 {
     std::vector<std::pair<std::string, std::shared_ptr<RenderVolume>>> volumes;
@@ -241,36 +242,40 @@ TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
         ASSERT_FALSE(fromFile->masksFollowCorners());
         volumes.emplace_back("sphere:res=33, masks from a converted file", fromFile);
     }
-    for (const auto& [spec, volume] : volumes) {
-        for (const glm::dvec3 eye : {glm::dvec3{0.1, -0.05, 3.0}, glm::dvec3{1.9, -2.7, 1.3},
-                                     glm::dvec3{-2.2, 0.3, -1.1}, glm::dvec3{0.0, 2.5, 0.0}})
-            for (bool parallel : {false, true})
-                for (bool cut : {false, true}) {
-                    Camera cam = lookingDownZ(67, 3.0);
-                    cam.eye = eye;
-                    cam.up = std::abs(eye.y) > 2 ? glm::dvec3{0, 0, 1} : glm::dvec3{0, 1, 0};
-                    if (parallel) {
-                        cam.projection = Projection::Orthographic;
-                        cam.viewWidth = 2.2;
+    for (std::size_t v = 0; v < volumes.size(); ++v) {
+        const auto& [spec, volume] = volumes[v];
+        for (const char* finder : {"linear", v % 2 ? "exact" : "sampled:4"})
+            for (const glm::dvec3 eye : {glm::dvec3{0.1, -0.05, 3.0}, glm::dvec3{1.9, -2.7, 1.3},
+                                         glm::dvec3{-2.2, 0.3, -1.1}, glm::dvec3{0.0, 2.5, 0.0}})
+                for (bool parallel : {false, true})
+                    for (bool cut : {false, true}) {
+                        Camera cam = lookingDownZ(67, 3.0);
+                        cam.eye = eye;
+                        cam.up = std::abs(eye.y) > 2 ? glm::dvec3{0, 0, 1} : glm::dvec3{0, 1, 0};
+                        if (parallel) {
+                            cam.projection = Projection::Orthographic;
+                            cam.viewWidth = 2.2;
+                        }
+                        CastOptions packets;
+                        packets.finder = HitFinder::parse(finder);
+                        packets.traversal = TraversalKind::Flat;
+                        packets.depth = true;
+                        packets.hitCount = cut;  // hit counts walk every ray to its end
+                        if (cut) packets.cuts = CutSet({CutPlane{{0.05, 0.1, 0.0}, {0.3, -0.2, 1.0}}});
+                        CastOptions single = packets;
+                        single.packets = false;
+                        const CastImage a = castImage(*volume, cam, packets),
+                                        b = castImage(*volume, cam, single);
+                        const std::string what = spec + " " + finder +
+                                                 (parallel ? " parallel" : " perspective") +
+                                                 (cut ? " cut" : "") + " eye " + std::to_string(eye.x);
+                        EXPECT_GT(a.stats.traversal.packetRays, a.stats.rays / 8) << what;
+                        EXPECT_EQ(b.stats.traversal.packetRays, 0u) << what;
+                        EXPECT_GT(a.stats.hits, 200u) << what;
+                        EXPECT_EQ(a.colour, b.colour) << what;
+                        EXPECT_EQ(a.depth.data, b.depth.data) << what;
+                        EXPECT_EQ(a.hitCount.data, b.hitCount.data) << what;
+                        EXPECT_EQ(a.stats.hits, b.stats.hits) << what;
                     }
-                    CastOptions packets;
-                    packets.finder = HitFinder::parse("linear");
-                    packets.traversal = TraversalKind::Flat;
-                    packets.depth = true;
-                    packets.hitCount = cut;  // hit counts walk every ray to its end
-                    if (cut) packets.cuts = CutSet({CutPlane{{0.05, 0.1, 0.0}, {0.3, -0.2, 1.0}}});
-                    CastOptions single = packets;
-                    single.packets = false;
-                    const CastImage a = castImage(*volume, cam, packets), b = castImage(*volume, cam, single);
-                    const std::string what = spec + (parallel ? " parallel" : " perspective") +
-                                             (cut ? " cut" : "") + " eye " + std::to_string(eye.x);
-                    EXPECT_GT(a.stats.traversal.packetRays, a.stats.rays / 8) << what;
-                    EXPECT_EQ(b.stats.traversal.packetRays, 0u) << what;
-                    EXPECT_GT(a.stats.hits, 200u) << what;
-                    EXPECT_EQ(a.colour, b.colour) << what;
-                    EXPECT_EQ(a.depth.data, b.depth.data) << what;
-                    EXPECT_EQ(a.hitCount.data, b.hitCount.data) << what;
-                    EXPECT_EQ(a.stats.hits, b.stats.hits) << what;
-                }
     }
 }

@@ -629,10 +629,13 @@ struct RayChecker::Impl {
 
     // Property 11: a packet of the ray and seven neighbours of it, swept
     // together (RayTracer::tracePacket), gives each of them trace()'s hits,
-    // bit for bit: every hit, and up to the first (a first-hit image's sink).
-    // The neighbours scale the direction's components a little (zeros stay
-    // zero, signs stay) and shift the origin, as a pixel's neighbours do.
-    std::string checkPackets(RayTracer<LinearFinder>& tracer, const HardRay& r)
+    // bit for bit: every hit, and up to the first (a first-hit image's sink);
+    // with each finder (the linear one's spans in lanes, the others' one
+    // visit at a time). The neighbours scale the direction's components a
+    // little (zeros stay zero, signs stay) and shift the origin, as a pixel's
+    // neighbours do.
+    template <class Finder>
+    std::string checkPackets(RayTracer<Finder>& tracer, const HardRay& r, const char* finder, int slot)
     {
         constexpr int n = 8;
         std::array<IndexRay, n> rays;
@@ -646,13 +649,16 @@ struct RayChecker::Impl {
             depths[std::size_t(k)] = DepthRange{r.tMin, r.tMax};
         }
         for (const bool firstOnly : {false, true}) {
+            // The stop at the first hit is the sweep's, whatever the finder:
+            // the slower finders check every hit only.
+            if (firstOnly && slot != 1) break;
             std::array<std::vector<SurfaceHit>, n> got;
             const TraversalCounters c =
                 tracer.tracePacket(rays.data(), depths.data(), n, [&](int i, const SurfaceHit& h) {
                     got[std::size_t(i)].push_back(h);
                     return !firstOnly;
                 });
-            stats.packetRays += c.packetRays;
+            stats.packetRays[slot] += c.packetRays;
             for (int k = 0; k < n; ++k) {
                 laneGot.clear();
                 (void)tracer.trace(rays[std::size_t(k)], depths[std::size_t(k)], [&](const SurfaceHit& h) {
@@ -660,8 +666,8 @@ struct RayChecker::Impl {
                     return !firstOnly;
                 });
                 const std::vector<SurfaceHit>& g = got[std::size_t(k)];
-                const std::string what =
-                    std::string("packet ray ") + std::to_string(k) + (firstOnly ? " (to its first hit)" : "");
+                const std::string what = std::string(finder) + " packet ray " + std::to_string(k) +
+                                         (firstOnly ? " (to its first hit)" : "");
                 if (g.size() != laneGot.size())
                     return what + ": " + std::to_string(g.size()) + " hits, trace " +
                            std::to_string(laneGot.size());
@@ -669,8 +675,9 @@ struct RayChecker::Impl {
                     if (!sameHit(g[i], laneGot[i]))
                         return what + ": hit " + std::to_string(i) + " " + describeHit(g[i]) + ", trace " +
                                describeHit(laneGot[i]);
-                stats.packetHits += g.size();
-                for (const SurfaceHit& h : g) stats.laterSurfaceHits += h.surface > 0;
+                stats.packetHits[slot] += g.size();
+                if (slot == 1)
+                    for (const SurfaceHit& h : g) stats.laterSurfaceHits += h.surface > 0;
             }
         }
         return "";
@@ -688,7 +695,12 @@ struct RayChecker::Impl {
         if (linearFlat.lanesApply()) {
             if (std::string e = checkLanes(linearFlat, r); !e.empty()) return fail(e, r);
             if (std::string e = checkLanes(linearHier, r); !e.empty()) return fail(e, r);
-            if (std::string e = checkPackets(linearFlat, r); !e.empty()) return fail(e, r);
+            if (std::string e = checkPackets(linearFlat, r, "linear", 1); !e.empty()) return fail(e, r);
+        }
+        // The slower finders' packets on every other ray (the suite's time).
+        if (stats.rays % 2 == 0) {
+            if (std::string e = checkPackets(exactFlat, r, "exact", 0); !e.empty()) return fail(e, r);
+            if (std::string e = checkPackets(sampledFlat, r, "sampled:4", 2); !e.empty()) return fail(e, r);
         }
         if (std::string e = traceBoth(sampledFlat, sampledHier, r, "sampled:4", false, 2); !e.empty())
             return fail(e, r);

@@ -58,18 +58,18 @@ inline constexpr double kValueTolerance = 1e-9;
 
 struct PropertyStats {
     std::uint64_t rays = 0;
-    std::uint64_t cubes = 0;             // transverse cubes visited (flat traversal)
-    std::uint64_t hits[3] = {0, 0, 0};   // exact, linear, sampled:4
-    std::uint64_t touches = 0;           // exact finder
-    std::uint64_t referencePairs = 0;    // clear point pairs the reference compared
-    std::uint64_t parityRays = 0;        // rays the parity property applied to
-    std::uint64_t endAttributions = 0;   // Enter at tOut or Exit at tIn (rounded onto the span's other end)
-    std::uint64_t bruteSamples = 0;      // clear long-double samples property 6 compared
-    std::uint64_t touchPairs = 0;        // Exit and Enter at one t (touches from inside)
-    std::uint64_t ulpPairs = 0;          // crossing pairs within 1e-11 cube units (rounding)
-    std::uint64_t laneHits = 0;          // linear hits property 10 compared (lanes against trace)
-    std::uint64_t packetRays = 0;        // rays property 11 swept in packets
-    std::uint64_t packetHits = 0;        // their hits compared with trace's
+    std::uint64_t cubes = 0;            // transverse cubes visited (flat traversal)
+    std::uint64_t hits[3] = {0, 0, 0};  // exact, linear, sampled:4
+    std::uint64_t touches = 0;          // exact finder
+    std::uint64_t referencePairs = 0;   // clear point pairs the reference compared
+    std::uint64_t parityRays = 0;       // rays the parity property applied to
+    std::uint64_t endAttributions = 0;  // Enter at tOut or Exit at tIn (rounded onto the span's other end)
+    std::uint64_t bruteSamples = 0;     // clear long-double samples property 6 compared
+    std::uint64_t touchPairs = 0;       // Exit and Enter at one t (touches from inside)
+    std::uint64_t ulpPairs = 0;         // crossing pairs within 1e-11 cube units (rounding)
+    std::uint64_t laneHits = 0;         // linear hits property 10 compared (lanes against trace)
+    std::uint64_t packetRays[3] = {0, 0, 0};  // rays property 11 swept in packets: exact, linear, sampled:4
+    std::uint64_t packetHits[3] = {0, 0, 0};  // their hits compared with trace's
     std::uint64_t laterSurfaceHits = 0;  // of properties 10 and 11's hits, those of surfaces past the first
     std::uint64_t kinds[int(RayKind::Count)] = {};
 };

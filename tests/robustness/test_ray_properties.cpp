@@ -25,13 +25,16 @@ std::string summary(const RayChecker& c)
         "%-22s %8llu rays, %9llu cubes, hits exact/linear/sampled %llu/%llu/%llu, %llu touches, "
         "%llu reference pairs, %llu parity rays, %llu end attributions, %llu brute samples, "
         "%llu touch pairs at one t, %llu a few ulps apart, %llu linear hits in lanes, "
-        "%llu rays in packets, %llu packet hits, %llu of them and the lanes' past the first surface",
+        "rays in packets exact/linear/sampled %llu/%llu/%llu with %llu/%llu/%llu hits, %llu of the linear "
+        "ones' and the lanes' past the first surface",
         c.field().name.c_str(), (unsigned long long)s.rays, (unsigned long long)s.cubes,
         (unsigned long long)s.hits[0], (unsigned long long)s.hits[1], (unsigned long long)s.hits[2],
         (unsigned long long)s.touches, (unsigned long long)s.referencePairs, (unsigned long long)s.parityRays,
         (unsigned long long)s.endAttributions, (unsigned long long)s.bruteSamples,
         (unsigned long long)s.touchPairs, (unsigned long long)s.ulpPairs, (unsigned long long)s.laneHits,
-        (unsigned long long)s.packetRays, (unsigned long long)s.packetHits,
+        (unsigned long long)s.packetRays[0], (unsigned long long)s.packetRays[1],
+        (unsigned long long)s.packetRays[2], (unsigned long long)s.packetHits[0],
+        (unsigned long long)s.packetHits[1], (unsigned long long)s.packetHits[2],
         (unsigned long long)s.laterSurfaceHits);
     return buf;
 }
@@ -71,11 +74,13 @@ TEST_P(HardFieldRays, EveryPropertyOnEveryRay)
     EXPECT_GT(s.hits[0], 0u);
     EXPECT_GT(s.referencePairs, 0u);
     // The lanes' batches ran and met surfaces, on every field; so did the
-    // packets' sweeps (property 11); and on fields of several surfaces,
-    // surfaces past the first.
+    // packets' sweeps (property 11), with every finder; and on fields of
+    // several surfaces, surfaces past the first.
     EXPECT_GT(s.laneHits, 0u);
-    EXPECT_GT(s.packetRays, 0u);
-    EXPECT_GT(s.packetHits, 0u);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_GT(s.packetRays[k], 0u) << k;
+        EXPECT_GT(s.packetHits[k], 0u) << k;
+    }
     EXPECT_EQ(s.laterSurfaceHits > 0, f.thresholds.size() > 1) << f.thresholds.size() << " surfaces";
     EXPECT_EQ(s.parityRays > 0, f.closed()) << "closed: " << f.closed();
     if (f.name.find("closed") != std::string::npos) {
