@@ -80,6 +80,8 @@ void BM_CastCThead(benchmark::State& state, TraversalKind t, int threads, bool b
     state.counters["steps/ray"] = double(stats.traversal.cubesStepped) / double(stats.rays);
     state.counters["tested/ray"] = double(stats.traversal.cubesVisited) / double(stats.rays);
     state.counters["skips/ray"] = double(stats.traversal.nodesSkipped) / double(stats.rays);
+    state.counters["footprint"] = pixelFootprint(volume, cam);
+    state.counters["packet rays"] = double(stats.traversal.packetRays) / double(stats.rays);
     state.SetLabel(d.real ? "CThead" : "stand-in " + d.source);
 }
 
@@ -198,7 +200,15 @@ void BM_RayBoundsCThead(benchmark::State& state, bool skinAndBone)
     }
 }
 
-#define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()
+#define SIZES                                                                                                \
+    ->Arg(300)                                                                                               \
+        ->Arg(450)                                                                                           \
+        ->Arg(600)                                                                                           \
+        ->Arg(800)                                                                                           \
+        ->Arg(1024)                                                                                          \
+        ->Unit(benchmark::kMillisecond)                                                                      \
+        ->MeasureProcessCPUTime()                                                                            \
+        ->UseRealTime()
 BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) SIZES;

@@ -421,9 +421,11 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "walk to first hit: the same rays on to the first hit the cast's finder reports, writing its "
         "depth only (first_cube_walk.h); the cast one ray at a time less this is its own work per pixel "
         "(its cut, shader and pixel writes).",
-        "cast image: its rays go in packets of 4x4 pixels where they can (CastOptions::packets: the linear "
-        "finder on one surface, sweeping the flat traversal's bits together, traverse/packet_sweep.h); "
-        "one ray at a time: the same cast with packets off (the same image, bit for bit).",
+        "cast image: its rays go in packets of 4x4 pixels where they can (CastOptions::packets: sweeping "
+        "the flat traversal's bits together, traverse/packet_sweep.h) and where a pixel is small against "
+        "the cubes (castsImageInPackets: at most 0.8 cubes apart at the volume's middle, so at 1024² here, "
+        "not at 300²); one ray at a time: the same cast with packets off (the same image, bit for bit). "
+        "The buffer goes in packets at both sizes.",
         "All eight timed columns alternate in one loop (A, B, C, D, E, F, G, H, A, ...); each ratio is the "
         "median of per-round ratios.",
     };

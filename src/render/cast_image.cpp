@@ -1,8 +1,11 @@
 #include "render/cast_image.h"
 
+#include "camera/framing.h"
 #include "cut/cut_view.h"
 #include "render/hit_samples.h"
 #include "render/ray_loop.h"
+
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +19,27 @@ bool castsInPackets(const RenderVolume& volume, const CastOptions& o)
     return o.packets && (o.spanLanes || o.finder.method != HitMethod::Linear) && !volume.isBrick();
 }
 
+double pixelFootprint(const RenderVolume& volume, const Camera& camera)
+{
+    const RayGenerator gen(camera);
+    const WorldBox box = volume.worldBox();
+    const glm::dvec3 middle = 0.5 * (box.lo + box.hi);
+    const int x = camera.width / 2, y = camera.height / 2;
+    const Ray r0 = gen.pixelRay(x, y);
+    const double t = std::max(0.0, glm::dot(middle - r0.origin, r0.dir));
+    const auto indexAt = [&](const Ray& r) {
+        return glm::dvec3(volume.worldToIndex() * glm::dvec4(r.origin + t * r.dir, 1.0));
+    };
+    const glm::dvec3 p0 = indexAt(r0);
+    return std::max(glm::length(indexAt(gen.pixelRay(x + 1, y)) - p0),
+                    glm::length(indexAt(gen.pixelRay(x, y + 1)) - p0));
+}
+
+bool castsImageInPackets(const RenderVolume& volume, const Camera& camera, const CastOptions& o)
+{
+    return castsInPackets(volume, o) && pixelFootprint(volume, camera) <= kPacketFootprint;
+}
+
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested, RayHits wanted)
 {
     return requested == TraversalKind::Auto ? volume.autoTraversal(wanted) : requested;
@@ -26,8 +50,9 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
 {
     // Hit counts and translucency walk every ray to its end; packets sweep
     // the flat traversal's bits (RayTracer::tracePacket's conditions).
+    const bool inPackets = castsImageInPackets(volume, camera, o);
     const TraversalKind kind = resolveTraversal(volume, o.traversal,
-                                                castsInPackets(volume, o)      ? RayHits::InPackets
+                                                inPackets                      ? RayHits::InPackets
                                                 : o.hitCount || o.translucency ? RayHits::All
                                                                                : RayHits::First);
     const CutView view(camera, o.cuts);
@@ -105,7 +130,7 @@ CastImage castImage(const RenderVolume& volume, const Camera& camera, const Cast
     const bool done = runRayLoop(
         volume, kind, o.finder, source, control, img.stats, [&](auto& tracer, CastTally& tally, auto&& rays) {
             SampleMaker maker(volume, o, setup, tracer.samples());
-            tracer.setPackets(o.packets);
+            tracer.setPackets(inPackets);
             const auto finish = [&](const LoopRay& r, const PixelCast& pc) {
                 write(r.x, r.y, shader.shade(pc.samples, pc.cut, r.x, r.y), pc.count);
                 tally.hits += o.hitCount ? pc.count : pc.samples.size();

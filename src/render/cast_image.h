@@ -115,8 +115,25 @@ struct CastControl {
 // Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h)
 // for a cast that wants each ray's first hits (images) or all of them.
 // Whether o's casts of volume go in packets (CastOptions::packets and
-// RayTracer::tracePacket's conditions).
+// RayTracer::tracePacket's conditions). castBuffer's do wherever they can.
 bool castsInPackets(const RenderVolume& volume, const CastOptions& o);
+
+// How far apart, in cubes, neighbouring pixels' rays pass the middle of the
+// volume's box (the larger of the two image axes' spacings).
+double pixelFootprint(const RenderVolume& volume, const Camera& camera);
+
+// castImage's packets also need pixels small against the cubes: a 4x4
+// packet whose rays lie a cube apart reads a rectangle of about 5x5 cells a
+// slab and computes each transverse cube for 16 rays of which few pass
+// through it, while a first hit ends each ray after a cube or two. Measured
+// on CThead's skin (bench_cast, interleaved, twenty-third session), packets
+// against one ray at a time, linear and exact finder: at 300² (1.10 cubes a
+// pixel) 1.07 and 1.13, at 450² (0.73) 0.80 and 1.02, at 600² (0.55) 0.82
+// and 0.94, at 1024² (0.32) 0.75 and 0.85. A buffer's rays walk every cube,
+// share more and gain at every size (300²: 0.89–0.97), so castBuffer takes
+// packets whatever the footprint.
+inline constexpr double kPacketFootprint = 0.8;
+bool castsImageInPackets(const RenderVolume& volume, const Camera& camera, const CastOptions& o);
 
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested,
                                RayHits wanted = RayHits::First);

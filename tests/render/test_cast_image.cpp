@@ -1,3 +1,4 @@
+#include "render/cast_buffer.h"
 #include "render/cast_image.h"
 #include "render/probe.h"
 #include "render/render_volume.h"
@@ -217,6 +218,35 @@ TEST(CastImage, AnisotropicSpacingRendersUndistorted)
     }
 }
 
+// The footprint that decides an image's packets: neighbouring pixels' rays
+// a pixel's world width apart, in voxels (an orthographic view, whose rays
+// are parallel, against the camera's view width and the grid's voxel size);
+// above kPacketFootprint the cast image goes one ray at a time, and the
+// buffer of the same view still in packets.
+TEST(CastImage, ImagesGoInPacketsOnlyWherePixelsAreSmallAgainstTheCubes)
+{
+    const Generated g = generated("sphere:res=33");
+    const glm::dvec3 column = glm::dvec3(g.volume->indexToWorld()[0]);
+    const double voxel = glm::length(column);
+    CastOptions o;
+    o.finder = HitFinder::parse("exact");
+    for (const double cubesAPixel : {1.3, 0.9, 0.6, 0.3}) {
+        Camera cam = lookingDownZ(16);
+        cam.projection = Projection::Orthographic;
+        cam.viewWidth = 2.2;
+        cam.width = cam.height = int(std::lround(cam.viewWidth / (cubesAPixel * voxel)));
+        const double expected = cam.viewWidth / cam.width / voxel;
+        EXPECT_NEAR(pixelFootprint(*g.volume, cam), expected, 1e-9 * expected) << cam.width;
+        const CastImage img = castImage(*g.volume, cam, o);
+        EXPECT_EQ(img.stats.traversal.packetRays > 0, expected <= kPacketFootprint) << expected;
+        EXPECT_EQ(castsImageInPackets(*g.volume, cam, o), expected <= kPacketFootprint) << expected;
+        EXPECT_TRUE(castsInPackets(*g.volume, o));
+        BufferStats b;
+        (void)castBuffer(*g.volume, cam, o, &b);
+        EXPECT_GT(b.cast.traversal.packetRays, 0u) << expected;
+    }
+}
+
 // Packets of 4x4 rays swept together (CastOptions::packets) against one ray
 // at a time: the same colours, depths and hit counts, bit for bit, from
 // cameras whose packets meet the volume's cubes from every side, in
@@ -249,7 +279,7 @@ TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
                                          glm::dvec3{-2.2, 0.3, -1.1}, glm::dvec3{0.0, 2.5, 0.0}})
                 for (bool parallel : {false, true})
                     for (bool cut : {false, true}) {
-                        Camera cam = lookingDownZ(67, 3.0);
+                        Camera cam = lookingDownZ(91, 3.0);  // pixels under kPacketFootprint cubes
                         cam.eye = eye;
                         cam.up = std::abs(eye.y) > 2 ? glm::dvec3{0, 0, 1} : glm::dvec3{0, 1, 0};
                         if (parallel) {
