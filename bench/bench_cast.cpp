@@ -200,7 +200,9 @@ void BM_RayBoundsCThead(benchmark::State& state, bool skinAndBone)
     }
 }
 
-#define SIZES                                                                                                \
+#define SIZES ->Arg(300)->Arg(1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()
+// The sizes between as well, where packets start to pay (castsImageInPackets).
+#define SWEEP_SIZES                                                                                          \
     ->Arg(300)                                                                                               \
         ->Arg(450)                                                                                           \
         ->Arg(600)                                                                                           \
@@ -210,11 +212,12 @@ void BM_RayBoundsCThead(benchmark::State& state, bool skinAndBone)
         ->MeasureProcessCPUTime()                                                                            \
         ->UseRealTime()
 BENCHMARK_CAPTURE(BM_CastCThead, auto, TraversalKind::Auto, 0) SIZES;
-BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, flat, TraversalKind::Flat, 0) SWEEP_SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, hierarchical, TraversalKind::Hierarchical, 0) SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread, TraversalKind::Flat, 1) SIZES;
 // One ray at a time instead of 4x4 packets (CastOptions::packets false).
-BENCHMARK_CAPTURE(BM_CastCThead, flat_one_by_one, TraversalKind::Flat, 0, false, false, true, false) SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, flat_one_by_one, TraversalKind::Flat, 0, false, false, true, false)
+SWEEP_SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, flat_single_thread_one_by_one, TraversalKind::Flat, 1, false, false, true,
                   false)
 SIZES;
@@ -240,9 +243,10 @@ BENCHMARK_CAPTURE(BM_CastCThead, buffer_skin_and_bone_single_thread, TraversalKi
 SIZES;
 // The exact finder (the scenes' default) in packets against one ray at a
 // time, each with the traversal `auto` picks for it.
-BENCHMARK_CAPTURE(BM_CastCThead, exact, TraversalKind::Auto, 0, false, false, true, true, "exact") SIZES;
+BENCHMARK_CAPTURE(BM_CastCThead, exact, TraversalKind::Auto, 0, false, false, true, true, "exact")
+SWEEP_SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, exact_one_by_one, TraversalKind::Auto, 0, false, false, true, false, "exact")
-SIZES;
+SWEEP_SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_exact, TraversalKind::Auto, 0, true, false, true, true, "exact")
 SIZES;
 BENCHMARK_CAPTURE(BM_CastCThead, buffer_exact_one_by_one, TraversalKind::Auto, 0, true, false, true, false,
