@@ -423,8 +423,9 @@ std::vector<Table> runMeshRoute(const BenchOptions& opt)
         "(its cut, shader and pixel writes).",
         "cast image: its rays go in packets of 4x4 pixels where they can (CastOptions::packets: sweeping "
         "the flat traversal's bits together, traverse/packet_sweep.h) and where a pixel is small against "
-        "the cubes (castsImageInPackets: at most 0.8 cubes apart at the volume's middle, so at 1024² here, "
-        "not at 300²); one ray at a time: the same cast with packets off (the same image, bit for bit). "
+        "the cubes (castsImageInPackets: at most 0.8 cubes apart at the volume's middle: at 1024², and at "
+        "300² on hydrogen only); one ray at a time: the same cast with packets off (the same image, bit "
+        "for bit). "
         "The buffer goes in packets at both sizes.",
         "All eight timed columns alternate in one loop (A, B, C, D, E, F, G, H, A, ...); each ratio is the "
         "median of per-round ratios.",

@@ -79,9 +79,10 @@ struct CastOptions {
     // traverse/packet_sweep.h; any finder, any number of surfaces, not a
     // brick). The same image or buffer, bit for bit; false traces one ray
     // at a time. The linear finder's packets test their spans in the lanes
-    // spanLanes names, so there spanLanes false turns them off too. With
-    // packets the `auto` traversal is the flat one wherever its bits fit
-    // (RayHits::InPackets).
+    // spanLanes names, so there spanLanes false turns them off too. The cast
+    // image takes them only where its pixels are small against the cubes
+    // (castsImageInPackets, below). With packets the `auto` traversal is the
+    // flat one wherever its bits fit (RayHits::InPackets).
     bool packets = true;
 };
 
@@ -112,8 +113,6 @@ struct CastControl {
     std::function<void(double)> progress;
 };
 
-// Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h)
-// for a cast that wants each ray's first hits (images) or all of them.
 // Whether o's casts of volume go in packets (CastOptions::packets and
 // RayTracer::tracePacket's conditions). castBuffer's do wherever they can.
 bool castsInPackets(const RenderVolume& volume, const CastOptions& o);
@@ -135,6 +134,8 @@ double pixelFootprint(const RenderVolume& volume, const Camera& camera);
 inline constexpr double kPacketFootprint = 0.8;
 bool castsImageInPackets(const RenderVolume& volume, const Camera& camera, const CastOptions& o);
 
+// Auto → Flat or Hierarchical: the volume's own choice (render/auto_traversal.h)
+// for a cast that wants each ray's first hits (images) or all of them.
 TraversalKind resolveTraversal(const RenderVolume& volume, TraversalKind requested,
                                RayHits wanted = RayHits::First);
 
