@@ -325,7 +325,10 @@ TEST(CastBuffer, PacketsGiveTheBufferOfOneRayAtATime)
                                           ? std::vector<float>{float(parseGeneratorSpec(spec).threshold)}
                                           : std::vector<float>{0.4f, 0.5f, 0.6f};
         const auto vol = generated(text.substr(0, at), Ts);
-        for (const char* finder : {"linear", "exact", "sampled:4"})
+        // Under a sanitizer, the sampled finder (the exact one's path) is left out.
+        std::vector<const char*> finders = {"linear", "exact"};
+        if (!isocut::testing::kUnderSanitizer) finders.push_back("sampled:4");
+        for (const char* finder : finders)
             for (const glm::dvec3 eye : {glm::dvec3{1.9, -2.7, 1.3}, glm::dvec3{-0.4, 0.2, -3.1}})
                 for (bool relight : {false, true}) {
                     const Camera cam = view(72, 64, eye);

@@ -272,11 +272,18 @@ TEST(CastImage, PacketsGiveTheImageOfOneRayAtATime)
         ASSERT_FALSE(fromFile->masksFollowCorners());
         volumes.emplace_back("sphere:res=33, masks from a converted file", fromFile);
     }
+    // Under a sanitizer (whose checks need the code run, not every case):
+    // two of the views, among them the axis-aligned one, and one finder a
+    // volume.
+    std::vector<glm::dvec3> eyes = {{1.9, -2.7, 1.3}, {0.0, 2.5, 0.0}};
+    if (!isocut::testing::kUnderSanitizer) eyes.insert(eyes.end(), {{0.1, -0.05, 3.0}, {-2.2, 0.3, -1.1}});
     for (std::size_t v = 0; v < volumes.size(); ++v) {
         const auto& [spec, volume] = volumes[v];
-        for (const char* finder : {"linear", v % 2 ? "exact" : "sampled:4"})
-            for (const glm::dvec3 eye : {glm::dvec3{0.1, -0.05, 3.0}, glm::dvec3{1.9, -2.7, 1.3},
-                                         glm::dvec3{-2.2, 0.3, -1.1}, glm::dvec3{0.0, 2.5, 0.0}})
+        const char* slower = v % 2 ? "exact" : "sampled:4";
+        std::vector<const char*> finders = {slower};
+        if (!isocut::testing::kUnderSanitizer || v % 3 == 0) finders.insert(finders.begin(), "linear");
+        for (const char* finder : finders)
+            for (const glm::dvec3& eye : eyes)
                 for (bool parallel : {false, true})
                     for (bool cut : {false, true}) {
                         Camera cam = lookingDownZ(91, 3.0);  // pixels under kPacketFootprint cubes
