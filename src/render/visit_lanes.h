@@ -19,9 +19,11 @@
 #include "render/surface_hit.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace isocut {
@@ -37,9 +39,6 @@ class VisitLanes {
     {
     }
 
-    std::size_t surfaceCount() const { return surfaces_.size(); }
-    double threshold(int s) const { return surfaces_[std::size_t(s)].threshold; }
-
     void clear()
     {
         visits_ = 0;
@@ -47,8 +46,8 @@ class VisitLanes {
     }
     // The next visit (numbered from 0): its cube's corners, its span, and
     // the surfaces whose cube it is (bit s for surface s; ignored with one
-    // surface, whose every visit is its cube's).
-    // Inline for one surface, into the traversal's visit.
+    // surface, whose every visit is its cube's). Inline for one surface,
+    // into the traversal's visit.
     [[gnu::always_inline]] void push(const CubeCorners& corners, const CubeRay& span, std::uint64_t surfaces)
     {
         if (batches_.size() == 1) {
@@ -144,7 +143,7 @@ class VisitLanes {
     std::vector<LinearSpanBatch> batches_;
     std::size_t visits_ = 0;
     // Several surfaces: each visit's surfaces, and its span's index in each
-    // of their batches (visit k, surface s at k * surfaceCount() + s).
+    // of their batches (visit k, surface s at k * (the number of surfaces) + s).
     std::vector<std::uint64_t> on_;
     std::vector<std::uint32_t> slot_;
     std::vector<SurfaceHit> hits_;
