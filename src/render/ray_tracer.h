@@ -185,8 +185,10 @@ template <class Finder> class RayTracer {
         // The linear finder: every visit's span into the lanes, tested at
         // once. A stateless finder: each visit's corners, for visitCube below.
         const bool inLanes = lanes_;
-        if (inLanes) visitLanes_->clear();
-        if (!inLanes) slabCorners_.resize(std::size_t(count));
+        if (inLanes)
+            visitLanes_->clear();
+        else
+            slabCorners_.resize(std::size_t(count));
         CubeCorners corners;
         std::uint64_t on = 1;
         for (int k = 0; k < count; ++k) {
@@ -196,15 +198,15 @@ template <class Finder> class RayTracer {
                 corners = samples_.corners(s.cube);
                 if (inLanes) on = surfacesOf(s.cube, corners);
             }
-            if (!inLanes) {
+            if (inLanes) {
+                const IndexRay& ray = rays[spans[k].lane];
+                visitLanes_->push(corners,
+                                  CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]),
+                                          ray.dir, s.tIn, s.tOut},
+                                  on);
+            } else {
                 slabCorners_[std::size_t(k)] = corners;
-                continue;
             }
-            const IndexRay& ray = rays[spans[k].lane];
-            visitLanes_->push(corners,
-                              CubeRay{ray.origin - openvdb::math::Vec3d(s.cube[0], s.cube[1], s.cube[2]),
-                                      ray.dir, s.tIn, s.tOut},
-                              on);
         }
         if (inLanes) visitLanes_->test();
         // Each ray's visits in its order: grouped by lane (counted), then
@@ -306,9 +308,7 @@ template <class Finder> class RayTracer {
                  finders_[std::size_t(s)].find(corners, cr, double(surfaces[std::size_t(s)].threshold)))
                 hits_.push_back(SurfaceHit{h.t, s, h.kind, span.cube, h.point});
         }
-        std::sort(hits_.begin(), hits_.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
-            return a.t < b.t || (a.t == b.t && a.surface < b.surface);
-        });
+        sortCubeHits(hits_);
         for (const SurfaceHit& h : hits_)
             if (!sink(h)) return false;
         return true;

@@ -8,7 +8,9 @@
 
 #include <openvdb/math/Vec3.h>
 
+#include <algorithm>
 #include <array>
+#include <vector>
 
 namespace isocut {
 
@@ -24,5 +26,15 @@ struct SurfaceHit {
         return local + openvdb::math::Vec3d(cube[0], cube[1], cube[2]);
     }
 };
+
+// The order of one cube's hits of several surfaces, gathered surface by
+// surface: by t, then by surface. RayTracer::trace() and the lanes
+// (render/visit_lanes.h) both sort with this, so their hits agree bit for bit.
+inline void sortCubeHits(std::vector<SurfaceHit>& hits)
+{
+    std::sort(hits.begin(), hits.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+        return a.t < b.t || (a.t == b.t && a.surface < b.surface);
+    });
+}
 
 }  // namespace isocut

@@ -7,7 +7,7 @@
 // linear_lanes.h) with its threshold, since the lanes test one T. A visit of
 // a cube that is one surface's only gives that surface's hits in the
 // finder's order; a cube of several surfaces gives theirs gathered surface
-// by surface and sorted by (t, surface) with the same sort trace() uses, so
+// by surface and sorted as trace() sorts them (sortCubeHits, surface_hit.h), so
 // the order is trace()'s, bit for bit. Spans the lanes leave (Fallback) go to
 // that surface's finder alone: the linear finder's carry changes no bit.
 //
@@ -18,7 +18,6 @@
 #include "intersect/linear_lanes.h"
 #include "render/surface_hit.h"
 
-#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstddef>
@@ -88,10 +87,7 @@ class VisitLanes {
                                   return true;
                               });
         }
-        // trace()'s sort of a cube's hits (RayTracer::visitCube).
-        std::sort(hits_.begin(), hits_.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
-            return a.t < b.t || (a.t == b.t && a.surface < b.surface);
-        });
+        sortCubeHits(hits_);
         for (const SurfaceHit& h : hits_)
             if (!sink(h)) return false;
         return true;
